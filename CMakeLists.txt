@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.20)
+project(clamber VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+# OpenVDB and Embree code is ~10x slower at -O0 and CGAL warns on Debug: default to Release.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CLAMBER_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CLAMBER_BUILD_BENCH "Build the benchmarks" ON)
+
+# TBB must be found before OpenVDB (BUILDING-NOTES: duplicate export-set targets otherwise).
+find_package(TBB CONFIG REQUIRED)
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenMesh CONFIG REQUIRED)  # CONFIG: CGAL ships a FindOpenMesh that fails here
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+
+# One library per folder; dependencies point one way: tools -> src -> fields -> geometry.
+add_subdirectory(geometry)
+add_subdirectory(fields)
+add_subdirectory(src)
+add_subdirectory(tools)
+
+if(CLAMBER_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(CLAMBER_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

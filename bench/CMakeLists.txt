@@ -1,0 +1,8 @@
+# Throughput benchmarks (Google Benchmark): run ./build/bench/<name>, not part of ctest.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(source ${bench_sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE clamber_core clamber_fields clamber_geometry
+    benchmark::benchmark TBB::tbb)
+endforeach()

@@ -1,0 +1,61 @@
+#pragma once
+// Collision queries against one environment mesh, answered by Embree (one BVH).
+//
+// Every planner and verifier collision query goes through CollisionWorld. All query
+// methods are const and thread-safe: any number of threads may query one world at once.
+// Distances are in metres. For 2D planning the world is built from the extruded plane
+// section (see Slice.h), and queries made in the plane measure against that section.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "geometry/Mesh.h"
+
+namespace clamber {
+
+// A link's collision shape: the segment a-b swept by a sphere of `radius`.
+struct Capsule {
+  glm::vec3 a{0.0f}, b{0.0f};
+  float radius = 0.0f;
+};
+
+class CollisionWorld {
+ public:
+  explicit CollisionWorld(const TriangleMesh& mesh);
+  ~CollisionWorld();
+  CollisionWorld(const CollisionWorld&) = delete;
+  CollisionWorld& operator=(const CollisionWorld&) = delete;
+
+  // True when the closed segment a-b crosses or touches a triangle.
+  bool segmentHits(const glm::vec3& a, const glm::vec3& b) const;
+
+  // Distance from p to the nearest surface point, or `maxDistance` when none is closer.
+  float pointDistance(const glm::vec3& p, float maxDistance) const;
+
+  // Distance from the capsule's axis segment to the surface minus its radius:
+  // > 0 clear by that much, <= 0 touching or penetrating by -value. Values above
+  // `maxClearance` are reported as `maxClearance` (the query stops looking further).
+  float capsuleClearance(const Capsule& capsule, float maxClearance) const;
+
+  // True when the capsule comes closer to the surface than radius - tolerance
+  // (early exit; cheaper than capsuleClearance).
+  bool capsuleIntersects(const Capsule& capsule, float tolerance = 0.0f) const;
+
+  // True when any capsule intersects (early exit over the batch).
+  bool anyCapsuleIntersects(const Capsule* capsules, std::size_t count, float tolerance = 0.0f) const;
+
+  // Parity of surface crossings along +X from p: true inside a closed solid.
+  // Meaningful only for closed meshes (or closed polygons of a section).
+  bool insideClosed(const glm::vec3& p) const;
+
+  std::size_t triangleCount() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace clamber

@@ -1,0 +1,89 @@
+#pragma once
+// A character model as the planner sees it (paper 3.2): a configuration vector q, forward
+// kinematics to joint positions, the centre of mass, re-rooting at a grasping effector and
+// per-limb inverse kinematics that reinstate further contacts.
+//
+// The planner core, the FSM, the heuristics and smoothing use only this interface and
+// joint positions, so the same code plans a planar (2D) or a spatial (3D) character.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "src/Skeleton.h"
+
+namespace clamber {
+
+constexpr int kMaxDof = 48;
+constexpr int kMaxJoints = 32;
+
+// A configuration vector with fixed capacity: copied constantly, so it never allocates.
+struct Config {
+  std::array<double, kMaxDof> values{};
+  int size = 0;
+  double& operator[](int i) { return values[std::size_t(i)]; }
+  double operator[](int i) const { return values[std::size_t(i)]; }
+};
+
+// Joint positions (skeleton order), internal frame.
+struct Pose {
+  std::array<glm::dvec3, kMaxJoints> joints{};
+  int size = 0;
+  const glm::dvec3& operator[](int i) const { return joints[std::size_t(i)]; }
+};
+
+enum Effector : int { kLeftFoot = 0, kRightFoot = 1, kLeftHand = 2, kRightHand = 3, kEffectorCount = 4 };
+inline bool isHand(int effector) { return effector >= kLeftHand; }
+
+// Joint indices of the body landmarks the heuristics read.
+struct Landmarks {
+  int pelvis = 0, neck = 1, headTop = 2;
+  std::array<int, 2> shoulders{}, elbows{}, hands{}, hips{}, knees{}, feet{};
+};
+
+class CharacterModel {
+ public:
+  virtual ~CharacterModel() = default;
+
+  virtual const Skeleton& skeleton() const = 0;
+  virtual const Landmarks& landmarks() const = 0;
+  virtual int dof() const = 0;
+  virtual std::string coordinateName(int j) const = 0;
+  // Bounds of coordinate j (root translation unbounded).
+  virtual double lower(int j) const = 0;
+  virtual double upper(int j) const = 0;
+  // The largest change of coordinate j in one step such that no point of the body moves
+  // more than the character's step length (paper 3.3, the random walk's delta q_j).
+  virtual double stepBound(int j) const = 0;
+  // Coordinates that translate the root: overwritten by re-rooting when in contact.
+  virtual bool isRootTranslation(int j) const = 0;
+
+  virtual void forwardKinematics(const Config& q, Pose& pose) const = 0;
+  virtual glm::dvec3 centreOfMass(const Pose& pose) const = 0;
+
+  // Re-rooting (paper 3.2): translates the root so that `effector` lies exactly at `target`.
+  virtual void anchorAt(Config& q, int effector, const glm::dvec3& target) const = 0;
+  // Inverse kinematics for one limb (analytic two-link): sets the limb's coordinates so
+  // `effector` reaches `target` with the body fixed. False when out of reach or beyond a
+  // joint limit (q unchanged then).
+  virtual bool reach(Config& q, int effector, const glm::dvec3& target) const = 0;
+  // The coordinates of q that move only this limb (limb-by-limb smoothing, paper 3.5).
+  virtual std::vector<int> limbCoordinates(int effector) const = 0;
+  // Joint where the limb attaches to the body (hip or shoulder) and the limb's full length.
+  virtual int limbRootJoint(int effector) const = 0;
+  virtual double limbLength(int effector) const = 0;
+
+  // A relaxed standing configuration with the pelvis at `root`, facing `forward`.
+  virtual Config standingPose(const glm::dvec3& root, const glm::dvec3& forward) const = 0;
+  // Clamps every bounded coordinate into its range.
+  void clamp(Config& q) const;
+  bool withinLimits(const Config& q) const;
+};
+
+// The character a scene names ("planar10" in its plane, "humanoid"); throws InputError.
+std::unique_ptr<CharacterModel> makeCharacter(const std::string& name, const struct PlaneFrame* plane);
+
+}  // namespace clamber

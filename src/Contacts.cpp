@@ -1,0 +1,133 @@
+#include "src/Contacts.h"
+
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+namespace clamber {
+
+// Weight of the straight-line pull of the pelvis to the goal root, next to the wavefront
+// distance (which is flat within a cell and blind to the pelvis/COM offset).
+constexpr double kGoalPull = 0.25;
+
+int Contacts::count() const { return handCount() + footCount(); }
+int Contacts::handCount() const { return int(holds(kLeftHand)) + int(holds(kRightHand)); }
+int Contacts::footCount() const { return int(holds(kLeftFoot)) + int(holds(kRightFoot)); }
+
+int Contacts::anchor() const {
+  int best = -1;
+  for (int e = 0; e < kEffectorCount; ++e)
+    if (holds(e) && (best < 0 || since[std::size_t(e)] < since[std::size_t(best)])) best = e;
+  return best;
+}
+
+std::vector<Contact> Contacts::list() const {
+  std::vector<Contact> out;
+  for (int e = 0; e < kEffectorCount; ++e)
+    if (holds(e)) out.push_back({e, grasp[std::size_t(e)]});
+  return out;
+}
+
+ContactKinematics::ContactKinematics(const CharacterModel& character, const Environment& environment)
+    : character_(character), environment_(environment) {
+  const Skeleton& s = character.skeleton();
+  for (const SkeletonEffector& e : s.effectors) {
+    effectorJoint_.push_back(e.joint);
+    effectorLink_.push_back(e.link);
+    // The limb's upper link is the one ending where the effector's link starts.
+    int upper = e.link;
+    for (std::size_t i = 0; i < s.links.size(); ++i)
+      if (s.links[i].to == s.links[std::size_t(e.link)].from) upper = int(i);
+    limbLinks_.push_back({upper, e.link});
+  }
+}
+
+bool ContactKinematics::satisfy(Config& q, const Contacts& c, Pose& pose) const {
+  const int anchor = c.anchor();
+  if (anchor >= 0) {
+    character_.anchorAt(q, anchor, grasp(c.grasp[std::size_t(anchor)]).p);
+    for (int e = 0; e < kEffectorCount; ++e)
+      if (e != anchor && c.holds(e) && !character_.reach(q, e, grasp(c.grasp[std::size_t(e)]).p)) return false;
+  }
+  if (!character_.withinLimits(q)) return false;
+  character_.forwardKinematics(q, pose);
+  return true;
+}
+
+namespace {
+
+Capsule capsuleOf(const SkeletonLink& link, const Pose& pose, bool trimTo) {
+  glm::dvec3 a = pose[link.from], b = pose[link.to];
+  if (trimTo) {
+    const double trim = std::min(kContactTrimRadii * link.radius, 0.5 * link.length);
+    b += (a - b) * (trim / link.length);
+  }
+  return Capsule{glm::vec3(a), glm::vec3(b), float(link.radius)};
+}
+
+}  // namespace
+
+bool ContactKinematics::collisionFree(const Pose& pose, const Contacts& c) const {
+  const Skeleton& s = character_.skeleton();
+  std::array<Capsule, kMaxJoints> capsules;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.links.size(); ++i) {
+    bool trim = false;
+    for (int e = 0; e < kEffectorCount; ++e)
+      trim = trim || (c.holds(e) && effectorLink_[std::size_t(e)] == int(i));
+    capsules[n++] = capsuleOf(s.links[i], pose, trim);
+  }
+  return !environment_.collision->anyCapsuleIntersects(capsules.data(), n);
+}
+
+bool ContactKinematics::limbCollisionFree(const Pose& pose, const Contacts& c, int effector) const {
+  const Skeleton& s = character_.skeleton();
+  for (int link : limbLinks_[std::size_t(effector)]) {
+    const bool trim = c.holds(effector) && link == effectorLink_[std::size_t(effector)];
+    if (environment_.collision->capsuleIntersects(capsuleOf(s.links[std::size_t(link)], pose, trim))) return false;
+  }
+  return true;
+}
+
+bool ContactKinematics::pathClear(const Pose& from, const Pose& to, const Contacts& held) const {
+  for (int j = 0; j < from.size; ++j) {
+    bool resting = false;
+    for (int e = 0; e < kEffectorCount; ++e) resting = resting || (held.holds(e) && effectorJoint_[std::size_t(e)] == j);
+    if (!resting && environment_.collision->segmentHits(glm::vec3(from[j]), glm::vec3(to[j]))) return false;
+  }
+  return true;
+}
+
+double ContactKinematics::potential(const Pose& pose) const {
+  const double field = (*environment_.potential)(character_.centreOfMass(pose));
+  return field + kGoalPull * glm::length(pose[0] - environment_.scene.goalRoot);
+}
+
+double ContactKinematics::pointPotential(const glm::dvec3& p) const {
+  return (*environment_.potential)(p) + kGoalPull * glm::length(p - environment_.scene.goalRoot);
+}
+
+double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts& c) const {
+  PostureInput in;
+  in.pose = &pose;
+  in.centreOfMass = character_.centreOfMass(pose);
+  in.landmarks = &character_.landmarks();
+  in.up = up();
+  in.contactCount = c.count();
+  const bool crawling = mode == Mode::Crawl;
+  for (int e = 0; e < kEffectorCount; ++e) {
+    in.inContact[std::size_t(e)] = c.holds(e);
+    if (!c.holds(e)) continue;
+    const glm::dvec3 p = grasp(c.grasp[std::size_t(e)]).p;
+    if (!isHand(e) || crawling) in.supports.push_back(p);
+    else in.hangs.push_back(p);
+  }
+  return clamber::discomfort(mode, in);
+}
+
+glm::dvec3 ContactKinematics::effectorPosition(const Pose& pose, int effector) const {
+  return pose[effectorJoint_[std::size_t(effector)]];
+}
+
+}  // namespace clamber

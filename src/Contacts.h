@@ -1,0 +1,68 @@
+#pragma once
+// Internal to the planner: contact sets, and the constrained body that holds them.
+//
+// A contact set says which grasp each effector holds. ContactKinematics turns any
+// configuration into one that honours its contacts (paper 3.2): it re-roots at the oldest
+// contact (the anchor) and reinstates the others with per-limb IK. It also answers the
+// validity (collision) and the potential and discomfort of a posture.
+
+#include <array>
+#include <vector>
+
+#include "geometry/Collision.h"
+#include "src/Character.h"
+#include "src/Environment.h"
+#include "src/Heuristics.h"
+#include "src/Motion.h"
+
+namespace clamber {
+
+struct Contacts {
+  std::array<int, kEffectorCount> grasp{-1, -1, -1, -1};  // grasp id per effector, -1 free
+  std::array<long, kEffectorCount> since{};               // acquisition order (anchor = oldest)
+
+  bool holds(int effector) const { return grasp[std::size_t(effector)] >= 0; }
+  int count() const;
+  int handCount() const;
+  int footCount() const;
+  int anchor() const;  // effector holding the oldest contact, -1 when none
+  bool operator==(const Contacts& o) const { return grasp == o.grasp; }
+  bool operator!=(const Contacts& o) const { return !(*this == o); }
+  std::vector<Contact> list() const;  // for Motion frames
+};
+
+class ContactKinematics {
+ public:
+  ContactKinematics(const CharacterModel& character, const Environment& environment);
+
+  const CharacterModel& character() const { return character_; }
+  const Environment& environment() const { return environment_; }
+  const GraspPoint& grasp(int id) const { return environment_.grasps[std::size_t(id)]; }
+
+  // Re-roots and solves IK so q honours c; fills pose. False when a contact is out of
+  // reach or a joint limit would break.
+  bool satisfy(Config& q, const Contacts& c, Pose& pose) const;
+  // No link penetrates the world (contacting ends trimmed, CONTRACT check 3).
+  bool collisionFree(const Pose& pose, const Contacts& c) const;
+  // Only the links of one limb (cheap check while that limb moves alone).
+  bool limbCollisionFree(const Pose& pose, const Contacts& c, int effector) const;
+  // No joint's path between two poses crosses the surface (tunnelling).
+  bool pathClear(const Pose& from, const Pose& to, const Contacts& held) const;
+
+  // The potential P(q) (paper 3.2): wavefront distance at the centre of mass, plus a
+  // small pull of the pelvis to the goal root so the final approach converges.
+  double potential(const Pose& pose) const;
+  // The same measure for one point: wavefront distance plus the goal pull.
+  double pointPotential(const glm::dvec3& p) const;
+  double discomfort(Mode mode, const Pose& pose, const Contacts& c) const;
+  glm::dvec3 effectorPosition(const Pose& pose, int effector) const;
+  glm::dvec3 up() const { return glm::dvec3(0.0, 1.0, 0.0); }
+
+ private:
+  const CharacterModel& character_;
+  const Environment& environment_;
+  std::vector<int> effectorJoint_, effectorLink_;
+  std::vector<std::array<int, 2>> limbLinks_;  // per effector: its two links
+};
+
+}  // namespace clamber

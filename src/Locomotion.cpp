@@ -1,0 +1,169 @@
+#include "src/Locomotion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+namespace clamber {
+namespace {
+
+int modeIndex(Mode m) {
+  switch (m) {
+    case Mode::Walk: return 0;
+    case Mode::Crawl: return 1;
+    case Mode::Climb: return 2;
+    case Mode::Swing: return 3;
+    case Mode::Free: return 0;
+  }
+  return 0;
+}
+
+double upness(const GraspPoint& g) { return g.n.y; }  // internal frame: +Y up
+
+}  // namespace
+
+bool canUse(Mode mode, int effector, const GraspPoint& g, const LocomotionParams& p) {
+  const bool hand = isHand(effector);
+  switch (mode) {
+    case Mode::Walk:  // feet on walkable footholds only
+      return !hand && g.type != GraspType::Pendent && upness(g) > p.walkableCosine;
+    case Mode::Crawl:  // hands and feet on the floor
+      return g.type != GraspType::Pendent && upness(g) > p.walkableCosine;
+    case Mode::Climb:  // hands on anything, feet on footholds and hybrid holds
+      return hand || g.type != GraspType::Pendent;
+    case Mode::Swing:  // hands on handholds
+      return hand && g.type != GraspType::Load;
+    case Mode::Free: return false;
+  }
+  return false;
+}
+
+Mode classify(const Contacts& c, const std::vector<GraspPoint>& grasps) {
+  const int hands = c.handCount(), feet = c.footCount();
+  if (hands == 0 && feet == 0) return Mode::Free;
+  if (hands == 0) return Mode::Walk;
+  if (feet == 0) return Mode::Swing;
+  // Hands pressing on floor-like load points while feet stand: crawling; else climbing.
+  for (int e = kLeftHand; e <= kRightHand; ++e)
+    if (c.holds(e) && grasps[std::size_t(c.grasp[std::size_t(e)])].type != GraspType::Load) return Mode::Climb;
+  return Mode::Crawl;
+}
+
+bool edgeExists(Mode from, Mode to) {
+  if (from == to) return from != Mode::Free;
+  auto pair = [&](Mode a, Mode b) { return (from == a && to == b) || (from == b && to == a); };
+  return pair(Mode::Walk, Mode::Crawl) || pair(Mode::Walk, Mode::Climb) || pair(Mode::Climb, Mode::Swing);
+}
+
+Locomotion::Locomotion(const ContactKinematics& kinematics, const LocomotionParams& params)
+    : kinematics_(kinematics), params_(params) {
+  const Environment& env = kinematics.environment();
+  for (const GraspPoint& g : env.grasps) {
+    double best = std::numeric_limits<double>::infinity();
+    for (double offset : {0.25, 0.15, 0.4, 0.6}) {
+      const double value = kinematics.pointPotential(g.p + offset * g.n);
+      if (std::isfinite(value)) {
+        best = value;
+        break;
+      }
+    }
+    graspPotential_.push_back(best);
+  }
+}
+
+bool Locomotion::hasHeadroom(const glm::dvec3& p) const {
+  const glm::dvec3 up = kinematics_.up();
+  return !kinematics_.environment().collision->segmentHits(glm::vec3(p + 0.05 * up), glm::vec3(p + params_.headroom * up));
+}
+
+Contacts Locomotion::apply(const Contacts& contacts, const Move& move, long order) const {
+  Contacts after = contacts;
+  after.grasp[std::size_t(move.effector)] = move.target;
+  if (move.target >= 0) after.since[std::size_t(move.effector)] = order;
+  return after;
+}
+
+bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts& after, Mode to) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  auto held = [&](const Contacts& c, int e) -> const GraspPoint& { return grasps[std::size_t(c.grasp[std::size_t(e)])]; };
+  if (to == Mode::Free) return false;
+  if (mode == to) return true;
+  if (mode == Mode::Walk && to == Mode::Crawl) {
+    // Go down on all fours only where a ceiling stops standing.
+    for (int e = kLeftHand; e <= kRightHand; ++e)
+      if (after.holds(e) && !hasHeadroom(held(after, e).p)) return true;
+    return false;
+  }
+  if ((mode == Mode::Crawl || mode == Mode::Climb) && to == Mode::Walk) {
+    // Stand up only on walkable ground with room above both feet.
+    for (int e = kLeftFoot; e <= kRightFoot; ++e)
+      if (!after.holds(e) || upness(held(after, e)) <= params_.walkableCosine || !hasHeadroom(held(after, e).p))
+        return false;
+    return true;
+  }
+  if (mode == Mode::Walk && to == Mode::Climb) {
+    // Take a handhold on a steep face or overhead.
+    for (int e = kLeftHand; e <= kRightHand; ++e)
+      if (after.holds(e) && !before.holds(e)) return upness(held(after, e)) < params_.steepCosine;
+    return false;
+  }
+  if (mode == Mode::Climb && to == Mode::Swing) {
+    // Let the feet go only when both hands hang from handholds.
+    for (int e = kLeftHand; e <= kRightHand; ++e)
+      if (!after.holds(e) || held(after, e).type == GraspType::Load) return false;
+    return true;
+  }
+  if (mode == Mode::Swing && to == Mode::Climb) return true;  // a foot finds a hold
+  return false;
+}
+
+std::vector<Move> Locomotion::candidates(const Config&, const Pose& pose, const Contacts& contacts, Mode mode) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  const CharacterModel& character = kinematics_.character();
+  std::vector<Move> moves;
+  for (int e = 0; e < kEffectorCount; ++e) {
+    const glm::dvec3 limbRoot = pose[character.limbRootJoint(e)];
+    const double reach = params_.reachFraction * character.limbLength(e);
+    // How far from the goal the limb is now: at its grasp, or (free) where it hangs.
+    double from = contacts.holds(e) ? graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])]
+                                    : kinematics_.pointPotential(kinematics_.effectorPosition(pose, e));
+    if (!std::isfinite(from)) from = kinematics_.pointPotential(limbRoot);
+    // Releasing e without a new hold.
+    if (contacts.holds(e)) {
+      Move release{e, -1, Mode::Walk, 0.0};
+      const Contacts after = apply(contacts, release, 0);
+      release.resultMode = classify(after, grasps);
+      if (edgeExists(mode, release.resultMode) && precondition(mode, contacts, after, release.resultMode)) {
+        // Releasing into a preferred mode comes first; other releases come last.
+        const bool better = params_.modePenalty[modeIndex(release.resultMode)] < params_.modePenalty[modeIndex(mode)];
+        release.score = better ? 10.0 : -1.0;
+        moves.push_back(release);
+      }
+    }
+    for (std::size_t g = 0; g < grasps.size(); ++g) {
+      if (int(g) == contacts.grasp[std::size_t(e)]) continue;
+      bool taken = false;
+      for (int o = 0; o < kEffectorCount; ++o) taken = taken || contacts.grasp[std::size_t(o)] == int(g);
+      if (taken || !std::isfinite(graspPotential_[g])) continue;
+      if (glm::length(grasps[g].p - limbRoot) > reach + 0.25) continue;  // hopeless even after adjusting
+      Move move{e, int(g), Mode::Walk, 0.0};
+      const Contacts after = apply(contacts, move, 0);
+      move.resultMode = classify(after, grasps);
+      if (!canUse(move.resultMode, e, grasps[g], params_)) continue;
+      if (!edgeExists(mode, move.resultMode) || !precondition(mode, contacts, after, move.resultMode)) continue;
+      const double progress = from - graspPotential_[g];
+      if (progress < params_.minProgress) continue;
+      const double stride = params_.stride[modeIndex(move.resultMode)];
+      move.score = std::min(progress, stride) - 0.5 * std::max(0.0, progress - stride) -
+                   params_.modePenalty[modeIndex(move.resultMode)] -
+                   0.5 * std::max(0.0, glm::length(grasps[g].p - limbRoot) - reach);
+      moves.push_back(move);
+    }
+  }
+  std::stable_sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) { return a.score > b.score; });
+  return moves;
+}
+
+}  // namespace clamber

@@ -1,0 +1,70 @@
+#pragma once
+// The locomotion finite-state machine (paper 3.4, Figure 8).
+//
+// Modes: walk, crawl, climb, swing. The mode of a posture follows from what its limbs
+// hold (classify); a grasp change (a move) is an edge of the FSM from the current mode
+// to the mode of the new contact set. Edges: the four self-loops (regrasps that keep
+// advancing), walk <-> crawl, walk <-> climb, climb <-> swing. Each edge has geometric
+// preconditions; each mode says which limbs may hold which grasps, and modes have
+// preferences so that the natural one wins (walking on flat ground). docs/locomotion.md
+// gives the design, since the paper defers its details to reference [12].
+
+#include <vector>
+
+#include "src/Contacts.h"
+
+namespace clamber {
+
+struct LocomotionParams {
+  double headroom = 1.85;          // free height above the feet needed to walk [m]
+  double steepCosine = 0.75;       // a hold is on a steep face when n.up < this
+  double walkableCosine = 0.6;     // a foothold for walking when n.up > this
+  double reachFraction = 0.97;     // targets farther than this times limb length are out of reach
+  double minProgress = 0.02;       // a regrasp must advance its grasp by this much [m]
+  double stride[4] = {0.55, 0.30, 0.45, 0.60};  // preferred advance per regrasp: walk, crawl, climb, swing [m]
+  double modePenalty[4] = {0.0, 0.30, 0.15, 0.15};  // preference: walk, crawl, climb, swing [m of progress]
+};
+
+// Whether `effector` may hold grasp g in mode m.
+bool canUse(Mode mode, int effector, const GraspPoint& g, const LocomotionParams& p);
+// The mode of a contact set (Free when nothing is held).
+Mode classify(const Contacts& contacts, const std::vector<GraspPoint>& grasps);
+// Edges of Figure 8.
+bool edgeExists(Mode from, Mode to);
+
+// A grasp change: effector releases what it holds (if anything) and, unless target is -1,
+// acquires grasp `target`.
+struct Move {
+  int effector = -1;
+  int target = -1;
+  Mode resultMode = Mode::Walk;
+  double score = 0.0;  // higher first
+};
+
+class Locomotion {
+ public:
+  Locomotion(const ContactKinematics& kinematics, const LocomotionParams& params = {});
+
+  // Every move whose FSM edge exists and whose preconditions hold in this posture,
+  // best first: moves to a preferred mode, then by progress towards the goal.
+  std::vector<Move> candidates(const Config& q, const Pose& pose, const Contacts& contacts, Mode mode) const;
+
+  // The contact set after a move.
+  Contacts apply(const Contacts& contacts, const Move& move, long order) const;
+
+  // Preconditions of the edge from `mode` to the mode of `after` (headroom, steepness).
+  bool precondition(Mode mode, const Contacts& before, const Contacts& after, Mode to) const;
+
+  // Wavefront distance near grasp g, just off its surface: how far it is from the goal.
+  double graspPotential(int g) const { return graspPotential_[std::size_t(g)]; }
+  const LocomotionParams& params() const { return params_; }
+
+ private:
+  bool hasHeadroom(const glm::dvec3& p) const;
+
+  const ContactKinematics& kinematics_;
+  LocomotionParams params_;
+  std::vector<double> graspPotential_;
+};
+
+}  // namespace clamber

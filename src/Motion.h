@@ -1,0 +1,64 @@
+#pragma once
+// A planned motion (motion.json "clamber.motion/1", see CONTRACT.md) and its writers:
+// motion.json, motion.bvh, report.json and the 2D preview.svg filmstrip.
+//
+// Frames hold joint positions in the internal frame; writers convert to the scene's frame.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "geometry/Grasps.h"
+#include "src/Scene.h"
+#include "src/Skeleton.h"
+
+namespace clamber {
+
+constexpr int kMaxEffectors = 4;
+
+struct Contact {
+  int effector = -1;  // index into Skeleton::effectors
+  int grasp = -1;     // index into Motion::grasps
+};
+
+struct MotionFrame {
+  std::vector<double> q;                 // the character's configuration vector
+  Mode mode = Mode::Walk;
+  std::vector<glm::dvec3> jointsWorld;   // internal frame, skeleton order
+  std::vector<Contact> contacts;
+};
+
+struct Motion {
+  double fps = 30.0;
+  Skeleton skeleton;
+  std::vector<GraspPoint> grasps;        // internal frame; id = index
+  std::vector<MotionFrame> frames;
+};
+
+// Statistics of a planning run (report.json).
+struct PlanReport {
+  bool solved = false;
+  unsigned long long seed = 0;
+  double planSeconds = 0.0;
+  std::size_t frames = 0;
+  std::vector<std::string> modesUsed;    // in order of first use
+  std::size_t modeChanges = 0, graspChanges = 0, backtracks = 0, randomWalks = 0;
+  double pathLengthMetres = 0.0;         // root (pelvis) path length
+  double maxPenetrationMetres = 0.0, maxContactDriftMetres = 0.0;
+  std::size_t fieldVoxels = 0;
+  double fieldBuildSeconds = 0.0;
+  std::string failureReason;             // when !solved
+};
+
+// JSON text in the scene's frame (sceneFrame.toFile on every point).
+std::string motionToJson(const Motion& motion, const WorldFrame& sceneFrame);
+// Parses motion.json back into the internal frame; throws InputError naming `path` and element.
+Motion motionFromJson(const std::string& text, const std::string& path, const WorldFrame& sceneFrame);
+// BVH: one BVH joint per link (at the link's `from` joint), rest pose = frame 0's link
+// lengths along the skeleton's rest directions, metres, +Y up (internal frame).
+std::string motionToBvh(const Motion& motion);
+std::string reportToJson(const PlanReport& report);
+
+}  // namespace clamber

@@ -1,0 +1,24 @@
+#pragma once
+// Internal to the planner: the solution path the planner core writes (paper 3.1), a
+// sequence of configurations with the contacts and mode in force at each.
+
+#include <vector>
+
+#include "src/Contacts.h"
+
+namespace clamber {
+
+struct PathNode {
+  Config q;
+  Pose pose;
+  Contacts contacts;
+  Mode mode = Mode::Walk;
+  bool fromRandomWalk = false;  // backtracking restarts from these (paper 3.3)
+};
+
+using Path = std::vector<PathNode>;
+
+// Largest displacement of any joint between two poses [m].
+double maxJointDisplacement(const Pose& a, const Pose& b);
+
+}  // namespace clamber

@@ -1,0 +1,482 @@
+#include "src/Planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+
+#include "geometry/Error.h"
+#include "src/Path.h"
+
+namespace clamber {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// The search state and its three motion sources (paper 3.1).
+class Search {
+ public:
+  Search(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+         unsigned long long seed, Clock::time_point end, const ProgressSink& progress)
+      : env_(env), character_(character), params_(params), kin_(character, env),
+        fsm_(kin_, params.locomotion), random_(seed), end_(end), progress_(progress) {}
+
+  void initialise();
+  bool run();  // true when the goal was reached
+
+  Path& path() { return path_; }
+  PlanReport& report() { return report_; }
+  const ContactKinematics& kinematics() const { return kin_; }
+  std::mt19937_64& random() { return random_; }
+
+ private:
+  struct State {
+    Config q;
+    Pose pose;
+    Contacts contacts;
+    Mode mode = Mode::Walk;
+  };
+
+  bool outOfTime() const { return Clock::now() >= end_; }
+  bool goalReached() const {
+    return glm::length(state_.pose[0] - env_.scene.goalRoot) < 0.7 * env_.scene.goalTolerance;
+  }
+  void record(bool fromRandomWalk) {
+    path_.push_back(PathNode{state_.q, state_.pose, state_.contacts, state_.mode, fromRandomWalk});
+  }
+
+  // A random delta-q within the step bounds, scaled; root translation only when free.
+  void perturb(Config& q, const Contacts& c, double scale) {
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int j = 0; j < character_.dof(); ++j) {
+      if (c.count() > 0 && character_.isRootTranslation(j)) continue;
+      q[j] += scale * character_.stepBound(j) * unit(random_);
+    }
+    character_.clamp(q);
+  }
+
+  // Stochastic descent (paper 3.2 and the posture correction of 3.4): sample delta-q,
+  // keep the best valid candidate if it lowers `objective`. Returns false at a minimum.
+  template <class Objective>
+  bool descentStep(State& s, const Objective& objective, double& value, int samples, double minDecrease);
+
+  int gradientDescent();
+  bool correctPosture(State& s, Mode mode, const Contacts& evaluateWith, int steps, double targetDiscomfort,
+                      double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget, bool recordSteps);
+  bool tryMove(const Move& move);
+  bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
+  void randomWalk();
+  void backtrack();
+  void startPosture();
+
+  const Environment& env_;
+  const CharacterModel& character_;
+  const PlannerParams& params_;
+  ContactKinematics kin_;
+  Locomotion fsm_;
+  std::mt19937_64 random_;
+  Clock::time_point end_;
+  const ProgressSink& progress_;
+
+  State state_;
+  Path path_;
+  PlanReport report_;
+  long order_ = 0;
+  double bestPotential_ = kInfinity;
+};
+
+template <class Objective>
+bool Search::descentStep(State& s, const Objective& objective, double& value, int samples, double minDecrease) {
+  struct Candidate {
+    double value;
+    Config q;
+    Pose pose;
+  };
+  std::vector<Candidate> candidates;
+  candidates.reserve(std::size_t(samples));
+  for (int k = 0; k < samples; ++k) {
+    Candidate c{0.0, s.q, {}};
+    perturb(c.q, s.contacts, 1.0);
+    if (!kin_.satisfy(c.q, s.contacts, c.pose)) continue;
+    c.value = objective(c.q, c.pose);
+    if (c.value < value - minDecrease) candidates.push_back(c);
+  }
+  // Collision checks are the dearest part: test the best candidates first, lazily.
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.value < b.value; });
+  for (const Candidate& c : candidates) {
+    if (!kin_.collisionFree(c.pose, s.contacts)) continue;
+    s.q = c.q;
+    s.pose = c.pose;
+    value = c.value;
+    return true;
+  }
+  return false;
+}
+
+// Gradient descent on P (paper 3.2) with the current contacts held, not letting posture
+// degrade past the cap (the paper's "contortionist leaning against the wind").
+int Search::gradientDescent() {
+  const double cap = std::max(params_.descentDiscomfortCap, kin_.discomfort(state_.mode, state_.pose, state_.contacts));
+  double value = kin_.potential(state_.pose);
+  auto objective = [&](const Config&, const Pose& pose) {
+    if (kin_.discomfort(state_.mode, pose, state_.contacts) > cap) return kInfinity;
+    return kin_.potential(pose);
+  };
+  int steps = 0;
+  while (steps < params_.descentStepsPerRound && !outOfTime() && !goalReached()) {
+    if (!descentStep(state_, objective, value, params_.descentSamples, params_.descentMinDecrease)) break;
+    record(false);
+    ++steps;
+  }
+  return steps;
+}
+
+// Posture correction (paper 3.4): stochastic descent on the discomfort of `mode`, evaluated
+// with the contact set `evaluateWith` (the set after the coming release, for a weight
+// shift) while s.contacts are held; optionally also bringing a limb root within reach.
+bool Search::correctPosture(State& s, Mode mode, const Contacts& evaluateWith, int steps, double targetDiscomfort,
+                            double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget,
+                            bool recordSteps) {
+  const double reach = reachEffector >= 0 ? 0.9 * character_.limbLength(reachEffector) : 0.0;
+  auto objective = [&](const Config&, const Pose& pose) {
+    if (kin_.potential(pose) > potentialCeiling) return kInfinity;
+    double value = kin_.discomfort(mode, pose, evaluateWith);
+    if (reachEffector >= 0) {
+      const double d = glm::length(pose[character_.limbRootJoint(reachEffector)] - reachTarget);
+      value *= 1.0 + std::pow(std::max(0.0, d - reach) / 0.05, 2.0);
+    }
+    return value;
+  };
+  double value = objective(s.q, s.pose);
+  for (int i = 0; i < steps && value > targetDiscomfort && !outOfTime(); ++i) {
+    if (!descentStep(s, objective, value, params_.postureSamples, 1e-4)) break;
+    if (recordSteps) path_.push_back(PathNode{s.q, s.pose, s.contacts, s.mode, false});
+  }
+  return value <= params_.postureAcceptable;
+}
+
+// Moves one effector along a lifted arc to grasp `target` with the body still: lift off
+// along the old hold's normal, travel, come down along the new hold's normal (Figure 7c).
+bool Search::transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after) {
+  const GraspPoint& goal = kin_.grasp(target);
+  const glm::dvec3 start = kin_.effectorPosition(s.pose, effector);
+  const int link = character_.skeleton().effectors[std::size_t(effector)].link;
+  const double clearance = character_.skeleton().links[std::size_t(link)].radius + 0.012;
+  const bool wasHeld = s.contacts.holds(effector);
+  const glm::dvec3 startNormal = wasHeld ? kin_.grasp(s.contacts.grasp[std::size_t(effector)]).n : kin_.up();
+  const glm::dvec3 liftOff = wasHeld ? start + clearance * startNormal : start;
+  const glm::dvec3 approach = goal.p + clearance * goal.n;
+  glm::dvec3 bump = startNormal + goal.n;
+  bump = glm::length(bump) > 1e-6 ? glm::normalize(bump) : kin_.up();
+
+  for (double lift : {0.05, 0.15, 0.3, 0.5}) {
+    std::vector<glm::dvec3> waypoints;
+    if (wasHeld) waypoints.push_back(liftOff);
+    const double span = glm::length(approach - liftOff) + 2 * lift;
+    const int n = std::max(1, int(std::ceil(span / params_.transferStep)));
+    for (int i = 1; i <= n; ++i) {
+      const double t = double(i) / n;
+      waypoints.push_back(glm::mix(liftOff, approach, t) + lift * std::sin(3.14159265358979 * t) * bump);
+    }
+    waypoints.push_back(goal.p);
+    State trial = s;
+    trial.contacts = during;
+    std::vector<PathNode> nodes;
+    bool ok = true;
+    for (std::size_t i = 0; i < waypoints.size() && ok; ++i) {
+      const bool last = i + 1 == waypoints.size();
+      Config q = trial.q;
+      if (!character_.reach(q, effector, waypoints[i])) {
+        ok = false;
+        break;
+      }
+      Pose pose;
+      character_.forwardKinematics(q, pose);
+      const Contacts& held = last ? after : during;
+      if (!kin_.limbCollisionFree(pose, held, effector) || !kin_.pathClear(trial.pose, pose, held)) {
+        ok = false;
+        break;
+      }
+      trial.q = q;
+      trial.pose = pose;
+      trial.contacts = held;
+      nodes.push_back(PathNode{q, pose, held, s.mode, false});
+    }
+    if (!ok) continue;
+    path_.insert(path_.end(), nodes.begin(), nodes.end());
+    s.q = trial.q;
+    s.pose = trial.pose;
+    s.contacts = after;
+    return true;
+  }
+  return false;
+}
+
+// One FSM edge: release and/or acquire, with the posture corrections around it.
+bool Search::tryMove(const Move& move) {
+  const std::size_t rollback = path_.size();
+  State s = state_;
+  const Contacts after = fsm_.apply(s.contacts, move, ++order_);
+  const Mode to = move.resultMode;
+  const double ceiling = kin_.potential(s.pose) + params_.posturePotentialSlack;
+  auto fail = [&]() {
+    path_.resize(rollback);
+    return false;
+  };
+
+  if (move.target < 0) {
+    // Release: shift weight first (discomfort judged on the contacts that remain), let go,
+    // then settle into the new mode's posture.
+    correctPosture(s, to, after, params_.prepareSteps, 1.2, ceiling, -1, {}, true);
+    s.contacts = after;
+    s.mode = to;
+    if (!kin_.satisfy(s.q, s.contacts, s.pose) || !kin_.collisionFree(s.pose, s.contacts)) return fail();
+    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling, -1, {}, true)) return fail();
+  } else {
+    Contacts during = s.contacts;
+    during.grasp[std::size_t(move.effector)] = -1;
+    if (during.count() == 0) return fail();  // never let go of the only hold
+    // Prepare: weight onto the remaining holds and the limb root within reach.
+    const glm::dvec3 target = kin_.grasp(move.target).p;
+    correctPosture(s, s.mode, during, params_.prepareSteps, 1.1, ceiling + 0.3, move.effector, target, true);
+    const double reach = params_.locomotion.reachFraction * character_.limbLength(move.effector);
+    if (glm::length(s.pose[character_.limbRootJoint(move.effector)] - target) > reach) return fail();
+    if (!transfer(s, move.effector, move.target, during, after)) return fail();
+    s.mode = to;
+    if (!kin_.satisfy(s.q, s.contacts, s.pose)) return fail();
+    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + 0.3, -1, {}, true)) return fail();
+  }
+  // The corrections recorded nodes with the contacts they held; label the new mode.
+  for (std::size_t i = rollback; i < path_.size(); ++i)
+    if (path_[i].contacts == s.contacts) path_[i].mode = to;
+  if (state_.mode != to) ++report_.modeChanges;
+  ++report_.graspChanges;
+  state_ = s;
+  state_.mode = to;
+  return true;
+}
+
+// Brownian motion (paper 3.3): each coordinate up, down or unchanged with probability 1/3,
+// by up to its step bound; invalid steps are drawn again.
+void Search::randomWalk() {
+  ++report_.randomWalks;
+  std::uniform_int_distribution<int> direction(-1, 1);
+  std::uniform_real_distribution<double> magnitude(0.0, 1.0);
+  for (int step = 0; step < params_.randomWalkSteps && !outOfTime(); ++step) {
+    for (int attempt = 0; attempt < params_.randomWalkRetries; ++attempt) {
+      Config q = state_.q;
+      for (int j = 0; j < character_.dof(); ++j) {
+        if (state_.contacts.count() > 0 && character_.isRootTranslation(j)) continue;
+        q[j] += direction(random_) * magnitude(random_) * character_.stepBound(j);
+      }
+      character_.clamp(q);
+      Pose pose;
+      if (!kin_.satisfy(q, state_.contacts, pose)) continue;
+      if (!std::isfinite(kin_.potential(pose))) continue;
+      if (kin_.discomfort(state_.mode, pose, state_.contacts) > 2 * params_.postureAcceptable) continue;
+      if (!kin_.collisionFree(pose, state_.contacts)) continue;
+      state_.q = q;
+      state_.pose = pose;
+      record(true);
+      break;
+    }
+  }
+}
+
+// Backtracking (paper 3.3): restart from a uniformly chosen random-walk posture of the
+// solution so far (or any posture when no walk was made yet), then walk again.
+void Search::backtrack() {
+  ++report_.backtracks;
+  std::vector<std::size_t> walked;
+  for (std::size_t i = 0; i < path_.size(); ++i)
+    if (path_[i].fromRandomWalk) walked.push_back(i);
+  std::size_t restart = 0;
+  if (walked.empty()) {
+    restart = std::uniform_int_distribution<std::size_t>(0, path_.size() - 1)(random_);
+  } else {
+    restart = walked[std::uniform_int_distribution<std::size_t>(0, walked.size() - 1)(random_)];
+  }
+  path_.resize(restart + 1);
+  const PathNode& node = path_.back();
+  state_ = State{node.q, node.pose, node.contacts, node.mode};
+  randomWalk();
+}
+
+// The start posture: pelvis at start.root, the start mode's limbs on the nearest usable
+// holds (lowest discomfort), checked for collision.
+void Search::startPosture() {
+  const Scene& scene = env_.scene;
+  state_.mode = scene.startMode;
+  state_.q = character_.standingPose(scene.startRoot, {});
+  character_.forwardKinematics(state_.q, state_.pose);
+  std::vector<int> limbs;
+  switch (scene.startMode) {
+    case Mode::Walk: limbs = {kLeftFoot, kRightFoot}; break;
+    case Mode::Swing: limbs = {kLeftHand, kRightHand}; break;
+    default: limbs = {kLeftFoot, kRightFoot, kLeftHand, kRightHand}; break;
+  }
+  for (int e : limbs) {
+    double best = kInfinity;
+    Config bestQ = state_.q;
+    int bestGrasp = -1;
+    for (std::size_t g = 0; g < env_.grasps.size(); ++g) {
+      bool taken = false;
+      for (int o = 0; o < kEffectorCount; ++o) taken = taken || state_.contacts.grasp[std::size_t(o)] == int(g);
+      if (taken || !canUse(scene.startMode, e, env_.grasps[g], params_.locomotion)) continue;
+      Config q = state_.q;
+      if (!character_.reach(q, e, env_.grasps[g].p)) continue;
+      Contacts c = state_.contacts;
+      c.grasp[std::size_t(e)] = int(g);
+      Pose pose;
+      character_.forwardKinematics(q, pose);
+      if (!kin_.limbCollisionFree(pose, c, e)) continue;  // the other limbs are placed next
+      const double value = kin_.discomfort(scene.startMode, pose, c);
+      if (value < best) {
+        best = value;
+        bestQ = q;
+        bestGrasp = int(g);
+      }
+    }
+    if (bestGrasp < 0) continue;
+    state_.q = bestQ;
+    state_.contacts.grasp[std::size_t(e)] = bestGrasp;
+    state_.contacts.since[std::size_t(e)] = ++order_;
+  }
+  character_.forwardKinematics(state_.q, state_.pose);
+  const bool supported = scene.startMode == Mode::Walk ? state_.contacts.footCount() > 0
+                         : scene.startMode == Mode::Swing ? state_.contacts.handCount() > 0
+                                                          : state_.contacts.count() >= 2;
+  if (!supported)
+    throw InputError(scene.path, std::string("start: unsupported: no hold within reach of start.root for mode ") +
+                                     modeName(scene.startMode));
+  if (!kin_.collisionFree(state_.pose, state_.contacts))
+    throw InputError(scene.path, "start.root: the character collides with the environment at the start");
+  if (classify(state_.contacts, env_.grasps) != scene.startMode && scene.startMode != Mode::Free)
+    state_.mode = classify(state_.contacts, env_.grasps);
+}
+
+void Search::initialise() {
+  startPosture();
+  record(false);
+  bestPotential_ = kin_.potential(state_.pose);
+}
+
+bool Search::run() {
+  int stalls = 0;
+  double localBest = bestPotential_;
+  auto lastReport = Clock::now();
+  while (!outOfTime()) {
+    gradientDescent();
+    if (goalReached()) break;
+    bool moved = false;
+    const std::vector<Move> moves = fsm_.candidates(state_.q, state_.pose, state_.contacts, state_.mode);
+    int tried = 0;
+    for (const Move& m : moves) {
+      if (tried++ >= params_.movesPerRound || outOfTime()) break;
+      if (tryMove(m)) {
+        moved = true;
+        break;
+      }
+    }
+    if (!moved) randomWalk();
+    const double p = kin_.potential(state_.pose);
+    if (p < localBest - params_.progressEpsilon) {
+      localBest = p;
+      stalls = 0;
+    } else if (++stalls >= params_.stallRoundsBeforeBacktrack) {
+      backtrack();
+      stalls = 0;
+      localBest = kin_.potential(state_.pose);
+    }
+    bestPotential_ = std::min(bestPotential_, p);
+    if (progress_ && Clock::now() - lastReport > std::chrono::seconds(1)) {
+      lastReport = Clock::now();
+      std::ostringstream line;
+      line.precision(3);
+      line << "search: " << path_.size() << " postures, distance to goal " << p << " m (best " << bestPotential_
+           << "), mode " << modeName(state_.mode) << ", " << report_.graspChanges << " grasp changes, "
+           << report_.backtracks << " backtracks";
+      progress_(line.str());
+    }
+  }
+  if (!goalReached()) return false;
+  // Settle into a final posture of the arrival mode.
+  correctPosture(state_, state_.mode, state_.contacts, params_.postureSteps, 1.05,
+                 kin_.potential(state_.pose) + 0.05, -1, {}, true);
+  return true;
+}
+
+void buildMotion(const Path& frames, const ContactKinematics& kin, double fps, Motion& motion) {
+  const CharacterModel& character = kin.character();
+  motion.fps = fps;
+  motion.skeleton = character.skeleton();
+  motion.grasps = kin.environment().grasps;
+  motion.frames.clear();
+  for (const PathNode& node : frames) {
+    MotionFrame frame;
+    frame.q.assign(node.q.values.begin(), node.q.values.begin() + character.dof());
+    frame.mode = node.mode;
+    frame.jointsWorld.assign(node.pose.joints.begin(), node.pose.joints.begin() + node.pose.size);
+    frame.contacts = node.contacts.list();
+    motion.frames.push_back(std::move(frame));
+  }
+}
+
+void summarise(const Path& frames, PlanReport& report) {
+  report.frames = frames.size();
+  report.modesUsed.clear();
+  report.pathLengthMetres = 0.0;
+  report.modeChanges = 0;
+  report.graspChanges = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const std::string name = modeName(frames[i].mode);
+    if (std::find(report.modesUsed.begin(), report.modesUsed.end(), name) == report.modesUsed.end())
+      report.modesUsed.push_back(name);
+    if (i == 0) continue;
+    report.pathLengthMetres += glm::length(frames[i].pose[0] - frames[i - 1].pose[0]);
+    if (frames[i].mode != frames[i - 1].mode) ++report.modeChanges;
+    for (int e = 0; e < kEffectorCount; ++e)
+      if (frames[i].contacts.grasp[std::size_t(e)] != frames[i - 1].contacts.grasp[std::size_t(e)] &&
+          frames[i].contacts.holds(e))
+        ++report.graspChanges;
+  }
+}
+
+}  // namespace
+
+PlanResult planMotion(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
+                      unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
+                      const ProgressSink& progress) {
+  const auto started = Clock::now();
+  PlanResult result;
+  Search search(environment, character, params, seed, searchEnd, progress);
+  search.initialise();
+  const bool solved = search.run();
+  PlanReport& report = search.report();
+  report.seed = seed;
+  report.solved = solved;
+  if (!solved) {
+    report.failureReason = "no path found within the time limit";
+    report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+    result.report = report;
+    return result;
+  }
+  if (progress) progress("smoothing " + std::to_string(search.path().size()) + " postures");
+  smoothPath(search.path(), search.kinematics(), params.smoothing, search.random(),
+             [&] { return Clock::now() >= finishEnd; });
+  const Path frames = resampleEvenly(search.path(), search.kinematics(), params.playbackSpeed / params.fps);
+  buildMotion(frames, search.kinematics(), params.fps, result.motion);
+  const std::size_t backtracks = report.backtracks, walks = report.randomWalks;
+  summarise(frames, report);
+  report.backtracks = backtracks;
+  report.randomWalks = walks;
+  report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  result.report = report;
+  return result;
+}
+
+}  // namespace clamber

@@ -1,0 +1,67 @@
+#pragma once
+// The planner (paper 3): a Randomized Path Planner core (3.1-3.3) that arbitrates between
+// three motion sources — gradient descent on the potential, the locomotion FSM's regrasps
+// (3.4) and Brownian random walks — backtracks out of deep local minima, corrects posture
+// at every grasp change, then smooths (3.5) and resamples the result into a Motion.
+//
+// It knows a character model, contact kinematics, a validity check (collision) and a
+// potential; not OpenVDB, Embree or file formats. One seeded random stream: the same
+// seed and inputs give the same motion.
+
+#include <chrono>
+#include <functional>
+#include <string>
+
+#include "src/Character.h"
+#include "src/Environment.h"
+#include "src/Locomotion.h"
+#include "src/Motion.h"
+#include "src/Smoothing.h"
+
+namespace clamber {
+
+// Every tunable, with its unit, range and default (docs/planner.md explains each).
+struct PlannerParams {
+  // Gradient descent (3.2)
+  int descentSamples = 16;            // random delta-q tried per step [1, 1000]
+  int descentStepsPerRound = 150;     // steps before the FSM is consulted [1, 1e6]
+  double descentMinDecrease = 2e-4;   // smallest accepted decrease of P [m, > 0]
+  double descentDiscomfortCap = 2.5;  // descent may worsen posture up to this discomfort [>= 1]
+  // Random walks and backtracking (3.3)
+  int randomWalkSteps = 30;           // Brownian steps per walk [1, 1e4]
+  int randomWalkRetries = 30;         // tries per step before giving the step up [1, 1e3]
+  int stallRoundsBeforeBacktrack = 10;// rounds without progress before backtracking [1, 1e4]
+  double progressEpsilon = 0.03;      // a round must lower the best P by this [m, >= 0]
+  // Posture correction (3.4)
+  int postureSamples = 12;            // delta-q tried per correction step [1, 1000]
+  int postureSteps = 60;              // correction steps at most [0, 1e4]
+  double postureAcceptable = 4.0;     // discomfort allowed after a grasp change [>= 1]
+  double posturePotentialSlack = 0.15;// correction may raise P by this much [m, >= 0]
+  // Regrasp moves (FSM actions)
+  int movesPerRound = 6;              // candidate moves tried per round [1, 100]
+  int prepareSteps = 80;              // weight shift / reach adjustment steps [0, 1e4]
+  double transferStep = 0.035;        // largest effector move per posture while regrasping [m]
+  // Output
+  double fps = 30.0;                  // frames per second [1, 240]
+  double playbackSpeed = 0.9;         // speed of the fastest joint in playback [m/s]
+  SmoothingParams smoothing;
+  LocomotionParams locomotion;
+};
+
+struct PlanResult {
+  Motion motion;
+  PlanReport report;
+};
+
+// Progress lines for long runs ("search: 4.1 s, best distance 3.2 m, 120 grasp changes").
+using ProgressSink = std::function<void(const std::string&)>;
+
+// Plans from scene.startRoot to scene.goalRoot. `searchEnd` bounds the search; smoothing
+// and resampling stop by `finishEnd`. Throws InputError when the start is in collision or
+// unsupported; returns report.solved = false (with failureReason) when no path was found.
+PlanResult planMotion(const Environment& environment, const CharacterModel& character,
+                      const PlannerParams& params, unsigned long long seed,
+                      std::chrono::steady_clock::time_point searchEnd,
+                      std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress);
+
+}  // namespace clamber

@@ -1,0 +1,199 @@
+#include "src/Scene.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "geometry/Error.h"
+
+namespace clamber {
+
+const char* modeName(Mode mode) {
+  switch (mode) {
+    case Mode::Walk: return "walk";
+    case Mode::Crawl: return "crawl";
+    case Mode::Climb: return "climb";
+    case Mode::Swing: return "swing";
+    case Mode::Free: return "free";
+  }
+  return "walk";
+}
+
+bool parseMode(const std::string& name, Mode& out) {
+  for (Mode m : {Mode::Walk, Mode::Crawl, Mode::Climb, Mode::Swing, Mode::Free})
+    if (name == modeName(m)) {
+      out = m;
+      return true;
+    }
+  return false;
+}
+
+namespace {
+
+using nlohmann::json;
+
+// Reads typed fields of one JSON file, naming the element in every error.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void fail(const std::string& element, const std::string& reason) const {
+    throw InputError(file_, element + ": " + reason);
+  }
+  const json& member(const json& object, const std::string& key, const std::string& element) const {
+    if (!object.is_object()) fail(element, "expected an object");
+    auto it = object.find(key);
+    if (it == object.end()) fail(element.empty() ? key : element + "." + key, "missing");
+    return *it;
+  }
+  double number(const json& value, const std::string& element) const {
+    if (!value.is_number()) fail(element, "expected a number");
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) fail(element, "expected a finite number");
+    return x;
+  }
+  std::string text(const json& value, const std::string& element) const {
+    if (!value.is_string()) fail(element, "expected a string");
+    return value.get<std::string>();
+  }
+  glm::dvec3 vector3(const json& value, const std::string& element) const {
+    if (!value.is_array() || value.size() != 3) fail(element, "expected 3 finite numbers [x, y, z]");
+    glm::dvec3 v;
+    for (int i = 0; i < 3; ++i) v[i] = number(value[i], element + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+Scene loadScene(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open scene file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  json root;
+  try {
+    root = json::parse(buffer.str());
+  } catch (const json::parse_error& e) {
+    // nlohmann reports a byte offset; turn it into a line number for the user.
+    const std::string text = buffer.str();
+    const std::size_t offset = std::min<std::size_t>(e.byte, text.size());
+    const long line = 1 + std::count(text.begin(), text.begin() + long(offset), '\n');
+    throw InputError(path, "line " + std::to_string(line) + ": malformed JSON");
+  }
+  const Reader r(path);
+  if (!root.is_object()) r.fail("(top level)", "expected a JSON object");
+
+  Scene scene;
+  scene.path = path;
+  const std::string format = r.text(r.member(root, "format", ""), "format");
+  if (format != "clamber.scene/1")
+    r.fail("format", "expected \"clamber.scene/1\", got \"" + format + "\"");
+
+  const std::string space = r.text(r.member(root, "space", ""), "space");
+  if (space == "2d") scene.space = Space::Planar;
+  else if (space == "3d") scene.space = Space::Spatial;
+  else r.fail("space", "expected \"2d\" or \"3d\", got \"" + space + "\"");
+
+  const json& environment = r.member(root, "environment", "");
+  const std::string mesh = r.text(r.member(environment, "mesh", "environment"), "environment.mesh");
+  scene.meshPath = (fs::path(path).parent_path() / mesh).lexically_normal().string();
+  UpAxis up = UpAxis::PlusY;
+  if (environment.contains("up")) {
+    const std::string upText = r.text(environment["up"], "environment.up");
+    if (upText == "+y" || upText == "y") up = UpAxis::PlusY;
+    else if (upText == "+z" || upText == "z") up = UpAxis::PlusZ;
+    else r.fail("environment.up", "expected \"+y\" or \"+z\", got \"" + upText + "\"");
+  }
+  double scale = 1.0;
+  if (environment.contains("scale")) {
+    scale = r.number(environment["scale"], "environment.scale");
+    if (!(scale > 0.0) || scale > 1e6) r.fail("environment.scale", "must be positive (and at most 1e6)");
+  }
+  scene.meshFrame = WorldFrame{scale, up};
+  scene.sceneFrame = WorldFrame{1.0, up};
+
+  if (scene.space == Space::Planar) {
+    const json& plane = r.member(root, "plane", "");
+    const glm::dvec3 origin = r.vector3(r.member(plane, "origin", "plane"), "plane.origin");
+    const glm::dvec3 normal = r.vector3(r.member(plane, "normal", "plane"), "plane.normal");
+    try {
+      scene.plane = PlaneFrame::fromPointNormal(scene.sceneFrame.toInternal(origin),
+                                                scene.sceneFrame.directionToInternal(normal));
+    } catch (const InputError& e) {
+      r.fail("plane.normal", e.what());
+    }
+  }
+
+  scene.character = r.text(r.member(root, "character", ""), "character");
+  const std::string expected = scene.space == Space::Planar ? "planar10" : "humanoid";
+  if (scene.character != expected)
+    r.fail("character", "a " + space + " scene needs \"" + expected + "\", got \"" + scene.character + "\"");
+
+  const json& start = r.member(root, "start", "");
+  scene.startRoot = scene.sceneFrame.toInternal(r.vector3(r.member(start, "root", "start"), "start.root"));
+  if (start.contains("mode")) {
+    const std::string mode = r.text(start["mode"], "start.mode");
+    if (!parseMode(mode, scene.startMode) || scene.startMode == Mode::Free)
+      r.fail("start.mode", "unknown mode \"" + mode + "\" (walk, crawl, climb or swing)");
+  }
+  const json& goal = r.member(root, "goal", "");
+  scene.goalRoot = scene.sceneFrame.toInternal(r.vector3(r.member(goal, "root", "goal"), "goal.root"));
+  if (goal.contains("tolerance")) {
+    scene.goalTolerance = r.number(goal["tolerance"], "goal.tolerance");
+    if (!(scene.goalTolerance > 0.0)) r.fail("goal.tolerance", "must be positive");
+  }
+
+  const json& grasps = r.member(root, "grasps", "");
+  if (grasps.is_string()) {
+    if (grasps.get<std::string>() != "auto") r.fail("grasps", "expected \"auto\" or a list of grasp points");
+    scene.autoGrasps = true;
+  } else if (grasps.is_array()) {
+    for (std::size_t i = 0; i < grasps.size(); ++i) {
+      const std::string element = "grasps[" + std::to_string(i) + "]";
+      GraspPoint g;
+      g.p = scene.sceneFrame.toInternal(r.vector3(r.member(grasps[i], "p", element), element + ".p"));
+      const std::string type = r.text(r.member(grasps[i], "type", element), element + ".type");
+      if (!parseGraspType(type, g.type))
+        r.fail(element + ".type", "unknown grasp type \"" + type + "\" (load, pendent or hybrid)");
+      if (grasps[i].contains("n")) {
+        const glm::dvec3 n = r.vector3(grasps[i]["n"], element + ".n");
+        const double length = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+        if (!(length > 1e-9)) r.fail(element + ".n", "normal must not be zero");
+        g.n = scene.sceneFrame.directionToInternal(n / length);
+      } else {
+        g.n = glm::dvec3(0.0);  // derived from the surface by buildEnvironment
+      }
+      scene.grasps.push_back(g);
+    }
+  } else {
+    r.fail("grasps", "expected \"auto\" or a list of grasp points");
+  }
+
+  if (root.contains("planner")) {
+    const json& planner = root["planner"];
+    if (!planner.is_object()) r.fail("planner", "expected an object");
+    if (planner.contains("seed")) {
+      const double seed = r.number(planner["seed"], "planner.seed");
+      if (seed < 0 || seed != std::floor(seed) || seed > 1.8e19) r.fail("planner.seed", "expected a non-negative integer");
+      scene.planner.seed = planner["seed"].get<unsigned long long>();
+    }
+    if (planner.contains("time_limit_s")) {
+      scene.planner.timeLimitSeconds = r.number(planner["time_limit_s"], "planner.time_limit_s");
+      if (!(scene.planner.timeLimitSeconds > 0.0)) r.fail("planner.time_limit_s", "must be positive");
+    }
+    if (planner.contains("voxel")) {
+      scene.planner.voxelSize = r.number(planner["voxel"], "planner.voxel");
+      if (!(scene.planner.voxelSize > 0.0)) r.fail("planner.voxel", "must be positive");
+    }
+  }
+  return scene;
+}
+
+}  // namespace clamber

@@ -1,0 +1,182 @@
+#include "src/Smoothing.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace clamber {
+
+double maxJointDisplacement(const Pose& a, const Pose& b) {
+  double best = 0.0;
+  for (int j = 0; j < a.size; ++j) best = std::max(best, glm::length(a[j] - b[j]));
+  return best;
+}
+
+namespace {
+
+// Interpolates the coordinates `which` (all when empty) from a to b in `steps` equal steps,
+// holding `contacts`; fills `out` with the postures strictly between. False when any is
+// invalid (IK fails, collision, or discomfort grows past the allowed factor).
+bool interpolate(const PathNode& a, const PathNode& b, const std::vector<int>& which, int steps,
+                 const ContactKinematics& kin, const SmoothingParams& params, const PathNode& pattern,
+                 std::vector<PathNode>& out) {
+  out.clear();
+  const double limit =
+      params.maxDiscomfortGrowth * std::max(kin.discomfort(a.mode, a.pose, a.contacts), kin.discomfort(b.mode, b.pose, b.contacts));
+  const CharacterModel& character = kin.character();
+  for (int s = 1; s < steps; ++s) {
+    const double t = double(s) / steps;
+    PathNode node = pattern;
+    if (which.empty()) {
+      for (int j = 0; j < character.dof(); ++j) node.q[j] = (1 - t) * a.q[j] + t * b.q[j];
+    } else {
+      for (int j : which) node.q[j] = (1 - t) * a.q[j] + t * b.q[j];
+    }
+    if (!kin.satisfy(node.q, node.contacts, node.pose)) return false;
+    if (!kin.collisionFree(node.pose, node.contacts)) return false;
+    if (kin.discomfort(node.mode, node.pose, node.contacts) > limit) return false;
+    const Pose& previous = out.empty() ? a.pose : out.back().pose;
+    if (!kin.pathClear(previous, node.pose, node.contacts)) return false;
+    node.fromRandomWalk = false;
+    out.push_back(node);
+  }
+  return kin.pathClear(out.empty() ? a.pose : out.back().pose, b.pose, b.contacts);
+}
+
+int stepsBetween(const PathNode& a, const PathNode& b, double step) {
+  return std::max(1, int(std::ceil(maxJointDisplacement(a.pose, b.pose) / step)));
+}
+
+// Maximal runs [first, last] of nodes sharing one contact set.
+std::vector<std::pair<std::size_t, std::size_t>> contactRuns(const Path& path) {
+  std::vector<std::pair<std::size_t, std::size_t>> runs;
+  std::size_t first = 0;
+  for (std::size_t i = 1; i <= path.size(); ++i)
+    if (i == path.size() || path[i].contacts != path[first].contacts || path[i].mode != path[first].mode) {
+      runs.emplace_back(first, i - 1);
+      first = i;
+    }
+  return runs;
+}
+
+// One shortcut attempt inside [first, last]: replace nodes between i and j.
+bool tryShortcut(Path& path, std::size_t first, std::size_t last, const std::vector<int>& which,
+                 const ContactKinematics& kin, const SmoothingParams& params, std::mt19937_64& random) {
+  if (last < first + 2) return false;
+  std::uniform_int_distribution<std::size_t> pick(first, last);
+  std::size_t i = pick(random), j = pick(random);
+  if (i > j) std::swap(i, j);
+  if (j < i + 2) return false;
+  const int steps = stepsBetween(path[i], path[j], params.interpolationStep);
+  if (steps >= int(j - i)) return false;  // no shorter than what is there
+  std::vector<PathNode> replacement;
+  if (!which.empty()) {
+    // Limb pass: the rest of the body keeps its own motion (resampled to `steps`
+    // postures); only the limb's coordinates are interpolated.
+    std::vector<PathNode> body;
+    for (int s = 1; s < steps; ++s) {
+      const std::size_t k = i + std::size_t(std::lround(double(s) / steps * double(j - i)));
+      PathNode node = path[k];
+      const double t = double(s) / steps;
+      for (int c : which) node.q[c] = (1 - t) * path[i].q[c] + t * path[j].q[c];
+      if (!kin.satisfy(node.q, node.contacts, node.pose) || !kin.collisionFree(node.pose, node.contacts)) return false;
+      body.push_back(node);
+    }
+    // Continuity: the new postures must not jump.
+    const Pose* previous = &path[i].pose;
+    for (const PathNode& n : body) {
+      if (maxJointDisplacement(*previous, n.pose) > 2.5 * params.interpolationStep) return false;
+      if (!kin.pathClear(*previous, n.pose, n.contacts)) return false;
+      previous = &n.pose;
+    }
+    if (maxJointDisplacement(*previous, path[j].pose) > 2.5 * params.interpolationStep) return false;
+    replacement = std::move(body);
+  } else if (!interpolate(path[i], path[j], which, steps, kin, params, path[i], replacement)) {
+    return false;
+  }
+  path.erase(path.begin() + long(i) + 1, path.begin() + long(j));
+  path.insert(path.begin() + long(i) + 1, replacement.begin(), replacement.end());
+  return true;
+}
+
+}  // namespace
+
+void smoothPath(Path& path, const ContactKinematics& kin, const SmoothingParams& params,
+                std::mt19937_64& random, const std::function<bool()>& outOfTime) {
+  // Pass 1: whole body, within runs of constant contacts.
+  {
+    const std::size_t attempts = std::size_t(params.attemptsPerNode) * path.size();
+    for (std::size_t a = 0; a < attempts && !outOfTime(); ++a) {
+      auto runs = contactRuns(path);
+      std::vector<std::pair<std::size_t, std::size_t>> longRuns;
+      for (auto& r : runs)
+        if (r.second >= r.first + 2) longRuns.push_back(r);
+      if (longRuns.empty()) break;
+      std::uniform_int_distribution<std::size_t> pickRun(0, longRuns.size() - 1);
+      const auto run = longRuns[pickRun(random)];
+      tryShortcut(path, run.first, run.second, {}, kin, params, random);
+    }
+  }
+  // Pass 2: limb by limb, over runs where that limb's own contact does not change.
+  for (int effector = 0; effector < kEffectorCount && !outOfTime(); ++effector) {
+    const std::vector<int> which = kin.character().limbCoordinates(effector);
+    const std::size_t attempts = std::size_t(params.limbAttemptsPerNode) * path.size();
+    for (std::size_t a = 0; a < attempts && !outOfTime(); ++a) {
+      // Runs where this limb is free (its swing phase) or the contact sets agree.
+      std::vector<std::pair<std::size_t, std::size_t>> runs;
+      std::size_t first = 0;
+      for (std::size_t i = 1; i <= path.size(); ++i) {
+        const bool breaks = i == path.size() || path[i].contacts.grasp[std::size_t(effector)] !=
+                                                    path[first].contacts.grasp[std::size_t(effector)] ||
+                            path[i].contacts.count() != path[i - 1].contacts.count() ||
+                            path[i].mode != path[i - 1].mode;
+        if (breaks) {
+          if (!path[first].contacts.holds(effector) && i - 1 >= first + 2) runs.emplace_back(first, i - 1);
+          first = i;
+        }
+      }
+      if (runs.empty()) break;
+      std::uniform_int_distribution<std::size_t> pickRun(0, runs.size() - 1);
+      const auto run = runs[pickRun(random)];
+      tryShortcut(path, run.first, run.second, which, kin, params, random);
+    }
+  }
+}
+
+Path resampleEvenly(const Path& path, const ContactKinematics& kin, double frameStep) {
+  Path frames;
+  if (path.empty()) return frames;
+  frames.push_back(path.front());
+  double carried = 0.0;  // travel since the last emitted frame
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const PathNode& a = path[i - 1];
+    const PathNode& b = path[i];
+    const bool sameContacts = a.contacts == b.contacts && a.mode == b.mode;
+    const double length = maxJointDisplacement(a.pose, b.pose);
+    if (!sameContacts) {
+      // A grasp change: keep both postures as they are, one frame apart.
+      if (frames.back().contacts != a.contacts || maxJointDisplacement(frames.back().pose, a.pose) > 1e-9)
+        frames.push_back(a);
+      frames.push_back(b);
+      carried = 0.0;
+      continue;
+    }
+    double position = frameStep - carried;  // along a->b where the next frame falls
+    while (position <= length + 1e-12) {
+      const double t = length > 0 ? position / length : 1.0;
+      PathNode node = a;
+      for (int j = 0; j < kin.character().dof(); ++j) node.q[j] = (1 - t) * a.q[j] + t * b.q[j];
+      if (!kin.satisfy(node.q, node.contacts, node.pose) || !kin.collisionFree(node.pose, node.contacts))
+        node = t < 0.5 ? a : b;  // interpolation failed: fall back to the nearer original
+      frames.push_back(node);
+      position += frameStep;
+    }
+    carried = length - (position - frameStep);
+  }
+  // End exactly on the last posture.
+  if (maxJointDisplacement(frames.back().pose, path.back().pose) > 1e-9) frames.push_back(path.back());
+  return frames;
+}
+
+}  // namespace clamber

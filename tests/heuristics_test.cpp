@@ -1,0 +1,156 @@
+// Posture heuristics (paper Table 1) on hand-made planar10 poses.
+#include <gtest/gtest.h>
+
+#include "geometry/Slice.h"
+#include "src/Heuristics.h"
+#include "src/Locomotion.h"
+#include "src/Planar10.h"
+
+namespace clamber {
+namespace {
+
+struct Posed {
+  std::unique_ptr<CharacterModel> character = makePlanar10(
+      PlaneFrame{glm::dvec3(0.0), glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0)}, 1.0);
+  Config q = character->standingPose({0, 0.9, 0}, {1, 0, 0});
+  Pose pose;
+  PostureInput input(const std::vector<glm::dvec3>& supports = {}) {
+    character->forwardKinematics(q, pose);
+    PostureInput in;
+    in.pose = &pose;
+    in.centreOfMass = character->centreOfMass(pose);
+    in.landmarks = &character->landmarks();
+    in.supports = supports;
+    in.contactCount = int(supports.size());
+    return in;
+  }
+};
+
+TEST(Heuristics, EveryValueIsAtLeastOne) {
+  Posed p;
+  const HeuristicWeights w;
+  for (double lean : {-1.0, 0.0, 0.5, 1.5}) {
+    p.q[2] = lean;
+    const PostureInput in = p.input({{0.0, 0.0, 0.0}});
+    for (double v : {balance(in, w), uprightSpine(in, w), limbCounter(in, w), comfyLimbs(in, w), headUp(in, w),
+                     handDown(in, w), kneesDown(in, w)})
+      EXPECT_GE(v, 1.0);
+  }
+}
+
+TEST(Heuristics, UprightStanceBeatsALean) {
+  Posed upright, leaning;
+  leaning.q[2] = 0.8;
+  const std::vector<glm::dvec3> feet = {{-0.1, 0.0, 0.0}, {0.1, 0.0, 0.0}};
+  const PostureInput a = upright.input(feet), b = leaning.input(feet);
+  EXPECT_LT(uprightSpine(a, {}), uprightSpine(b, {}));
+  EXPECT_LT(discomfort(Mode::Walk, a), discomfort(Mode::Walk, b));
+  EXPECT_NEAR(uprightSpine(a, {}), 1.0 + std::pow(0.05 / 0.35, 2), 1e-9);  // standingPose leans 0.05 rad
+}
+
+TEST(Heuristics, BalanceWantsTheCentreOfMassOverTheFeet) {
+  Posed p;
+  const PostureInput over = p.input({{0.0, 0.0, 0.0}});
+  EXPECT_DOUBLE_EQ(balance(over, {}), 1.0);
+  Posed q;
+  const PostureInput behind = q.input({{0.5, 0.0, 0.0}});  // foot half a metre ahead
+  EXPECT_GT(balance(behind, {}), 10.0);
+  // Between two feet is balanced whatever the spread.
+  const PostureInput between = q.input({{-0.4, 0.0, 0.0}, {0.4, 0.0, 0.0}});
+  EXPECT_DOUBLE_EQ(balance(between, {}), 1.0);
+}
+
+TEST(Heuristics, HeadUpAndHandDown) {
+  Posed p, q;
+  q.q[3] = -0.9;  // chin on chest
+  q.q[2] = 1.2;   // bent over
+  EXPECT_LT(headUp(p.input(), {}), headUp(q.input(), {}));
+  Posed armsUp;
+  armsUp.q[4] = armsUp.q[6] = 3.0;  // both arms overhead
+  EXPECT_DOUBLE_EQ(handDown(p.input(), {}), 1.0);
+  EXPECT_GT(handDown(armsUp.input(), {}), 5.0);
+}
+
+TEST(Heuristics, LimbCounterPrefersMoreHolds) {
+  PostureInput in;
+  double previous = 1e9;
+  for (int count = 0; count <= 4; ++count) {
+    in.contactCount = count;
+    const double value = limbCounter(in, {});
+    EXPECT_LT(value, previous);
+    previous = value;
+  }
+  EXPECT_DOUBLE_EQ(previous, 1.0);
+}
+
+TEST(Heuristics, ComfyLimbsDislikeLockedAndFoldedJoints) {
+  Posed relaxed, locked, folded;
+  for (int j : {5, 7, 9, 11}) {
+    relaxed.q[j] = 0.8;
+    locked.q[j] = 0.0;
+    folded.q[j] = 2.5;
+  }
+  EXPECT_LT(comfyLimbs(relaxed.input(), {}), comfyLimbs(locked.input(), {}));
+  EXPECT_LT(comfyLimbs(relaxed.input(), {}), comfyLimbs(folded.input(), {}));
+}
+
+TEST(Heuristics, KneesDownWhenCrawling) {
+  Posed kneesLow, kneesHigh;
+  kneesLow.q[2] = kneesHigh.q[2] = 1.5;    // torso horizontal
+  kneesLow.q[8] = kneesLow.q[10] = 1.5;    // thighs straight down from a horizontal torso
+  kneesHigh.q[8] = kneesHigh.q[10] = 0.0;  // thighs along the torso line
+  EXPECT_LT(kneesDown(kneesLow.input(), {}), kneesDown(kneesHigh.input(), {}));
+}
+
+TEST(Locomotion, ClassifiesContactSets) {
+  std::vector<GraspPoint> grasps(4);
+  grasps[0].type = GraspType::Load;
+  grasps[1].type = GraspType::Load;
+  grasps[2].type = GraspType::Pendent;
+  grasps[3].type = GraspType::Load;
+  Contacts c;
+  EXPECT_EQ(classify(c, grasps), Mode::Free);
+  c.grasp[kLeftFoot] = 0;
+  EXPECT_EQ(classify(c, grasps), Mode::Walk);
+  c.grasp[kLeftHand] = 3;
+  EXPECT_EQ(classify(c, grasps), Mode::Crawl);  // hand pressing on a floor point
+  c.grasp[kRightHand] = 2;
+  EXPECT_EQ(classify(c, grasps), Mode::Climb);  // a hand on a handhold
+  c.grasp[kLeftFoot] = -1;
+  c.grasp[kLeftHand] = -1;
+  EXPECT_EQ(classify(c, grasps), Mode::Swing);
+}
+
+TEST(Locomotion, EdgesOfFigure8) {
+  const Mode all[] = {Mode::Walk, Mode::Crawl, Mode::Climb, Mode::Swing};
+  for (Mode m : all) EXPECT_TRUE(edgeExists(m, m)) << modeName(m);  // self-loops regrasp
+  EXPECT_TRUE(edgeExists(Mode::Walk, Mode::Crawl));
+  EXPECT_TRUE(edgeExists(Mode::Crawl, Mode::Walk));
+  EXPECT_TRUE(edgeExists(Mode::Walk, Mode::Climb));
+  EXPECT_TRUE(edgeExists(Mode::Climb, Mode::Swing));
+  EXPECT_FALSE(edgeExists(Mode::Walk, Mode::Swing));
+  EXPECT_FALSE(edgeExists(Mode::Crawl, Mode::Climb));
+  EXPECT_FALSE(edgeExists(Mode::Crawl, Mode::Swing));
+  EXPECT_FALSE(edgeExists(Mode::Walk, Mode::Free));
+}
+
+TEST(Locomotion, GraspUseByMode) {
+  const LocomotionParams p;
+  GraspPoint floor, wallHold, bar;
+  floor.type = GraspType::Load;
+  wallHold.type = GraspType::Hybrid;
+  wallHold.n = {-1, 0, 0};
+  bar.type = GraspType::Pendent;
+  bar.n = {0, -1, 0};
+  EXPECT_TRUE(canUse(Mode::Walk, kLeftFoot, floor, p));
+  EXPECT_FALSE(canUse(Mode::Walk, kLeftHand, floor, p));     // no hands when walking
+  EXPECT_FALSE(canUse(Mode::Walk, kLeftFoot, wallHold, p));  // a wall is not a floor
+  EXPECT_TRUE(canUse(Mode::Crawl, kLeftHand, floor, p));
+  EXPECT_TRUE(canUse(Mode::Climb, kLeftFoot, wallHold, p));
+  EXPECT_FALSE(canUse(Mode::Climb, kLeftFoot, bar, p));
+  EXPECT_TRUE(canUse(Mode::Swing, kRightHand, bar, p));
+  EXPECT_FALSE(canUse(Mode::Swing, kRightFoot, floor, p));
+}
+
+}  // namespace
+}  // namespace clamber

@@ -1,0 +1,26 @@
+#pragma once
+// The clamber subcommands. Each add*Command registers its subcommand and options on `app`
+// and, when that subcommand is chosen, stores the work to do in `run` (main calls it).
+// Commands throw InputError (exit 2) or PlanningFailure (exit 1); main reports them.
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <glm/vec3.hpp>
+
+namespace clamber::cli {
+
+using Run = std::function<int()>;
+
+void addInfoCommand(CLI::App& app, Run& run);
+void addFieldCommand(CLI::App& app, Run& run);
+void addGraspsCommand(CLI::App& app, Run& run);
+void addSliceCommand(CLI::App& app, Run& run);
+void addPlanCommand(CLI::App& app, Run& run);
+void addVerifyCommand(CLI::App& app, Run& run);
+
+// "X,Y,Z" -> vector; throws InputError naming `what` on anything else (NaN included).
+glm::dvec3 parseVector3(const std::string& text, const std::string& what);
+
+}  // namespace clamber::cli

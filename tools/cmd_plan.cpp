@@ -1,0 +1,118 @@
+// clamber plan SCENE.json -o OUTDIR [--seed N] [--time-limit S] [--quiet]
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include <glm/geometric.hpp>
+
+#include "geometry/AtomicWrite.h"
+#include "geometry/Error.h"
+#include "src/Environment.h"
+#include "src/Planar10.h"
+#include "src/Planner.h"
+#include "src/Preview.h"
+#include "src/Verify.h"
+#include "tools/Commands.h"
+
+namespace clamber::cli {
+namespace {
+
+struct PlanOptions {
+  std::string scene, outdir;
+  long long seed = -1;       // -1: the scene's planner.seed
+  double timeLimit = -1.0;   // <0: the scene's planner.time_limit_s
+  bool quiet = false;
+};
+
+int runPlan(const PlanOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const auto started = Clock::now();
+  Scene scene = loadScene(options.scene);
+  if (options.seed >= 0) scene.planner.seed = static_cast<unsigned long long>(options.seed);
+  if (options.timeLimit >= 0.0) {
+    if (!(options.timeLimit > 0.0) || !std::isfinite(options.timeLimit) || options.timeLimit > 1e6)
+      throw InputError("--time-limit must be a positive number of seconds, got " + std::to_string(options.timeLimit));
+    scene.planner.timeLimitSeconds = options.timeLimit;
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(options.outdir, ec);
+  if (ec || !fs::is_directory(options.outdir)) throw InputError(options.outdir, "cannot create output folder");
+
+  const double limit = scene.planner.timeLimitSeconds;
+  auto at = [&](double fraction) {
+    return started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(fraction * limit));
+  };
+  auto say = [&](const std::string& line) {
+    if (!options.quiet) std::cerr << "clamber: " << line << "\n";
+  };
+
+  PlanReport failed;
+  failed.seed = scene.planner.seed;
+  const std::string reportPath = (fs::path(options.outdir) / "report.json").string();
+  std::unique_ptr<Environment> environment;
+  try {
+    environment = buildEnvironment(scene, true);
+  } catch (const PlanningFailure& e) {
+    failed.failureReason = e.what();
+    failed.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+    writeTextAtomically(reportPath, reportToJson(failed));
+    throw;
+  }
+  say("field: " + std::to_string(environment->fieldVoxels) + " cells in " +
+      std::to_string(environment->fieldBuildSeconds) + " s, " + std::to_string(environment->grasps.size()) +
+      " grasp points");
+
+  std::unique_ptr<CharacterModel> character;
+  if (scene.space == Space::Planar) {
+    const double along = glm::dot(scene.goalRoot - scene.startRoot, scene.plane->u);
+    character = makePlanar10(*scene.plane, along >= 0 ? 1.0 : -1.0);
+  } else {
+    character = makeCharacter(scene.character, nullptr);
+  }
+
+  PlannerParams params;
+  ProgressSink progress;
+  if (!options.quiet) progress = [&](const std::string& line) { say(line); };
+  PlanResult result = planMotion(*environment, *character, params, scene.planner.seed, at(0.85), at(0.95), progress);
+  result.report.fieldVoxels = environment->fieldVoxels;
+  result.report.fieldBuildSeconds = environment->fieldBuildSeconds;
+  result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  if (!result.report.solved) {
+    writeTextAtomically(reportPath, reportToJson(result.report));
+    throw PlanningFailure(result.report.failureReason + " (" + std::to_string(limit) + " s, seed " +
+                          std::to_string(scene.planner.seed) + ")");
+  }
+
+  const VerifyResult check = verifyMotion(*environment, result.motion);
+  result.report.maxPenetrationMetres = check.maxPenetration;
+  result.report.maxContactDriftMetres = check.maxContactDrift;
+  for (const std::string& failure : check.failures) say("warning: " + failure);
+
+  const fs::path out(options.outdir);
+  writeTextAtomically((out / "motion.json").string(), motionToJson(result.motion, scene.sceneFrame));
+  writeTextAtomically((out / "motion.bvh").string(), motionToBvh(result.motion));
+  if (scene.space == Space::Planar)
+    writeTextAtomically((out / "preview.svg").string(), previewSvg(*environment, result.motion));
+  writeTextAtomically(reportPath, reportToJson(result.report));
+  say("planned " + std::to_string(result.report.frames) + " frames in " + std::to_string(result.report.planSeconds) +
+      " s; " + std::to_string(result.report.graspChanges) + " grasp changes, " +
+      std::to_string(result.report.modeChanges) + " mode changes; verify " + (check.passed ? "ok" : "FAILED"));
+  return check.passed ? 0 : 1;
+}
+
+}  // namespace
+
+void addPlanCommand(CLI::App& app, Run& run) {
+  auto options = std::make_shared<PlanOptions>();
+  auto* sub = app.add_subcommand("plan", "plan a motion: writes OUTDIR/motion.json, motion.bvh, report.json, preview.svg");
+  sub->add_option("scene", options->scene, "scene.json (clamber.scene/1)")->required();
+  sub->add_option("-o,--output", options->outdir, "output folder")->required();
+  sub->add_option("--seed", options->seed, "random seed (default: the scene's planner.seed)");
+  sub->add_option("--time-limit", options->timeLimit, "time limit in seconds (default: the scene's planner.time_limit_s)");
+  sub->add_flag("--quiet", options->quiet, "no progress output");
+  sub->callback([&run, options] { run = [options] { return runPlan(*options); }; });
+}
+
+}  // namespace clamber::cli

@@ -1,0 +1,98 @@
+// clamber verify SCENE.json MOTION.json [--quiet] [--json]
+//
+// Re-checks a motion against its scene (CONTRACT.md, "What verify checks"). Exit 0 when
+// every check holds, 1 when any fails (the files were fine, the motion is not), 2 when a
+// file is missing or malformed. The failures, or one "verify: ok" line, go to stdout.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "geometry/Error.h"
+#include "src/Environment.h"
+#include "src/Motion.h"
+#include "src/Scene.h"
+#include "src/Verify.h"
+#include "tools/Commands.h"
+
+namespace clamber::cli {
+
+namespace {
+
+struct VerifyCommandOptions {
+  std::string scenePath, motionPath;
+  bool quiet = false;  // exit code only
+  bool json = false;   // the result as one JSON object
+};
+
+std::string readFile(const std::string& path, const std::string& what) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) throw InputError(path, "cannot open " + what + " (no such file)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open " + what);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(path, "cannot read " + what);
+  return buffer.str();
+}
+
+std::string figure(double metres) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4f m", metres);
+  return buffer;
+}
+
+int runVerify(const VerifyCommandOptions& options) {
+  const Scene scene = loadScene(options.scenePath);
+  const std::string text = readFile(options.motionPath, "motion file");
+  const Motion motion = motionFromJson(text, options.motionPath, scene.sceneFrame);
+  const std::unique_ptr<Environment> environment = buildEnvironment(scene, false);
+  const VerifyResult result = verifyMotion(*environment, motion);
+
+  if (options.json) {
+    nlohmann::ordered_json out;
+    out["passed"] = result.passed;
+    out["frames"] = motion.frames.size();
+    out["failed_checks"] = result.failedChecks;
+    out["failure_count"] = result.failureCount;
+    out["failures"] = result.failures;
+    out["max_penetration_m"] = result.maxPenetration;
+    out["max_contact_drift_m"] = result.maxContactDrift;
+    out["max_contact_distance_m"] = result.maxContactDistance;
+    out["max_joint_step_m"] = result.maxJointStep;
+    out["max_link_length_error_m"] = result.maxLinkLengthError;
+    std::cout << out.dump(2) << "\n";
+  } else if (!options.quiet) {
+    if (result.passed) {
+      std::cout << "verify: ok: " << motion.frames.size() << " frames, max penetration " << figure(result.maxPenetration)
+                << ", max drift " << figure(result.maxContactDrift) << "\n";
+    } else {
+      for (const std::string& line : result.failures) std::cout << "verify: " << line << "\n";
+      std::string checks;
+      for (const std::string& name : result.failedChecks) checks += (checks.empty() ? "" : ", ") + name;
+      std::cout << "verify: FAILED: " << result.failureCount << " failures in " << motion.frames.size()
+                << " frames (" << checks << ")\n";
+    }
+  }
+  return result.passed ? 0 : 1;
+}
+
+}  // namespace
+
+void addVerifyCommand(CLI::App& app, Run& run) {
+  auto options = std::make_shared<VerifyCommandOptions>();
+  auto* sub = app.add_subcommand(
+      "verify", "re-checks a motion against its scene; exit 0 only when every check holds, 1 when one fails");
+  sub->add_option("SCENE", options->scenePath, "scene.json the motion was planned for")->required();
+  sub->add_option("MOTION", options->motionPath, "motion.json to check")->required();
+  sub->add_flag("--quiet", options->quiet, "print nothing; the exit code tells");
+  sub->add_flag("--json", options->json, "print the result as a JSON object");
+  sub->callback([&run, options] { run = [options] { return runVerify(*options); }; });
+}
+
+}  // namespace clamber::cli
