@@ -14,7 +14,16 @@
 // Measured (callgrind, 193k-triangle room, capsules near the floor): Embree's traversal
 // is about 60% of a yes/no query and the callbacks 40%; the sphere cull cut 18-28% of
 // instructions; an occluded-ray prefilter along the axis and a two-stage (thin shell
-// first) clearance search both cost more than they saved, so neither is used.
+// first) clearance search both cost more than they saved, and Morton-ordering the triangle
+// records left simulated cache misses unchanged, so none of the three is used.
+//
+// Conventions the header leaves open:
+// - An empty mesh is a valid world that nothing hits (distances report their maximum,
+//   insideClosed is false). Out-of-range indices or non-finite vertices throw InputError.
+// - capsuleIntersects means axis distance < radius - tolerance (clearance < -tolerance),
+//   so a capsule with radius <= tolerance never intersects; use segmentHits for the axis.
+// - A zero-length segment in segmentHits is a point: it hits within 1e-6 m of the surface.
+// - Degenerate (zero-area) triangles are kept and measured as their edges; rays ignore them.
 //
 // Threads: every query keeps its state on the stack; the world is immutable after
 // construction. Embree wants flush-to-zero / denormals-are-zero in every thread that
@@ -28,7 +37,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 

@@ -172,6 +172,10 @@ std::string motionToBvh(const Motion& motion) {
   out += std::string("Frame Time: ") + frameTime + "\n";
 
   std::vector<glm::dmat3> world(skeleton.links.size(), glm::dmat3(1.0));
+  // Each Euler angle may move by whole turns without changing the rotation: keep every
+  // channel within half a turn of its previous value, so curves in an editor do not jump
+  // from +179 to -179 degrees (a planar arm swinging through straight up).
+  std::vector<glm::dvec3> previousAngles(skeleton.links.size(), glm::dvec3(0.0));
   std::string line;
   for (std::size_t f = 0; f < motion.frames.size(); ++f) {
     const std::vector<glm::dvec3>& joints = motion.frames[f].jointsWorld;
@@ -190,7 +194,10 @@ std::string motionToBvh(const Motion& motion) {
       const glm::dmat3 parentWorld = parent < 0 ? glm::dmat3(1.0) : world[std::size_t(parent)];
       world[std::size_t(link)] = length > 1e-12 ? shortestRotation(rest, axis / length) : parentWorld;
       const glm::dmat3 local = glm::transpose(parentWorld) * world[std::size_t(link)];
-      const glm::dvec3 angles = eulerZXY(local) * kDegreesPerRadian;
+      glm::dvec3 angles = eulerZXY(local) * kDegreesPerRadian;
+      for (int k = 0; k < 3; ++k)
+        angles[k] += 360.0 * std::round((previousAngles[std::size_t(link)][k] - angles[k]) / 360.0);
+      previousAngles[std::size_t(link)] = angles;
       line += " " + vectorText(angles);
     }
     out += line + "\n";

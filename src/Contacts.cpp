@@ -41,6 +41,9 @@ ContactKinematics::ContactKinematics(const CharacterModel& character, const Envi
       if (s.links[i].to == s.links[std::size_t(e.link)].from) upper = int(i);
     limbLinks_.push_back({upper, e.link});
   }
+  const Landmarks& l = character.landmarks();
+  for (std::size_t i = 0; i < s.links.size(); ++i)
+    if (s.links[i].from == l.pelvis && s.links[i].to == l.neck) torsoLink_ = int(i);
 }
 
 bool ContactKinematics::satisfy(Config& q, const Contacts& c, Pose& pose) const {
@@ -90,11 +93,38 @@ bool ContactKinematics::limbCollisionFree(const Pose& pose, const Contacts& c, i
   return true;
 }
 
-bool ContactKinematics::pathClear(const Pose& from, const Pose& to, const Contacts& held) const {
+double ContactKinematics::limbClearance(const Pose& pose, const Contacts& c, int effector, double cap) const {
+  const Skeleton& s = character_.skeleton();
+  double clearance = cap;
+  for (int link : limbLinks_[std::size_t(effector)]) {
+    const bool trim = c.holds(effector) && link == effectorLink_[std::size_t(effector)];
+    clearance = std::min(clearance, double(environment_.collision->capsuleClearance(
+                                        capsuleOf(s.links[std::size_t(link)], pose, trim), float(cap))));
+  }
+  return clearance;
+}
+
+bool ContactKinematics::pathClear(const Pose& from, const Contacts& fromContacts, const Pose& to,
+                                  const Contacts& toContacts) const {
+  constexpr double kTouch = 0.01;  // VerifyOptions::contactTolerance
   for (int j = 0; j < from.size; ++j) {
-    bool resting = false;
-    for (int e = 0; e < kEffectorCount; ++e) resting = resting || (held.holds(e) && effectorJoint_[std::size_t(e)] == j);
-    if (!resting && environment_.collision->segmentHits(glm::vec3(from[j]), glm::vec3(to[j]))) return false;
+    bool heldBefore = false, heldAfter = false;
+    for (int e = 0; e < kEffectorCount; ++e) {
+      if (effectorJoint_[std::size_t(e)] != j) continue;
+      heldBefore = fromContacts.holds(e);
+      heldAfter = toContacts.holds(e);
+    }
+    if (heldBefore && heldAfter) continue;
+    glm::dvec3 a = from[j], b = to[j];
+    const double length = glm::length(b - a);
+    const double trim = (heldBefore ? kTouch : 0.0) + (heldAfter ? kTouch : 0.0);
+    if (trim > 0.0) {
+      if (length <= trim) continue;
+      const glm::dvec3 direction = (b - a) / length;
+      if (heldBefore) a += kTouch * direction;
+      if (heldAfter) b -= kTouch * direction;
+    }
+    if (environment_.collision->segmentHits(glm::vec3(a), glm::vec3(b))) return false;
   }
   return true;
 }
@@ -122,6 +152,10 @@ double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts
     const glm::dvec3 p = grasp(c.grasp[std::size_t(e)]).p;
     if (!isHand(e) || crawling) in.supports.push_back(p);
     else in.hangs.push_back(p);
+  }
+  if (mode == Mode::Climb) {
+    const SkeletonLink& torso = character_.skeleton().links[std::size_t(torsoLink_)];
+    in.torsoClearance = environment_.collision->capsuleClearance(capsuleOf(torso, pose, false), 0.5f);
   }
   return clamber::discomfort(mode, in);
 }

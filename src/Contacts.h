@@ -46,8 +46,12 @@ class ContactKinematics {
   bool collisionFree(const Pose& pose, const Contacts& c) const;
   // Only the links of one limb (cheap check while that limb moves alone).
   bool limbCollisionFree(const Pose& pose, const Contacts& c, int effector) const;
-  // No joint's path between two poses crosses the surface (tunnelling).
-  bool pathClear(const Pose& from, const Pose& to, const Contacts& held) const;
+  // Smallest clearance of the limb's links [m] (negative: penetration), capped at `cap`.
+  double limbClearance(const Pose& pose, const Contacts& c, int effector, double cap) const;
+  // No joint's path between two poses crosses the surface (tunnelling). An effector that
+  // holds in both poses rests on its grasp; one holding in just one of them touches the
+  // surface at that end, so 1 cm at that end is left out (as `verify` does).
+  bool pathClear(const Pose& from, const Contacts& fromContacts, const Pose& to, const Contacts& toContacts) const;
 
   // The potential P(q) (paper 3.2): wavefront distance at the centre of mass, plus a
   // small pull of the pelvis to the goal root so the final approach converges.
@@ -63,6 +67,7 @@ class ContactKinematics {
   const Environment& environment_;
   std::vector<int> effectorJoint_, effectorLink_;
   std::vector<std::array<int, 2>> limbLinks_;  // per effector: its two links
+  int torsoLink_ = 0;
 };
 
 }  // namespace clamber

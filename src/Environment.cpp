@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "fields/Clearance.h"
 #include "geometry/Error.h"
 
 namespace clamber {
@@ -60,6 +61,10 @@ glm::dvec3 surfaceNormalNear(const TriangleMesh& mesh, const glm::dvec3& p, doub
 }
 
 }  // namespace
+
+// How far the centre of mass stays from surfaces in the potential [m]: a torso's radius and
+// as much again, so a climber's body hangs off the face and a crawler's back clears the roof.
+constexpr double kBodyClearance = 0.22;
 
 std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField) {
   auto env = std::make_unique<Environment>();
@@ -121,7 +126,12 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
       throw InputError(scene.path, "goal.root: outside the environment's grid");
     if (voxels.occupancy.at(goalCell))
       throw InputError(scene.path, "goal.root: inside an obstacle");
-    auto map = std::make_shared<DistanceMap>(computeWavefront(voxels.frame, voxels.occupancy, goalCell));
+    // The centre of mass keeps a torso's width (kBodyClearance) off every surface.
+    const DenseGrid<std::uint8_t> clearance =
+        dilateOccupancy(voxels.occupancy, kBodyClearance / scene.planner.voxelSize);
+    if (clearance.at(goalCell))
+      throw InputError(scene.path, "goal.root: closer than " + std::to_string(kBodyClearance) + " m to a surface");
+    auto map = std::make_shared<DistanceMap>(computeWavefront(voxels.frame, clearance, goalCell));
     env->fieldVoxels = voxels.occupancy.values.size();
     env->fieldBuildSeconds = voxels.buildSeconds + map->buildSeconds;
     env->distance = map;

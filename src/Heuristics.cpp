@@ -137,6 +137,10 @@ double kneesDown(const PostureInput& in, const HeuristicWeights& w) {
   return value;
 }
 
+double wallClearance(const PostureInput& in, const HeuristicWeights& w) {
+  return cost(w.climbClearance - in.torsoClearance, w.climbClearanceScale);
+}
+
 double discomfort(Mode mode, const PostureInput& in, const HeuristicWeights& w) {
   switch (mode) {
     case Mode::Walk:
@@ -144,7 +148,7 @@ double discomfort(Mode mode, const PostureInput& in, const HeuristicWeights& w) 
     case Mode::Crawl:
       return balance(in, w) * headUp(in, w) * handDown(in, w) * kneesDown(in, w);
     case Mode::Climb:
-      return limbCounter(in, w) * comfyLimbs(in, w) * headUp(in, w);
+      return limbCounter(in, w) * comfyLimbs(in, w) * headUp(in, w) * wallClearance(in, w);
     case Mode::Swing:
       return comfyLimbs(in, w) * headUp(in, w) * balance(in, w);
     case Mode::Free:

@@ -22,6 +22,7 @@ struct PostureInput {
   std::vector<glm::dvec3> hangs;         // hand contacts the body hangs from (swing)
   int contactCount = 0;
   std::array<bool, kEffectorCount> inContact{};
+  double torsoClearance = 1.0;           // torso capsule to the surface [m] (climbing only)
 };
 
 struct HeuristicWeights {
@@ -36,6 +37,8 @@ struct HeuristicWeights {
   double comfyFlexMin = 0.25, comfyFlexMax = 1.9;  // knee/elbow flexion free of cost [rad]
   double comfyScale = 0.6;         // [rad]
   double reachComfort = 0.97;      // limb extension (root-effector / length) free of cost
+  double climbClearance = 0.22;    // torso kept this far off the face when climbing [m]
+  double climbClearanceScale = 0.08;  // [m]
 };
 
 double balance(const PostureInput& in, const HeuristicWeights& w);
@@ -45,6 +48,9 @@ double comfyLimbs(const PostureInput& in, const HeuristicWeights& w);
 double headUp(const PostureInput& in, const HeuristicWeights& w);
 double handDown(const PostureInput& in, const HeuristicWeights& w);
 double kneesDown(const PostureInput& in, const HeuristicWeights& w);
+// Not in Table 1: a climber's torso held off the face leaves the limbs room to move (a 2D
+// figure's knees fold towards the wall). Used for climbing only; docs/heuristics.md.
+double wallClearance(const PostureInput& in, const HeuristicWeights& w);
 
 // The product of the heuristics Table 1 assigns to `mode`.
 double discomfort(Mode mode, const PostureInput& in, const HeuristicWeights& w = {});

@@ -62,7 +62,7 @@ Locomotion::Locomotion(const ContactKinematics& kinematics, const LocomotionPara
   const Environment& env = kinematics.environment();
   for (const GraspPoint& g : env.grasps) {
     double best = std::numeric_limits<double>::infinity();
-    for (double offset : {0.25, 0.15, 0.4, 0.6}) {
+    for (double offset : {0.3, 0.4, 0.6, 0.8}) {  // outside the body clearance
       const double value = kinematics.pointPotential(g.p + offset * g.n);
       if (std::isfinite(value)) {
         best = value;
@@ -80,8 +80,13 @@ bool Locomotion::hasHeadroom(const glm::dvec3& p) const {
 
 Contacts Locomotion::apply(const Contacts& contacts, const Move& move, long order) const {
   Contacts after = contacts;
+  if (move.isRelease()) {
+    for (int e = 0; e < kEffectorCount; ++e)
+      if (move.releaseMask & (1u << e)) after.grasp[std::size_t(e)] = -1;
+    return after;
+  }
   after.grasp[std::size_t(move.effector)] = move.target;
-  if (move.target >= 0) after.since[std::size_t(move.effector)] = order;
+  after.since[std::size_t(move.effector)] = order;
   return after;
 }
 
@@ -97,10 +102,17 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     return false;
   }
   if ((mode == Mode::Crawl || mode == Mode::Climb) && to == Mode::Walk) {
-    // Stand up only on walkable ground with room above both feet.
+    // Stand up only on walkable ground with room above both feet; from a climb only once
+    // the handholds are below the shoulders (topping out, paper Figure 10).
     for (int e = kLeftFoot; e <= kRightFoot; ++e)
       if (!after.holds(e) || upness(held(after, e)) <= params_.walkableCosine || !hasHeadroom(held(after, e).p))
         return false;
+    if (mode == Mode::Climb) {
+      const glm::dvec3 up = kinematics_.up();
+      const double feet = std::max(glm::dot(held(after, kLeftFoot).p, up), glm::dot(held(after, kRightFoot).p, up));
+      for (int e = kLeftHand; e <= kRightHand; ++e)
+        if (before.holds(e) && glm::dot(held(before, e).p, up) > feet + 1.0) return false;
+    }
     return true;
   }
   if (mode == Mode::Walk && to == Mode::Climb) {
@@ -129,26 +141,16 @@ std::vector<Move> Locomotion::candidates(const Config&, const Pose& pose, const 
     // How far from the goal the limb is now: at its grasp, or (free) where it hangs.
     double from = contacts.holds(e) ? graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])]
                                     : kinematics_.pointPotential(kinematics_.effectorPosition(pose, e));
-    if (!std::isfinite(from)) from = kinematics_.pointPotential(limbRoot);
-    // Releasing e without a new hold.
-    if (contacts.holds(e)) {
-      Move release{e, -1, Mode::Walk, 0.0};
-      const Contacts after = apply(contacts, release, 0);
-      release.resultMode = classify(after, grasps);
-      if (edgeExists(mode, release.resultMode) && precondition(mode, contacts, after, release.resultMode)) {
-        // Releasing into a preferred mode comes first; other releases come last.
-        const bool better = params_.modePenalty[modeIndex(release.resultMode)] < params_.modePenalty[modeIndex(mode)];
-        release.score = better ? 10.0 : -1.0;
-        moves.push_back(release);
-      }
-    }
+    if (!std::isfinite(from)) from = kinematics_.potential(pose);
     for (std::size_t g = 0; g < grasps.size(); ++g) {
       if (int(g) == contacts.grasp[std::size_t(e)]) continue;
       bool taken = false;
       for (int o = 0; o < kEffectorCount; ++o) taken = taken || contacts.grasp[std::size_t(o)] == int(g);
       if (taken || !std::isfinite(graspPotential_[g])) continue;
       if (glm::length(grasps[g].p - limbRoot) > reach + 0.25) continue;  // hopeless even after adjusting
-      Move move{e, int(g), Mode::Walk, 0.0};
+      Move move;
+      move.effector = e;
+      move.target = int(g);
       const Contacts after = apply(contacts, move, 0);
       move.resultMode = classify(after, grasps);
       if (!canUse(move.resultMode, e, grasps[g], params_)) continue;
@@ -161,6 +163,21 @@ std::vector<Move> Locomotion::candidates(const Config&, const Pose& pose, const 
                    0.5 * std::max(0.0, glm::length(grasps[g].p - limbRoot) - reach);
       moves.push_back(move);
     }
+  }
+  // Releases of a whole group (all hands: stand up; all feet: hang) that change the mode.
+  for (unsigned mask : {(1u << kLeftHand) | (1u << kRightHand), (1u << kLeftFoot) | (1u << kRightFoot)}) {
+    Move release;
+    release.releaseMask = mask;
+    const Contacts after = apply(contacts, release, 0);
+    if (after == contacts) continue;
+    release.resultMode = classify(after, grasps);
+    if (release.resultMode == mode || !edgeExists(mode, release.resultMode) ||
+        !precondition(mode, contacts, after, release.resultMode))
+      continue;
+    // Into a preferred mode first (standing up); otherwise after every regrasp (hanging).
+    const bool better = params_.modePenalty[modeIndex(release.resultMode)] < params_.modePenalty[modeIndex(mode)];
+    release.score = better ? 10.0 : -1.0;
+    moves.push_back(release);
   }
   std::stable_sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) { return a.score > b.score; });
   return moves;

@@ -32,13 +32,16 @@ Mode classify(const Contacts& contacts, const std::vector<GraspPoint>& grasps);
 // Edges of Figure 8.
 bool edgeExists(Mode from, Mode to);
 
-// A grasp change: effector releases what it holds (if anything) and, unless target is -1,
-// acquires grasp `target`.
+// A grasp change. A regrasp: `effector` lets go of what it holds (if anything) and takes
+// grasp `target`. A release (target -1): every effector in `releaseMask` lets go — all hands
+// when standing up, all feet when starting to hang.
 struct Move {
   int effector = -1;
   int target = -1;
+  unsigned releaseMask = 0;  // bit e: effector e
   Mode resultMode = Mode::Walk;
   double score = 0.0;  // higher first
+  bool isRelease() const { return target < 0; }
 };
 
 class Locomotion {

@@ -15,13 +15,17 @@ namespace {
 // ordered_json: keys stay in the order written (and the effectors in file order).
 using Json = nlohmann::ordered_json;
 
-// Rounded to 1e-9 (a nanometre, or a nanoradian for q) so the text stays short while link
-// lengths survive a round trip far inside verify's 1e-4 m.
-double rounded(double x) {
+// x rounded to 1/stepsPerUnit; dividing by the (exact) integer gives the double nearest
+// k/stepsPerUnit, which prints short ("0.123456789", not "0.12345678900000001").
+double roundedTo(double x, double stepsPerUnit) {
   if (!std::isfinite(x)) return x;
-  const double r = std::round(x * 1e9) / 1e9;
+  const double r = std::round(x * stepsPerUnit) / stepsPerUnit;
   return r == 0.0 ? 0.0 : r;  // no "-0.0"
 }
+
+// Rounded to 1e-9 (a nanometre, or a nanoradian for q) so the text stays short while link
+// lengths survive a round trip far inside verify's 1e-4 m.
+double rounded(double x) { return roundedTo(x, 1e9); }
 
 Json vectorJson(const glm::dvec3& v) { return Json::array({rounded(v.x), rounded(v.y), rounded(v.z)}); }
 
@@ -280,17 +284,17 @@ std::string reportToJson(const PlanReport& report) {
   Json root;
   root["solved"] = report.solved;
   root["seed"] = report.seed;
-  root["plan_seconds"] = report.planSeconds;
+  root["plan_seconds"] = roundedTo(report.planSeconds, 1e6);
   root["frames"] = report.frames;
   root["modes_used"] = report.modesUsed;
   root["mode_changes"] = report.modeChanges;
   root["grasp_changes"] = report.graspChanges;
   root["backtracks"] = report.backtracks;
   root["random_walks"] = report.randomWalks;
-  root["path_length_m"] = report.pathLengthMetres;
-  root["max_penetration_m"] = report.maxPenetrationMetres;
-  root["max_contact_drift_m"] = report.maxContactDriftMetres;
-  root["field"] = {{"voxels", report.fieldVoxels}, {"build_seconds", report.fieldBuildSeconds}};
+  root["path_length_m"] = rounded(report.pathLengthMetres);
+  root["max_penetration_m"] = rounded(report.maxPenetrationMetres);
+  root["max_contact_drift_m"] = rounded(report.maxContactDriftMetres);
+  root["field"] = {{"voxels", report.fieldVoxels}, {"build_seconds", roundedTo(report.fieldBuildSeconds, 1e6)}};
   if (!report.solved) root["failure_reason"] = report.failureReason;
   return root.dump(2) + "\n";
 }

@@ -1,6 +1,8 @@
 #include "src/Planner.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -50,10 +52,14 @@ class Search {
   }
 
   // A random delta-q within the step bounds, scaled; root translation only when free.
+  // Each coordinate moves with probability 1/2: with several limbs held by IK, changing
+  // fewer coordinates at once keeps more candidates feasible.
   void perturb(Config& q, const Contacts& c, double scale) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::bernoulli_distribution moves(0.5);
     for (int j = 0; j < character_.dof(); ++j) {
       if (c.count() > 0 && character_.isRootTranslation(j)) continue;
+      if (!moves(random_)) continue;
       q[j] += scale * character_.stepBound(j) * unit(random_);
     }
     character_.clamp(q);
@@ -81,6 +87,12 @@ class Search {
   std::mt19937_64 random_;
   Clock::time_point end_;
   const ProgressSink& progress_;
+
+  // Why moves fail (progress lines): out of reach, transfer blocked, bad final posture.
+  struct MoveStats {
+    long tried = 0, unreachable = 0, blocked = 0, uncomfortable = 0, done = 0;
+    long ikFail = 0, hit = 0, tunnel = 0;
+  } moveStats_;
 
   State state_;
   Path path_;
@@ -126,9 +138,13 @@ int Search::gradientDescent() {
     if (kin_.discomfort(state_.mode, pose, state_.contacts) > cap) return kInfinity;
     return kin_.potential(pose);
   };
-  int steps = 0;
+  int steps = 0, misses = 0;
   while (steps < params_.descentStepsPerRound && !outOfTime() && !goalReached()) {
-    if (!descentStep(state_, objective, value, params_.descentSamples, params_.descentMinDecrease)) break;
+    if (!descentStep(state_, objective, value, params_.descentSamples, params_.descentMinDecrease)) {
+      if (++misses >= params_.descentPatience) break;  // a local minimum (as far as sampling tells)
+      continue;
+    }
+    misses = 0;
     record(false);
     ++steps;
   }
@@ -142,18 +158,35 @@ bool Search::correctPosture(State& s, Mode mode, const Contacts& evaluateWith, i
                             double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget,
                             bool recordSteps) {
   const double reach = reachEffector >= 0 ? 0.9 * character_.limbLength(reachEffector) : 0.0;
-  auto objective = [&](const Config&, const Pose& pose) {
+  Contacts placed = evaluateWith;  // the limb on its target, for the room-to-place term
+  if (reachEffector >= 0) placed.grasp[std::size_t(reachEffector)] = 0;
+  auto objective = [&](const Config& q, const Pose& pose) {
     if (kin_.potential(pose) > potentialCeiling) return kInfinity;
     double value = kin_.discomfort(mode, pose, evaluateWith);
     if (reachEffector >= 0) {
+      // Bring the limb's root within reach of the target, with room to place the limb there.
       const double d = glm::length(pose[character_.limbRootJoint(reachEffector)] - reachTarget);
       value *= 1.0 + std::pow(std::max(0.0, d - reach) / 0.05, 2.0);
+      Config atTarget = q;
+      if (character_.reach(atTarget, reachEffector, reachTarget)) {
+        Pose placedPose;
+        character_.forwardKinematics(atTarget, placedPose);
+        const double room = kin_.limbClearance(placedPose, placed, reachEffector, 0.1);
+        value *= 1.0 + std::pow(std::max(0.0, 0.03 - room) / 0.03, 2.0);
+      } else {
+        value *= 2.0;
+      }
     }
     return value;
   };
   double value = objective(s.q, s.pose);
+  int misses = 0;
   for (int i = 0; i < steps && value > targetDiscomfort && !outOfTime(); ++i) {
-    if (!descentStep(s, objective, value, params_.postureSamples, 1e-4)) break;
+    if (!descentStep(s, objective, value, params_.postureSamples, 1e-4)) {
+      if (++misses >= params_.descentPatience) break;
+      continue;
+    }
+    misses = 0;
     if (recordSteps) path_.push_back(PathNode{s.q, s.pose, s.contacts, s.mode, false});
   }
   return value <= params_.postureAcceptable;
@@ -183,21 +216,27 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
       waypoints.push_back(glm::mix(liftOff, approach, t) + lift * std::sin(3.14159265358979 * t) * bump);
     }
     waypoints.push_back(goal.p);
-    State trial = s;
-    trial.contacts = during;
+    State trial = s;  // starts holding what s holds: the first waypoint lifts off
     std::vector<PathNode> nodes;
     bool ok = true;
     for (std::size_t i = 0; i < waypoints.size() && ok; ++i) {
       const bool last = i + 1 == waypoints.size();
       Config q = trial.q;
       if (!character_.reach(q, effector, waypoints[i])) {
+        ++moveStats_.ikFail;
         ok = false;
         break;
       }
       Pose pose;
       character_.forwardKinematics(q, pose);
       const Contacts& held = last ? after : during;
-      if (!kin_.limbCollisionFree(pose, held, effector) || !kin_.pathClear(trial.pose, pose, held)) {
+      if (!kin_.limbCollisionFree(pose, held, effector)) {
+        ++moveStats_.hit;
+        ok = false;
+        break;
+      }
+      if (!kin_.pathClear(trial.pose, trial.contacts, pose, held)) {
+        ++moveStats_.tunnel;
         ok = false;
         break;
       }
@@ -223,19 +262,30 @@ bool Search::tryMove(const Move& move) {
   const Contacts after = fsm_.apply(s.contacts, move, ++order_);
   const Mode to = move.resultMode;
   const double ceiling = kin_.potential(s.pose) + params_.posturePotentialSlack;
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
   auto fail = [&]() {
+    if (trace) {
+      const glm::dvec3 t = move.target >= 0 ? kin_.grasp(move.target).p : glm::dvec3(0.0);
+      std::fprintf(stderr, "move %s e%d/%x -> g%d (%.2f,%.2f) score %.2f FAILED [%ld %ld %ld] pelvis (%.2f,%.2f)\n",
+                   modeName(state_.mode), move.effector, move.releaseMask, move.target, t.x, t.y, move.score, moveStats_.unreachable,
+                   moveStats_.blocked, moveStats_.uncomfortable, s.pose[0].x, s.pose[0].y);
+    }
     path_.resize(rollback);
     return false;
   };
 
-  if (move.target < 0) {
+  ++moveStats_.tried;
+  if (move.isRelease()) {
     // Release: shift weight first (discomfort judged on the contacts that remain), let go,
     // then settle into the new mode's posture.
     correctPosture(s, to, after, params_.prepareSteps, 1.2, ceiling, -1, {}, true);
     s.contacts = after;
     s.mode = to;
     if (!kin_.satisfy(s.q, s.contacts, s.pose) || !kin_.collisionFree(s.pose, s.contacts)) return fail();
-    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling, -1, {}, true)) return fail();
+    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling, -1, {}, true)) {
+      ++moveStats_.uncomfortable;
+      return fail();
+    }
   } else {
     Contacts during = s.contacts;
     during.grasp[std::size_t(move.effector)] = -1;
@@ -244,17 +294,30 @@ bool Search::tryMove(const Move& move) {
     const glm::dvec3 target = kin_.grasp(move.target).p;
     correctPosture(s, s.mode, during, params_.prepareSteps, 1.1, ceiling + 0.3, move.effector, target, true);
     const double reach = params_.locomotion.reachFraction * character_.limbLength(move.effector);
-    if (glm::length(s.pose[character_.limbRootJoint(move.effector)] - target) > reach) return fail();
-    if (!transfer(s, move.effector, move.target, during, after)) return fail();
+    if (glm::length(s.pose[character_.limbRootJoint(move.effector)] - target) > reach) {
+      ++moveStats_.unreachable;
+      return fail();
+    }
+    if (!transfer(s, move.effector, move.target, during, after)) {
+      ++moveStats_.blocked;
+      return fail();
+    }
     s.mode = to;
     if (!kin_.satisfy(s.q, s.contacts, s.pose)) return fail();
-    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + 0.3, -1, {}, true)) return fail();
+    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + 0.3, -1, {}, true)) {
+      ++moveStats_.uncomfortable;
+      return fail();
+    }
   }
   // The corrections recorded nodes with the contacts they held; label the new mode.
   for (std::size_t i = rollback; i < path_.size(); ++i)
     if (path_[i].contacts == s.contacts) path_[i].mode = to;
   if (state_.mode != to) ++report_.modeChanges;
   ++report_.graspChanges;
+  ++moveStats_.done;
+  if (trace)
+    std::fprintf(stderr, "move %s e%d -> g%d score %.2f OK -> %s pelvis (%.2f,%.2f)\n", modeName(state_.mode),
+                 move.effector, move.target, move.score, modeName(to), s.pose[0].x, s.pose[0].y);
   state_ = s;
   state_.mode = to;
   return true;
@@ -369,8 +432,13 @@ bool Search::run() {
   int stalls = 0;
   double localBest = bestPotential_;
   auto lastReport = Clock::now();
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
   while (!outOfTime()) {
-    gradientDescent();
+    const int descended = gradientDescent();
+    if (trace)
+      std::fprintf(stderr, "descent %d steps: P %.3f discomfort %.2f mode %s contacts %d pelvis (%.2f,%.2f)\n", descended,
+                   kin_.potential(state_.pose), kin_.discomfort(state_.mode, state_.pose, state_.contacts),
+                   modeName(state_.mode), state_.contacts.count(), state_.pose[0].x, state_.pose[0].y);
     if (goalReached()) break;
     bool moved = false;
     const std::vector<Move> moves = fsm_.candidates(state_.q, state_.pose, state_.contacts, state_.mode);
@@ -399,7 +467,9 @@ bool Search::run() {
       line.precision(3);
       line << "search: " << path_.size() << " postures, distance to goal " << p << " m (best " << bestPotential_
            << "), mode " << modeName(state_.mode) << ", " << report_.graspChanges << " grasp changes, "
-           << report_.backtracks << " backtracks";
+           << report_.backtracks << " backtracks; moves " << moveStats_.done << "/" << moveStats_.tried
+           << " (unreachable " << moveStats_.unreachable << ", blocked " << moveStats_.blocked << ", uncomfortable "
+           << moveStats_.uncomfortable << "; ik " << moveStats_.ikFail << " hit " << moveStats_.hit << " tunnel " << moveStats_.tunnel << ")";
       progress_(line.str());
     }
   }
@@ -461,6 +531,7 @@ PlanResult planMotion(const Environment& environment, const CharacterModel& char
   report.solved = solved;
   if (!solved) {
     report.failureReason = "no path found within the time limit";
+    buildMotion(search.path(), search.kinematics(), params.fps, result.motion);  // the last attempt, raw
     report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
     result.report = report;
     return result;

@@ -25,12 +25,13 @@ struct PlannerParams {
   // Gradient descent (3.2)
   int descentSamples = 16;            // random delta-q tried per step [1, 1000]
   int descentStepsPerRound = 150;     // steps before the FSM is consulted [1, 1e6]
+  int descentPatience = 4;            // failed steps in a row that make a local minimum [1, 100]
   double descentMinDecrease = 2e-4;   // smallest accepted decrease of P [m, > 0]
   double descentDiscomfortCap = 2.5;  // descent may worsen posture up to this discomfort [>= 1]
   // Random walks and backtracking (3.3)
   int randomWalkSteps = 30;           // Brownian steps per walk [1, 1e4]
   int randomWalkRetries = 30;         // tries per step before giving the step up [1, 1e3]
-  int stallRoundsBeforeBacktrack = 10;// rounds without progress before backtracking [1, 1e4]
+  int stallRoundsBeforeBacktrack = 30;// rounds without progress before backtracking [1, 1e4]
   double progressEpsilon = 0.03;      // a round must lower the best P by this [m, >= 0]
   // Posture correction (3.4)
   int postureSamples = 12;            // delta-q tried per correction step [1, 1000]
@@ -49,7 +50,7 @@ struct PlannerParams {
 };
 
 struct PlanResult {
-  Motion motion;
+  Motion motion;  // when unsolved: the search's last attempt, unsmoothed (for diagnosis)
   PlanReport report;
 };
 

@@ -65,8 +65,9 @@ struct Contact;
 
 // A link that ends at an effector in contact is trimmed by this many of its radii at that
 // end for collision: the contacting end of a limb may touch its grasp surface (CONTRACT
-// check 3). The planner and `verify` use the same rule.
-constexpr double kContactTrimRadii = 3.0;
+// check 3) — for planar10 the last 0.20 m of the shin (the foot) and 0.16 m of the forearm
+// (the hand). The planner and `verify` use the same rule.
+constexpr double kContactTrimRadii = 4.0;
 
 // The collision capsules of one frame's links (skeleton order), contact trimming applied.
 void frameCapsules(const Skeleton& skeleton, const std::vector<glm::dvec3>& jointsWorld,

@@ -36,12 +36,13 @@ bool interpolate(const PathNode& a, const PathNode& b, const std::vector<int>& w
     if (!kin.satisfy(node.q, node.contacts, node.pose)) return false;
     if (!kin.collisionFree(node.pose, node.contacts)) return false;
     if (kin.discomfort(node.mode, node.pose, node.contacts) > limit) return false;
-    const Pose& previous = out.empty() ? a.pose : out.back().pose;
-    if (!kin.pathClear(previous, node.pose, node.contacts)) return false;
+    const PathNode& previous = out.empty() ? a : out.back();
+    if (!kin.pathClear(previous.pose, previous.contacts, node.pose, node.contacts)) return false;
     node.fromRandomWalk = false;
     out.push_back(node);
   }
-  return kin.pathClear(out.empty() ? a.pose : out.back().pose, b.pose, b.contacts);
+  const PathNode& last = out.empty() ? a : out.back();
+  return kin.pathClear(last.pose, last.contacts, b.pose, b.contacts);
 }
 
 int stepsBetween(const PathNode& a, const PathNode& b, double step) {
@@ -84,13 +85,14 @@ bool tryShortcut(Path& path, std::size_t first, std::size_t last, const std::vec
       body.push_back(node);
     }
     // Continuity: the new postures must not jump.
-    const Pose* previous = &path[i].pose;
+    const PathNode* previous = &path[i];
     for (const PathNode& n : body) {
-      if (maxJointDisplacement(*previous, n.pose) > 2.5 * params.interpolationStep) return false;
-      if (!kin.pathClear(*previous, n.pose, n.contacts)) return false;
-      previous = &n.pose;
+      if (maxJointDisplacement(previous->pose, n.pose) > 2.5 * params.interpolationStep) return false;
+      if (!kin.pathClear(previous->pose, previous->contacts, n.pose, n.contacts)) return false;
+      previous = &n;
     }
-    if (maxJointDisplacement(*previous, path[j].pose) > 2.5 * params.interpolationStep) return false;
+    if (maxJointDisplacement(previous->pose, path[j].pose) > 2.5 * params.interpolationStep) return false;
+    if (!kin.pathClear(previous->pose, previous->contacts, path[j].pose, path[j].contacts)) return false;
     replacement = std::move(body);
   } else if (!interpolate(path[i], path[j], which, steps, kin, params, path[i], replacement)) {
     return false;

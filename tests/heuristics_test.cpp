@@ -1,6 +1,8 @@
 // Posture heuristics (paper Table 1) on hand-made planar10 poses.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "geometry/Slice.h"
 #include "src/Heuristics.h"
 #include "src/Locomotion.h"

@@ -217,7 +217,7 @@ TEST(Skeleton, FrameCapsulesTrimOnlyLinksAtTheContactingEffector) {
   for (std::size_t l = 0; l < capsules.size(); ++l) {
     const SkeletonLink& link = m.skeleton.links[l];
     const dvec3 a = m.frames[0].jointsWorld[std::size_t(link.from)], b = m.frames[0].jointsWorld[std::size_t(link.to)];
-    const double expectedLength = link.name == std::string("r_shin") ? link.length - 3.0 * link.radius : link.length;
+    const double expectedLength = link.name == std::string("r_shin") ? link.length - kContactTrimRadii * link.radius : link.length;
     EXPECT_NEAR(glm::length(dvec3(capsules[l].b) - dvec3(capsules[l].a)), expectedLength, 1e-5) << link.name;
     EXPECT_NEAR(glm::length(dvec3(capsules[l].a) - a), 0.0, 1e-5) << link.name;
     if (link.name != std::string("r_shin")) {
@@ -628,6 +628,37 @@ TEST(Bvh, ChannelsReproduceEveryJointPosition) {
   EXPECT_LT(worst, 1e-4);
   // Frame 1 is the rest pose: every rotation is zero.
   for (std::size_t c = 3; c < file.frames[1].size(); ++c) EXPECT_NEAR(file.frames[1][c], 0.0, 1e-6);
+}
+
+TEST(Bvh, AnglesStayContinuousThroughAHalfTurn) {
+  // One arm hanging down at rest, swung in the x-y plane through straight up: the
+  // rotation from rest passes +-180 degrees about Z, where the Euler angle would wrap.
+  Motion motion;
+  motion.skeleton.joints = {{"shoulder", -1}, {"hand", 0}};
+  SkeletonLink arm;
+  arm.name = "arm";
+  arm.from = 0;
+  arm.to = 1;
+  arm.length = 0.6;
+  arm.radius = 0.04;
+  motion.skeleton.links = {arm};
+  for (int f = 0; f <= 40; ++f) {
+    const double swing = (150.0 + 1.5 * f) * M_PI / 180.0;  // 150 to 210 degrees from rest
+    MotionFrame frame;
+    const dvec3 direction(std::sin(swing), -std::cos(swing), 0.0);
+    frame.jointsWorld = {dvec3(0.0, 1.5, 0.0), dvec3(0.0, 1.5, 0.0) + 0.6 * direction};
+    motion.frames.push_back(frame);
+  }
+  const BvhFile file = parseBvh(motionToBvh(motion));
+  ASSERT_EQ(file.frames.size(), 41u);
+  std::vector<dvec3> positions, ends;
+  for (std::size_t f = 0; f < file.frames.size(); ++f) {
+    if (f > 0) {
+      EXPECT_LT(std::fabs(file.frames[f][6] - file.frames[f - 1][6]), 2.0) << "frame " << f;  // Z channel
+    }
+    bvhPositions(file, f, positions, ends);
+    EXPECT_LT(glm::length(ends[1] - motion.frames[f].jointsWorld[1]), 1e-5) << "frame " << f;
+  }
 }
 
 TEST(Bvh, RejectsASkeletonThatIsNotOneTree) {

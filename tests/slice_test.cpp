@@ -654,6 +654,23 @@ TEST_F(SliceCommand, UpZAndScaleAreHonoured) {
   EXPECT_FALSE(std::filesystem::exists(path("v.json")));
 }
 
+TEST_F(SliceCommand, NegativeComponentsParseAsValues) {
+  // "-1,..." must not be taken for an option; u = v x n = (0,1,0) x (0,0,-1) = (-1,0,0).
+  const std::string mesh = writeCubeObj("cube.obj", {1, 2, 3}, 2);
+  const CommandResult r = run(mesh + " --origin -1,0,4 --normal 0,0,-1 -o " + path("s.json"));
+  ASSERT_EQ(r.exitCode, 0) << r.stderrText;
+  const nlohmann::json j = readJson(path("s.json"));
+  expectVector(j["origin"], {-1, 0, 4});
+  expectVector(j["normal"], {0, 0, -1});
+  expectVector(j["u"], {-1, 0, 0});
+  ASSERT_EQ(j["polylines"].size(), 1u);
+  for (const auto& p : j["polylines"][0]["points"]) {
+    // a = -(x - (-1)) for x in [1, 3]
+    EXPECT_GE(p[0].get<double>(), -4.0 - 1e-9);
+    EXPECT_LE(p[0].get<double>(), -2.0 + 1e-9);
+  }
+}
+
 TEST_F(SliceCommand, PlaneThatMissesWritesEmptyResultAndWarns) {
   const std::string mesh = writeCubeObj("cube.obj", {1, 2, 3}, 2);
   const CommandResult r = run(mesh + " --origin 0,0,40 --normal 0,0,1 -o " + path("s.json") +

@@ -86,12 +86,15 @@ dvec3 kneeFor(const dvec3& hip, const dvec3& foot, bool kneeForward) {
 
 struct LegMotionOptions {
   bool kneeForward = true;
-  double dipDepth = 0.0;  // how far the hip sinks around frame 20 [m]
+  double tiltDegrees = 0.0;  // how far the leg tips forward about the foot around frame 30
 };
 
-// Frames 0-30: foot on grasp 0 at the origin, hip moving from x = -0.3 to 0 at 0.01 m a
-// frame (walk). Frames 31-39: the whole leg hops 0.2 m forward, at least 0.05 m up (free).
-// Frames 40-60: foot on grasp 1 at x = 0.2, hip moving on (walk).
+constexpr double kDegrees = M_PI / 180.0;
+
+// Frames 0-60: foot on grasp 0 at the origin, the hip 0.8 m from it swinging forward from
+// 112 to 90 degrees above the +x axis (walk), optionally tipping further forward and back.
+// Frames 61-69: the whole leg hops 0.2 m forward, at least 0.05 m up (free).
+// Frames 70-90: foot on grasp 1 at x = 0.2, hip moving on at 0.01 m a frame (walk).
 Motion legMotion(const LegMotionOptions& options = {}) {
   Motion motion;
   motion.fps = 30.0;
@@ -106,9 +109,11 @@ Motion legMotion(const LegMotionOptions& options = {}) {
     frame.contacts = {{0, grasp}};
     return frame;
   };
-  for (int t = 0; t <= 30; ++t) {
-    const double sink = options.dipDepth * std::exp(-std::pow((t - 20) / 10.0, 2.0));
-    motion.frames.push_back(planted(dvec3(-0.3 + 0.01 * t, 0.8 - sink, 0.0), motion.grasps[0].p, 0));
+  for (int t = 0; t <= 60; ++t) {
+    const double tilt = t >= 2 && t <= 58 ? std::pow(std::sin(M_PI * (t - 2) / 56.0), 2.0) : 0.0;
+    const double angle = (112.0 - 22.0 * t / 60.0 - options.tiltDegrees * tilt) * kDegrees;
+    const dvec3 hip = motion.grasps[0].p + 0.8 * dvec3(std::cos(angle), std::sin(angle), 0.0);
+    motion.frames.push_back(planted(hip, motion.grasps[0].p, 0));
   }
   const MotionFrame takeOff = motion.frames.back();
   for (int i = 1; i <= 9; ++i) {
@@ -178,12 +183,12 @@ TEST(Verify, ContactDriftOfFiveMillimetresFailsContacts) {
   auto environment = floorEnvironment();
   Motion motion = legMotion();
   setEnds(*environment, motion);
-  for (std::size_t f = 45; f < motion.frames.size(); ++f)  // the standing leg slides 5 mm
+  for (std::size_t f = 80; f < motion.frames.size(); ++f)  // the standing leg slides 5 mm
     for (dvec3& p : motion.frames[f].jointsWorld) p.x += 0.005;
   const VerifyResult result = verifyMotion(*environment, motion);
   expectOnly(result, "contacts");
   EXPECT_NEAR(result.maxContactDrift, 0.005, 1e-9);
-  EXPECT_NE(result.failures[0].find("frame 45: contacts: foot has slid 0.0050 m on grasp 1"), std::string::npos)
+  EXPECT_NE(result.failures[0].find("frame 80: contacts: foot has slid 0.0050 m on grasp 1"), std::string::npos)
       << result.failures[0];
 }
 
@@ -191,7 +196,7 @@ TEST(Verify, DriftJustInsideTheToleranceStillPasses) {
   auto environment = floorEnvironment();
   Motion motion = legMotion();
   setEnds(*environment, motion);
-  for (std::size_t f = 45; f < motion.frames.size(); ++f)
+  for (std::size_t f = 80; f < motion.frames.size(); ++f)
     for (dvec3& p : motion.frames[f].jointsWorld) p.x += 0.0015;
   const VerifyResult result = verifyMotion(*environment, motion);
   EXPECT_TRUE(result.passed) << describe(result);
@@ -200,23 +205,33 @@ TEST(Verify, DriftJustInsideTheToleranceStillPasses) {
 
 TEST(Verify, LinkThroughTheFloorFailsCollision) {
   auto environment = floorEnvironment();
-  const Motion motion = legMotion({true, 0.78});  // the hip sinks to 0.02 m above the floor
+  // The leg tips forward until, at frame 30, the knee is 0.0186 m above the floor: the
+  // thigh (radius 0.05) is 0.031 m deep, the trimmed shin (radius 0.04) 0.04 - trim*sin(2.13 deg).
+  const Motion motion = legMotion({true, 62.0});
   setEnds(*environment, motion);
-  const VerifyResult result = verifyMotion(*environment, motion);
+  VerifyOptions options;
+  options.linesPerCheck = 100;
+  const VerifyResult result = verifyMotion(*environment, motion, options);
   expectOnly(result, "collision");
-  // The thigh (radius 0.05) starts at the hip 0.02 m up: 0.03 m deep.
-  EXPECT_NEAR(result.maxPenetration, 0.03, 2e-3);
-  EXPECT_NE(describe(result).find("frame 20: collision: thigh penetrates by"), std::string::npos) << describe(result);
+  const double trim = kContactTrimRadii * 0.04;
+  EXPECT_NEAR(result.maxPenetration, 0.04 - trim * std::sin(2.13 * kDegrees), 1e-3);
+  EXPECT_NE(describe(result).find("frame 30: collision: thigh penetrates by 0.031"), std::string::npos) << describe(result);
+  EXPECT_NE(describe(result).find("frame 30: collision: shin penetrates by 0.03"), std::string::npos) << describe(result);
+  // Tipped less (the shin 16 degrees above the floor) the trimmed shin dips at most
+  // 0.04 - trim*sin(16 deg) into the floor: measured, and within the 0.01 m allowed.
+  const VerifyResult gentle = verifyMotion(*environment, legMotion({true, 48.0}));
+  EXPECT_TRUE(gentle.passed) << describe(gentle);
+  EXPECT_NEAR(gentle.maxPenetration, std::max(0.0, 0.04 - trim * std::sin((53.0 - 36.87) * kDegrees)), 1e-3);
 }
 
 TEST(Verify, JumpOfTwentyCentimetresFailsContinuity) {
   auto environment = floorEnvironment();
   Motion motion = legMotion();
   setEnds(*environment, motion);
-  for (dvec3& p : motion.frames[35].jointsWorld) p.y += 0.2;  // mid-hop, no contacts
+  for (dvec3& p : motion.frames[65].jointsWorld) p.y += 0.2;  // mid-hop, no contacts
   const VerifyResult result = verifyMotion(*environment, motion);
   expectOnly(result, "continuity");
-  EXPECT_EQ(result.failureCount, 6u);  // 3 joints, into and out of frame 35
+  EXPECT_EQ(result.failureCount, 6u);  // 3 joints, into and out of frame 65
   EXPECT_NEAR(result.maxJointStep, std::hypot(0.02, 0.2 + 0.05 * (std::sin(M_PI * 0.5) - std::sin(M_PI * 0.4))), 1e-9);
 }
 
@@ -224,10 +239,10 @@ TEST(Verify, WalkingWithoutContactFailsSupport) {
   auto environment = floorEnvironment();
   Motion motion = legMotion();
   setEnds(*environment, motion);
-  motion.frames[35].mode = Mode::Walk;  // in the air
+  motion.frames[65].mode = Mode::Walk;  // in the air
   const VerifyResult result = verifyMotion(*environment, motion);
   expectOnly(result, "support");
-  EXPECT_EQ(result.failures[0], "frame 35: support: mode walk with no contact");
+  EXPECT_EQ(result.failures[0], "frame 65: support: mode walk with no contact");
 }
 
 TEST(Verify, FreeModeWithAContactFailsSupport) {
@@ -302,7 +317,7 @@ TEST(Verify, GraspInMidAirFailsContacts) {
   const VerifyResult result = verifyMotion(*environment, motion);
   expectOnly(result, "contacts");
   EXPECT_EQ(result.failureCount, 2u);
-  EXPECT_NE(result.failures[0].find("grasp 0 lies 0.3000 m from the surface"), std::string::npos) << result.failures[0];
+  EXPECT_NE(result.failures[0].find("grasp 0 lies more than 0.0800 m from the surface"), std::string::npos) << result.failures[0];
 }
 
 TEST(Verify, LinkBuriedInsideAClosedSolidFailsCollision) {
@@ -412,7 +427,7 @@ class VerifyCommand : public ::testing::Test {
 TEST_F(VerifyCommand, ValidMotionExitsZero) {
   const CommandResult r = run(path("scene.json") + " " + path("good.json"));
   EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
-  EXPECT_EQ(r.out.rfind("verify: ok: 61 frames, max penetration 0.0000 m, max drift 0.0000 m", 0), 0u) << r.out;
+  EXPECT_EQ(r.out.rfind("verify: ok: 91 frames, max penetration 0.0000 m, max drift 0.0000 m", 0), 0u) << r.out;
   EXPECT_EQ(r.err, "");
 }
 
@@ -420,7 +435,7 @@ TEST_F(VerifyCommand, FailingMotionExitsOneAndSaysWhy) {
   const CommandResult r = run(path("scene.json") + " " + path("knee.json"));
   EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("verify: frame 0: limits: knee is at"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("verify: FAILED: 61 failures in 61 frames (limits)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("verify: FAILED: 91 failures in 91 frames (limits)"), std::string::npos) << r.out;
 }
 
 TEST_F(VerifyCommand, JsonAndQuietOutputs) {
@@ -428,9 +443,9 @@ TEST_F(VerifyCommand, JsonAndQuietOutputs) {
   EXPECT_EQ(json.exitCode, 1);
   const nlohmann::json parsed = nlohmann::json::parse(json.out);
   EXPECT_EQ(parsed["passed"], false);
-  EXPECT_EQ(parsed["frames"], 61);
+  EXPECT_EQ(parsed["frames"], 91);
   EXPECT_EQ(parsed["failed_checks"], nlohmann::json::parse("[\"limits\"]"));
-  EXPECT_EQ(parsed["failure_count"], 61);
+  EXPECT_EQ(parsed["failure_count"], 91);
   const CommandResult quiet = run(path("scene.json") + " " + path("good.json") + " --quiet");
   EXPECT_EQ(quiet.exitCode, 0);
   EXPECT_EQ(quiet.out, "");

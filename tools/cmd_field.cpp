@@ -1,5 +1,6 @@
 // clamber field MESH --voxel S --goal X,Y,Z -o FIELD.vdb: voxelise, run the wavefront from
 // the goal (paper 3.2) and write FIELD.vdb (CONTRACT.md).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -79,7 +80,8 @@ int runField(const FieldOptions& options) {
   // Band 2 is the widest OpenVDB fills in its first pass, without the band expansion that
   // costs ~20% more on a million triangles (bench/voxelize_bench.cpp).
   voxelOptions.sdfBandVoxels = 2.0;
-  voxelOptions.memoryCapBytes = std::size_t(options.memoryCapGiB * double(std::size_t(1) << 30));
+  voxelOptions.memoryCapBytes =
+      std::size_t(std::min(options.memoryCapGiB * double(std::size_t(1) << 30), 1.0e18));
   VoxelField voxels;
   try {
     voxels = voxelize(triangles, voxelOptions);

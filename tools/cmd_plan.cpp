@@ -23,6 +23,7 @@ struct PlanOptions {
   long long seed = -1;       // -1: the scene's planner.seed
   double timeLimit = -1.0;   // <0: the scene's planner.time_limit_s
   bool quiet = false;
+  bool partial = false;      // on failure, draw the last attempt to OUTDIR/partial.svg
 };
 
 int runPlan(const PlanOptions& options) {
@@ -81,6 +82,8 @@ int runPlan(const PlanOptions& options) {
   result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
   if (!result.report.solved) {
     writeTextAtomically(reportPath, reportToJson(result.report));
+    if (options.partial && scene.space == Space::Planar && !result.motion.frames.empty())
+      writeTextAtomically((fs::path(options.outdir) / "partial.svg").string(), previewSvg(*environment, result.motion));
     throw PlanningFailure(result.report.failureReason + " (" + std::to_string(limit) + " s, seed " +
                           std::to_string(scene.planner.seed) + ")");
   }
@@ -112,6 +115,7 @@ void addPlanCommand(CLI::App& app, Run& run) {
   sub->add_option("--seed", options->seed, "random seed (default: the scene's planner.seed)");
   sub->add_option("--time-limit", options->timeLimit, "time limit in seconds (default: the scene's planner.time_limit_s)");
   sub->add_flag("--quiet", options->quiet, "no progress output");
+  sub->add_flag("--partial", options->partial, "on failure, draw the search's last attempt to OUTDIR/partial.svg");
   sub->callback([&run, options] { run = [options] { return runPlan(*options); }; });
 }
 
