@@ -4,11 +4,19 @@
 //   pendent - a handhold to hang from (bar, ledge edge, jug)
 //   hybrid  - either
 // Positions and normals are in the internal frame (metres, +Y up).
+//
+// extractGrasps / extractSectionGrasps find them automatically from surface geometry
+// (docs/grasps.md): footholds on a lattice over up-facing surfaces with room for a foot
+// and free space above, handholds along convex roughly horizontal edges and thin bars,
+// hybrids on the top edges of ledges a foot fits on.
 
 #include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
+
+#include "geometry/Mesh.h"
+#include "geometry/Slice.h"
 
 namespace clamber {
 
@@ -22,7 +30,56 @@ struct GraspPoint {
   glm::dvec3 n{0.0, 1.0, 0.0};  // outward surface normal, unit
   GraspType type = GraspType::Load;
   double score = 1.0;           // [0, 1], higher is a better hold
-  int face = -1;                // source triangle index, -1 when typed by hand
+  int face = -1;                // source triangle index, -1 when typed by hand or from a section
+  int polyline = -1;            // section grasps: index into Section::polylines; else -1
 };
+
+// Tunables of grasp extraction. Defaults are for a 1.75 m human, in metres and degrees.
+// extractGrasps / extractSectionGrasps throw InputError when a field is outside its range.
+struct GraspParams {
+  // Load-bearing surface: outward normal within this angle of up.   [deg] (0, 90)
+  double slopeLimitDeg = 35;
+  // Sample spacing on surfaces (a world-aligned lattice) and along edges.  [m] > 0
+  double spacing = 0.2;
+  // Flat room a foot needs: a footLength x footWidth rectangle, centred on the point, in
+  // one of four orientations (0, 45, 90, 135 deg about up), on the same surface.  [m] > 0
+  double footLength = 0.25, footWidth = 0.10;
+  // "The same surface": footprint samples lie within this height of the tangent plane
+  // at the point (a stair riser is a different surface).  [m] > 0
+  double footHeightTolerance = 0.05;
+  // Room tests run this far above the surface, so they do not touch it.  [m] > 0
+  double footLift = 0.03;
+  // Free space needed above a foothold: no surface within this height. 0.8 m lets a
+  // crawling figure (highest point about 0.75 m) use a 1 m tunnel.  [m] > footLift
+  double freeHeight = 0.8;
+  // Hand size: probes at handWidth/2 off each face of an edge must be free.  [m] > 0
+  double handWidth = 0.09;
+  // An edge is holdable when its faces' normals differ by more than this, and it is
+  // convex (bulges outward).  [deg] (0, 180)
+  double edgeAngleDeg = 60;
+  // Edges and bars count as roughly horizontal while |direction.y| is below this.  [0, 1]
+  double edgeMaxRise = 0.5;
+  // A closed part thinner than this across its long axis is a bar (held around).  [m] > 0
+  double barMaxThickness = 0.08;
+  // ... and at least this long.  [m] >= 0
+  double barMinLength = 0.18;
+  // Points closer than mergeFraction * spacing are merged, keeping the better type
+  // (hybrid, then pendent, then load) and then the higher score. Just under 1/2, so that
+  // lattice points half a spacing from an edge survive.  (0, 1]
+  double mergeFraction = 0.45;
+};
+
+// Grasp points of a mesh (internal frame), in a deterministic order: load points by
+// triangle, then edge points, then bar points; ids are the vector index.
+// `face` is the triangle the point lies on (for an edge point: the upper of its two faces).
+// A mesh with no usable surface gives an empty vector, not an error.
+std::vector<GraspPoint> extractGrasps(const TriangleMesh& mesh, const GraspParams& params = {});
+
+// 2D: grasps on a plane section, returned in the internal world frame (points on the
+// plane, normals in the plane): footholds on upward-facing segments with footLength of
+// walkable length, pendent points at holdable convex corners (hybrid when the upper
+// adjacent segment is walkable) and at the lowest point of thin closed polygons (bar
+// cross-sections). `face` is -1; `polyline` names the polyline the point lies on.
+std::vector<GraspPoint> extractSectionGrasps(const Section& section, const GraspParams& params = {});
 
 }  // namespace clamber

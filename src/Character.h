@@ -78,6 +78,10 @@ class CharacterModel {
 
   // A relaxed standing configuration with the pelvis at `root`, facing `forward`.
   virtual Config standingPose(const glm::dvec3& root, const glm::dvec3& forward) const = 0;
+  // q with its joint angles set to a typical posture of a locomotion mode (0 walk, 1 crawl,
+  // 2 climb, 3 swing), root unchanged: where the planner starts looking for the posture of a
+  // new mode (docs/planner.md).
+  virtual Config modePosture(int mode, const Config& q) const = 0;
   // Clamps every bounded coordinate into its range.
   void clamp(Config& q) const;
   bool withinLimits(const Config& q) const;

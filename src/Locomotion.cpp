@@ -70,12 +70,40 @@ Locomotion::Locomotion(const ContactKinematics& kinematics, const LocomotionPara
       }
     }
     graspPotential_.push_back(best);
+    headroom_.push_back(hasHeadroom(g.p));
   }
 }
 
 bool Locomotion::hasHeadroom(const glm::dvec3& p) const {
   const glm::dvec3 up = kinematics_.up();
   return !kinematics_.environment().collision->segmentHits(glm::vec3(p + 0.05 * up), glm::vec3(p + params_.headroom * up));
+}
+
+glm::dvec3 Locomotion::heading(const Contacts& from, const Contacts& to) const {
+  // Horizontal direction from the mean of the holds in `from` to the mean of those in `to`.
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  auto mean = [&](const Contacts& c) {
+    glm::dvec3 sum(0.0);
+    int n = 0;
+    for (int e = 0; e < kEffectorCount; ++e)
+      if (c.holds(e)) sum += grasps[std::size_t(c.grasp[std::size_t(e)])].p, ++n;
+    return n ? sum / double(n) : sum;
+  };
+  const glm::dvec3 up = kinematics_.up();
+  glm::dvec3 d = mean(to) - mean(from);
+  d -= glm::dot(d, up) * up;
+  return glm::length(d) > 1e-6 ? glm::normalize(d) : glm::dvec3(0.0);
+}
+
+bool Locomotion::ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) const {
+  // Tested from crawling height up, so rising ground ahead does not count as a ceiling.
+  const glm::dvec3 up = kinematics_.up();
+  for (double d : {0.0, 0.3, 0.6, 0.9, 1.2}) {
+    const glm::dvec3 base = p + d * ahead;
+    if (kinematics_.environment().collision->segmentHits(glm::vec3(base + 0.6 * up), glm::vec3(base + params_.headroom * up)))
+      return true;
+  }
+  return false;
 }
 
 Contacts Locomotion::apply(const Contacts& contacts, const Move& move, long order) const {
@@ -96,9 +124,10 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
   if (to == Mode::Free) return false;
   if (mode == to) return true;
   if (mode == Mode::Walk && to == Mode::Crawl) {
-    // Go down on all fours only where a ceiling stops standing.
+    // Go down on all fours only where a ceiling stops standing: at the new hand hold or
+    // within a body length beyond it (one kneels down before a tunnel, not in it).
     for (int e = kLeftHand; e <= kRightHand; ++e)
-      if (after.holds(e) && !hasHeadroom(held(after, e).p)) return true;
+      if (after.holds(e) && !before.holds(e) && ceilingAhead(held(after, e).p, heading(before, after))) return true;
     return false;
   }
   if ((mode == Mode::Crawl || mode == Mode::Climb) && to == Mode::Walk) {
@@ -107,8 +136,18 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     for (int e = kLeftFoot; e <= kRightFoot; ++e)
       if (!after.holds(e) || upness(held(after, e)) <= params_.walkableCosine || !hasHeadroom(held(after, e).p))
         return false;
+    // Out of a crawl only once no ceiling lies ahead either (no standing up between two roofs).
+    if (mode == Mode::Crawl)
+      for (int e = kLeftHand; e <= kRightHand; ++e)
+        if (before.holds(e) && ceilingAhead(held(before, e).p, heading(after, before))) return false;
     if (mode == Mode::Climb) {
-      const glm::dvec3 up = kinematics_.up();
+      // ...and with no wall right in front of the feet (not at the foot of the wall).
+      const glm::dvec3 up = kinematics_.up(), ahead = heading(after, before);
+      for (int e = kLeftFoot; e <= kRightFoot; ++e) {
+        const glm::dvec3 knee = held(after, e).p + 0.4 * up;
+        if (kinematics_.environment().collision->segmentHits(glm::vec3(knee), glm::vec3(knee + 0.8 * ahead)))
+          return false;
+      }
       const double feet = std::max(glm::dot(held(after, kLeftFoot).p, up), glm::dot(held(after, kRightFoot).p, up));
       for (int e = kLeftHand; e <= kRightHand; ++e)
         if (before.holds(e) && glm::dot(held(before, e).p, up) > feet + 1.0) return false;
@@ -138,28 +177,41 @@ std::vector<Move> Locomotion::candidates(const Config&, const Pose& pose, const 
   for (int e = 0; e < kEffectorCount; ++e) {
     const glm::dvec3 limbRoot = pose[character.limbRootJoint(e)];
     const double reach = params_.reachFraction * character.limbLength(e);
-    // How far from the goal the limb is now: at its grasp, or (free) where it hangs.
-    double from = contacts.holds(e) ? graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])]
-                                    : kinematics_.pointPotential(kinematics_.effectorPosition(pose, e));
-    if (!std::isfinite(from)) from = kinematics_.potential(pose);
+    // How far from the goal the limb is now: at its grasp. A free limb counts from the most
+    // advanced hold the body has, so its new hold must lie at least as far ahead (a hand put
+    // down beyond the leading foot, the next bar beyond the other hand).
+    double from = kinematics_.potential(pose);
+    if (contacts.holds(e)) {
+      from = graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])];
+    } else if (contacts.count() > 0) {
+      from = std::numeric_limits<double>::infinity();
+      for (int o = 0; o < kEffectorCount; ++o)
+        if (contacts.holds(o)) from = std::min(from, graspPotential_[std::size_t(contacts.grasp[std::size_t(o)])]);
+    }
     for (std::size_t g = 0; g < grasps.size(); ++g) {
       if (int(g) == contacts.grasp[std::size_t(e)]) continue;
       bool taken = false;
       for (int o = 0; o < kEffectorCount; ++o) taken = taken || contacts.grasp[std::size_t(o)] == int(g);
       if (taken || !std::isfinite(graspPotential_[g])) continue;
-      if (glm::length(grasps[g].p - limbRoot) > reach + 0.25) continue;  // hopeless even after adjusting
+      const double distance = glm::length(grasps[g].p - limbRoot);
+      if (distance > reach + params_.transitionReachSlack) continue;  // hopeless even after adjusting
       Move move;
       move.effector = e;
       move.target = int(g);
       const Contacts after = apply(contacts, move, 0);
       move.resultMode = classify(after, grasps);
+      // A change of mode may need a large change of posture first (kneeling down to crawl).
+      if (distance > reach + (move.resultMode == mode ? params_.reachSlack : params_.transitionReachSlack)) continue;
       if (!canUse(move.resultMode, e, grasps[g], params_)) continue;
+      if (move.resultMode == Mode::Walk && !headroom_[g]) continue;  // no walking where one cannot stand
       if (!edgeExists(mode, move.resultMode) || !precondition(mode, contacts, after, move.resultMode)) continue;
       const double progress = from - graspPotential_[g];
       if (progress < params_.minProgress) continue;
       const double stride = params_.stride[modeIndex(move.resultMode)];
-      move.score = std::min(progress, stride) - 0.5 * std::max(0.0, progress - stride) -
-                   params_.modePenalty[modeIndex(move.resultMode)] -
+      // A change of mode whose precondition holds is taken early, before the current mode
+      // runs into what motivates it (kneeling before the tunnel, not under its roof).
+      const double modeTerm = move.resultMode == mode ? -params_.modePenalty[modeIndex(mode)] : params_.transitionBonus;
+      move.score = std::min(progress, stride) - 0.5 * std::max(0.0, progress - stride) + modeTerm -
                    0.5 * std::max(0.0, glm::length(grasps[g].p - limbRoot) - reach);
       moves.push_back(move);
     }

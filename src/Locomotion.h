@@ -20,9 +20,12 @@ struct LocomotionParams {
   double steepCosine = 0.75;       // a hold is on a steep face when n.up < this
   double walkableCosine = 0.6;     // a foothold for walking when n.up > this
   double reachFraction = 0.97;     // targets farther than this times limb length are out of reach
+  double reachSlack = 0.10;        // candidates up to this far beyond reach (the body may adjust) [m]
+  double transitionReachSlack = 0.9;  // the same for a move that changes the mode [m]
   double minProgress = 0.02;       // a regrasp must advance its grasp by this much [m]
   double stride[4] = {0.55, 0.30, 0.45, 0.60};  // preferred advance per regrasp: walk, crawl, climb, swing [m]
   double modePenalty[4] = {0.0, 0.30, 0.15, 0.15};  // preference: walk, crawl, climb, swing [m of progress]
+  double transitionBonus = 0.5;    // score of a mode change whose precondition holds [m of progress]
 };
 
 // Whether `effector` may hold grasp g in mode m.
@@ -64,10 +67,14 @@ class Locomotion {
 
  private:
   bool hasHeadroom(const glm::dvec3& p) const;
+  // A ceiling lower than standing height above p or up to 1.2 m beyond it along `ahead`.
+  bool ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) const;
+  glm::dvec3 heading(const Contacts& from, const Contacts& to) const;
 
   const ContactKinematics& kinematics_;
   LocomotionParams params_;
   std::vector<double> graspPotential_;
+  std::vector<bool> headroom_;  // standing room above each grasp
 };
 
 }  // namespace clamber

@@ -158,6 +158,25 @@ class Planar10 final : public CharacterModel {
     return isHand(effector) ? d_.upperArm + d_.forearm : d_.thigh + d_.shin;
   }
 
+  Config modePosture(int mode, const Config& q) const override {
+    // lean, neck, shoulder, elbow, hip, knee (both sides alike).
+    static constexpr double kTemplates[4][6] = {
+        {0.05, 0.05, 0.1, 0.3, 0.1, 0.15},   // walk: upright, arms hanging
+        {1.45, 0.7, 1.5, 0.2, 1.4, 1.6},     // crawl: torso level, arms and thighs vertical
+        {-0.1, 0.2, 2.5, 0.5, 0.8, 1.0},     // climb: arms up, knees bent
+        {0.0, 0.2, 3.0, 0.1, 0.2, 0.3},      // swing: hanging, arms overhead
+    };
+    const double* t = kTemplates[std::clamp(mode, 0, 3)];
+    Config out = q;
+    out[kLean] = t[0];
+    out[kNeck] = t[1];
+    out[kLShoulder] = out[kRShoulder] = t[2];
+    out[kLElbow] = out[kRElbow] = t[3];
+    out[kLHip] = out[kRHip] = t[4];
+    out[kLKnee] = out[kRKnee] = t[5];
+    return out;
+  }
+
   Config standingPose(const glm::dvec3& root, const glm::dvec3&) const override {
     Config q;
     q.size = kDof;

@@ -68,13 +68,17 @@ class Search {
   // Stochastic descent (paper 3.2 and the posture correction of 3.4): sample delta-q,
   // keep the best valid candidate if it lowers `objective`. Returns false at a minimum.
   template <class Objective>
-  bool descentStep(State& s, const Objective& objective, double& value, int samples, double minDecrease);
+  bool descentStep(State& s, const Objective& objective, double& value, int samples, double minDecrease,
+                   int aimEffector = -1, const glm::dvec3& aimTarget = {});
+  // Points a free limb at a target: exactly on it when in reach, else stretched towards it.
+  void aim(Config& q, Pose& pose, int effector, const glm::dvec3& target) const;
 
   int gradientDescent();
   bool correctPosture(State& s, Mode mode, const Contacts& evaluateWith, int steps, double targetDiscomfort,
                       double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget, bool recordSteps);
   bool tryMove(const Move& move);
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
+  bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after);
   void randomWalk();
   void backtrack();
   void startPosture();
@@ -93,6 +97,9 @@ class Search {
     long tried = 0, unreachable = 0, blocked = 0, uncomfortable = 0, done = 0;
     long ikFail = 0, hit = 0, tunnel = 0;
   } moveStats_;
+  struct DescentStats {
+    long infeasible = 0, worse = 0, colliding = 0;
+  } descentStats_;
 
   State state_;
   Path path_;
@@ -102,7 +109,8 @@ class Search {
 };
 
 template <class Objective>
-bool Search::descentStep(State& s, const Objective& objective, double& value, int samples, double minDecrease) {
+bool Search::descentStep(State& s, const Objective& objective, double& value, int samples, double minDecrease,
+                         int aimEffector, const glm::dvec3& aimTarget) {
   struct Candidate {
     double value;
     Config q;
@@ -113,20 +121,36 @@ bool Search::descentStep(State& s, const Objective& objective, double& value, in
   for (int k = 0; k < samples; ++k) {
     Candidate c{0.0, s.q, {}};
     perturb(c.q, s.contacts, 1.0);
-    if (!kin_.satisfy(c.q, s.contacts, c.pose)) continue;
+    if (!kin_.satisfy(c.q, s.contacts, c.pose)) {
+      ++descentStats_.infeasible;
+      continue;
+    }
+    if (aimEffector >= 0 && !s.contacts.holds(aimEffector)) aim(c.q, c.pose, aimEffector, aimTarget);
     c.value = objective(c.q, c.pose);
     if (c.value < value - minDecrease) candidates.push_back(c);
+    else ++descentStats_.worse;
   }
   // Collision checks are the dearest part: test the best candidates first, lazily.
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.value < b.value; });
   for (const Candidate& c : candidates) {
-    if (!kin_.collisionFree(c.pose, s.contacts)) continue;
+    if (!kin_.collisionFree(c.pose, s.contacts)) {
+      ++descentStats_.colliding;
+      continue;
+    }
     s.q = c.q;
     s.pose = c.pose;
     value = c.value;
     return true;
   }
   return false;
+}
+
+void Search::aim(Config& q, Pose& pose, int effector, const glm::dvec3& target) const {
+  const glm::dvec3 root = pose[character_.limbRootJoint(effector)];
+  const double length = character_.limbLength(effector), distance = glm::length(target - root);
+  if (distance < 1e-9) return;
+  const glm::dvec3 point = distance < 0.95 * length ? target : root + (target - root) * (0.95 * length / distance);
+  if (character_.reach(q, effector, point)) character_.forwardKinematics(q, pose);
 }
 
 // Gradient descent on P (paper 3.2) with the current contacts held, not letting posture
@@ -182,7 +206,7 @@ bool Search::correctPosture(State& s, Mode mode, const Contacts& evaluateWith, i
   double value = objective(s.q, s.pose);
   int misses = 0;
   for (int i = 0; i < steps && value > targetDiscomfort && !outOfTime(); ++i) {
-    if (!descentStep(s, objective, value, params_.postureSamples, 1e-4)) {
+    if (!descentStep(s, objective, value, params_.postureSamples, 1e-4, reachEffector, reachTarget)) {
       if (++misses >= params_.descentPatience) break;
       continue;
     }
@@ -255,6 +279,91 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
   return false;
 }
 
+// A large change of posture into a new mode (kneeling down to crawl, reaching up onto a
+// wall or a bar, standing up): sample postures around the character's template for the new
+// mode that hold the new contact set, keep the most comfortable valid one, and move there by
+// joint interpolation with the `during` holds kept and the moving limb free, touching down
+// last. For a release (target -1) `during` is already the contact set after it.
+bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after) {
+  static constexpr int kModeIndex[] = {0, 1, 2, 3, 0};
+  const Config base = character_.modePosture(kModeIndex[int(to)], s.q);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  struct Option {
+    double discomfort;
+    Config q;
+  };
+  std::vector<Option> options;
+  for (int i = 0; i < params_.postureSynthesisSamples; ++i) {
+    Config q = base;
+    for (int j = 0; j < character_.dof(); ++j)
+      if (!character_.isRootTranslation(j)) q[j] += noise(random_);
+    character_.clamp(q);
+    Pose pose;
+    if (!kin_.satisfy(q, after, pose) || !std::isfinite(kin_.potential(pose))) continue;
+    if (!kin_.collisionFree(pose, after)) continue;
+    options.push_back({kin_.discomfort(to, pose, after), q});
+  }
+  std::sort(options.begin(), options.end(), [](const Option& a, const Option& b) { return a.discomfort < b.discomfort; });
+  for (std::size_t o = 0; o < options.size() && o < 3; ++o) {
+    if (options[o].discomfort > params_.postureAcceptable) break;
+    // Hover just off the new hold, then touch down (a release has no hold to touch).
+    Config hover = options[o].q;
+    Pose hoverPose;
+    if (target >= 0) {
+      const GraspPoint& hold = kin_.grasp(target);
+      const int link = character_.skeleton().effectors[std::size_t(effector)].link;
+      const double clearance = character_.skeleton().links[std::size_t(link)].radius + 0.012;
+      if (!character_.reach(hover, effector, hold.p + clearance * hold.n)) continue;
+    }
+    character_.forwardKinematics(hover, hoverPose);
+    std::vector<PathNode> nodes;
+    PathNode previous{s.q, s.pose, s.contacts, s.mode, false};
+    // Limbs that let go first lift just off their holds, along the hold's normal.
+    PathNode lifted = previous;
+    lifted.contacts = during;
+    bool ok = true;
+    for (int e = 0; e < kEffectorCount && ok; ++e) {
+      if (!s.contacts.holds(e) || during.holds(e)) continue;
+      const GraspPoint& held = kin_.grasp(s.contacts.grasp[std::size_t(e)]);
+      const int link = character_.skeleton().effectors[std::size_t(e)].link;
+      ok = character_.reach(lifted.q, e, held.p + (character_.skeleton().links[std::size_t(link)].radius + 0.012) * held.n);
+    }
+    if (!ok) continue;
+    if (!(lifted.contacts == previous.contacts)) {
+      character_.forwardKinematics(lifted.q, lifted.pose);
+      if (!kin_.satisfy(lifted.q, during, lifted.pose) || !kin_.collisionFree(lifted.pose, during) ||
+          !kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during))
+        continue;
+      nodes.push_back(lifted);
+      previous = lifted;
+    }
+    const Config start = previous.q;
+    const int steps = std::max(1, int(std::ceil(maxJointDisplacement(previous.pose, hoverPose) / params_.transferStep)));
+    for (int k = 1; k <= steps && ok; ++k) {
+      const double t = double(k) / steps;
+      PathNode node = previous;
+      for (int j = 0; j < character_.dof(); ++j) node.q[j] = (1 - t) * start[j] + t * hover[j];
+      node.contacts = during;
+      ok = kin_.satisfy(node.q, during, node.pose) && kin_.collisionFree(node.pose, during) &&
+           kin_.pathClear(previous.pose, previous.contacts, node.pose, during) &&
+           maxJointDisplacement(previous.pose, node.pose) < 2.5 * params_.transferStep;
+      nodes.push_back(node);
+      previous = node;
+    }
+    if (!ok) continue;
+    PathNode landed{options[o].q, {}, after, s.mode, false};
+    if (!kin_.satisfy(landed.q, after, landed.pose) || !kin_.pathClear(previous.pose, during, landed.pose, after))
+      continue;
+    nodes.push_back(landed);
+    path_.insert(path_.end(), nodes.begin(), nodes.end());
+    s.q = landed.q;
+    s.pose = landed.pose;
+    s.contacts = after;
+    return true;
+  }
+  return false;
+}
+
 // One FSM edge: release and/or acquire, with the posture corrections around it.
 bool Search::tryMove(const Move& move) {
   const std::size_t rollback = path_.size();
@@ -274,9 +383,31 @@ bool Search::tryMove(const Move& move) {
     return false;
   };
 
+  // Success: the corrections recorded nodes with the contacts they held; label the new mode.
+  auto commit = [&](State& done) {
+    for (std::size_t i = rollback; i < path_.size(); ++i)
+      if (path_[i].contacts == done.contacts) path_[i].mode = to;
+    if (state_.mode != to) ++report_.modeChanges;
+    ++report_.graspChanges;
+    ++moveStats_.done;
+    if (trace)
+      std::fprintf(stderr, "move %s e%d -> g%d score %.2f OK -> %s pelvis (%.2f,%.2f)\n", modeName(state_.mode),
+                   move.effector, move.target, move.score, modeName(to), done.pose[0].x, done.pose[0].y);
+    state_ = done;
+    state_.mode = to;
+    return true;
+  };
+
   ++moveStats_.tried;
   if (move.isRelease()) {
-    // Release: shift weight first (discomfort judged on the contacts that remain), let go,
+    // Release into a new mode (standing up): straight into a posture of the new mode...
+    if (shiftPosture(s, -1, -1, to, after, after)) {
+      s.mode = to;
+      correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + params_.transitionPotentialSlack, -1, {},
+                     true);
+      return commit(s);
+    }
+    // ...or shift weight first (discomfort judged on the contacts that remain), let go,
     // then settle into the new mode's posture.
     correctPosture(s, to, after, params_.prepareSteps, 1.2, ceiling, -1, {}, true);
     s.contacts = after;
@@ -292,9 +423,28 @@ bool Search::tryMove(const Move& move) {
     if (during.count() == 0) return fail();  // never let go of the only hold
     // Prepare: weight onto the remaining holds and the limb root within reach.
     const glm::dvec3 target = kin_.grasp(move.target).p;
-    correctPosture(s, s.mode, during, params_.prepareSteps, 1.1, ceiling + 0.3, move.effector, target, true);
+    // Before a change of mode the body already takes the new mode's posture, judged as if
+    // leaning on the new hold (kneeling down to crawl); within a mode the weight moves onto
+    // the holds that stay.
+    const bool changing = to != s.mode;
+    if (changing && shiftPosture(s, move.effector, move.target, to, during, after)) {
+      s.mode = to;
+      if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + params_.transitionPotentialSlack, -1,
+                          {}, true)) {
+        ++moveStats_.uncomfortable;
+        return fail();
+      }
+      return commit(s);
+    }
+    correctPosture(s, to, changing ? after : during, changing ? params_.transitionPrepareSteps : params_.prepareSteps,
+                   1.1, ceiling + (changing ? params_.transitionPotentialSlack : 0.3), move.effector, target, true);
     const double reach = params_.locomotion.reachFraction * character_.limbLength(move.effector);
     if (glm::length(s.pose[character_.limbRootJoint(move.effector)] - target) > reach) {
+      if (trace)
+        std::fprintf(stderr, "  unreachable: root (%.2f,%.2f) target (%.2f,%.2f) distance %.3f > %.3f, lean %.2f, discomfort %.2f\n",
+                     s.pose[character_.limbRootJoint(move.effector)].x, s.pose[character_.limbRootJoint(move.effector)].y,
+                     target.x, target.y, glm::length(s.pose[character_.limbRootJoint(move.effector)] - target), reach,
+                     s.q[2], kin_.discomfort(to, s.pose, after));
       ++moveStats_.unreachable;
       return fail();
     }
@@ -304,23 +454,13 @@ bool Search::tryMove(const Move& move) {
     }
     s.mode = to;
     if (!kin_.satisfy(s.q, s.contacts, s.pose)) return fail();
-    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + 0.3, -1, {}, true)) {
+    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05,
+                        ceiling + (changing ? params_.transitionPotentialSlack : 0.3), -1, {}, true)) {
       ++moveStats_.uncomfortable;
       return fail();
     }
   }
-  // The corrections recorded nodes with the contacts they held; label the new mode.
-  for (std::size_t i = rollback; i < path_.size(); ++i)
-    if (path_[i].contacts == s.contacts) path_[i].mode = to;
-  if (state_.mode != to) ++report_.modeChanges;
-  ++report_.graspChanges;
-  ++moveStats_.done;
-  if (trace)
-    std::fprintf(stderr, "move %s e%d -> g%d score %.2f OK -> %s pelvis (%.2f,%.2f)\n", modeName(state_.mode),
-                 move.effector, move.target, move.score, modeName(to), s.pose[0].x, s.pose[0].y);
-  state_ = s;
-  state_.mode = to;
-  return true;
+  return commit(s);
 }
 
 // Brownian motion (paper 3.3): each coordinate up, down or unchanged with probability 1/3,
@@ -442,6 +582,11 @@ bool Search::run() {
     if (goalReached()) break;
     bool moved = false;
     const std::vector<Move> moves = fsm_.candidates(state_.q, state_.pose, state_.contacts, state_.mode);
+    if (trace) {
+      std::fprintf(stderr, "candidates:");
+      for (const Move& m : moves) std::fprintf(stderr, " e%d>g%d(%.2f)", m.effector, m.target, m.score);
+      std::fprintf(stderr, "\n");
+    }
     int tried = 0;
     for (const Move& m : moves) {
       if (tried++ >= params_.movesPerRound || outOfTime()) break;
@@ -469,7 +614,9 @@ bool Search::run() {
            << "), mode " << modeName(state_.mode) << ", " << report_.graspChanges << " grasp changes, "
            << report_.backtracks << " backtracks; moves " << moveStats_.done << "/" << moveStats_.tried
            << " (unreachable " << moveStats_.unreachable << ", blocked " << moveStats_.blocked << ", uncomfortable "
-           << moveStats_.uncomfortable << "; ik " << moveStats_.ikFail << " hit " << moveStats_.hit << " tunnel " << moveStats_.tunnel << ")";
+           << moveStats_.uncomfortable << "; transfer: ik " << moveStats_.ikFail << ", hit " << moveStats_.hit
+           << ", tunnel " << moveStats_.tunnel << "); descent samples: infeasible " << descentStats_.infeasible
+           << ", worse " << descentStats_.worse << ", colliding " << descentStats_.colliding;
       progress_(line.str());
     }
   }

@@ -39,8 +39,11 @@ struct PlannerParams {
   double postureAcceptable = 4.0;     // discomfort allowed after a grasp change [>= 1]
   double posturePotentialSlack = 0.15;// correction may raise P by this much [m, >= 0]
   // Regrasp moves (FSM actions)
-  int movesPerRound = 6;              // candidate moves tried per round [1, 100]
-  int prepareSteps = 80;              // weight shift / reach adjustment steps [0, 1e4]
+  int movesPerRound = 10;             // candidate moves tried per round [1, 100]
+  int prepareSteps = 40;              // weight shift / reach adjustment steps [0, 1e4]
+  int transitionPrepareSteps = 150;   // the same before a change of mode [0, 1e4]
+  double transitionPotentialSlack = 1.0;  // P may rise this much while changing mode (kneeling) [m]
+  int postureSynthesisSamples = 600;  // postures tried around a mode's template [1, 1e4]
   double transferStep = 0.035;        // largest effector move per posture while regrasping [m]
   // Output
   double fps = 30.0;                  // frames per second [1, 240]

@@ -1,0 +1,672 @@
+// Grasp extraction: hand-built meshes whose grasps are known (the counts below are worked
+// out in the comments from the default GraspParams), sections of a box and a bar, and
+// `clamber grasps` as a user runs it.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "geometry/Error.h"
+#include "geometry/Grasps.h"
+#include "geometry/Mesh.h"
+#include "geometry/Slice.h"
+
+namespace clamber {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kPi = 3.14159265358979323846;
+
+// --- meshes -------------------------------------------------------------------------------
+
+// Appends the axis-aligned box [lo, hi] (8 vertices, 12 outward-wound triangles).
+void addBox(TriangleMesh& m, const glm::dvec3& lo, const glm::dvec3& hi) {
+  const auto base = static_cast<unsigned>(m.vertices.size());
+  for (int i = 0; i < 8; ++i)
+    m.vertices.emplace_back(i & 1 ? hi.x : lo.x, (i >> 1) & 1 ? hi.y : lo.y, (i >> 2) & 1 ? hi.z : lo.z);
+  const unsigned quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    m.triangles.emplace_back(base + q[0], base + q[1], base + q[2]);
+    m.triangles.emplace_back(base + q[0], base + q[2], base + q[3]);
+  }
+}
+
+// A closed regular prism along +Z (a round bar): `sides`-gon of `radius` centred at (x, y),
+// from z0 to z1, outward wound.
+void addPrismZ(TriangleMesh& m, double x, double y, double radius, int sides, double z0, double z1) {
+  const auto base = static_cast<unsigned>(m.vertices.size());
+  for (int end = 0; end < 2; ++end)
+    for (int k = 0; k < sides; ++k) {
+      const double angle = 2 * kPi * (k + 0.5) / sides;  // flat-free bottom: no vertex straight down
+      m.vertices.emplace_back(x + radius * std::cos(angle), y + radius * std::sin(angle), end ? z1 : z0);
+    }
+  const auto s = static_cast<unsigned>(sides);
+  for (unsigned k = 0; k < s; ++k) {
+    const unsigned a = base + k, b = base + (k + 1) % s;
+    m.triangles.emplace_back(a, b, b + s);  // sides, counter-clockwise seen from outside
+    m.triangles.emplace_back(a, b + s, a + s);
+  }
+  for (unsigned k = 1; k + 1 < s; ++k) {
+    m.triangles.emplace_back(base, base + k + 1, base + k);              // z0 cap faces -Z
+    m.triangles.emplace_back(base + s, base + s + k, base + s + k + 1);  // z1 cap faces +Z
+  }
+}
+
+glm::dvec3 faceNormal(const TriangleMesh& m, int face) {
+  const glm::uvec3& t = m.triangles[static_cast<std::size_t>(face)];
+  const glm::dvec3 a(m.vertices[t.x]), b(m.vertices[t.y]), c(m.vertices[t.z]);
+  return glm::normalize(glm::cross(b - a, c - a));
+}
+
+// Distance from p to triangle `face` (brute force: plane distance when the projection is
+// inside, else the nearest edge).
+double distanceToFace(const TriangleMesh& m, int face, const glm::dvec3& p) {
+  const glm::uvec3& t = m.triangles[static_cast<std::size_t>(face)];
+  const glm::dvec3 v[3] = {glm::dvec3(m.vertices[t.x]), glm::dvec3(m.vertices[t.y]), glm::dvec3(m.vertices[t.z])};
+  const glm::dvec3 n = faceNormal(m, face);
+  const glm::dvec3 q = p - glm::dot(p - v[0], n) * n;
+  bool inside = true;
+  for (int k = 0; k < 3; ++k)
+    if (glm::dot(glm::cross(v[(k + 1) % 3] - v[k], q - v[k]), n) < -1e-12) inside = false;
+  if (inside) return std::abs(glm::dot(p - v[0], n));
+  double best = HUGE_VAL;
+  for (int k = 0; k < 3; ++k) {
+    const glm::dvec3 a = v[k], d = v[(k + 1) % 3] - v[k];
+    const double s = std::clamp(glm::dot(p - a, d) / glm::dot(d, d), 0.0, 1.0);
+    best = std::min(best, glm::length(p - (a + s * d)));
+  }
+  return best;
+}
+
+// Every point lies on its face (within the contract's 0.01 m), with a unit normal that
+// points out of that face.
+void expectOnTheirFaces(const TriangleMesh& m, const std::vector<GraspPoint>& grasps) {
+  for (const GraspPoint& g : grasps) {
+    ASSERT_GE(g.face, 0);
+    ASSERT_LT(g.face, static_cast<int>(m.triangles.size()));
+    EXPECT_LE(distanceToFace(m, g.face, g.p), 0.01) << g.p.x << " " << g.p.y << " " << g.p.z;
+    EXPECT_NEAR(glm::length(g.n), 1.0, 1e-9);
+    EXPECT_GT(glm::dot(g.n, faceNormal(m, g.face)), 0.0);
+    EXPECT_GE(g.score, 0.0);
+    EXPECT_LE(g.score, 1.0);
+  }
+}
+
+std::vector<GraspPoint> ofType(const std::vector<GraspPoint>& grasps, GraspType type) {
+  std::vector<GraspPoint> out;
+  for (const GraspPoint& g : grasps)
+    if (g.type == type) out.push_back(g);
+  return out;
+}
+
+bool near(double a, double b, double tolerance = 1e-5) { return std::abs(a - b) <= tolerance; }
+
+// --- 3D -----------------------------------------------------------------------------------
+
+// Five solid steps, tread 0.2 m, rise 0.15 m, 1.2 m wide (z in [0, 1.2]), floating (no floor).
+// A tread admits only a foot along z (x +-0.05 fits in 0.2 m; along x or diagonally it does
+// not), so each tread has one row at x = 0.2k + 0.1 and z in {0.3, 0.5, 0.7, 0.9} (z = 0.1
+// and 1.1 would put the foot's end over the side): 4 per tread.
+TEST(Grasps, StaircaseHasOneFootholdRowPerTread) {
+  TriangleMesh m;
+  for (int k = 0; k < 5; ++k) addBox(m, {0.2 * k, 0.0, 0.0}, {0.2 * (k + 1), 0.15 * (k + 1), 1.2});
+  const std::vector<GraspPoint> grasps = extractGrasps(m);
+  expectOnTheirFaces(m, grasps);
+  const std::vector<GraspPoint> loads = ofType(grasps, GraspType::Load);
+  ASSERT_EQ(loads.size(), 20u);
+  std::map<int, int> perTread;
+  for (const GraspPoint& g : loads) {
+    const int k = static_cast<int>(std::floor(g.p.x / 0.2));
+    ++perTread[k];
+    EXPECT_TRUE(near(g.p.x, 0.2 * k + 0.1)) << g.p.x;
+    EXPECT_TRUE(near(g.p.y, 0.15 * (k + 1))) << g.p.y;
+    EXPECT_TRUE(near(g.n.y, 1.0));
+    const double zRow = (g.p.z - 0.1) / 0.2;
+    EXPECT_TRUE(near(zRow, std::round(zRow))) << g.p.z;
+    EXPECT_GE(g.p.z, 0.3 - 1e-6);
+    EXPECT_LE(g.p.z, 0.9 + 1e-6);
+  }
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(perTread[k], 4) << "tread " << k;
+  // Nothing on the risers: every point sits on a tread's height.
+  for (const GraspPoint& g : grasps) {
+    const double level = g.p.y / 0.15;
+    EXPECT_TRUE(near(level, std::round(level), 1e-4)) << g.p.y;
+  }
+}
+
+// A 2 x 1 x 1 m box on a floor slab. Its top edges are hybrid where a foot fits beside them:
+// along an x edge (z = 0 or 1) at x = 0.3 .. 1.7 (8; at x = 0.1 and 1.9 the foot would stick
+// out past the corner, so those are pendent), along a z edge at z = 0.3, 0.5, 0.7 (3; z = 0.1
+// and 0.9 pendent): 22 hybrid, 8 pendent. No grasp on the vertical edges or the buried base.
+// The top face: rows z = 0.3 .. 0.7 take any x (10 each, foot along z); rows z = 0.1 and 0.9
+// need the foot along x, x = 0.3 .. 1.7 (8 each): 46 load.
+TEST(Grasps, BoxLedgeHasHybridTopEdgesOnly) {
+  TriangleMesh m;
+  addBox(m, {-2.0, -0.1, -2.0}, {4.0, 0.0, 3.0});  // floor slab
+  addBox(m, {0.0, 0.0, 0.0}, {2.0, 1.0, 1.0});
+  const std::vector<GraspPoint> grasps = extractGrasps(m);
+  expectOnTheirFaces(m, grasps);
+  int hybrid = 0, pendent = 0, topLoad = 0;
+  for (const GraspPoint& g : grasps) {
+    const bool overBox = g.p.x > -0.05 && g.p.x < 2.05 && g.p.z > -0.05 && g.p.z < 1.05;
+    EXPECT_FALSE(g.p.y > 0.01 && g.p.y < 0.99) << "on a vertical edge or face: " << g.p.x << " " << g.p.y;
+    if (!overBox) continue;
+    const bool onTopEdge = near(g.p.y, 1.0) && (near(g.p.x, 0.0) || near(g.p.x, 2.0) || near(g.p.z, 0.0) || near(g.p.z, 1.0));
+    if (g.type == GraspType::Hybrid) {
+      ++hybrid;
+      EXPECT_TRUE(onTopEdge) << g.p.x << " " << g.p.y << " " << g.p.z;
+      EXPECT_GT(g.n.y, 0.7);  // the bisector of top and side: (side + up) / sqrt(2)
+    } else if (g.type == GraspType::Pendent) {
+      ++pendent;
+      EXPECT_TRUE(onTopEdge) << g.p.x << " " << g.p.y << " " << g.p.z;
+    } else if (near(g.p.y, 1.0)) {
+      ++topLoad;
+    }
+    EXPECT_FALSE(near(g.p.y, 0.0) && g.type != GraspType::Load) << "on the buried base edge";
+  }
+  EXPECT_EQ(hybrid, 22);
+  EXPECT_EQ(pendent, 8);
+  EXPECT_EQ(topLoad, 46);
+}
+
+// A square bar (0.06 m, along x) and a round one (16-gon, radius 0.035 m, along z): pendent
+// points along their undersides at the spacing, nothing to stand on.
+TEST(Grasps, HorizontalBarsGivePendentPointsAlongThem) {
+  TriangleMesh m;
+  addBox(m, {0.0, 1.97, -0.03}, {2.0, 2.03, 0.03});
+  addPrismZ(m, 5.0, 2.0, 0.035, 16, 0.0, 2.0);
+  const std::vector<GraspPoint> grasps = extractGrasps(m);
+  expectOnTheirFaces(m, grasps);
+  std::vector<double> squareX, roundZ;
+  for (const GraspPoint& g : grasps) {
+    EXPECT_EQ(g.type, GraspType::Pendent) << g.p.x << " " << g.p.y << " " << g.p.z;
+    EXPECT_LT(g.n.y, -0.9);
+    if (g.p.x < 3.0) {
+      EXPECT_TRUE(near(g.p.y, 1.97));
+      EXPECT_TRUE(near(g.p.z, 0.0));
+      squareX.push_back(g.p.x);
+    } else {
+      EXPECT_TRUE(near(g.p.x, 5.0));
+      EXPECT_LT(g.p.y, 2.0 - 0.03);  // the underside of the round bar
+      roundZ.push_back(g.p.z);
+    }
+  }
+  // Lattice 0.1, 0.3, .., 1.9 along each bar (clear of the end caps by half a hand).
+  ASSERT_EQ(squareX.size(), 10u);
+  ASSERT_EQ(roundZ.size(), 10u);
+  std::sort(squareX.begin(), squareX.end());
+  std::sort(roundZ.begin(), roundZ.end());
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_TRUE(near(squareX[i], 0.1 + 0.2 * i)) << squareX[i];
+    EXPECT_TRUE(near(roundZ[i], 0.1 + 0.2 * i)) << roundZ[i];
+  }
+}
+
+// A 2 x 2 m floor walled in on four sides: footholds on the 0.2 m lattice (x, z = 0.1 ..
+// 1.9), except the four corner points, where no foot orientation keeps clear of both walls.
+TEST(Grasps, WalledFloorHasALoadGridAwayFromWalls) {
+  TriangleMesh m;
+  addBox(m, {0.0, -0.1, 0.0}, {2.0, 0.0, 2.0});
+  addBox(m, {-0.2, -0.1, -0.2}, {0.0, 1.0, 2.2});
+  addBox(m, {2.0, -0.1, -0.2}, {2.2, 1.0, 2.2});
+  addBox(m, {0.0, -0.1, -0.2}, {2.0, 1.0, 0.0});
+  addBox(m, {0.0, -0.1, 2.0}, {2.0, 1.0, 2.2});
+  const std::vector<GraspPoint> grasps = extractGrasps(m);
+  expectOnTheirFaces(m, grasps);
+  std::vector<GraspPoint> floor;
+  for (const GraspPoint& g : grasps)
+    if (near(g.p.y, 0.0)) floor.push_back(g);
+  ASSERT_EQ(floor.size(), 96u);
+  for (const GraspPoint& g : floor) {
+    EXPECT_EQ(g.type, GraspType::Load);
+    const double i = (g.p.x - 0.1) / 0.2, k = (g.p.z - 0.1) / 0.2;
+    EXPECT_TRUE(near(i, std::round(i)) && near(k, std::round(k))) << g.p.x << " " << g.p.z;
+    EXPECT_GE(std::min({g.p.x, g.p.z, 2.0 - g.p.x, 2.0 - g.p.z}), 0.1 - 1e-6);  // >= footWidth/2 from walls
+    const bool corner = (near(g.p.x, 0.1) || near(g.p.x, 1.9)) && (near(g.p.z, 0.1) || near(g.p.z, 1.9));
+    EXPECT_FALSE(corner);
+  }
+}
+
+// Too narrow for a foot (0.08 m < footWidth), too thick to be a bar: edges to hold only.
+TEST(Grasps, NarrowBeamHasNoFootholds) {
+  TriangleMesh m;
+  addBox(m, {0.0, 0.5, 0.06}, {2.0, 0.6, 0.14});
+  const std::vector<GraspPoint> grasps = extractGrasps(m);
+  expectOnTheirFaces(m, grasps);
+  EXPECT_TRUE(ofType(grasps, GraspType::Load).empty());
+  EXPECT_TRUE(ofType(grasps, GraspType::Hybrid).empty());
+  EXPECT_FALSE(ofType(grasps, GraspType::Pendent).empty());
+}
+
+// A low roof 0.5 m over a floor leaves no room to stand or crawl; outside it there is.
+TEST(Grasps, NoFootholdsUnderALowRoof) {
+  TriangleMesh m;
+  addBox(m, {0.0, -0.1, 0.0}, {4.0, 0.0, 2.0});
+  addBox(m, {1.0, 0.5, -1.0}, {3.0, 0.6, 3.0});
+  for (const GraspPoint& g : extractGrasps(m))
+    if (g.type == GraspType::Load && near(g.p.y, 0.0)) EXPECT_FALSE(g.p.x > 1.0 && g.p.x < 3.0) << g.p.x;
+}
+
+// A triangle soup (every triangle with its own vertices, as STL stores them) is welded
+// first: the same grasps as the shared-vertex mesh.
+TEST(Grasps, TriangleSoupGivesTheSameGrasps) {
+  TriangleMesh shared;
+  addBox(shared, {-2.0, -0.1, -2.0}, {4.0, 0.0, 3.0});
+  addBox(shared, {0.0, 0.0, 0.0}, {2.0, 1.0, 1.0});
+  addBox(shared, {0.0, 1.97, -0.03}, {2.0, 2.03, 0.03});
+  TriangleMesh soup;
+  for (const glm::uvec3& t : shared.triangles) {
+    const auto base = static_cast<unsigned>(soup.vertices.size());
+    for (int k = 0; k < 3; ++k) soup.vertices.push_back(shared.vertices[t[k]]);
+    soup.triangles.emplace_back(base, base + 1, base + 2);
+  }
+  const std::vector<GraspPoint> a = extractGrasps(shared), b = extractGrasps(soup);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].type, b[i].type);
+    EXPECT_EQ(a[i].face, b[i].face);
+    EXPECT_LE(glm::length(a[i].p - b[i].p), 1e-9);
+  }
+  EXPECT_FALSE(ofType(a, GraspType::Hybrid).empty());
+  EXPECT_FALSE(ofType(a, GraspType::Pendent).empty());
+}
+
+TEST(Grasps, EmptyAndVerticalMeshesGiveNothing) {
+  EXPECT_TRUE(extractGrasps(TriangleMesh{}).empty());
+  TriangleMesh wall;
+  wall.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  wall.triangles = {{0, 1, 2}, {0, 2, 3}};
+  EXPECT_TRUE(extractGrasps(wall).empty());
+}
+
+TEST(Grasps, BadParametersAreInputErrors) {
+  TriangleMesh m;
+  addBox(m, {0, 0, 0}, {1, 1, 1});
+  GraspParams params;
+  params.spacing = 0.0;
+  EXPECT_THROW(extractGrasps(m, params), InputError);
+  params = {};
+  params.slopeLimitDeg = 95;
+  EXPECT_THROW(extractGrasps(m, params), InputError);
+  params = {};
+  params.spacing = 1e-4;  // 10^8 lattice samples on a 1 m^2 top: refused, not attempted
+  EXPECT_THROW(extractGrasps(m, params), InputError);
+  TriangleMesh bad = m;
+  bad.vertices[3].y = std::nanf("");
+  EXPECT_THROW(extractGrasps(bad), InputError);
+  bad = m;
+  bad.triangles[0].z = 99;
+  EXPECT_THROW(extractGrasps(bad), InputError);
+}
+
+// --- 2D -----------------------------------------------------------------------------------
+
+void expectInPlane(const Section& section, const std::vector<GraspPoint>& grasps) {
+  for (const GraspPoint& g : grasps) {
+    EXPECT_NEAR(section.plane.signedDistance(g.p), 0.0, 1e-9);
+    EXPECT_NEAR(glm::dot(g.n, section.plane.normal), 0.0, 1e-9);
+    EXPECT_EQ(g.face, -1);
+    EXPECT_GE(g.polyline, 0);
+  }
+}
+
+// The box [0,2] x [0,1] cut at z = 0: its top (a = 0.3 .. 1.7: a centred 0.25 m foot fits)
+// gives 8 footholds, its two top corners are hybrid, its bottom corners nothing.
+TEST(SectionGrasps, SliceOfABox) {
+  TriangleMesh m;
+  addBox(m, {0.0, 0.0, -1.0}, {2.0, 1.0, 1.0});
+  const Section section = sliceMesh(m, PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1}));
+  const std::vector<GraspPoint> grasps = extractSectionGrasps(section);
+  expectInPlane(section, grasps);
+  const auto loads = ofType(grasps, GraspType::Load), hybrids = ofType(grasps, GraspType::Hybrid);
+  ASSERT_EQ(loads.size(), 8u);
+  for (const GraspPoint& g : loads) {
+    EXPECT_TRUE(near(g.p.y, 1.0));
+    EXPECT_GE(g.p.x, 0.3 - 1e-6);
+    EXPECT_LE(g.p.x, 1.7 + 1e-6);
+    EXPECT_TRUE(near(g.n.y, 1.0));
+  }
+  ASSERT_EQ(hybrids.size(), 2u);
+  for (const GraspPoint& g : hybrids) {
+    EXPECT_TRUE(near(g.p.y, 1.0));
+    EXPECT_TRUE(near(g.p.x, 0.0) || near(g.p.x, 2.0));
+    EXPECT_NEAR(g.n.y, std::sqrt(0.5), 1e-9);
+  }
+  EXPECT_EQ(grasps.size(), 10u);
+}
+
+// A 0.06 m bar cut across: one pendent point at the middle of its underside.
+TEST(SectionGrasps, SliceOfABar) {
+  TriangleMesh m;
+  addBox(m, {0.97, 1.97, -1.0}, {1.03, 2.03, 1.0});
+  const Section section = sliceMesh(m, PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1}));
+  const std::vector<GraspPoint> grasps = extractSectionGrasps(section);
+  expectInPlane(section, grasps);
+  ASSERT_EQ(grasps.size(), 1u);
+  EXPECT_EQ(grasps[0].type, GraspType::Pendent);
+  EXPECT_NEAR(grasps[0].p.x, 1.0, 1e-6);
+  EXPECT_NEAR(grasps[0].p.y, 1.97, 1e-6);
+  EXPECT_NEAR(grasps[0].n.y, -1.0, 1e-9);
+}
+
+// Hand-made sections: the winding of a loop and the direction of an open ground line do
+// not change the answer.
+TEST(SectionGrasps, WindingAndDirectionDoNotMatter) {
+  Section ccw;
+  ccw.plane = PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1});
+  ccw.polylines.push_back({true, {{0, 0}, {2, 0}, {2, 1}, {0, 1}}});
+  Section cw = ccw;
+  std::reverse(cw.polylines[0].points.begin(), cw.polylines[0].points.end());
+  EXPECT_EQ(extractSectionGrasps(ccw).size(), 10u);
+  EXPECT_EQ(extractSectionGrasps(cw).size(), 10u);
+
+  // Ground from a = -1 to 3: lattice a = -0.9 .. 2.9, minus the two ends where a centred
+  // foot would hang over: 18 footholds.
+  for (bool reversed : {false, true}) {
+    Section ground;
+    ground.plane = ccw.plane;
+    ground.polylines.push_back({false, {{-1, 0}, {1, 0}, {3, 0}}});
+    if (reversed) std::reverse(ground.polylines[0].points.begin(), ground.polylines[0].points.end());
+    const std::vector<GraspPoint> grasps = extractSectionGrasps(ground);
+    ASSERT_EQ(grasps.size(), 18u) << reversed;
+    for (const GraspPoint& g : grasps) {
+      EXPECT_EQ(g.type, GraspType::Load);
+      EXPECT_TRUE(near(g.n.y, 1.0));
+    }
+  }
+}
+
+// The bundled course cut at z = 0 reproduces the course's hand-placed bar holds and the top
+// corners of the wall and the ledge.
+TEST(SectionGrasps, BundledCourseMatchesItsHandPlacedHolds) {
+  const TriangleMesh m = loadMesh(std::string(CLAMBER_SOURCE_DIR) + "/meshes/course2d/course.obj");
+  const Section section = sliceMesh(m, PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1}));
+  const std::vector<GraspPoint> grasps = extractSectionGrasps(section);
+  expectInPlane(section, grasps);
+  auto found = [&](double x, double y, GraspType type) {
+    for (const GraspPoint& g : grasps)
+      if (g.type == type && std::abs(g.p.x - x) < 0.01 && std::abs(g.p.y - y) < 0.01) return true;
+    return false;
+  };
+  for (int i = 0; i < 8; ++i) EXPECT_TRUE(found(14.3 + 0.6 * i, 4.57, GraspType::Pendent)) << "bar " << i;
+  EXPECT_TRUE(found(12.0, 3.0, GraspType::Hybrid));
+  EXPECT_TRUE(found(19.0, 4.0, GraspType::Hybrid));
+  EXPECT_TRUE(found(1.1, 0.0, GraspType::Load));
+  EXPECT_TRUE(found(8.1, 0.0, GraspType::Load));   // under the tunnel roof (1.0 m): crawl room
+  EXPECT_TRUE(found(13.1, 3.0, GraspType::Load));  // the wall's platform
+  for (const GraspPoint& g : grasps) {
+    EXPECT_FALSE(g.p.x > 12.0 && g.p.x < 14.0 && g.p.y < 2.9) << "inside the climbing wall";
+    EXPECT_FALSE(g.p.y < -0.01) << "under the ground";
+  }
+}
+
+// --- the CLI ------------------------------------------------------------------------------
+
+struct Result {
+  int exitCode = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string temporaryPath(const std::string& name) {
+  return (fs::temp_directory_path() / ("clamber_grasps_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string quoted = "'";
+  for (char c : s) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+Result runClamber(const std::string& arguments) {
+  const std::string outPath = temporaryPath("stdout"), errPath = temporaryPath("stderr");
+  const std::string command = shellQuote(CLAMBER_BINARY) + " " + arguments + " >" + shellQuote(outPath) + " 2>" +
+                              shellQuote(errPath) + " </dev/null";
+  const int status = std::system(command.c_str());
+  Result result;
+  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = slurp(outPath);
+  result.err = slurp(errPath);
+  fs::remove(outPath);
+  fs::remove(errPath);
+  return result;
+}
+
+// Writes `mesh` as OBJ with each vertex mapped by `toFile`.
+template <class F>
+std::string writeObj(const std::string& name, const TriangleMesh& mesh, F&& toFile) {
+  const std::string path = temporaryPath(name);
+  std::ofstream out(path);
+  out.precision(9);
+  for (const glm::vec3& v : mesh.vertices) {
+    const glm::dvec3 f = toFile(glm::dvec3(v));
+    out << "v " << f.x << " " << f.y << " " << f.z << "\n";
+  }
+  for (const glm::uvec3& t : mesh.triangles) out << "f " << t.x + 1 << " " << t.y + 1 << " " << t.z + 1 << "\n";
+  return path;
+}
+
+TriangleMesh ledgeScene() {
+  TriangleMesh m;
+  addBox(m, {-2.0, -0.1, -2.0}, {4.0, 0.0, 3.0});
+  addBox(m, {0.0, 0.0, 0.0}, {2.0, 1.0, 1.0});
+  addBox(m, {0.0, 1.97, -0.03}, {2.0, 2.03, 0.03});
+  return m;
+}
+
+glm::dvec3 readVector(const nlohmann::json& v) { return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()}; }
+
+TEST(GraspsCli, WritesTheContractFormat) {
+  const TriangleMesh mesh = ledgeScene();
+  const std::string objPath = writeObj("ledge.obj", mesh, [](const glm::dvec3& p) { return p; });
+  const std::string jsonPath = temporaryPath("ledge.json");
+  const Result r = runClamber("grasps " + shellQuote(objPath) + " -o " + shellQuote(jsonPath));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const nlohmann::json doc = nlohmann::json::parse(slurp(jsonPath));
+  EXPECT_EQ(doc["format"], "clamber.grasps/1");
+  const std::vector<GraspPoint> expected = extractGrasps(loadMesh(objPath));
+  ASSERT_EQ(doc["grasps"].size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const nlohmann::json& g = doc["grasps"][i];
+    EXPECT_EQ(g["id"], static_cast<int>(i));
+    EXPECT_EQ(g["type"], graspTypeName(expected[i].type));
+    EXPECT_EQ(g["face"], expected[i].face);
+    EXPECT_LE(glm::length(readVector(g["p"]) - expected[i].p), 1e-5);
+    EXPECT_LE(glm::length(readVector(g["n"]) - expected[i].n), 1e-5);
+    EXPECT_NEAR(g["score"].get<double>(), expected[i].score, 1e-5);
+    EXPECT_LE(distanceToFace(mesh, g["face"], readVector(g["p"])), 0.01);
+  }
+  std::map<std::string, int> types;
+  for (const auto& g : doc["grasps"]) ++types[g["type"].get<std::string>()];
+  EXPECT_GT(types["load"], 0);
+  EXPECT_GT(types["pendent"], 0);
+  EXPECT_GT(types["hybrid"], 0);
+
+  // Without -o the same document goes to stdout.
+  const Result toStdout = runClamber("grasps " + shellQuote(objPath));
+  ASSERT_EQ(toStdout.exitCode, 0) << toStdout.err;
+  EXPECT_EQ(toStdout.out, slurp(jsonPath));
+  fs::remove(objPath);
+  fs::remove(jsonPath);
+}
+
+// The same scene in centimetres with --scale 0.01, and Z-up with --up z: the same grasps,
+// in metres, along the file's axes.
+TEST(GraspsCli, ScaleAndUpAxisConvertBackToTheFile) {
+  const TriangleMesh mesh = ledgeScene();
+  const std::string metres = writeObj("m.obj", mesh, [](const glm::dvec3& p) { return p; });
+  const std::string centimetres = writeObj("cm.obj", mesh, [](const glm::dvec3& p) { return p * 100.0; });
+  const std::string zUp = writeObj("z.obj", mesh, [](const glm::dvec3& p) { return glm::dvec3(p.x, -p.z, p.y); });
+  const Result a = runClamber("grasps " + shellQuote(metres));
+  const Result b = runClamber("grasps " + shellQuote(centimetres) + " --scale 0.01");
+  const Result c = runClamber("grasps " + shellQuote(zUp) + " --up z");
+  ASSERT_EQ(a.exitCode, 0) << a.err;
+  ASSERT_EQ(b.exitCode, 0) << b.err;
+  ASSERT_EQ(c.exitCode, 0) << c.err;
+  const nlohmann::json ga = nlohmann::json::parse(a.out)["grasps"], gb = nlohmann::json::parse(b.out)["grasps"],
+                       gc = nlohmann::json::parse(c.out)["grasps"];
+  ASSERT_GT(ga.size(), 0u);
+  ASSERT_EQ(ga.size(), gb.size());
+  ASSERT_EQ(ga.size(), gc.size());
+  auto zUpOf = [](const glm::dvec3& v) { return glm::dvec3(v.x, -v.z, v.y); };
+  for (std::size_t i = 0; i < ga.size(); ++i) {
+    EXPECT_LE(glm::length(readVector(ga[i]["p"]) - readVector(gb[i]["p"])), 1e-4);
+    EXPECT_LE(glm::length(readVector(ga[i]["n"]) - readVector(gb[i]["n"])), 1e-5);
+    EXPECT_LE(glm::length(zUpOf(readVector(ga[i]["p"])) - readVector(gc[i]["p"])), 1e-5);
+    EXPECT_LE(glm::length(zUpOf(readVector(ga[i]["n"])) - readVector(gc[i]["n"])), 1e-5);
+    EXPECT_EQ(ga[i]["type"], gb[i]["type"]);
+    EXPECT_EQ(ga[i]["type"], gc[i]["type"]);
+    EXPECT_EQ(ga[i]["face"], gc[i]["face"]);
+  }
+  for (const auto& path : {metres, centimetres, zUp}) fs::remove(path);
+}
+
+TEST(GraspsCli, PlyHasAHeaderAndOneColouredPointPerGrasp) {
+  const std::string objPath = writeObj("ply.obj", ledgeScene(), [](const glm::dvec3& p) { return p; });
+  const std::string jsonPath = temporaryPath("ply.json"), plyPath = temporaryPath("out.ply");
+  const Result r = runClamber("grasps " + shellQuote(objPath) + " -o " + shellQuote(jsonPath) + " --ply " +
+                              shellQuote(plyPath));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const nlohmann::json grasps = nlohmann::json::parse(slurp(jsonPath))["grasps"];
+  std::istringstream ply(slurp(plyPath));
+  std::string line;
+  std::vector<std::string> header;
+  while (std::getline(ply, line) && line != "end_header") header.push_back(line);
+  ASSERT_GE(header.size(), 3u);
+  EXPECT_EQ(header[0], "ply");
+  EXPECT_EQ(header[1], "format ascii 1.0");
+  const std::string vertexLine = "element vertex " + std::to_string(grasps.size());
+  EXPECT_NE(std::find(header.begin(), header.end(), vertexLine), header.end());
+  for (const char* property : {"property float x", "property float nz", "property uchar red", "property uchar blue"})
+    EXPECT_NE(std::find(header.begin(), header.end(), property), header.end()) << property;
+  const std::map<std::string, std::array<int, 3>> colours = {
+      {"load", {0, 200, 0}}, {"pendent", {220, 0, 0}}, {"hybrid", {255, 150, 0}}};
+  std::size_t count = 0;
+  while (std::getline(ply, line)) {
+    std::istringstream fields(line);
+    double x, y, z, nx, ny, nz;
+    int red, green, blue;
+    ASSERT_TRUE(fields >> x >> y >> z >> nx >> ny >> nz >> red >> green >> blue) << line;
+    ASSERT_LT(count, grasps.size());
+    EXPECT_LE(glm::length(glm::dvec3(x, y, z) - readVector(grasps[count]["p"])), 1e-5);
+    const std::array<int, 3> expected = colours.at(grasps[count]["type"].get<std::string>());
+    EXPECT_EQ(red, expected[0]);
+    EXPECT_EQ(green, expected[1]);
+    EXPECT_EQ(blue, expected[2]);
+    ++count;
+  }
+  EXPECT_EQ(count, grasps.size());
+  for (const auto& path : {objPath, jsonPath, plyPath}) fs::remove(path);
+}
+
+TEST(GraspsCli, BundledMeshesGiveLoadAndPendentPoints) {
+  for (const char* mesh : {"/meshes/course2d/course.obj", "/meshes/rooms3d/rooms.obj"}) {
+    const Result r = runClamber("grasps " + shellQuote(std::string(CLAMBER_SOURCE_DIR) + mesh));
+    ASSERT_EQ(r.exitCode, 0) << mesh << ": " << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    const nlohmann::json doc = nlohmann::json::parse(r.out);
+    std::map<std::string, int> types;
+    for (const auto& g : doc["grasps"]) ++types[g["type"].get<std::string>()];
+    EXPECT_GT(types["load"], 0) << mesh;
+    EXPECT_GT(types["pendent"] + types["hybrid"], 0) << mesh;
+    EXPECT_GT(types["pendent"], 0) << mesh;
+  }
+}
+
+TEST(GraspsCli, NoGraspSurfaceIsAWarningAndAnEmptyList) {
+  const std::string path = temporaryPath("wall.obj");
+  std::ofstream(path) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+  const std::string jsonPath = temporaryPath("wall.json");
+  const Result r = runClamber("grasps " + shellQuote(path) + " -o " + shellQuote(jsonPath));
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(slurp(jsonPath));
+  EXPECT_EQ(doc["format"], "clamber.grasps/1");
+  EXPECT_TRUE(doc["grasps"].is_array());
+  EXPECT_TRUE(doc["grasps"].empty());
+  fs::remove(path);
+  fs::remove(jsonPath);
+}
+
+TEST(GraspsCli, BadInputIsOneLineAndExitTwo) {
+  const std::string missing = temporaryPath("missing.obj");
+  const std::string jsonPath = temporaryPath("never.json");
+  for (const std::string& arguments :
+       {"grasps " + shellQuote(missing) + " -o " + shellQuote(jsonPath),
+        "grasps " + shellQuote(std::string(CLAMBER_SOURCE_DIR) + "/meshes/course2d/course.obj") + " --scale -1",
+        "grasps " + shellQuote(std::string(CLAMBER_SOURCE_DIR) + "/meshes/course2d/course.obj") + " --up x"}) {
+    const Result r = runClamber(arguments);
+    EXPECT_EQ(r.exitCode, 2) << arguments;
+    ASSERT_FALSE(r.err.empty());
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+  EXPECT_FALSE(fs::exists(jsonPath));
+}
+
+// --- speed (run by hand: --gtest_also_run_disabled_tests --gtest_filter=*Timing*) -----------
+
+double cpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+// 1M triangles: a rolling 100 x 100 m terrain (998,001 triangles... rounded up by 200 boxes).
+TEST(GraspsTiming, DISABLED_OneMillionTriangles) {
+  TriangleMesh m;
+  const int cells = 706;
+  const double size = 100.0;
+  for (int k = 0; k <= cells; ++k)
+    for (int i = 0; i <= cells; ++i) {
+      const double x = size * i / cells, z = size * k / cells;
+      m.vertices.emplace_back(x, 0.4 * std::sin(0.3 * x) * std::cos(0.2 * z), z);
+    }
+  auto id = [&](int i, int k) { return static_cast<unsigned>(k * (cells + 1) + i); };
+  for (int k = 0; k < cells; ++k)
+    for (int i = 0; i < cells; ++i) {
+      m.triangles.emplace_back(id(i, k), id(i, k + 1), id(i + 1, k + 1));
+      m.triangles.emplace_back(id(i, k), id(i + 1, k + 1), id(i + 1, k));
+    }
+  for (int b = 0; b < 200; ++b) {
+    const double x = 5.0 + 6.0 * (b % 15), z = 5.0 + 6.0 * (b / 15);
+    addBox(m, {x, 0.0, z}, {x + 1.0, 1.5, z + 1.0});
+  }
+  const double wall0 = static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(
+                           std::chrono::steady_clock::now().time_since_epoch()).count()) * 1e-6;
+  const double cpu0 = cpuSeconds();
+  const std::vector<GraspPoint> grasps = extractGrasps(m);
+  const double cpu = cpuSeconds() - cpu0;
+  const double wall = static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(
+                          std::chrono::steady_clock::now().time_since_epoch()).count()) * 1e-6 - wall0;
+  std::printf("%zu triangles -> %zu grasps: %.2f s wall, %.2f s CPU\n", m.triangles.size(), grasps.size(), wall, cpu);
+  EXPECT_GT(grasps.size(), 100000u);
+  EXPECT_LE(wall, 2.0);
+}
+
+}  // namespace
+}  // namespace clamber
