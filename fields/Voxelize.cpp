@@ -275,31 +275,79 @@ void markSurfaceCells(const TriangleMesh& mesh, const std::vector<glm::dvec3>& p
   });
 }
 
-// 3D closed mesh: a cell the surface misses is occupied iff its centre is inside, read from
-// the level set's sign (inactive interior voxels hold the negative background).
-void fillInteriorFromSdf(const openvdb::FloatGrid& sdf, DenseGrid<std::uint8_t>& occupancy) {
+// Closed meshes: a cell the surface misses is occupied iff its centre is inside a solid.
+// Inside means a positive winding number along a scan line (an entering crossing counts +1,
+// leaving -1, by the side the triangle faces), so touching or overlapping solids count as
+// their union, and air enclosed by walls, floor and ceiling stays free (a level set's flood
+// fill from outside would call a closed room solid). Scan lines are offset by a tiny,
+// irrational-looking fraction of a cell so that they do not run exactly through the edges
+// and vertices of meshes built on the grid.
+constexpr double kScanOffsetA = 1.234567e-4, kScanOffsetB = 1.734521e-4;
+
+// 3D: vertical (j) scan lines through the cell centres of each (i, k) column.
+void fillInteriorByWinding(const TriangleMesh& mesh, const std::vector<glm::dvec3>& points,
+                           DenseGrid<std::uint8_t>& occupancy) {
   const CellBox box = occupancy.box;
+  const glm::ivec3 dims = box.dims();
+  struct Crossing {
+    double y;
+    int step;
+  };
+  std::vector<std::vector<Crossing>> columns(std::size_t(dims.x) * std::size_t(dims.z));
+  for (const glm::uvec3& t : mesh.triangles) {
+    const glm::dvec3 &a = points[t.x], &b = points[t.y], &c = points[t.z];
+    const glm::dvec3 normal = glm::cross(b - a, c - a);
+    if (normal.y == 0.0) continue;  // vertical faces do not cross vertical lines
+    const int step = normal.y < 0.0 ? 1 : -1;  // facing down: the line enters going up
+    const int iLo = std::max(box.min.x, int(std::ceil(std::min({a.x, b.x, c.x}) - kScanOffsetA)));
+    const int iHi = std::min(box.max.x, int(std::floor(std::max({a.x, b.x, c.x}) - kScanOffsetA)));
+    const int kLo = std::max(box.min.z, int(std::ceil(std::min({a.z, b.z, c.z}) - kScanOffsetB)));
+    const int kHi = std::min(box.max.z, int(std::floor(std::max({a.z, b.z, c.z}) - kScanOffsetB)));
+    for (int k = kLo; k <= kHi; ++k)
+      for (int i = iLo; i <= iHi; ++i) {
+        const double x = i + kScanOffsetA, z = k + kScanOffsetB;
+        // Barycentric test in the x-z projection.
+        const double d = (b.x - a.x) * (c.z - a.z) - (c.x - a.x) * (b.z - a.z);
+        const double u = ((b.x - x) * (c.z - z) - (c.x - x) * (b.z - z)) / d;
+        const double v = ((c.x - x) * (a.z - z) - (a.x - x) * (c.z - z)) / d;
+        const double w = 1.0 - u - v;
+        if (u < 0.0 || v < 0.0 || w < 0.0) continue;
+        columns[std::size_t(k - box.min.z) * std::size_t(dims.x) + std::size_t(i - box.min.x)].push_back(
+            {u * a.y + v * b.y + w * c.y, step});
+      }
+  }
   tbb::parallel_for(tbb::blocked_range<int>(box.min.z, box.max.z + 1), [&](const tbb::blocked_range<int>& ks) {
-    auto accessor = sdf.getConstAccessor();
     for (int k = ks.begin(); k != ks.end(); ++k)
-      for (int j = box.min.y; j <= box.max.y; ++j) {
-        std::uint8_t* row = &occupancy.at({box.min.x, j, k});
-        for (int i = box.min.x; i <= box.max.x; ++i)
-          if (!row[i - box.min.x] && accessor.getValue(openvdb::Coord(i, j, k)) < 0.0f) row[i - box.min.x] = 1;
+      for (int i = box.min.x; i <= box.max.x; ++i) {
+        std::vector<Crossing>& column = columns[std::size_t(k - box.min.z) * std::size_t(dims.x) + std::size_t(i - box.min.x)];
+        if (column.empty()) continue;
+        std::sort(column.begin(), column.end(), [](const Crossing& l, const Crossing& r) { return l.y < r.y; });
+        int winding = 0;
+        std::size_t next = 0;
+        for (int j = box.min.y; j <= box.max.y; ++j) {
+          while (next < column.size() && column[next].y < j) winding += column[next++].step;
+          if (winding > 0) occupancy.at({i, j, k}) = 1;
+        }
       }
   });
 }
 
-// Planar grid of a closed mesh: the plane's section is a set of closed polygons; a cell
-// centre is inside when a row scan crosses the section an odd number of times before it.
-// Vertices count as above the plane when w > 0, else below, so that neighbouring
+// Planar grid: rows (i scan lines) through the cell centres of each j, crossing the plane's
+// section. Vertices count as above the plane when w > 0, else below, so that neighbouring
 // triangles agree on every crossing (a shared edge gives the same point).
-void fillInteriorByParity(const TriangleMesh& mesh, const std::vector<glm::dvec3>& points,
-                          DenseGrid<std::uint8_t>& occupancy) {
+void fillPlanarInteriorByWinding(const TriangleMesh& mesh, const std::vector<glm::dvec3>& points,
+                                 DenseGrid<std::uint8_t>& occupancy) {
   const CellBox box = occupancy.box;
-  std::vector<std::vector<double>> crossings(box.dims().y);
+  struct Crossing {
+    double x;
+    int step;
+  };
+  std::vector<std::vector<Crossing>> rows(std::size_t(box.dims().y));
   for (const glm::uvec3& t : mesh.triangles) {
     const std::uint32_t ids[3] = {t.x, t.y, t.z};
+    const glm::dvec3 normal = glm::cross(points[t.y] - points[t.x], points[t.z] - points[t.x]);
+    if (normal.x == 0.0) continue;  // parallel to the rows
+    const int step = normal.x < 0.0 ? 1 : -1;  // facing -u: a row running +u enters here
     glm::dvec2 ends[2];
     int endCount = 0;
     for (int e = 0; e < 3; ++e) {
@@ -313,19 +361,24 @@ void fillInteriorByParity(const TriangleMesh& mesh, const std::vector<glm::dvec3
     if (endCount != 2) continue;
     const glm::dvec2 &a = ends[0], &b = ends[1];
     if (a.y == b.y) continue;
-    // Rows j with min(v) <= j < max(v): a half-open rule, so a vertex is counted once.
     const double vLo = std::min(a.y, b.y), vHi = std::max(a.y, b.y);
-    for (int j = std::max(box.min.y, int(std::ceil(vLo))); j <= box.max.y && j < vHi; ++j) {
-      const double s = (j - a.y) / (b.y - a.y);
-      crossings[j - box.min.y].push_back(a.x + s * (b.x - a.x));
+    for (int j = std::max(box.min.y, int(std::ceil(vLo - kScanOffsetA))); j <= box.max.y && j + kScanOffsetA < vHi; ++j) {
+      const double y = j + kScanOffsetA;
+      if (y < vLo) continue;
+      const double s = (y - a.y) / (b.y - a.y);
+      rows[std::size_t(j - box.min.y)].push_back({a.x + s * (b.x - a.x), step});
     }
   }
   for (int j = box.min.y; j <= box.max.y; ++j) {
-    std::vector<double>& row = crossings[j - box.min.y];
-    std::sort(row.begin(), row.end());
-    for (std::size_t n = 0; n + 1 < row.size(); n += 2)
-      for (int i = std::max(box.min.x, int(std::floor(row[n])) + 1); i <= box.max.x && i < row[n + 1]; ++i)
-        occupancy.at({i, j, 0}) = 1;
+    std::vector<Crossing>& row = rows[std::size_t(j - box.min.y)];
+    if (row.empty()) continue;
+    std::sort(row.begin(), row.end(), [](const Crossing& l, const Crossing& r) { return l.x < r.x; });
+    int winding = 0;
+    std::size_t next = 0;
+    for (int i = box.min.x; i <= box.max.x; ++i) {
+      while (next < row.size() && row[next].x < i) winding += row[next++].step;
+      if (winding > 0) occupancy.at({i, j, 0}) = 1;
+    }
   }
 }
 
@@ -440,9 +493,9 @@ VoxelField voxelize(const TriangleMesh& mesh, const VoxelizeOptions& options) {
   markSurfaceCells(mesh, points, options.planar, field.occupancy);
   if (field.signedDistance) {
     if (options.planar)
-      fillInteriorByParity(mesh, points, field.occupancy);
+      fillPlanarInteriorByWinding(mesh, points, field.occupancy);
     else
-      fillInteriorFromSdf(*sdf->grid, field.occupancy);
+      fillInteriorByWinding(mesh, points, field.occupancy);
   }
   field.occupancySeconds = secondsSince(occupancyStart);
   field.buildSeconds = secondsSince(start);

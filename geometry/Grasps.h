@@ -69,8 +69,11 @@ struct GraspParams {
   double mergeFraction = 0.45;
 };
 
-// Grasp points of a mesh (internal frame), in a deterministic order: load points by
-// triangle, then edge points, then bar points; ids are the vector index.
+// Grasp points of a mesh (internal frame), in a deterministic order that does not depend
+// on vertex numbering: load points by triangle, then edge and bar points by face and
+// position. Single-threaded; about 1.2 s for 1M triangles (docs/grasps.md).
+// Throws InputError for non-finite vertices, out-of-range indices, bad params, or a
+// spacing so small that more than 5e7 samples would be made.
 // `face` is the triangle the point lies on (for an edge point: the upper of its two faces).
 // A mesh with no usable surface gives an empty vector, not an error.
 std::vector<GraspPoint> extractGrasps(const TriangleMesh& mesh, const GraspParams& params = {});

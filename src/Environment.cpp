@@ -81,8 +81,12 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
     env->collision = std::make_unique<CollisionWorld>(env->mesh);
   }
 
-  if (scene.autoGrasps)
-    throw InputError(scene.path, "grasps: \"auto\" is not available yet: list the grasp points");
+  if (scene.autoGrasps) {
+    // From the surface (geometry/Grasps.h): in 2D from the plane's section, so every point
+    // lies on the 2D world the planner sees.
+    env->grasps = scene.plane ? extractSectionGrasps(*env->section) : extractGrasps(env->mesh);
+    if (env->grasps.empty()) throw InputError(scene.path, "grasps: \"auto\" found no usable grasp surface on the mesh");
+  }
   for (std::size_t i = 0; i < scene.grasps.size(); ++i) {
     GraspPoint g = scene.grasps[i];
     const std::string element = "grasps[" + std::to_string(i) + "]";
@@ -136,8 +140,6 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
     env->fieldBuildSeconds = voxels.buildSeconds + map->buildSeconds;
     env->distance = map;
     env->potential = std::make_unique<Potential>(map);
-    if (!env->potential->reachable(scene.startRoot))
-      throw PlanningFailure("the goal cannot be reached from the start through free space (wavefront)");
   }
   return env;
 }

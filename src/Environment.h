@@ -37,8 +37,7 @@ struct Environment {
 
 // Loads the mesh, cuts the section (2D), builds the collision world, places the grasps
 // (from the scene's list or, for "auto", from the surface) and, when withField, the
-// occupancy and wavefront distance to the goal. Throws InputError on bad scenes,
-// PlanningFailure when the goal cannot be reached by any wavefront.
+// occupancy and wavefront distance to the goal. Throws InputError on bad scenes.
 std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField);
 
 }  // namespace clamber

@@ -286,7 +286,11 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
 // last. For a release (target -1) `during` is already the contact set after it.
 bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after) {
   static constexpr int kModeIndex[] = {0, 1, 2, 3, 0};
-  const Config base = character_.modePosture(kModeIndex[int(to)], s.q);
+  // Half the samples around the new mode's template, half around the others' (a mantle onto
+  // a ledge looks more like kneeling than like hanging).
+  Config bases[4];
+  for (int m = 0; m < 4; ++m) bases[m] = character_.modePosture(m, s.q);
+  std::uniform_int_distribution<int> anyTemplate(0, 3);
   std::normal_distribution<double> noise(0.0, 0.5);
   struct Option {
     double discomfort;
@@ -294,7 +298,7 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
   };
   std::vector<Option> options;
   for (int i = 0; i < params_.postureSynthesisSamples; ++i) {
-    Config q = base;
+    Config q = bases[i % 2 == 0 ? kModeIndex[int(to)] : anyTemplate(random_)];
     for (int j = 0; j < character_.dof(); ++j)
       if (!character_.isRootTranslation(j)) q[j] += noise(random_);
     character_.clamp(q);
@@ -423,6 +427,17 @@ bool Search::tryMove(const Move& move) {
     if (during.count() == 0) return fail();  // never let go of the only hold
     // Prepare: weight onto the remaining holds and the limb root within reach.
     const glm::dvec3 target = kin_.grasp(move.target).p;
+    // On holds (climbing, hanging) the body often has to move as a whole before a limb can
+    // reach: when the local adjustment fails, look for a posture of the whole new contact set.
+    auto climbingFallback = [&]() {
+      if (to != Mode::Climb && to != Mode::Swing) return false;
+      path_.resize(rollback);
+      s = state_;
+      if (!shiftPosture(s, move.effector, move.target, to, during, after)) return false;
+      s.mode = to;
+      correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + 0.3, -1, {}, true);
+      return true;
+    };
     // Before a change of mode the body already takes the new mode's posture, judged as if
     // leaning on the new hold (kneeling down to crawl); within a mode the weight moves onto
     // the holds that stay.
@@ -446,11 +461,11 @@ bool Search::tryMove(const Move& move) {
                      target.x, target.y, glm::length(s.pose[character_.limbRootJoint(move.effector)] - target), reach,
                      s.q[2], kin_.discomfort(to, s.pose, after));
       ++moveStats_.unreachable;
-      return fail();
+      return climbingFallback() ? commit(s) : fail();
     }
     if (!transfer(s, move.effector, move.target, during, after)) {
       ++moveStats_.blocked;
-      return fail();
+      return climbingFallback() ? commit(s) : fail();
     }
     s.mode = to;
     if (!kin_.satisfy(s.q, s.contacts, s.pose)) return fail();
@@ -564,6 +579,8 @@ void Search::startPosture() {
 
 void Search::initialise() {
   startPosture();
+  if (!std::isfinite(kin_.potential(state_.pose)))
+    throw PlanningFailure("the goal cannot be reached from the start through free space (wavefront)");
   record(false);
   bestPotential_ = kin_.potential(state_.pose);
 }

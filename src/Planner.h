@@ -62,7 +62,8 @@ using ProgressSink = std::function<void(const std::string&)>;
 
 // Plans from scene.startRoot to scene.goalRoot. `searchEnd` bounds the search; smoothing
 // and resampling stop by `finishEnd`. Throws InputError when the start is in collision or
-// unsupported; returns report.solved = false (with failureReason) when no path was found.
+// unsupported, PlanningFailure when no wavefront joins start and goal; returns
+// report.solved = false (with failureReason) when no path was found in time.
 PlanResult planMotion(const Environment& environment, const CharacterModel& character,
                       const PlannerParams& params, unsigned long long seed,
                       std::chrono::steady_clock::time_point searchEnd,

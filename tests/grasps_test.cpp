@@ -257,8 +257,14 @@ TEST(Grasps, NoFootholdsUnderALowRoof) {
   TriangleMesh m;
   addBox(m, {0.0, -0.1, 0.0}, {4.0, 0.0, 2.0});
   addBox(m, {1.0, 0.5, -1.0}, {3.0, 0.6, 3.0});
-  for (const GraspPoint& g : extractGrasps(m))
-    if (g.type == GraspType::Load && near(g.p.y, 0.0)) EXPECT_FALSE(g.p.x > 1.0 && g.p.x < 3.0) << g.p.x;
+  int under = 0, outside = 0;
+  for (const GraspPoint& g : extractGrasps(m)) {
+    if (g.type != GraspType::Load || !near(g.p.y, 0.0)) continue;
+    if (g.p.x > 1.0 && g.p.x < 3.0) ++under;
+    else ++outside;
+  }
+  EXPECT_EQ(under, 0);
+  EXPECT_GT(outside, 0);
 }
 
 // A triangle soup (every triangle with its own vertices, as STL stores them) is welded

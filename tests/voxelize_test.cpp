@@ -335,3 +335,56 @@ TEST(VdbExport, MissingFileIsInputError) {
 
 }  // namespace
 }  // namespace clamber
+
+namespace clamber {
+namespace {
+
+TriangleMesh unite(const std::vector<TriangleMesh>& parts) {
+  TriangleMesh all;
+  for (const TriangleMesh& part : parts) {
+    const unsigned base = unsigned(all.vertices.size());
+    all.vertices.insert(all.vertices.end(), part.vertices.begin(), part.vertices.end());
+    for (const glm::uvec3& t : part.triangles) all.triangles.push_back(t + glm::uvec3(base));
+  }
+  return all;
+}
+
+// A room closed on all six sides by 0.2 m slabs (each a closed box; slabs overlap at the
+// corners). The air inside is enclosed, yet free: only the slabs are solid.
+TEST(Voxelize, EnclosedRoomAirStaysFree) {
+  const float t = 0.2f;
+  const TriangleMesh room = unite({makeBox({0, 0, 0}, {2, t, 2}), makeBox({0, 2 - t, 0}, {2, 2, 2}),
+                                   makeBox({0, 0, 0}, {t, 2, 2}), makeBox({2 - t, 0, 0}, {2, 2, 2}),
+                                   makeBox({0, 0, 0}, {2, 2, t}), makeBox({0, 0, 2 - t}, {2, 2, 2})});
+  const VoxelField field = voxelize(room, optionsWithVoxel(0.1));
+  ASSERT_TRUE(field.signedDistance);
+  // Cell centres at multiples of 0.1: the slabs cover indices 0..2 and 18..20 on each axis.
+  for (int k = 0; k <= 20; ++k)
+    for (int j = 0; j <= 20; ++j)
+      for (int i = 0; i <= 20; ++i) {
+        const bool wall = i <= 2 || i >= 18 || j <= 2 || j >= 18 || k <= 2 || k >= 18;
+        ASSERT_EQ(field.occupancy.at({i, j, k}), wall ? 1 : 0) << i << "," << j << "," << k;
+      }
+}
+
+// Two overlapping cubes are solid in their union, including the overlap (parity would
+// call the overlap empty).
+TEST(Voxelize, OverlappingSolidsAreTheirUnion) {
+  const TriangleMesh both = unite({makeBox({0, 0, 0}, {1, 1, 1}), makeBox({0.5f, 0.5f, 0.5f}, {1.5f, 1.5f, 1.5f})});
+  const VoxelField field = voxelize(both, optionsWithVoxel(0.125));
+  EXPECT_EQ(field.occupancy.at({6, 6, 6}), 1);   // (0.75, 0.75, 0.75): inside both
+  EXPECT_EQ(field.occupancy.at({2, 2, 2}), 1);   // inside the first only
+  EXPECT_EQ(field.occupancy.at({10, 10, 10}), 1);  // inside the second only
+  EXPECT_EQ(field.occupancy.at({10, 2, 2}), 0);  // (1.25, 0.25, 0.25): outside both
+  VoxelizeOptions planar = optionsWithVoxel(0.125);
+  planar.planar = true;
+  planar.frame.origin = {0.0, 0.0, 0.75};  // the plane z = 0.75 cuts both cubes
+  const VoxelField slice = voxelize(both, planar);
+  EXPECT_EQ(slice.occupancy.at({6, 6, 0}), 1);
+  EXPECT_EQ(slice.occupancy.at({2, 2, 0}), 1);
+  EXPECT_EQ(slice.occupancy.at({10, 10, 0}), 1);
+  EXPECT_EQ(slice.occupancy.at({10, 2, 0}), 0);
+}
+
+}  // namespace
+}  // namespace clamber

@@ -52,15 +52,7 @@ int runPlan(const PlanOptions& options) {
   PlanReport failed;
   failed.seed = scene.planner.seed;
   const std::string reportPath = (fs::path(options.outdir) / "report.json").string();
-  std::unique_ptr<Environment> environment;
-  try {
-    environment = buildEnvironment(scene, true);
-  } catch (const PlanningFailure& e) {
-    failed.failureReason = e.what();
-    failed.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
-    writeTextAtomically(reportPath, reportToJson(failed));
-    throw;
-  }
+  const std::unique_ptr<Environment> environment = buildEnvironment(scene, true);
   say("field: " + std::to_string(environment->fieldVoxels) + " cells in " +
       std::to_string(environment->fieldBuildSeconds) + " s, " + std::to_string(environment->grasps.size()) +
       " grasp points");
@@ -76,7 +68,15 @@ int runPlan(const PlanOptions& options) {
   PlannerParams params;
   ProgressSink progress;
   if (!options.quiet) progress = [&](const std::string& line) { say(line); };
-  PlanResult result = planMotion(*environment, *character, params, scene.planner.seed, at(0.85), at(0.95), progress);
+  PlanResult result;
+  try {
+    result = planMotion(*environment, *character, params, scene.planner.seed, at(0.85), at(0.95), progress);
+  } catch (const PlanningFailure& e) {
+    failed.failureReason = e.what();
+    failed.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+    writeTextAtomically(reportPath, reportToJson(failed));
+    throw;
+  }
   result.report.fieldVoxels = environment->fieldVoxels;
   result.report.fieldBuildSeconds = environment->fieldBuildSeconds;
   result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();

@@ -1,0 +1,172 @@
+// `clamber plan` end to end on small scenes written here: a solved walk that passes
+// `clamber verify`, several seeds, the time limit, and every bad-input case of the planner.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/RunClamber.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using clamber::testing::runClamber;
+using clamber::testing::scratchFolder;
+using clamber::testing::shellQuote;
+using clamber::testing::slurpFile;
+using nlohmann::json;
+
+// A closed box [lo, hi] as OBJ text, vertex indices starting at `base` + 1.
+std::string boxObj(double x0, double y0, double z0, double x1, double y1, double z1, int base) {
+  std::string text;
+  for (int n = 0; n < 8; ++n)
+    text += "v " + std::to_string(n & 1 ? x1 : x0) + " " + std::to_string(n & 2 ? y1 : y0) + " " +
+            std::to_string(n & 4 ? z1 : z0) + "\n";
+  const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& q : quads) {
+    text += "f " + std::to_string(base + q[0] + 1) + " " + std::to_string(base + q[1] + 1) + " " +
+            std::to_string(base + q[2] + 1) + "\n";
+    text += "f " + std::to_string(base + q[0] + 1) + " " + std::to_string(base + q[2] + 1) + " " +
+            std::to_string(base + q[3] + 1) + "\n";
+  }
+  return text;
+}
+
+// Flat ground x in [-1, 8] (top at y = 0), footholds every 0.2 m; optionally a sealed
+// hollow box (an air pocket no wavefront from outside reaches) around (6, 1.5).
+json flatScene(const fs::path& folder, bool withPocket = false) {
+  std::string obj = boxObj(-1, -0.5, -1.5, 8, 0, 1.5, 0);
+  if (withPocket) {
+    obj += boxObj(5, 0.5, -1.5, 7, 0.7, 1.5, 8);   // floor
+    obj += boxObj(5, 2.3, -1.5, 7, 2.5, 1.5, 16);  // roof
+    obj += boxObj(5, 0.5, -1.5, 5.2, 2.5, 1.5, 24);
+    obj += boxObj(6.8, 0.5, -1.5, 7, 2.5, 1.5, 32);
+  }
+  std::ofstream(folder / "ground.obj") << obj;
+  json grasps = json::array();
+  for (int i = 0; i < 40; ++i) grasps.push_back({{"p", {-0.6 + 0.2 * i, 0.0, 0.0}}, {"type", "load"}});
+  return {{"format", "clamber.scene/1"},
+          {"space", "2d"},
+          {"environment", {{"mesh", "ground.obj"}, {"up", "+y"}, {"scale", 1.0}}},
+          {"plane", {{"origin", {0, 0, 0}}, {"normal", {0, 0, 1}}}},
+          {"character", "planar10"},
+          {"start", {{"root", {0.5, 0.9, 0.0}}, {"mode", "walk"}}},
+          {"goal", {{"root", {3.5, 0.9, 0.0}}, {"tolerance", 0.3}}},
+          {"grasps", grasps},
+          {"planner", {{"seed", 1}, {"time_limit_s", 30}, {"voxel", 0.05}}}};
+}
+
+std::string writeScene(const fs::path& folder, const json& scene) {
+  const std::string path = (folder / "scene.json").string();
+  std::ofstream(path) << scene.dump(2);
+  return path;
+}
+
+TEST(Plan, WalkOnFlatGroundPassesVerify) {
+  const fs::path folder = scratchFolder("plan_walk");
+  const std::string scene = writeScene(folder, flatScene(folder));
+  const std::string out = (folder / "out").string();
+  const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out) + " --quiet");
+  ASSERT_EQ(plan.exitCode, 0) << plan.err;
+  for (const char* file : {"motion.json", "motion.bvh", "report.json", "preview.svg"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / file)) << file;
+  const json report = json::parse(slurpFile(out + "/report.json"));
+  EXPECT_TRUE(report["solved"].get<bool>());
+  EXPECT_EQ(report["modes_used"], json::array({"walk"}));
+  EXPECT_GE(report["grasp_changes"].get<int>(), 4);  // it has to step, not slide
+  const json motion = json::parse(slurpFile(out + "/motion.json"));
+  EXPECT_EQ(motion["format"], "clamber.motion/1");
+  EXPECT_GT(motion["frames"].size(), 30u);
+  const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote(out + "/motion.json"));
+  EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
+  fs::remove_all(folder);
+}
+
+TEST(Plan, SameSeedSameMotion) {
+  const fs::path folder = scratchFolder("plan_seed");
+  const std::string scene = writeScene(folder, flatScene(folder));
+  std::string motions[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string out = (folder / ("out" + std::to_string(run))).string();
+    ASSERT_EQ(runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out) + " --quiet --seed 7").exitCode, 0);
+    motions[run] = slurpFile(out + "/motion.json");
+  }
+  EXPECT_EQ(motions[0], motions[1]);
+  fs::remove_all(folder);
+}
+
+TEST(Plan, SeveralSeedsSolveTheWalk) {
+  const fs::path folder = scratchFolder("plan_seeds");
+  const std::string scene = writeScene(folder, flatScene(folder));
+  int solved = 0;
+  const int seeds = 4;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const std::string out = (folder / ("out" + std::to_string(seed))).string();
+    const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out) + " --quiet --time-limit 20 --seed " +
+                                 std::to_string(seed));
+    if (plan.exitCode != 0) continue;
+    solved += runClamber("verify " + shellQuote(scene) + " " + shellQuote(out + "/motion.json")).exitCode == 0;
+  }
+  EXPECT_GE(solved, seeds - 1);  // statistical: allow one miss
+  fs::remove_all(folder);
+}
+
+TEST(Plan, HonoursItsTimeLimit) {
+  // The bundled wall is not climbed yet: the search runs until its limit, then says so.
+  const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/wall2d/scene.json";
+  const fs::path folder = scratchFolder("plan_limit");
+  const auto started = std::chrono::steady_clock::now();
+  const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote((folder / "out").string()) +
+                               " --quiet --time-limit 2");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (plan.exitCode == 0) GTEST_SKIP() << "the wall was solved within 2 s";
+  EXPECT_EQ(plan.exitCode, 1) << plan.err;
+  EXPECT_LE(seconds, 2.0 * 1.1 + 0.3);  // 10 % over the limit, plus process start-up
+  EXPECT_NE(plan.err.find("no path"), std::string::npos) << plan.err;
+  EXPECT_FALSE(fs::exists(folder / "out" / "motion.json"));  // no output for a failure
+  const json report = json::parse(slurpFile((folder / "out" / "report.json").string()));
+  EXPECT_FALSE(report["solved"].get<bool>());
+  fs::remove_all(folder);
+}
+
+struct BadScene {
+  const char* name;
+  void (*edit)(json&);
+  int exitCode;
+  const char* message;
+};
+
+class PlanBadInput : public ::testing::TestWithParam<BadScene> {};
+
+TEST_P(PlanBadInput, GivesItsExitCodeAndOneLine) {
+  const BadScene& bad = GetParam();
+  const fs::path folder = scratchFolder(std::string("plan_bad_") + bad.name);
+  json scene = flatScene(folder, true);
+  bad.edit(scene);
+  const std::string path = writeScene(folder, scene);
+  const auto plan = runClamber("plan " + shellQuote(path) + " -o " + shellQuote((folder / "out").string()) + " --quiet");
+  EXPECT_EQ(plan.exitCode, bad.exitCode) << plan.err;
+  EXPECT_EQ(std::count(plan.err.begin(), plan.err.end(), '\n'), 1) << plan.err;
+  EXPECT_NE(plan.err.find(bad.message), std::string::npos) << plan.err;
+  EXPECT_FALSE(fs::exists(folder / "out" / "motion.json"));
+  fs::remove_all(folder);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PlanBadInput,
+    ::testing::Values(
+        BadScene{"zero_time", [](json& s) { s["planner"]["time_limit_s"] = 0; }, 2, "planner.time_limit_s"},
+        BadScene{"unknown_mode", [](json& s) { s["start"]["mode"] = "fly"; }, 2, "unknown mode \"fly\""},
+        BadScene{"start_in_ground", [](json& s) { s["start"]["root"] = {0.5, 0.1, 0.0}; }, 2, "start"},
+        BadScene{"unsupported_start", [](json& s) { s["start"]["root"] = {0.5, 1.8, 0.0}; }, 2, "unsupported"},
+        BadScene{"goal_in_wall", [](json& s) { s["goal"]["root"] = {3.0, -0.25, 0.0}; }, 2, "goal.root"},
+        BadScene{"goal_unreachable", [](json& s) { s["goal"]["root"] = {6.0, 1.5, 0.0}; }, 1, "cannot be reached"},
+        BadScene{"grasp_in_wall", [](json& s) { s["grasps"][3]["p"] = {6.0, 0.6, 0.0}; }, 2, "grasps[3]"},
+        BadScene{"grasp_in_air", [](json& s) { s["grasps"][3]["p"] = {2.0, 1.0, 0.0}; }, 2, "not on a surface"},
+        BadScene{"bad_format", [](json& s) { s["format"] = "clamber.scene/9"; }, 2, "format"}),
+    [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
+
+}  // namespace
