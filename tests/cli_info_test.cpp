@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "tests/support/RunClamber.h"
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -18,40 +20,13 @@ namespace fs = std::filesystem;
 
 const std::string kData = std::string(CLAMBER_SOURCE_DIR) + "/tests/data/mesh/";
 
-struct Result {
-  int exitCode = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using Result = clamber::testing::CliResult;
+using clamber::testing::runClamber;
+using clamber::testing::shellQuote;
+std::string slurp(const std::string& path) { return clamber::testing::slurpFile(path); }
 
 std::string temporaryPath(const std::string& name) {
   return (fs::temp_directory_path() / ("clamber_cli_info_" + std::to_string(::getpid()) + "_" + name)).string();
-}
-
-std::string shellQuote(const std::string& s) {
-  std::string quoted = "'";
-  for (char c : s) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
-Result runClamber(const std::string& arguments) {
-  const std::string outPath = temporaryPath("stdout"), errPath = temporaryPath("stderr");
-  const std::string command = shellQuote(CLAMBER_BINARY) + " " + arguments + " >" + shellQuote(outPath) + " 2>" +
-                              shellQuote(errPath) + " </dev/null";
-  const int status = std::system(command.c_str());
-  Result result;
-  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;  // -1: killed by a signal
-  result.out = slurp(outPath);
-  result.err = slurp(errPath);
-  fs::remove(outPath);
-  fs::remove(errPath);
-  return result;
 }
 
 std::string writeTemporary(const std::string& name, const std::string& contents) {

@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 #include <glm/vec3.hpp>
 
+#include "geometry/Mesh.h"
+
 namespace clamber::cli {
 
 using Run = std::function<int()>;
@@ -22,5 +24,9 @@ void addVerifyCommand(CLI::App& app, Run& run);
 
 // "X,Y,Z" -> vector; throws InputError naming `what` on anything else (NaN included).
 glm::dvec3 parseVector3(const std::string& text, const std::string& what);
+
+// A mesh file's frame from the --scale and --up options (y, +y, z or +z, either case);
+// throws InputError for a scale that is not a positive finite number or another axis.
+WorldFrame meshFrameFromOptions(double scale, const std::string& up);
 
 }  // namespace clamber::cli

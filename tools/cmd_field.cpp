@@ -57,9 +57,7 @@ int runField(const FieldOptions& options) {
     throw InputError(mesh, e.what());
   }
 
-  WorldFrame world;
-  world.scale = options.scale;
-  world.up = options.up == "z" ? UpAxis::PlusZ : UpAxis::PlusY;
+  const WorldFrame world = meshFrameFromOptions(options.scale, options.up);
   const TriangleMesh triangles = loadMesh(mesh, world);
 
   // The goal is in metres on the mesh file's axes; the field lives in the internal frame.

@@ -29,12 +29,6 @@ struct GraspsOptions {
   std::string up = "y";
 };
 
-UpAxis parseUp(const std::string& text) {
-  if (text == "y" || text == "+y" || text == "Y" || text == "+Y") return UpAxis::PlusY;
-  if (text == "z" || text == "+z" || text == "Z" || text == "+Z") return UpAxis::PlusZ;
-  throw InputError("--up must be y or z, got '" + text + "'");
-}
-
 // Micrometres are plenty (the contract asks for 1 cm) and keep 0.1 from printing as
 // 0.10000000000000001; -0 prints as 0.
 double tidy(double x) {
@@ -87,14 +81,7 @@ std::string graspsPly(const std::vector<FileGrasp>& grasps) {
 }
 
 int runGrasps(const GraspsOptions& options) {
-  WorldFrame frame;
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale)) {
-    std::ostringstream message;
-    message << "--scale must be a positive number, got " << options.scale;
-    throw InputError(message.str());
-  }
-  frame.scale = options.scale;
-  frame.up = parseUp(options.up);
+  const WorldFrame frame = meshFrameFromOptions(options.scale, options.up);
   const TriangleMesh mesh = loadMesh(options.meshPath, frame);
   std::vector<GraspPoint> grasps;
   try {

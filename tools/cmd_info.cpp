@@ -31,11 +31,7 @@ std::string formatPoint(const glm::vec3& p) {
 }
 
 int runInfo(const InfoOptions& options) {
-  WorldFrame frame;
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale))
-    throw InputError("--scale must be a positive number");
-  frame.scale = options.scale;
-  frame.up = (options.up == "z" || options.up == "+z") ? UpAxis::PlusZ : UpAxis::PlusY;
+  const WorldFrame frame = meshFrameFromOptions(options.scale, options.up);
 
   const TriangleMesh mesh = loadMesh(options.meshPath, frame);
   const MeshReport report = analyseMesh(mesh);

@@ -32,12 +32,6 @@ struct SliceOptions {
   std::string up = "y";
 };
 
-UpAxis parseUp(const std::string& text) {
-  if (text == "y" || text == "+y" || text == "Y" || text == "+Y") return UpAxis::PlusY;
-  if (text == "z" || text == "+z" || text == "Z" || text == "+Z") return UpAxis::PlusZ;
-  throw InputError("--up must be y or z, got '" + text + "'");
-}
-
 // Rounding noise such as 6e-17 or -0 in a unit vector reads as a different direction.
 glm::dvec3 tidyDirection(glm::dvec3 d) {
   for (int k = 0; k < 3; ++k)
@@ -143,14 +137,7 @@ std::string sliceSvg(const Section& section) {
 }
 
 int runSlice(const SliceOptions& options) {
-  WorldFrame frame;
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale)) {
-    std::ostringstream message;
-    message << "--scale must be a positive number, got " << options.scale;
-    throw InputError(message.str());
-  }
-  frame.scale = options.scale;
-  frame.up = parseUp(options.up);
+  const WorldFrame frame = meshFrameFromOptions(options.scale, options.up);
   const glm::dvec3 origin = frame.toInternal(parseVector3(options.originText, "--origin"));
   const glm::dvec3 normal = frame.directionToInternal(parseVector3(options.normalText, "--normal"));
   PlaneFrame plane;
