@@ -20,7 +20,9 @@ struct VoxelizeOptions {
   GridFrame frame;                          // voxel size [m, > 0], origin and axes
   bool planar = false;                      // 2D: only the layer k = 0 (axisW is the plane normal)
   int paddingCells = 2;                     // free margin around the mesh bounds [cells, >= 0]
-  double sdfBandVoxels = 3.0;               // narrow band half-width of the sdf [voxels, >= 1]
+  double sdfBandVoxels = 2.0;               // narrow band half-width of the sdf [voxels, >= 1]:
+                                            // 2 is the widest OpenVDB fills without its band
+                                            // expansion pass (bench: band 3 costs ~40 % more)
   std::size_t memoryCapBytes = std::size_t(4) << 30;  // refuse grids needing more [bytes]
 };
 

@@ -18,6 +18,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Largest joint motion between two postures that stay consecutive frames (a grasp change):
+// below the 0.10 m continuity check of `verify`.
+constexpr double kMaxFrameMotion = 0.09;
 
 // The search state and its three motion sources (paper 3.1).
 class Search {
@@ -225,8 +228,33 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
   const double clearance = character_.skeleton().links[std::size_t(link)].radius + 0.012;
   const bool wasHeld = s.contacts.holds(effector);
   const glm::dvec3 startNormal = wasHeld ? kin_.grasp(s.contacts.grasp[std::size_t(effector)]).n : kin_.up();
-  const glm::dvec3 liftOff = wasHeld ? start + clearance * startNormal : start;
-  const glm::dvec3 approach = goal.p + clearance * goal.n;
+  const glm::dvec3 limbRoot = s.pose[character_.limbRootJoint(effector)];
+  // Leaving and touching a hold is one frame each (no contact-free frame may lie within a
+  // radius of the surface): of the points `clearance` off the surface, take the one the limb
+  // reaches with the least joint motion — lifting a straight leg straight up would swing the
+  // knee by 10 cm, lifting the heel back a little moves it hardly at all.
+  auto gentlest = [&](const glm::dvec3& on, const glm::dvec3& normal, const Config& from, const Pose& fromPose) {
+    glm::dvec3 side = limbRoot - on;
+    side -= glm::dot(side, normal) * normal;
+    side = glm::length(side) > 1e-9 ? glm::normalize(side) : glm::dvec3(0.0);
+    glm::dvec3 best = on + clearance * normal;
+    double bestMotion = std::numeric_limits<double>::infinity();
+    for (double angle : {0.0, 0.4, -0.4, 0.8, -0.8, 1.1, -1.1}) {
+      const glm::dvec3 point = on + (clearance / std::cos(angle)) * (std::cos(angle) * normal + std::sin(angle) * side);
+      Config q = from;
+      if (!character_.reach(q, effector, point)) continue;
+      Pose pose;
+      character_.forwardKinematics(q, pose);
+      const double motion = maxJointDisplacement(fromPose, pose);
+      if (motion < bestMotion) bestMotion = motion, best = point;
+    }
+    return best;
+  };
+  const glm::dvec3 liftOff = wasHeld ? gentlest(start, startNormal, s.q, s.pose) : start;
+  Config atGoal = s.q;
+  Pose atGoalPose = s.pose;
+  if (character_.reach(atGoal, effector, goal.p)) character_.forwardKinematics(atGoal, atGoalPose);
+  const glm::dvec3 approach = gentlest(goal.p, goal.n, atGoal, atGoalPose);
   glm::dvec3 bump = startNormal + goal.n;
   bump = glm::length(bump) > 1e-6 ? glm::normalize(bump) : kin_.up();
 
@@ -261,6 +289,10 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
       }
       if (!kin_.pathClear(trial.pose, trial.contacts, pose, held)) {
         ++moveStats_.tunnel;
+        ok = false;
+        break;
+      }
+      if (maxJointDisplacement(trial.pose, pose) > kMaxFrameMotion) {  // CONTRACT check 5
         ok = false;
         break;
       }
@@ -336,7 +368,8 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     if (!(lifted.contacts == previous.contacts)) {
       character_.forwardKinematics(lifted.q, lifted.pose);
       if (!kin_.satisfy(lifted.q, during, lifted.pose) || !kin_.collisionFree(lifted.pose, during) ||
-          !kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during))
+          !kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during) ||
+          maxJointDisplacement(previous.pose, lifted.pose) > kMaxFrameMotion)
         continue;
       nodes.push_back(lifted);
       previous = lifted;
@@ -356,7 +389,8 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     }
     if (!ok) continue;
     PathNode landed{options[o].q, {}, after, s.mode, false};
-    if (!kin_.satisfy(landed.q, after, landed.pose) || !kin_.pathClear(previous.pose, during, landed.pose, after))
+    if (!kin_.satisfy(landed.q, after, landed.pose) || !kin_.pathClear(previous.pose, during, landed.pose, after) ||
+        maxJointDisplacement(previous.pose, landed.pose) > kMaxFrameMotion)
       continue;
     nodes.push_back(landed);
     path_.insert(path_.end(), nodes.begin(), nodes.end());

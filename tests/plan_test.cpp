@@ -1,5 +1,6 @@
 // `clamber plan` end to end on small scenes written here: a solved walk that passes
 // `clamber verify`, several seeds, the time limit, and every bad-input case of the planner.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +83,27 @@ TEST(Plan, WalkOnFlatGroundPassesVerify) {
   EXPECT_GT(motion["frames"].size(), 30u);
   const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote(out + "/motion.json"));
   EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
+  fs::remove_all(folder);
+}
+
+TEST(Plan, BundledHillScenePassesVerify) {
+  const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/hill2d/scene.json";
+  const fs::path folder = scratchFolder("plan_hill");
+  const std::string out = (folder / "out").string();
+  for (int seed : {1, 2}) {
+    const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out) + " --quiet --seed " +
+                                 std::to_string(seed));
+    ASSERT_EQ(plan.exitCode, 0) << plan.err;
+    const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote(out + "/motion.json"));
+    EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
+    const json motion = json::parse(slurpFile(out + "/motion.json"));
+    // Over the hill the feet stand on the slopes: some frame's lowest foot is 0.3 m up.
+    double highestFoot = -1.0;
+    for (const json& frame : motion["frames"])
+      highestFoot = std::max(highestFoot, std::min(frame["joints_world"][8][1].get<double>(),
+                                                   frame["joints_world"][10][1].get<double>()));
+    EXPECT_GT(highestFoot, 0.3);
+  }
   fs::remove_all(folder);
 }
 

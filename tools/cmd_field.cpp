@@ -75,9 +75,6 @@ int runField(const FieldOptions& options) {
 
   VoxelizeOptions voxelOptions;
   voxelOptions.frame.voxelSize = options.voxelSize;
-  // Band 2 is the widest OpenVDB fills in its first pass, without the band expansion that
-  // costs ~20% more on a million triangles (bench/voxelize_bench.cpp).
-  voxelOptions.sdfBandVoxels = 2.0;
   voxelOptions.memoryCapBytes =
       std::size_t(std::min(options.memoryCapGiB * double(std::size_t(1) << 30), 1.0e18));
   VoxelField voxels;

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generate clamber's bundled scenes: meshes/{course2d,wall2d,rooms3d}/.
+"""Generate clamber's bundled scenes: meshes/{course2d,hill2d,wall2d,rooms3d}/.
 
 Every solid is a closed, outward-wound, triangulated convex prism: a convex polygon in the x-y
 plane extruded along z. 2D scenes extrude from z = -1.5 to +1.5, so the slice plane z = 0 cuts
@@ -233,6 +233,34 @@ def wall2d():
         "solids": solids, "grasps": grasps,
         "start": {"root": [0.2, 0.9, 0.0], "mode": "walk"},
         "goal": {"root": [2.8, 4.4, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
+def hill2d():
+    """The first stretch of the Figure 1 course alone: walk over a hill (a short scene the
+    planner solves today; the CI plans it)."""
+    hill_slope = 0.4
+    solids = [
+        box2d("ground", -1.0, 9.0, -0.5, 0.0),
+        Prism("hill", [(2.5, 0.0), (5.5, 0.0), (4.5, 0.4), (3.5, 0.4)]),
+    ]
+    grasps = []
+    for x in frange(-0.6, 8.6, 0.2):
+        if 2.5 < x < 3.5:
+            grasps.append(grasp((x, round(hill_slope * (x - 2.5), 9)), "load", (-hill_slope, 1.0)))
+        elif 3.5 <= x <= 4.5:
+            grasps.append(grasp((x, 0.4), "load", (0.0, 1.0)))
+        elif 4.5 < x < 5.5:
+            grasps.append(grasp((x, round(hill_slope * (5.5 - x), 9)), "load", (hill_slope, 1.0)))
+        else:
+            grasps.append(grasp((x, 0.0), "load", (0.0, 1.0)))
+    return {
+        "dir": "hill2d", "mesh": "hill.obj", "space": "2d", "character": "planar10",
+        "title": "hill2d: walking over the hill of the Figure 1 course",
+        "solids": solids, "grasps": grasps,
+        "start": {"root": [0.5, 0.9, 0.0], "mode": "walk"},
+        "goal": {"root": [7.5, 0.9, 0.0], "tolerance": 0.3},
         "voxel": 0.05,
     }
 
@@ -494,7 +522,7 @@ def write_if_changed(path, text):
 
 def main():
     failed = False
-    for scene in (course2d(), wall2d(), rooms3d()):
+    for scene in (course2d(), hill2d(), wall2d(), rooms3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
