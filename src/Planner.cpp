@@ -73,6 +73,8 @@ class Search {
   template <class Objective>
   bool descentStep(State& s, const Objective& objective, double& value, int samples, double minDecrease,
                    int aimEffector = -1, const glm::dvec3& aimTarget = {});
+  glm::dvec3 offHold(int effector, const glm::dvec3& on, const glm::dvec3& normal, const Config& from,
+                     const Pose& fromPose) const;
   // Points a free limb at a target: exactly on it when in reach, else stretched towards it.
   void aim(Config& q, Pose& pose, int effector, const glm::dvec3& target) const;
 
@@ -219,6 +221,31 @@ bool Search::correctPosture(State& s, Mode mode, const Contacts& evaluateWith, i
   return value <= params_.postureAcceptable;
 }
 
+// Leaving and touching a hold are one frame each (no contact-free frame may lie within a
+// radius of the surface): of the points just off the surface, the one the limb reaches from
+// `from` with the least joint motion — lifting a straight leg straight up would swing the knee
+// by 10 cm, lifting the heel back a little moves it hardly at all.
+glm::dvec3 Search::offHold(int effector, const glm::dvec3& on, const glm::dvec3& normal, const Config& from,
+                           const Pose& fromPose) const {
+  const int link = character_.skeleton().effectors[std::size_t(effector)].link;
+  const double clearance = character_.skeleton().links[std::size_t(link)].radius + 0.012;
+  glm::dvec3 side = fromPose[character_.limbRootJoint(effector)] - on;
+  side -= glm::dot(side, normal) * normal;
+  side = glm::length(side) > 1e-9 ? glm::normalize(side) : glm::dvec3(0.0);
+  glm::dvec3 best = on + clearance * normal;
+  double bestMotion = kInfinity;
+  for (double angle : {0.0, 0.4, -0.4, 0.8, -0.8, 1.1, -1.1}) {
+    const glm::dvec3 point = on + (clearance / std::cos(angle)) * (std::cos(angle) * normal + std::sin(angle) * side);
+    Config q = from;
+    if (!character_.reach(q, effector, point)) continue;
+    Pose pose;
+    character_.forwardKinematics(q, pose);
+    const double motion = maxJointDisplacement(fromPose, pose);
+    if (motion < bestMotion) bestMotion = motion, best = point;
+  }
+  return best;
+}
+
 // Moves one effector along a lifted arc to grasp `target` with the body still: lift off
 // along the old hold's normal, travel, come down along the new hold's normal (Figure 7c).
 bool Search::transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after) {
@@ -228,33 +255,11 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
   const double clearance = character_.skeleton().links[std::size_t(link)].radius + 0.012;
   const bool wasHeld = s.contacts.holds(effector);
   const glm::dvec3 startNormal = wasHeld ? kin_.grasp(s.contacts.grasp[std::size_t(effector)]).n : kin_.up();
-  const glm::dvec3 limbRoot = s.pose[character_.limbRootJoint(effector)];
-  // Leaving and touching a hold is one frame each (no contact-free frame may lie within a
-  // radius of the surface): of the points `clearance` off the surface, take the one the limb
-  // reaches with the least joint motion — lifting a straight leg straight up would swing the
-  // knee by 10 cm, lifting the heel back a little moves it hardly at all.
-  auto gentlest = [&](const glm::dvec3& on, const glm::dvec3& normal, const Config& from, const Pose& fromPose) {
-    glm::dvec3 side = limbRoot - on;
-    side -= glm::dot(side, normal) * normal;
-    side = glm::length(side) > 1e-9 ? glm::normalize(side) : glm::dvec3(0.0);
-    glm::dvec3 best = on + clearance * normal;
-    double bestMotion = std::numeric_limits<double>::infinity();
-    for (double angle : {0.0, 0.4, -0.4, 0.8, -0.8, 1.1, -1.1}) {
-      const glm::dvec3 point = on + (clearance / std::cos(angle)) * (std::cos(angle) * normal + std::sin(angle) * side);
-      Config q = from;
-      if (!character_.reach(q, effector, point)) continue;
-      Pose pose;
-      character_.forwardKinematics(q, pose);
-      const double motion = maxJointDisplacement(fromPose, pose);
-      if (motion < bestMotion) bestMotion = motion, best = point;
-    }
-    return best;
-  };
-  const glm::dvec3 liftOff = wasHeld ? gentlest(start, startNormal, s.q, s.pose) : start;
+  const glm::dvec3 liftOff = wasHeld ? offHold(effector, start, startNormal, s.q, s.pose) : start;
   Config atGoal = s.q;
   Pose atGoalPose = s.pose;
   if (character_.reach(atGoal, effector, goal.p)) character_.forwardKinematics(atGoal, atGoalPose);
-  const glm::dvec3 approach = gentlest(goal.p, goal.n, atGoal, atGoalPose);
+  const glm::dvec3 approach = offHold(effector, goal.p, goal.n, atGoal, atGoalPose);
   glm::dvec3 bump = startNormal + goal.n;
   bump = glm::length(bump) > 1e-6 ? glm::normalize(bump) : kin_.up();
 
@@ -347,9 +352,9 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     Pose hoverPose;
     if (target >= 0) {
       const GraspPoint& hold = kin_.grasp(target);
-      const int link = character_.skeleton().effectors[std::size_t(effector)].link;
-      const double clearance = character_.skeleton().links[std::size_t(link)].radius + 0.012;
-      if (!character_.reach(hover, effector, hold.p + clearance * hold.n)) continue;
+      Pose landedPose;
+      character_.forwardKinematics(options[o].q, landedPose);
+      if (!character_.reach(hover, effector, offHold(effector, hold.p, hold.n, options[o].q, landedPose))) continue;
     }
     character_.forwardKinematics(hover, hoverPose);
     std::vector<PathNode> nodes;
@@ -361,8 +366,7 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     for (int e = 0; e < kEffectorCount && ok; ++e) {
       if (!s.contacts.holds(e) || during.holds(e)) continue;
       const GraspPoint& held = kin_.grasp(s.contacts.grasp[std::size_t(e)]);
-      const int link = character_.skeleton().effectors[std::size_t(e)].link;
-      ok = character_.reach(lifted.q, e, held.p + (character_.skeleton().links[std::size_t(link)].radius + 0.012) * held.n);
+      ok = character_.reach(lifted.q, e, offHold(e, held.p, held.n, lifted.q, s.pose));
     }
     if (!ok) continue;
     if (!(lifted.contacts == previous.contacts)) {

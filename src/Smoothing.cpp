@@ -15,24 +15,19 @@ double maxJointDisplacement(const Pose& a, const Pose& b) {
 
 namespace {
 
-// Interpolates the coordinates `which` (all when empty) from a to b in `steps` equal steps,
-// holding `contacts`; fills `out` with the postures strictly between. False when any is
-// invalid (IK fails, collision, or discomfort grows past the allowed factor).
-bool interpolate(const PathNode& a, const PathNode& b, const std::vector<int>& which, int steps,
-                 const ContactKinematics& kin, const SmoothingParams& params, const PathNode& pattern,
-                 std::vector<PathNode>& out) {
+// Interpolates whole configurations from a to b in `steps` equal steps, holding a's
+// contacts; fills `out` with the postures strictly between. False when any is invalid (IK
+// fails, collision, tunnelling, or discomfort grows past the allowed factor).
+bool interpolate(const PathNode& a, const PathNode& b, int steps, const ContactKinematics& kin,
+                 const SmoothingParams& params, std::vector<PathNode>& out) {
   out.clear();
   const double limit =
       params.maxDiscomfortGrowth * std::max(kin.discomfort(a.mode, a.pose, a.contacts), kin.discomfort(b.mode, b.pose, b.contacts));
   const CharacterModel& character = kin.character();
   for (int s = 1; s < steps; ++s) {
     const double t = double(s) / steps;
-    PathNode node = pattern;
-    if (which.empty()) {
-      for (int j = 0; j < character.dof(); ++j) node.q[j] = (1 - t) * a.q[j] + t * b.q[j];
-    } else {
-      for (int j : which) node.q[j] = (1 - t) * a.q[j] + t * b.q[j];
-    }
+    PathNode node = a;
+    for (int j = 0; j < character.dof(); ++j) node.q[j] = (1 - t) * a.q[j] + t * b.q[j];
     if (!kin.satisfy(node.q, node.contacts, node.pose)) return false;
     if (!kin.collisionFree(node.pose, node.contacts)) return false;
     if (kin.discomfort(node.mode, node.pose, node.contacts) > limit) return false;
@@ -94,7 +89,7 @@ bool tryShortcut(Path& path, std::size_t first, std::size_t last, const std::vec
     if (maxJointDisplacement(previous->pose, path[j].pose) > 2.5 * params.interpolationStep) return false;
     if (!kin.pathClear(previous->pose, previous->contacts, path[j].pose, path[j].contacts)) return false;
     replacement = std::move(body);
-  } else if (!interpolate(path[i], path[j], which, steps, kin, params, path[i], replacement)) {
+  } else if (!interpolate(path[i], path[j], steps, kin, params, replacement)) {
     return false;
   }
   path.erase(path.begin() + long(i) + 1, path.begin() + long(j));
