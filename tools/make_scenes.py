@@ -163,6 +163,22 @@ def scene_text(space, mesh, character, start, goal, grasps, voxel):
 # --------------------------------------------------------------------------------------------
 # The scenes
 
+def ground_and_hill_grasps(first, last, hill_slope):
+    """Load points every 0.2 m on the ground (y = 0) and over the course's hill (base x 2.5-5.5,
+    top x 3.5-4.5 at 0.4 m), exactly on the surface."""
+    grasps = []
+    for x in frange(first, last, 0.2):
+        if 2.5 < x < 3.5:
+            grasps.append(grasp((x, round(hill_slope * (x - 2.5), 9)), "load", (-hill_slope, 1.0)))
+        elif 3.5 <= x <= 4.5:
+            grasps.append(grasp((x, 0.4), "load", (0.0, 1.0)))
+        elif 4.5 < x < 5.5:
+            grasps.append(grasp((x, round(hill_slope * (5.5 - x), 9)), "load", (hill_slope, 1.0)))
+        else:
+            grasps.append(grasp((x, 0.0), "load", (0.0, 1.0)))
+    return grasps
+
+
 def course2d():
     """The paper's Figure 1 course: walk, hill, crawl tunnel, climbing wall, bars, ledge."""
     hill_slope = 0.4  # rise over run of both hill flanks (0.4 m over 1.0 m)
@@ -180,16 +196,7 @@ def course2d():
                             bar_centre_y - bar_half, bar_centre_y + bar_half))
     solids.append(box2d("ledge", 19.0, 24.0, 0.0, 4.0))
 
-    grasps = []
-    for x in frange(-0.6, 11.8, 0.2):       # ground, over the hill, through the tunnel
-        if 2.5 < x < 3.5:
-            grasps.append(grasp((x, round(hill_slope * (x - 2.5), 9)), "load", (-hill_slope, 1.0)))
-        elif 3.5 <= x <= 4.5:
-            grasps.append(grasp((x, 0.4), "load", (0.0, 1.0)))
-        elif 4.5 < x < 5.5:
-            grasps.append(grasp((x, round(hill_slope * (5.5 - x), 9)), "load", (hill_slope, 1.0)))
-        else:
-            grasps.append(grasp((x, 0.0), "load", (0.0, 1.0)))
+    grasps = ground_and_hill_grasps(-0.6, 11.8, hill_slope)  # ground, over the hill, through the tunnel
     for y in frange(0.35, 2.8, 0.35):       # holds on the climbed face
         grasps.append(grasp((12.0, y), "hybrid", (-1.0, 0.0)))
     grasps.append(grasp((12.0, 3.0), "hybrid", (-1.0, 1.0)))
@@ -245,16 +252,7 @@ def hill2d():
         box2d("ground", -1.0, 9.0, -0.5, 0.0),
         Prism("hill", [(2.5, 0.0), (5.5, 0.0), (4.5, 0.4), (3.5, 0.4)]),
     ]
-    grasps = []
-    for x in frange(-0.6, 8.6, 0.2):
-        if 2.5 < x < 3.5:
-            grasps.append(grasp((x, round(hill_slope * (x - 2.5), 9)), "load", (-hill_slope, 1.0)))
-        elif 3.5 <= x <= 4.5:
-            grasps.append(grasp((x, 0.4), "load", (0.0, 1.0)))
-        elif 4.5 < x < 5.5:
-            grasps.append(grasp((x, round(hill_slope * (5.5 - x), 9)), "load", (hill_slope, 1.0)))
-        else:
-            grasps.append(grasp((x, 0.0), "load", (0.0, 1.0)))
+    grasps = ground_and_hill_grasps(-0.6, 8.6, hill_slope)
     return {
         "dir": "hill2d", "mesh": "hill.obj", "space": "2d", "character": "planar10",
         "title": "hill2d: walking over the hill of the Figure 1 course",
