@@ -161,7 +161,8 @@ void Search::aim(Config& q, Pose& pose, int effector, const glm::dvec3& target) 
 // Gradient descent on P (paper 3.2) with the current contacts held, not letting posture
 // degrade past the cap (the paper's "contortionist leaning against the wind").
 int Search::gradientDescent() {
-  const double cap = std::max(params_.descentDiscomfortCap, kin_.discomfort(state_.mode, state_.pose, state_.contacts));
+  const double modeCap = state_.mode == Mode::Walk ? params_.descentDiscomfortCap : params_.descentDiscomfortCapOnHolds;
+  const double cap = std::max(modeCap, kin_.discomfort(state_.mode, state_.pose, state_.contacts));
   double value = kin_.potential(state_.pose);
   auto objective = [&](const Config&, const Pose& pose) {
     if (kin_.discomfort(state_.mode, pose, state_.contacts) > cap) return kInfinity;

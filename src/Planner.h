@@ -27,7 +27,8 @@ struct PlannerParams {
   int descentStepsPerRound = 150;     // steps before the FSM is consulted [1, 1e6]
   int descentPatience = 4;            // failed steps in a row that make a local minimum [1, 100]
   double descentMinDecrease = 2e-4;   // smallest accepted decrease of P [m, > 0]
-  double descentDiscomfortCap = 1.8;  // descent may worsen posture up to this discomfort [>= 1]
+  double descentDiscomfortCap = 1.8;  // descent may worsen a walking posture up to this discomfort [>= 1]
+  double descentDiscomfortCapOnHolds = 2.5;  // the same crawling, climbing, swinging [>= 1]
   // Random walks and backtracking (3.3)
   int randomWalkSteps = 30;           // Brownian steps per walk [1, 1e4]
   int randomWalkRetries = 30;         // tries per step before giving the step up [1, 1e3]
