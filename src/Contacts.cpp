@@ -60,13 +60,9 @@ bool ContactKinematics::satisfy(Config& q, const Contacts& c, Pose& pose) const 
 
 namespace {
 
+// Effectors end their limb's last link (`to`), so only that end is ever trimmed.
 Capsule capsuleOf(const SkeletonLink& link, const Pose& pose, bool trimTo) {
-  glm::dvec3 a = pose[link.from], b = pose[link.to];
-  if (trimTo) {
-    const double trim = std::min(kContactTrimRadii * link.radius, 0.5 * link.length);
-    b += (a - b) * (trim / link.length);
-  }
-  return Capsule{glm::vec3(a), glm::vec3(b), float(link.radius)};
+  return linkCapsule(link, pose[link.from], pose[link.to], false, trimTo);
 }
 
 }  // namespace
@@ -114,17 +110,7 @@ bool ContactKinematics::pathClear(const Pose& from, const Contacts& fromContacts
       heldBefore = fromContacts.holds(e);
       heldAfter = toContacts.holds(e);
     }
-    if (heldBefore && heldAfter) continue;
-    glm::dvec3 a = from[j], b = to[j];
-    const double length = glm::length(b - a);
-    const double trim = (heldBefore ? kTouch : 0.0) + (heldAfter ? kTouch : 0.0);
-    if (trim > 0.0) {
-      if (length <= trim) continue;
-      const glm::dvec3 direction = (b - a) / length;
-      if (heldBefore) a += kTouch * direction;
-      if (heldAfter) b -= kTouch * direction;
-    }
-    if (environment_.collision->segmentHits(glm::vec3(a), glm::vec3(b))) return false;
+    if (jointPathCrosses(*environment_.collision, from[j], to[j], heldBefore, heldAfter, kTouch)) return false;
   }
   return true;
 }

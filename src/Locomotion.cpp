@@ -170,7 +170,7 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
   return false;
 }
 
-std::vector<Move> Locomotion::candidates(const Config&, const Pose& pose, const Contacts& contacts, Mode mode) const {
+std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& contacts, Mode mode) const {
   const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
   const CharacterModel& character = kinematics_.character();
   std::vector<Move> moves;

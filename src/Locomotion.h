@@ -53,7 +53,7 @@ class Locomotion {
 
   // Every move whose FSM edge exists and whose preconditions hold in this posture,
   // best first: moves to a preferred mode, then by progress towards the goal.
-  std::vector<Move> candidates(const Config& q, const Pose& pose, const Contacts& contacts, Mode mode) const;
+  std::vector<Move> candidates(const Pose& pose, const Contacts& contacts, Mode mode) const;
 
   // The contact set after a move.
   Contacts apply(const Contacts& contacts, const Move& move, long order) const;

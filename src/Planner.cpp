@@ -247,13 +247,11 @@ glm::dvec3 Search::offHold(int effector, const glm::dvec3& on, const glm::dvec3&
   return best;
 }
 
-// Moves one effector along a lifted arc to grasp `target` with the body still: lift off
-// along the old hold's normal, travel, come down along the new hold's normal (Figure 7c).
+// Moves one effector along a lifted arc to grasp `target` with the body still: lift off the
+// old hold, travel, come down onto the new one (Figure 7c), leaving and arriving by offHold.
 bool Search::transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after) {
   const GraspPoint& goal = kin_.grasp(target);
   const glm::dvec3 start = kin_.effectorPosition(s.pose, effector);
-  const int link = character_.skeleton().effectors[std::size_t(effector)].link;
-  const double clearance = character_.skeleton().links[std::size_t(link)].radius + 0.012;
   const bool wasHeld = s.contacts.holds(effector);
   const glm::dvec3 startNormal = wasHeld ? kin_.grasp(s.contacts.grasp[std::size_t(effector)]).n : kin_.up();
   const glm::dvec3 liftOff = wasHeld ? offHold(effector, start, startNormal, s.q, s.pose) : start;
@@ -360,7 +358,7 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     character_.forwardKinematics(hover, hoverPose);
     std::vector<PathNode> nodes;
     PathNode previous{s.q, s.pose, s.contacts, s.mode, false};
-    // Limbs that let go first lift just off their holds, along the hold's normal.
+    // Limbs that let go first lift just off their holds (offHold).
     PathNode lifted = previous;
     lifted.contacts = during;
     bool ok = true;
@@ -370,7 +368,7 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
       ok = character_.reach(lifted.q, e, offHold(e, held.p, held.n, lifted.q, s.pose));
     }
     if (!ok) continue;
-    if (!(lifted.contacts == previous.contacts)) {
+    if (lifted.contacts != previous.contacts) {
       character_.forwardKinematics(lifted.q, lifted.pose);
       if (!kin_.satisfy(lifted.q, during, lifted.pose) || !kin_.collisionFree(lifted.pose, during) ||
           !kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during) ||
@@ -474,31 +472,31 @@ bool Search::tryMove(const Move& move) {
       s = state_;
       if (!shiftPosture(s, move.effector, move.target, to, during, after)) return false;
       s.mode = to;
-      correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + 0.3, -1, {}, true);
+      correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + params_.regraspPotentialSlack, -1, {},
+                     true);
       return true;
     };
     // Before a change of mode the body already takes the new mode's posture, judged as if
     // leaning on the new hold (kneeling down to crawl); within a mode the weight moves onto
     // the holds that stay.
     const bool changing = to != s.mode;
+    const double slack = changing ? params_.transitionPotentialSlack : params_.regraspPotentialSlack;
     if (changing && shiftPosture(s, move.effector, move.target, to, during, after)) {
       s.mode = to;
-      if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + params_.transitionPotentialSlack, -1,
-                          {}, true)) {
+      if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + slack, -1, {}, true)) {
         ++moveStats_.uncomfortable;
         return fail();
       }
       return commit(s);
     }
     correctPosture(s, to, changing ? after : during, changing ? params_.transitionPrepareSteps : params_.prepareSteps,
-                   1.1, ceiling + (changing ? params_.transitionPotentialSlack : 0.3), move.effector, target, true);
+                   1.1, ceiling + slack, move.effector, target, true);
     const double reach = params_.locomotion.reachFraction * character_.limbLength(move.effector);
     if (glm::length(s.pose[character_.limbRootJoint(move.effector)] - target) > reach) {
       if (trace)
-        std::fprintf(stderr, "  unreachable: root (%.2f,%.2f) target (%.2f,%.2f) distance %.3f > %.3f, lean %.2f, discomfort %.2f\n",
-                     s.pose[character_.limbRootJoint(move.effector)].x, s.pose[character_.limbRootJoint(move.effector)].y,
-                     target.x, target.y, glm::length(s.pose[character_.limbRootJoint(move.effector)] - target), reach,
-                     s.q[2], kin_.discomfort(to, s.pose, after));
+        std::fprintf(stderr, "  unreachable: limb root %.3f m from the target, reach %.3f m, discomfort %.2f\n",
+                     glm::length(s.pose[character_.limbRootJoint(move.effector)] - target), reach,
+                     kin_.discomfort(to, s.pose, after));
       ++moveStats_.unreachable;
       return climbingFallback() ? commit(s) : fail();
     }
@@ -508,8 +506,7 @@ bool Search::tryMove(const Move& move) {
     }
     s.mode = to;
     if (!kin_.satisfy(s.q, s.contacts, s.pose)) return fail();
-    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05,
-                        ceiling + (changing ? params_.transitionPotentialSlack : 0.3), -1, {}, true)) {
+    if (!correctPosture(s, to, s.contacts, params_.postureSteps, 1.05, ceiling + slack, -1, {}, true)) {
       ++moveStats_.uncomfortable;
       return fail();
     }
@@ -637,7 +634,7 @@ bool Search::run() {
                    modeName(state_.mode), state_.contacts.count(), state_.pose[0].x, state_.pose[0].y);
     if (goalReached()) break;
     bool moved = false;
-    const std::vector<Move> moves = fsm_.candidates(state_.q, state_.pose, state_.contacts, state_.mode);
+    const std::vector<Move> moves = fsm_.candidates(state_.pose, state_.contacts, state_.mode);
     if (trace) {
       std::fprintf(stderr, "candidates:");
       for (const Move& m : moves) std::fprintf(stderr, " e%d>g%d(%.2f)", m.effector, m.target, m.score);

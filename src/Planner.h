@@ -43,6 +43,7 @@ struct PlannerParams {
   int movesPerRound = 10;             // candidate moves tried per round [1, 100]
   int prepareSteps = 40;              // weight shift / reach adjustment steps [0, 1e4]
   int transitionPrepareSteps = 150;   // the same before a change of mode [0, 1e4]
+  double regraspPotentialSlack = 0.3;     // P may rise this much around a regrasp within a mode [m, >= 0]
   double transitionPotentialSlack = 1.0;  // P may rise this much while changing mode (kneeling) [m]
   int postureSynthesisSamples = 600;  // postures tried around a mode's template [1, 1e4]
   double transferStep = 0.035;        // largest effector move per posture while regrasping [m]

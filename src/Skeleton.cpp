@@ -50,23 +50,41 @@ void frameCapsules(const Skeleton& skeleton, const std::vector<glm::dvec3>& join
   };
   for (const SkeletonLink& link : skeleton.links) {
     if (link.from < 0 || link.from >= jointCount || link.to < 0 || link.to >= jointCount) continue;
-    glm::dvec3 a = jointsWorld[std::size_t(link.from)];
-    glm::dvec3 b = jointsWorld[std::size_t(link.to)];
-    const glm::dvec3 axis = b - a;
-    const double length = glm::length(axis);
-    if (length > 0.0) {
-      // Trim the contacting end, never past the midpoint (a capsule keeps its centre).
-      const double trim = std::min(kContactTrimRadii * link.radius, 0.5 * length);
-      const glm::dvec3 direction = axis / length;
-      if (inContact(link.to)) b -= trim * direction;
-      if (inContact(link.from)) a += trim * direction;
-    }
-    Capsule capsule;
-    capsule.a = glm::vec3(a);
-    capsule.b = glm::vec3(b);
-    capsule.radius = static_cast<float>(link.radius);
-    out.push_back(capsule);
+    out.push_back(linkCapsule(link, jointsWorld[std::size_t(link.from)], jointsWorld[std::size_t(link.to)],
+                              inContact(link.from), inContact(link.to)));
   }
+}
+
+Capsule linkCapsule(const SkeletonLink& link, const glm::dvec3& from, const glm::dvec3& to, bool holdsAtFrom,
+                    bool holdsAtTo) {
+  glm::dvec3 a = from, b = to;
+  const glm::dvec3 axis = b - a;
+  const double length = glm::length(axis);
+  if (length > 0.0) {
+    const double trim = std::min(kContactTrimRadii * link.radius, 0.5 * length);
+    const glm::dvec3 direction = axis / length;
+    if (holdsAtTo) b -= trim * direction;
+    if (holdsAtFrom) a += trim * direction;
+  }
+  Capsule capsule;
+  capsule.a = glm::vec3(a);
+  capsule.b = glm::vec3(b);
+  capsule.radius = static_cast<float>(link.radius);
+  return capsule;
+}
+
+bool jointPathCrosses(const CollisionWorld& world, glm::dvec3 a, glm::dvec3 b, bool heldAtA, bool heldAtB,
+                      double touch) {
+  if (heldAtA && heldAtB) return false;
+  const double trimA = heldAtA ? touch : 0.0, trimB = heldAtB ? touch : 0.0;
+  if (trimA + trimB > 0.0) {
+    const double length = glm::length(b - a);
+    if (length <= trimA + trimB) return false;
+    const glm::dvec3 direction = (b - a) / length;
+    a += trimA * direction;
+    b -= trimB * direction;
+  }
+  return world.segmentHits(glm::vec3(a), glm::vec3(b));
 }
 
 }  // namespace clamber

@@ -69,6 +69,18 @@ struct Contact;
 // (the hand). The planner and `verify` use the same rule.
 constexpr double kContactTrimRadii = 4.0;
 
+// One link's capsule between its joints' positions, trimmed at each end that holds a grasp
+// by kContactTrimRadii radii (never past the midpoint: a capsule keeps its centre).
+Capsule linkCapsule(const SkeletonLink& link, const glm::dvec3& from, const glm::dvec3& to, bool holdsAtFrom,
+                    bool holdsAtTo);
+
+// Tunnelling (CONTRACT check 3): whether a joint's straight path from `a` to `b` crosses the
+// surface. A joint holding a grasp at both ends rests on the surface and never counts; holding
+// at one end only, it touches the surface there, so `touch` metres at that end are left out.
+// The planner and `verify` use the same rule.
+bool jointPathCrosses(const CollisionWorld& world, glm::dvec3 a, glm::dvec3 b, bool heldAtA, bool heldAtB,
+                      double touch);
+
 // The collision capsules of one frame's links (skeleton order), contact trimming applied.
 void frameCapsules(const Skeleton& skeleton, const std::vector<glm::dvec3>& jointsWorld,
                    const std::vector<Contact>& contacts, std::vector<Capsule>& out);

@@ -218,18 +218,8 @@ void checkCollision(const Environment& environment, const Motion& motion, const 
     if (f > 0) {
       const MotionFrame& previous = motion.frames[f - 1];
       for (std::size_t j = 0; j < frame.jointsWorld.size(); ++j) {
-        if (previousContact[j] && inContact[j]) continue;
-        glm::dvec3 a = previous.jointsWorld[j], b = frame.jointsWorld[j];
-        const double length = glm::length(b - a);
-        const double trimA = previousContact[j] ? options.contactTolerance : 0.0;
-        const double trimB = inContact[j] ? options.contactTolerance : 0.0;
-        if (trimA + trimB > 0.0) {
-          if (length <= trimA + trimB) continue;
-          const glm::dvec3 direction = (b - a) / length;
-          a += trimA * direction;
-          b -= trimB * direction;
-        }
-        if (world.segmentHits(glm::vec3(a), glm::vec3(b)))
+        if (jointPathCrosses(world, previous.jointsWorld[j], frame.jointsWorld[j], previousContact[j], inContact[j],
+                             options.contactTolerance))
           failures.add(kCollision, long(f), "joint " + skeleton.joints[j].name + " passes through the surface since frame " +
                                                 std::to_string(f - 1));
       }

@@ -147,9 +147,15 @@ TEST(Planar10, HingeLimitsMatchCoordinates) {
     const double angle = hingeAngle(limit, pose[parent.to] - pose[parent.from], pose[child.to] - pose[child.from]);
     EXPECT_GE(angle, limit.min) << limit.name;
     EXPECT_LE(angle, limit.max) << limit.name;
-    if (limit.name == "l_elbow") EXPECT_NEAR(angle, 1.2, 1e-9);
-    if (limit.name == "l_knee") EXPECT_NEAR(angle, -0.8, 1e-9);
-    if (limit.name == "l_shoulder") EXPECT_NEAR(angle, 2.5, 1e-9);
+    if (limit.name == "l_elbow") {
+      EXPECT_NEAR(angle, 1.2, 1e-9);
+    }
+    if (limit.name == "l_knee") {
+      EXPECT_NEAR(angle, -0.8, 1e-9);
+    }
+    if (limit.name == "l_shoulder") {
+      EXPECT_NEAR(angle, 2.5, 1e-9);
+    }
   }
 }
 
