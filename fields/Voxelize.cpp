@@ -284,15 +284,31 @@ void markSurfaceCells(const TriangleMesh& mesh, const std::vector<glm::dvec3>& p
 // and vertices of meshes built on the grid.
 constexpr double kScanOffsetA = 1.234567e-4, kScanOffsetB = 1.734521e-4;
 
+// A scan line's crossing with the surface at index coordinate `at`: +1 entering, -1 leaving.
+struct Crossing {
+  double at;
+  int step;
+};
+
+// Calls inside(cell) for every cell index in [first, last] whose centre has a positive
+// winding number along the line (crossings sorted in place).
+template <class Inside>
+void sweepWinding(std::vector<Crossing>& crossings, int first, int last, const Inside& inside) {
+  if (crossings.empty()) return;
+  std::sort(crossings.begin(), crossings.end(), [](const Crossing& l, const Crossing& r) { return l.at < r.at; });
+  int winding = 0;
+  std::size_t next = 0;
+  for (int cell = first; cell <= last; ++cell) {
+    while (next < crossings.size() && crossings[next].at < cell) winding += crossings[next++].step;
+    if (winding > 0) inside(cell);
+  }
+}
+
 // 3D: vertical (j) scan lines through the cell centres of each (i, k) column.
 void fillInteriorByWinding(const TriangleMesh& mesh, const std::vector<glm::dvec3>& points,
                            DenseGrid<std::uint8_t>& occupancy) {
   const CellBox box = occupancy.box;
   const glm::ivec3 dims = box.dims();
-  struct Crossing {
-    double y;
-    int step;
-  };
   std::vector<std::vector<Crossing>> columns(std::size_t(dims.x) * std::size_t(dims.z));
   for (const glm::uvec3& t : mesh.triangles) {
     const glm::dvec3 &a = points[t.x], &b = points[t.y], &c = points[t.z];
@@ -318,17 +334,9 @@ void fillInteriorByWinding(const TriangleMesh& mesh, const std::vector<glm::dvec
   }
   tbb::parallel_for(tbb::blocked_range<int>(box.min.z, box.max.z + 1), [&](const tbb::blocked_range<int>& ks) {
     for (int k = ks.begin(); k != ks.end(); ++k)
-      for (int i = box.min.x; i <= box.max.x; ++i) {
-        std::vector<Crossing>& column = columns[std::size_t(k - box.min.z) * std::size_t(dims.x) + std::size_t(i - box.min.x)];
-        if (column.empty()) continue;
-        std::sort(column.begin(), column.end(), [](const Crossing& l, const Crossing& r) { return l.y < r.y; });
-        int winding = 0;
-        std::size_t next = 0;
-        for (int j = box.min.y; j <= box.max.y; ++j) {
-          while (next < column.size() && column[next].y < j) winding += column[next++].step;
-          if (winding > 0) occupancy.at({i, j, k}) = 1;
-        }
-      }
+      for (int i = box.min.x; i <= box.max.x; ++i)
+        sweepWinding(columns[std::size_t(k - box.min.z) * std::size_t(dims.x) + std::size_t(i - box.min.x)], box.min.y,
+                     box.max.y, [&](int j) { occupancy.at({i, j, k}) = 1; });
   });
 }
 
@@ -338,10 +346,6 @@ void fillInteriorByWinding(const TriangleMesh& mesh, const std::vector<glm::dvec
 void fillPlanarInteriorByWinding(const TriangleMesh& mesh, const std::vector<glm::dvec3>& points,
                                  DenseGrid<std::uint8_t>& occupancy) {
   const CellBox box = occupancy.box;
-  struct Crossing {
-    double x;
-    int step;
-  };
   std::vector<std::vector<Crossing>> rows(std::size_t(box.dims().y));
   for (const glm::uvec3& t : mesh.triangles) {
     const std::uint32_t ids[3] = {t.x, t.y, t.z};
@@ -369,17 +373,8 @@ void fillPlanarInteriorByWinding(const TriangleMesh& mesh, const std::vector<glm
       rows[std::size_t(j - box.min.y)].push_back({a.x + s * (b.x - a.x), step});
     }
   }
-  for (int j = box.min.y; j <= box.max.y; ++j) {
-    std::vector<Crossing>& row = rows[std::size_t(j - box.min.y)];
-    if (row.empty()) continue;
-    std::sort(row.begin(), row.end(), [](const Crossing& l, const Crossing& r) { return l.x < r.x; });
-    int winding = 0;
-    std::size_t next = 0;
-    for (int i = box.min.x; i <= box.max.x; ++i) {
-      while (next < row.size() && row[next].x < i) winding += row[next++].step;
-      if (winding > 0) occupancy.at({i, j, 0}) = 1;
-    }
-  }
+  for (int j = box.min.y; j <= box.max.y; ++j)
+    sweepWinding(rows[std::size_t(j - box.min.y)], box.min.x, box.max.x, [&](int i) { occupancy.at({i, j, 0}) = 1; });
 }
 
 // The mesh is closed when every edge is used by exactly two triangles: the criterion of
