@@ -63,6 +63,7 @@ class ContactKinematics {
   glm::dvec3 up() const { return glm::dvec3(0.0, 1.0, 0.0); }
 
  private:
+  double field(const glm::dvec3& p) const;  // wavefront distance, continued next to walls
   const CharacterModel& character_;
   const Environment& environment_;
   std::vector<int> effectorJoint_, effectorLink_;

@@ -231,8 +231,54 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     release.score = better ? 10.0 : -1.0;
     moves.push_back(release);
   }
+  // Topping out (climb -> walk through a mantle): both hands at a top edge, the top within reach.
+  if (mode == Mode::Climb) {
+    Move mantle;
+    mantle.mantle = true;
+    mantle.resultMode = Mode::Walk;
+    mantle.footholds = topFootholds(pose, contacts);
+    mantle.score = 10.0;
+    if (mantle.footholds.size() >= 2) moves.push_back(mantle);
+  }
   std::stable_sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) { return a.score > b.score; });
   return moves;
+}
+
+std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& contacts) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  const glm::dvec3 up = kinematics_.up();
+  // The edge: the higher of the hands' holds.
+  int edge = -1;
+  for (int e = kLeftHand; e <= kRightHand; ++e)
+    if (contacts.holds(e) && (edge < 0 || glm::dot(grasps[std::size_t(contacts.grasp[std::size_t(e)])].p, up) >
+                                              glm::dot(grasps[std::size_t(edge)].p, up)))
+      edge = contacts.grasp[std::size_t(e)];
+  if (edge < 0) return {};
+  const glm::dvec3 grip = grasps[std::size_t(edge)].p;
+  // Over the edge: horizontally away from the body, towards the hands.
+  glm::dvec3 over = grip - pose[0];
+  over -= glm::dot(over, up) * up;
+  if (glm::length(over) < 1e-6) return {};
+  over = glm::normalize(over);
+  std::vector<std::pair<double, int>> found;
+  for (std::size_t g = 0; g < grasps.size(); ++g) {
+    const GraspPoint& hold = grasps[g];
+    if (hold.type == GraspType::Pendent || upness(hold) <= params_.walkableCosine || !headroom_[g]) continue;
+    if (!std::isfinite(graspPotential_[g])) continue;
+    // Level with the edge (or the top itself), up to a body length beyond it (where the hands
+    // go when the body has rolled over onto all fours).
+    const glm::dvec3 d = hold.p - grip;
+    const double beyond = glm::dot(d, over);
+    if (std::abs(glm::dot(d, up)) > 0.15 || beyond < 0.05 || beyond > 1.6) continue;
+    bool taken = false;
+    for (int e = 0; e < kEffectorCount; ++e) taken = taken || contacts.grasp[std::size_t(e)] == int(g);
+    if (taken) continue;
+    found.push_back({beyond, int(g)});
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<int> out;
+  for (const auto& f : found) out.push_back(f.second);
+  return out;
 }
 
 }  // namespace clamber

@@ -44,7 +44,11 @@ struct Move {
   unsigned releaseMask = 0;  // bit e: effector e
   Mode resultMode = Mode::Walk;
   double score = 0.0;  // higher first
-  bool isRelease() const { return target < 0; }
+  // The climb -> walk action of topping out (paper Figure 10): press up on the hands, step
+  // onto `footholds` (the top's holds, nearest the edge first), stand up.
+  bool mantle = false;
+  std::vector<int> footholds;
+  bool isRelease() const { return target < 0 && !mantle; }
 };
 
 class Locomotion {
@@ -60,6 +64,10 @@ class Locomotion {
 
   // Preconditions of the edge from `mode` to the mode of `after` (headroom, steepness).
   bool precondition(Mode mode, const Contacts& before, const Contacts& after, Mode to) const;
+
+  // The top's footholds a climber with both hands at a top edge can mantle onto, nearest
+  // the edge first (empty when the hands are not at a top edge).
+  std::vector<int> topFootholds(const Pose& pose, const Contacts& contacts) const;
 
   // Wavefront distance near grasp g, just off its surface: how far it is from the goal.
   double graspPotential(int g) const { return graspPotential_[std::size_t(g)]; }

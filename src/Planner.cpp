@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
@@ -83,7 +84,24 @@ class Search {
                       double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget, bool recordSteps);
   bool tryMove(const Move& move);
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
-  bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after);
+  bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
+                    const glm::dvec3* rootHint = nullptr, int samples = 0);
+  void placeRoot(Config& q, const glm::dvec3& pelvis) const;
+  bool samplePosture(const Config& base, const Contacts& after, const glm::dvec3& rootHint, double spread,
+                     double jointNoise, Config& q, Pose& pose);
+  bool interpolate(const PathNode& from, const Config& to, const Contacts& during, std::vector<PathNode>& nodes);
+  bool connect(const PathNode& from, const Config& to, const Contacts& during, std::vector<PathNode>& nodes);
+  bool rrtConnect(const PathNode& from, const Config& to, const Contacts& during, std::vector<PathNode>& nodes);
+  struct MantleSearch {
+    int edge = -1;                 // the hold on the edge
+    std::vector<int> top;          // the edge, then the top's holds nearest first
+    std::vector<int> nearEdge;     // other holds within a hand's breadth of the edge
+    glm::dvec3 over{0.0};          // horizontal, from the wall over the top
+    std::vector<std::array<int, kEffectorCount>> tried;  // contact sets already reached or failed
+    int budget = 60;               // posture shifts left
+  };
+  bool mantle(State& s, const Move& move);
+  bool mantleStep(State& s, MantleSearch& m, int depth);
   void randomWalk();
   void backtrack();
   void startPosture();
@@ -106,6 +124,7 @@ class Search {
     long infeasible = 0, worse = 0, colliding = 0;
   } descentStats_;
 
+  long sampleStats_[4] = {0, 0, 0, 0};  // task-space samples: unplaced, out of reach, infeasible, colliding
   State state_;
   Path path_;
   PlanReport report_;
@@ -315,17 +334,242 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
   return false;
 }
 
+// Moves the root of q so that the pelvis (joint 0) lies at `pelvis`, the posture unchanged.
+void Search::placeRoot(Config& q, const glm::dvec3& pelvis) const {
+  Pose pose;
+  character_.forwardKinematics(q, pose);
+  character_.anchorAt(q, kLeftFoot, kin_.effectorPosition(pose, kLeftFoot) + (pelvis - pose[0]));
+}
+
+// Posture synthesis in task space: the joints of `base` with noise, the pelvis within
+// `spread` of `rootHint`, every limb that holds in `after` put on its hold by IK. Sampling the
+// body's place directly finds the narrow postures (a press-up over a wall's top) that joint
+// noise around a template, re-rooted at a hold, almost never hits.
+bool Search::samplePosture(const Config& base, const Contacts& after, const glm::dvec3& rootHint, double spread,
+                           double jointNoise, Config& q, Pose& pose) {
+  std::normal_distribution<double> noise(0.0, jointNoise);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // IK is cheap and fails often (a hip or shoulder at its limit): draw the joints and the
+  // body's place again until every held limb is on its hold, then test collision once.
+  for (int attempt = 0; attempt < 30; ++attempt) {
+    q = base;
+    for (int j = 0; j < character_.dof(); ++j)
+      if (!character_.isRootTranslation(j)) q[j] += noise(random_);
+    character_.clamp(q);
+    Pose shaped;
+    character_.forwardKinematics(q, shaped);
+    // Where the pelvis may be: the box around the hint, cut down to the boxes that bound
+    // each held limb's reach; then drawn there until every held limb's root lies within
+    // the limb's reach of its hold.
+    glm::dvec3 lo = rootHint - glm::dvec3(spread), hi = rootHint + glm::dvec3(spread);
+    for (int e = 0; e < kEffectorCount; ++e) {
+      if (!after.holds(e)) continue;
+      const glm::dvec3 centre =
+          kin_.grasp(after.grasp[std::size_t(e)]).p - (shaped[character_.limbRootJoint(e)] - shaped[0]);
+      lo = glm::max(lo, centre - glm::dvec3(character_.limbLength(e)));
+      hi = glm::min(hi, centre + glm::dvec3(character_.limbLength(e)));
+    }
+    if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) {
+      ++sampleStats_[0];
+      continue;
+    }
+    bool placed = false;
+    glm::dvec3 pelvis;
+    for (int tries = 0; tries < 20 && !placed; ++tries) {
+      pelvis = lo + (hi - lo) * glm::dvec3(unit(random_), unit(random_), unit(random_));
+      placed = true;
+      for (int e = 0; e < kEffectorCount && placed; ++e) {
+        if (!after.holds(e)) continue;
+        const glm::dvec3 limbRoot = pelvis + (shaped[character_.limbRootJoint(e)] - shaped[0]);
+        const double d = glm::length(kin_.grasp(after.grasp[std::size_t(e)]).p - limbRoot);
+        placed = d < 0.99 * character_.limbLength(e) && d > 0.2 * character_.limbLength(e);
+      }
+    }
+    if (!placed) {
+      ++sampleStats_[0];
+      continue;
+    }
+    placeRoot(q, pelvis);
+    bool reached = true;
+    for (int e = 0; e < kEffectorCount && reached; ++e)
+      reached = !after.holds(e) || character_.reach(q, e, kin_.grasp(after.grasp[std::size_t(e)]).p);
+    if (!reached) {
+      ++sampleStats_[1];
+      continue;
+    }
+    if (!kin_.satisfy(q, after, pose) || !std::isfinite(kin_.potential(pose))) return ++sampleStats_[2], false;
+    if (!kin_.collisionFree(pose, after)) return ++sampleStats_[3], false;
+    return true;
+  }
+  return false;
+}
+
+// Joint interpolation from `from` to `to` holding `during`, appending the postures to `nodes`;
+// false (nodes partly appended) at the first invalid or tunnelling step.
+bool Search::interpolate(const PathNode& from, const Config& to, const Contacts& during, std::vector<PathNode>& nodes) {
+  Pose toPose;
+  character_.forwardKinematics(to, toPose);
+  const int steps = std::max(1, int(std::ceil(maxJointDisplacement(from.pose, toPose) / params_.transferStep)));
+  PathNode previous = from;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = double(k) / steps;
+    PathNode node = previous;
+    for (int j = 0; j < character_.dof(); ++j) node.q[j] = (1 - t) * from.q[j] + t * to[j];
+    node.contacts = during;
+    node.fromRandomWalk = false;
+    if (!kin_.satisfy(node.q, during, node.pose) || !kin_.collisionFree(node.pose, during) ||
+        !kin_.pathClear(previous.pose, previous.contacts, node.pose, during) ||
+        maxJointDisplacement(previous.pose, node.pose) >= 2.5 * params_.transferStep)
+      return false;
+    nodes.push_back(node);
+    previous = node;
+  }
+  return true;
+}
+
+// `interpolate`, or through a via posture when the straight way is blocked (round a wall's
+// edge rather than through it): via postures are sampled between the two, the body's place
+// around the midpoint.
+bool Search::connect(const PathNode& from, const Config& to, const Contacts& during, std::vector<PathNode>& nodes) {
+  const std::size_t mark = nodes.size();
+  if (interpolate(from, to, during, nodes)) return true;
+  nodes.resize(mark);
+  Pose toPose;
+  character_.forwardKinematics(to, toPose);
+  Config middle = from.q;
+  for (int j = 0; j < character_.dof(); ++j) middle[j] = 0.5 * (from.q[j] + to[j]);
+  for (int i = 0; i < params_.connectViaSamples && !outOfTime(); ++i) {
+    PathNode via = from;
+    if (!samplePosture(middle, during, 0.5 * (from.pose[0] + toPose[0]), 0.4, 0.4, via.q, via.pose)) continue;
+    via.contacts = during;
+    if (interpolate(from, via.q, during, nodes) && interpolate(nodes.back(), to, during, nodes)) return true;
+    nodes.resize(mark);
+  }
+  return rrtConnect(from, to, during, nodes);
+}
+
+// The last resort of `connect`: a bidirectional rapidly-exploring random tree (RRT-Connect)
+// in joint space, every posture projected onto the held contacts (re-rooting and IK) and
+// every edge a short valid step. Its jagged path is straightened by smoothing later.
+bool Search::rrtConnect(const PathNode& from, const Config& to, const Contacts& during, std::vector<PathNode>& nodes) {
+  struct TreeNode {
+    Config q;
+    Pose pose;
+    int parent;
+  };
+  std::vector<TreeNode> trees[2];
+  trees[0].push_back({from.q, from.pose, -1});
+  TreeNode goal{to, {}, -1};
+  if (!kin_.satisfy(goal.q, during, goal.pose) || !kin_.collisionFree(goal.pose, during)) return false;
+  trees[1].push_back(goal);
+  const int dof = character_.dof();
+  Config lo = from.q, hi = from.q;
+  for (int j = 0; j < dof; ++j) {
+    if (character_.isRootTranslation(j)) continue;
+    lo[j] = std::max(character_.lower(j), std::min(from.q[j], to[j]) - 0.8);
+    hi[j] = std::min(character_.upper(j), std::max(from.q[j], to[j]) + 0.8);
+  }
+  auto distance = [&](const Config& a, const Config& b) {
+    double d = 0.0;
+    for (int j = 0; j < dof; ++j)
+      if (!character_.isRootTranslation(j)) d = std::max(d, std::abs(a[j] - b[j]));
+    return d;
+  };
+  constexpr double kStep = 0.06;  // largest joint change per tree edge [rad]
+  // Grows `tree` one step from its node nearest `target`: -1 trapped, else the new node, which
+  // is `target` itself when `reached`.
+  auto extend = [&](std::vector<TreeNode>& tree, const Config& target, bool& reached) {
+    std::size_t nearest = 0;
+    double best = kInfinity;
+    for (std::size_t i = 0; i < tree.size(); ++i) {
+      const double d = distance(tree[i].q, target);
+      if (d < best) best = d, nearest = i;
+    }
+    const double t = best <= kStep ? 1.0 : kStep / best;
+    TreeNode node{tree[nearest].q, {}, int(nearest)};
+    for (int j = 0; j < dof; ++j)
+      if (!character_.isRootTranslation(j)) node.q[j] += t * (target[j] - node.q[j]);
+    reached = t >= 1.0;
+    if (!kin_.satisfy(node.q, during, node.pose) || !kin_.collisionFree(node.pose, during) ||
+        maxJointDisplacement(tree[nearest].pose, node.pose) >= 2.5 * params_.transferStep ||
+        !kin_.pathClear(tree[nearest].pose, during, node.pose, during))
+      return -1;
+    tree.push_back(node);
+    return int(tree.size()) - 1;
+  };
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int a = 0;  // the tree grown towards the random sample this round
+  for (int iteration = 0; iteration < params_.connectTreeIterations && !outOfTime(); ++iteration, a = 1 - a) {
+    Config sample = from.q;
+    for (int j = 0; j < dof; ++j)
+      if (!character_.isRootTranslation(j)) sample[j] = lo[j] + (hi[j] - lo[j]) * unit(random_);
+    bool reached = false;
+    const int grown = extend(trees[a], sample, reached);
+    if (grown < 0) continue;
+    // Greedily grow the other tree towards the new node.
+    const Config meet = trees[a][std::size_t(grown)].q;
+    int other = -1;
+    for (int k = 0; k < 200; ++k) {
+      const int next = extend(trees[1 - a], meet, reached);
+      if (next < 0) break;
+      other = next;
+      if (reached) break;
+    }
+    if (!reached || other < 0) continue;
+    // Join: the start tree's branch from its root, then the goal tree's branch to its root.
+    const int startEnd = a == 0 ? grown : other, goalEnd = a == 0 ? other : grown;
+    std::vector<int> head;
+    for (int i = startEnd; i >= 0; i = trees[0][std::size_t(i)].parent) head.push_back(i);
+    std::reverse(head.begin(), head.end());
+    PathNode node = from;
+    node.contacts = during;
+    node.fromRandomWalk = false;
+    for (std::size_t i = 1; i < head.size(); ++i) {
+      node.q = trees[0][std::size_t(head[i])].q;
+      node.pose = trees[0][std::size_t(head[i])].pose;
+      nodes.push_back(node);
+    }
+    for (int i = trees[1][std::size_t(goalEnd)].parent; i >= 0; i = trees[1][std::size_t(i)].parent) {
+      node.q = trees[1][std::size_t(i)].q;
+      node.pose = trees[1][std::size_t(i)].pose;
+      nodes.push_back(node);
+    }
+    return true;
+  }
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+  if (trace)
+    std::fprintf(stderr, "    rrt: trees of %zu and %zu postures, from pelvis (%.2f,%.2f) to (%.2f,%.2f)\n", trees[0].size(),
+                 trees[1].size(), from.pose[0].x, from.pose[0].y, trees[1][0].pose[0].x, trees[1][0].pose[0].y);
+  return false;
+}
+
 // A large change of posture into a new mode (kneeling down to crawl, reaching up onto a
-// wall or a bar, standing up): sample postures around the character's template for the new
-// mode that hold the new contact set, keep the most comfortable valid one, and move there by
-// joint interpolation with the `during` holds kept and the moving limb free, touching down
-// last. For a release (target -1) `during` is already the contact set after it.
-bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after) {
+// wall or a bar, standing up, pressing up over a wall's top): sample postures that hold the
+// new contact set — half around the mode templates by joint noise, half in task space around
+// `rootHint` (by default the pelvis moved as much as the holds move) — keep the most
+// comfortable valid ones, and move there (connect) with the `during` holds kept and the
+// moving limb free, touching down last. For a release (target -1) `during` is already the
+// contact set after it.
+bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
+                          const glm::dvec3* rootHint, int samples) {
+  if (samples <= 0) samples = params_.postureSynthesisSamples;
   static constexpr int kModeIndex[] = {0, 1, 2, 3, 0};
   // Half the samples around the new mode's template, half around the others' (a mantle onto
   // a ledge looks more like kneeling than like hanging).
   Config bases[4];
   for (int m = 0; m < 4; ++m) bases[m] = character_.modePosture(m, s.q);
+  glm::dvec3 hint = s.pose[0];
+  if (rootHint) {
+    hint = *rootHint;
+  } else {
+    auto mean = [&](const Contacts& c) {
+      glm::dvec3 sum(0.0);
+      for (int e = 0; e < kEffectorCount; ++e)
+        if (c.holds(e)) sum += kin_.grasp(c.grasp[std::size_t(e)]).p;
+      return c.count() ? sum / double(c.count()) : sum;
+    };
+    if (after.count() > 0 && s.contacts.count() > 0) hint += mean(after) - mean(s.contacts);
+  }
   std::uniform_int_distribution<int> anyTemplate(0, 3);
   std::normal_distribution<double> noise(0.0, 0.5);
   struct Option {
@@ -333,29 +577,40 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     Config q;
   };
   std::vector<Option> options;
-  for (int i = 0; i < params_.postureSynthesisSamples; ++i) {
-    Config q = bases[i % 2 == 0 ? kModeIndex[int(to)] : anyTemplate(random_)];
-    for (int j = 0; j < character_.dof(); ++j)
-      if (!character_.isRootTranslation(j)) q[j] += noise(random_);
-    character_.clamp(q);
+  for (int i = 0; i < samples; ++i) {
+    const Config& base = bases[i % 4 < 2 ? kModeIndex[int(to)] : anyTemplate(random_)];
+    Config q = base;
     Pose pose;
-    if (!kin_.satisfy(q, after, pose) || !std::isfinite(kin_.potential(pose))) continue;
-    if (!kin_.collisionFree(pose, after)) continue;
+    if (i % 2 == 0) {
+      for (int j = 0; j < character_.dof(); ++j)
+        if (!character_.isRootTranslation(j)) q[j] += noise(random_);
+      character_.clamp(q);
+      if (!kin_.satisfy(q, after, pose) || !std::isfinite(kin_.potential(pose))) continue;
+      if (!kin_.collisionFree(pose, after)) continue;
+    } else if (!samplePosture(base, after, hint, 0.8, 0.5, q, pose)) {
+      continue;
+    }
     options.push_back({kin_.discomfort(to, pose, after), q});
   }
   std::sort(options.begin(), options.end(), [](const Option& a, const Option& b) { return a.discomfort < b.discomfort; });
-  for (std::size_t o = 0; o < options.size() && o < 3; ++o) {
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+  if (trace)
+    std::fprintf(stderr, "  shift e%d -> g%d: %zu postures, best discomfort %.2f (samples: %ld %ld %ld %ld)\n", effector,
+                 target, options.size(), options.empty() ? 0.0 : options.front().discomfort, sampleStats_[0],
+                 sampleStats_[1], sampleStats_[2], sampleStats_[3]);
+  for (std::size_t o = 0; o < options.size() && o < 4 && !outOfTime(); ++o) {
     if (options[o].discomfort > params_.postureAcceptable) break;
     // Hover just off the new hold, then touch down (a release has no hold to touch).
     Config hover = options[o].q;
-    Pose hoverPose;
     if (target >= 0) {
       const GraspPoint& hold = kin_.grasp(target);
       Pose landedPose;
       character_.forwardKinematics(options[o].q, landedPose);
-      if (!character_.reach(hover, effector, offHold(effector, hold.p, hold.n, options[o].q, landedPose))) continue;
+      if (!character_.reach(hover, effector, offHold(effector, hold.p, hold.n, options[o].q, landedPose))) {
+        if (trace) std::fprintf(stderr, "    option %zu: no hover\n", o);
+        continue;
+      }
     }
-    character_.forwardKinematics(hover, hoverPose);
     std::vector<PathNode> nodes;
     PathNode previous{s.q, s.pose, s.contacts, s.mode, false};
     // Limbs that let go first lift just off their holds (offHold).
@@ -377,20 +632,11 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
       nodes.push_back(lifted);
       previous = lifted;
     }
-    const Config start = previous.q;
-    const int steps = std::max(1, int(std::ceil(maxJointDisplacement(previous.pose, hoverPose) / params_.transferStep)));
-    for (int k = 1; k <= steps && ok; ++k) {
-      const double t = double(k) / steps;
-      PathNode node = previous;
-      for (int j = 0; j < character_.dof(); ++j) node.q[j] = (1 - t) * start[j] + t * hover[j];
-      node.contacts = during;
-      ok = kin_.satisfy(node.q, during, node.pose) && kin_.collisionFree(node.pose, during) &&
-           kin_.pathClear(previous.pose, previous.contacts, node.pose, during) &&
-           maxJointDisplacement(previous.pose, node.pose) < 2.5 * params_.transferStep;
-      nodes.push_back(node);
-      previous = node;
+    if (!connect(previous, hover, during, nodes)) {
+      if (trace) std::fprintf(stderr, "    option %zu: no connection\n", o);
+      continue;
     }
-    if (!ok) continue;
+    if (!nodes.empty()) previous = nodes.back();
     PathNode landed{options[o].q, {}, after, s.mode, false};
     if (!kin_.satisfy(landed.q, after, landed.pose) || !kin_.pathClear(previous.pose, during, landed.pose, after) ||
         maxJointDisplacement(previous.pose, landed.pose) > kMaxFrameMotion)
@@ -401,6 +647,147 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     s.pose = landed.pose;
     s.contacts = after;
     return true;
+  }
+  return false;
+}
+
+// Topping out (the climb -> walk edge's action, paper Figure 10): a short depth-first search
+// over contact sets on the edge and the top. The feet let go of the wall (a press-up on the
+// hands), a foot goes onto the top (a leg flung over it: a planar knee folds forwards only,
+// so there is no high step with the knee against the wall), the hands move forward over the
+// top as the body rolls over, the other foot follows, and once both feet stand on the top
+// the hands let go. Every step is a posture shift; contact sets already tried are not tried
+// again, and the search stops after a budget of steps.
+bool Search::mantle(State& s, const Move& move) {
+  const glm::dvec3 up = kin_.up();
+  int edgeHand = -1;
+  for (int e = kLeftHand; e <= kRightHand; ++e)
+    if (s.contacts.holds(e) && (edgeHand < 0 || glm::dot(kin_.grasp(s.contacts.grasp[std::size_t(e)]).p, up) >
+                                                    glm::dot(kin_.grasp(s.contacts.grasp[std::size_t(edgeHand)]).p, up)))
+      edgeHand = e;
+  if (edgeHand < 0) return false;
+  MantleSearch m;
+  m.edge = s.contacts.grasp[std::size_t(edgeHand)];
+  m.top = {m.edge};
+  for (std::size_t i = 0; i < move.footholds.size() && i < 10; ++i) m.top.push_back(move.footholds[i]);
+  for (std::size_t g = 0; g < env_.grasps.size(); ++g)  // where a free hand hangs next to the edge
+    if (int(g) != m.edge && glm::length(env_.grasps[g].p - kin_.grasp(m.edge).p) < 0.45 &&
+        std::find(m.top.begin(), m.top.end(), int(g)) == m.top.end())
+      m.nearEdge.push_back(int(g));
+  m.over = kin_.grasp(m.edge).p - s.pose[0];
+  m.over -= glm::dot(m.over, up) * up;
+  m.over = glm::normalize(m.over);
+  return mantleStep(s, m, 0);
+}
+
+bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+  const glm::dvec3 up = kin_.up();
+  auto onTop = [&](int g) { return g >= 0 && std::find(m.top.begin() + 1, m.top.end(), g) != m.top.end(); };
+  auto beyond = [&](int g) { return glm::dot(kin_.grasp(g).p - kin_.grasp(m.edge).p, m.over); };
+  auto meanHold = [&](const Contacts& c) {
+    glm::dvec3 sum(0.0);
+    for (int e = 0; e < kEffectorCount; ++e)
+      if (c.holds(e)) sum += kin_.grasp(c.grasp[std::size_t(e)]).p;
+    return sum / double(std::max(1, c.count()));
+  };
+  // Both feet on the top: stand up.
+  if (onTop(s.contacts.grasp[kLeftFoot]) && onTop(s.contacts.grasp[kRightFoot])) {
+    Contacts feet = s.contacts;
+    feet.grasp[kLeftHand] = feet.grasp[kRightHand] = -1;
+    const glm::dvec3 hint = meanHold(feet) + 0.9 * up;
+    State t = s;
+    const std::size_t mark = path_.size();
+    if (shiftPosture(t, -1, -1, Mode::Walk, feet, feet, &hint, 2 * params_.postureSynthesisSamples)) {
+      s = t;
+      return true;
+    }
+    path_.resize(mark);
+    if (trace) std::fprintf(stderr, "  mantle: feet on the top, cannot stand up yet\n");
+  }
+  if (depth >= 10 || m.budget <= 0 || outOfTime()) return false;
+  struct Step {
+    int effector, target;  // target -1: the feet let go of the wall
+  };
+  std::vector<Step> steps;
+  const bool feetOnWall = (s.contacts.holds(kLeftFoot) && !onTop(s.contacts.grasp[kLeftFoot])) ||
+                          (s.contacts.holds(kRightFoot) && !onTop(s.contacts.grasp[kRightFoot]));
+  auto taken = [&](int g) {
+    for (int e = 0; e < kEffectorCount; ++e)
+      if (s.contacts.grasp[std::size_t(e)] == g) return true;
+    return false;
+  };
+  if (feetOnWall) {
+    // Both hands onto the edge or the top, then the feet let go.
+    int low = -1;
+    for (int e = kLeftHand; e <= kRightHand; ++e)
+      if (s.contacts.grasp[std::size_t(e)] != m.edge && !onTop(s.contacts.grasp[std::size_t(e)])) low = e;
+    if (low >= 0) {
+      for (std::size_t i = 1; i < m.top.size() && i <= 2; ++i)
+        if (!taken(m.top[i])) steps.push_back({low, m.top[i]});
+      if (!s.contacts.holds(low))
+        for (int g : m.nearEdge)
+          if (!taken(g)) steps.push_back({low, g});
+    }
+    if (s.contacts.handCount() == 2) steps.push_back({-1, -1});  // hang, then reach over
+  } else {
+    // A free foot onto the top behind the hands (nearest the edge first).
+    double handsFrom = kInfinity;
+    for (int e = kLeftHand; e <= kRightHand; ++e)
+      if (s.contacts.holds(e)) handsFrom = std::min(handsFrom, beyond(s.contacts.grasp[std::size_t(e)]));
+    for (int e = kLeftFoot; e <= kRightFoot; ++e) {
+      if (s.contacts.holds(e)) continue;
+      int placed = 0;
+      for (std::size_t i = 1; i < m.top.size() && placed < 3; ++i)
+        if (!taken(m.top[i]) && beyond(m.top[i]) < handsFrom - 0.15) steps.push_back({e, m.top[i]}), ++placed;
+    }
+    for (int e = kLeftHand; e <= kRightHand; ++e) {
+      const int held = s.contacts.grasp[std::size_t(e)];
+      const int other = s.contacts.grasp[std::size_t(e == kLeftHand ? kRightHand : kLeftHand)];
+      if (held < 0 || other < 0) continue;
+      // A hand still on the wall, or the hand behind, moves forward over the top.
+      if (held != m.edge && !onTop(held)) {
+        for (std::size_t i = 1; i < m.top.size() && i <= 2; ++i)
+          if (!taken(m.top[i])) steps.push_back({e, m.top[i]});
+        continue;
+      }
+      if (beyond(held) > beyond(other)) continue;
+      int placed = 0;
+      for (std::size_t i = 1; i < m.top.size() && placed < 2; ++i)
+        if (!taken(m.top[i]) && beyond(m.top[i]) > beyond(held) + 0.05) steps.push_back({e, m.top[i]}), ++placed;
+    }
+  }
+  for (const Step& step : steps) {
+    Contacts after = s.contacts, during = s.contacts;
+    glm::dvec3 hint;
+    if (step.effector < 0) {
+      after.grasp[kLeftFoot] = after.grasp[kRightFoot] = -1;
+      during = after;
+      hint = kin_.grasp(m.edge).p - 0.3 * m.over + 0.15 * up;
+    } else {
+      after.grasp[std::size_t(step.effector)] = step.target;
+      after.since[std::size_t(step.effector)] = ++order_;
+      during.grasp[std::size_t(step.effector)] = -1;
+      if (during.count() == 0) continue;  // never let go of the only hold
+      // The body moves little while a limb changes hold: around where it is, hands shifting
+      // it as they move, feet lifting it.
+      hint = s.pose[0] + (isHand(step.effector) ? 0.5 * (meanHold(after) - meanHold(s.contacts)) : 0.15 * up);
+    }
+    if (std::find(m.tried.begin(), m.tried.end(), after.grasp) != m.tried.end()) continue;
+    m.tried.push_back(after.grasp);
+    if (--m.budget < 0) return false;
+    State t = s;
+    const std::size_t mark = path_.size();
+    const bool shifted = shiftPosture(t, step.effector, step.target, Mode::Climb, during, after, &hint,
+                                      2 * params_.postureSynthesisSamples);
+    if (trace)
+      std::fprintf(stderr, "  mantle depth %d: e%d -> g%d %s\n", depth, step.effector, step.target,
+                   shifted ? "ok" : "failed");
+    if (shifted && mantleStep(t, m, depth + 1)) {
+      s = t;
+      return true;
+    }
+    path_.resize(mark);
   }
   return false;
 }
@@ -440,6 +827,10 @@ bool Search::tryMove(const Move& move) {
   };
 
   ++moveStats_.tried;
+  if (move.mantle) {
+    if (!mantle(s, move)) return fail();
+    return commit(s);
+  }
   if (move.isRelease()) {
     // Release into a new mode (standing up): straight into a posture of the new mode...
     if (shiftPosture(s, -1, -1, to, after, after)) {
@@ -629,9 +1020,10 @@ bool Search::run() {
   while (!outOfTime()) {
     const int descended = gradientDescent();
     if (trace)
-      std::fprintf(stderr, "descent %d steps: P %.3f discomfort %.2f mode %s contacts %d pelvis (%.2f,%.2f)\n", descended,
-                   kin_.potential(state_.pose), kin_.discomfort(state_.mode, state_.pose, state_.contacts),
-                   modeName(state_.mode), state_.contacts.count(), state_.pose[0].x, state_.pose[0].y);
+      std::fprintf(stderr, "descent %d steps: P %.3f discomfort %.2f mode %s holds [%d %d %d %d] pelvis (%.2f,%.2f)\n",
+                   descended, kin_.potential(state_.pose), kin_.discomfort(state_.mode, state_.pose, state_.contacts),
+                   modeName(state_.mode), state_.contacts.grasp[0], state_.contacts.grasp[1], state_.contacts.grasp[2],
+                   state_.contacts.grasp[3], state_.pose[0].x, state_.pose[0].y);
     if (goalReached()) break;
     bool moved = false;
     const std::vector<Move> moves = fsm_.candidates(state_.pose, state_.contacts, state_.mode);

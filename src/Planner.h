@@ -46,6 +46,8 @@ struct PlannerParams {
   double regraspPotentialSlack = 0.3;     // P may rise this much around a regrasp within a mode [m, >= 0]
   double transitionPotentialSlack = 1.0;  // P may rise this much while changing mode (kneeling) [m]
   int postureSynthesisSamples = 600;  // postures tried around a mode's template [1, 1e4]
+  int connectViaSamples = 40;         // via postures tried when a posture change is blocked [0, 1e4]
+  int connectTreeIterations = 400;    // then RRT-Connect iterations at most [0, 1e5]
   double transferStep = 0.035;        // largest effector move per posture while regrasping [m]
   // Output
   double fps = 30.0;                  // frames per second [1, 240]
