@@ -67,7 +67,7 @@ Capsule capsuleOf(const SkeletonLink& link, const Pose& pose, bool trimTo) {
 
 }  // namespace
 
-bool ContactKinematics::collisionFree(const Pose& pose, const Contacts& c) const {
+bool ContactKinematics::collisionFree(const Pose& pose, const Contacts& c, double margin) const {
   const Skeleton& s = character_.skeleton();
   std::array<Capsule, kMaxJoints> capsules;
   std::size_t n = 0;
@@ -75,7 +75,8 @@ bool ContactKinematics::collisionFree(const Pose& pose, const Contacts& c) const
     bool trim = false;
     for (int e = 0; e < kEffectorCount; ++e)
       trim = trim || (c.holds(e) && effectorLink_[std::size_t(e)] == int(i));
-    capsules[n++] = capsuleOf(s.links[i], pose, trim);
+    capsules[n] = capsuleOf(s.links[i], pose, trim);
+    capsules[n++].radius += float(margin);
   }
   return !environment_.collision->anyCapsuleIntersects(capsules.data(), n);
 }
@@ -115,33 +116,12 @@ bool ContactKinematics::pathClear(const Pose& from, const Contacts& fromContacts
   return true;
 }
 
-// The wavefront runs in space dilated by the body's clearance, so a centre of mass closer
-// to a wall than that (a body pressed over a wall's top, rolling over a ledge) has no value
-// of its own: it takes the best value within 0.3 m plus the distance to it.
-double ContactKinematics::field(const glm::dvec3& p) const {
-  const Potential& potential = *environment_.potential;
-  const double here = potential(p);
-  if (std::isfinite(here)) return here;
-  double best = here;
-  for (double r : {0.1, 0.2, 0.3}) {
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const glm::dvec3 d = glm::normalize(glm::dvec3(dx, dy, dz));
-          best = std::min(best, potential(p + r * d) + r);
-        }
-    if (std::isfinite(best)) return best;
-  }
-  return best;
-}
-
 double ContactKinematics::potential(const Pose& pose) const {
-  return field(character_.centreOfMass(pose)) + kGoalPull * glm::length(pose[0] - environment_.scene.goalRoot);
+  return (*environment_.potential)(character_.centreOfMass(pose)) + kGoalPull * glm::length(pose[0] - environment_.scene.goalRoot);
 }
 
 double ContactKinematics::pointPotential(const glm::dvec3& p) const {
-  return field(p) + kGoalPull * glm::length(p - environment_.scene.goalRoot);
+  return (*environment_.potential)(p) + kGoalPull * glm::length(p - environment_.scene.goalRoot);
 }
 
 double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts& c) const {

@@ -43,7 +43,9 @@ class ContactKinematics {
   // reach or a joint limit would break.
   bool satisfy(Config& q, const Contacts& c, Pose& pose) const;
   // No link penetrates the world (contacting ends trimmed, CONTRACT check 3).
-  bool collisionFree(const Pose& pose, const Contacts& c) const;
+  // With a margin > 0 the links count as that much thicker: postures that the planner moves
+  // to keep some room (a body hugging a wall could not move from there without touching it).
+  bool collisionFree(const Pose& pose, const Contacts& c, double margin = 0.0) const;
   // Only the links of one limb (cheap check while that limb moves alone).
   bool limbCollisionFree(const Pose& pose, const Contacts& c, int effector) const;
   // Smallest clearance of the limb's links [m] (negative: penetration), capped at `cap`.
@@ -63,7 +65,6 @@ class ContactKinematics {
   glm::dvec3 up() const { return glm::dvec3(0.0, 1.0, 0.0); }
 
  private:
-  double field(const glm::dvec3& p) const;  // wavefront distance, continued next to walls
   const CharacterModel& character_;
   const Environment& environment_;
   std::vector<int> effectorJoint_, effectorLink_;

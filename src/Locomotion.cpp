@@ -177,16 +177,21 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
   for (int e = 0; e < kEffectorCount; ++e) {
     const glm::dvec3 limbRoot = pose[character.limbRootJoint(e)];
     const double reach = params_.reachFraction * character.limbLength(e);
-    // How far from the goal the limb is now: at its grasp. A free limb counts from the most
-    // advanced hold the body has, so its new hold must lie at least as far ahead (a hand put
-    // down beyond the leading foot, the next bar beyond the other hand).
+    // How far from the goal the limb is now: at its grasp. A free limb of a walker counts
+    // from the leading foot, so a hand goes down beyond it; on holds (a hand let go on the
+    // bars, a foot swinging free) it counts from the rearmost hold, so it may take a hold
+    // level with the others again.
     double from = kinematics_.potential(pose);
     if (contacts.holds(e)) {
       from = graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])];
     } else if (contacts.count() > 0) {
-      from = std::numeric_limits<double>::infinity();
-      for (int o = 0; o < kEffectorCount; ++o)
-        if (contacts.holds(o)) from = std::min(from, graspPotential_[std::size_t(contacts.grasp[std::size_t(o)])]);
+      const bool walking = mode == Mode::Walk;
+      from = walking ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+      for (int o = 0; o < kEffectorCount; ++o) {
+        if (!contacts.holds(o)) continue;
+        const double held = graspPotential_[std::size_t(contacts.grasp[std::size_t(o)])];
+        from = walking ? std::min(from, held) : std::max(from, held);
+      }
     }
     for (std::size_t g = 0; g < grasps.size(); ++g) {
       if (int(g) == contacts.grasp[std::size_t(e)]) continue;

@@ -21,7 +21,7 @@ struct LocomotionParams {
   double walkableCosine = 0.6;     // a foothold for walking when n.up > this
   double reachFraction = 0.97;     // targets farther than this times limb length are out of reach
   double reachSlack = 0.10;        // candidates up to this far beyond reach (the body may adjust) [m]
-  double transitionReachSlack = 0.9;  // the same for a move that changes the mode [m]
+  double transitionReachSlack = 1.3;  // the same for a move that changes the mode [m]
   double minProgress = 0.02;       // a regrasp must advance its grasp by this much [m]
   double stride[4] = {0.55, 0.30, 0.45, 0.60};  // preferred advance per regrasp: walk, crawl, climb, swing [m]
   double modePenalty[4] = {0.0, 0.30, 0.15, 0.15};  // preference: walk, crawl, climb, swing [m of progress]

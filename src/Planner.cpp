@@ -22,6 +22,9 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Largest joint motion between two postures that stay consecutive frames (a grasp change):
 // below the 0.10 m continuity check of `verify`.
 constexpr double kMaxFrameMotion = 0.09;
+// Room kept between the body and the world in the postures the search moves to (descent,
+// random walks, synthesised postures): from a posture that touches, every move touches.
+constexpr double kRoom = 0.01;
 
 // The search state and its three motion sources (paper 3.1).
 class Search {
@@ -130,6 +133,9 @@ class Search {
   PlanReport report_;
   long order_ = 0;
   double bestPotential_ = kInfinity;
+  double bestAtLastBacktrack_ = kInfinity;
+  int backtrackWindow_ = 1;       // mode segments backtracking may go back into
+  int fruitlessBacktracks_ = 0;   // backtracks in a row without a new best
 };
 
 template <class Objective>
@@ -157,7 +163,7 @@ bool Search::descentStep(State& s, const Objective& objective, double& value, in
   // Collision checks are the dearest part: test the best candidates first, lazily.
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.value < b.value; });
   for (const Candidate& c : candidates) {
-    if (!kin_.collisionFree(c.pose, s.contacts)) {
+    if (!kin_.collisionFree(c.pose, s.contacts, kRoom)) {
       ++descentStats_.colliding;
       continue;
     }
@@ -374,14 +380,14 @@ bool Search::samplePosture(const Config& base, const Contacts& after, const glm:
       continue;
     }
     bool placed = false;
-    glm::dvec3 pelvis;
     for (int tries = 0; tries < 20 && !placed; ++tries) {
-      pelvis = lo + (hi - lo) * glm::dvec3(unit(random_), unit(random_), unit(random_));
+      // The character puts its root where it can (a planar one: in its plane).
+      placeRoot(q, lo + (hi - lo) * glm::dvec3(unit(random_), unit(random_), unit(random_)));
+      character_.forwardKinematics(q, shaped);
       placed = true;
       for (int e = 0; e < kEffectorCount && placed; ++e) {
         if (!after.holds(e)) continue;
-        const glm::dvec3 limbRoot = pelvis + (shaped[character_.limbRootJoint(e)] - shaped[0]);
-        const double d = glm::length(kin_.grasp(after.grasp[std::size_t(e)]).p - limbRoot);
+        const double d = glm::length(kin_.grasp(after.grasp[std::size_t(e)]).p - shaped[character_.limbRootJoint(e)]);
         placed = d < 0.99 * character_.limbLength(e) && d > 0.2 * character_.limbLength(e);
       }
     }
@@ -389,7 +395,6 @@ bool Search::samplePosture(const Config& base, const Contacts& after, const glm:
       ++sampleStats_[0];
       continue;
     }
-    placeRoot(q, pelvis);
     bool reached = true;
     for (int e = 0; e < kEffectorCount && reached; ++e)
       reached = !after.holds(e) || character_.reach(q, e, kin_.grasp(after.grasp[std::size_t(e)]).p);
@@ -397,8 +402,10 @@ bool Search::samplePosture(const Config& base, const Contacts& after, const glm:
       ++sampleStats_[1];
       continue;
     }
-    if (!kin_.satisfy(q, after, pose) || !std::isfinite(kin_.potential(pose))) return ++sampleStats_[2], false;
-    if (!kin_.collisionFree(pose, after)) return ++sampleStats_[3], false;
+    // The potential may be infinite here: the wavefront keeps the centre of mass a body's
+    // clearance from walls, and a body pressed over a wall's top comes closer than that.
+    if (!kin_.satisfy(q, after, pose)) return ++sampleStats_[2], false;
+    if (!kin_.collisionFree(pose, after, kRoom)) return ++sampleStats_[3], false;
     return true;
   }
   return false;
@@ -417,10 +424,25 @@ bool Search::interpolate(const PathNode& from, const Config& to, const Contacts&
     for (int j = 0; j < character_.dof(); ++j) node.q[j] = (1 - t) * from.q[j] + t * to[j];
     node.contacts = during;
     node.fromRandomWalk = false;
-    if (!kin_.satisfy(node.q, during, node.pose) || !kin_.collisionFree(node.pose, during) ||
-        !kin_.pathClear(previous.pose, previous.contacts, node.pose, during) ||
-        maxJointDisplacement(previous.pose, node.pose) >= 2.5 * params_.transferStep)
+    static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+    const char* why = !kin_.satisfy(node.q, during, node.pose)      ? "ik"
+                      : !kin_.collisionFree(node.pose, during)      ? "hit"
+                      : !kin_.pathClear(previous.pose, previous.contacts, node.pose, during) ? "tunnel"
+                      : maxJointDisplacement(previous.pose, node.pose) >= 2.5 * params_.transferStep ? "jump"
+                                                                                                     : nullptr;
+    if (why) {
+      if (trace && std::string(why) == "hit") {
+        std::string limbs;
+        for (int e = 0; e < kEffectorCount; ++e)
+          if (!kin_.limbCollisionFree(node.pose, during, e)) limbs += " e" + std::to_string(e);
+        std::fprintf(stderr, "      interpolate: %s at step %d/%d%s; clearance before %.3f %.3f, hand before (%.2f,%.2f) after (%.2f,%.2f)\n", why, k, steps, limbs.c_str(),
+                     kin_.limbClearance(previous.pose, previous.contacts, 2, 0.5), kin_.limbClearance(previous.pose, previous.contacts, 3, 0.5),
+                     kin_.effectorPosition(previous.pose, 2).x, kin_.effectorPosition(previous.pose, 2).y, kin_.effectorPosition(node.pose, 2).x, kin_.effectorPosition(node.pose, 2).y);
+      } else if (trace) {
+        std::fprintf(stderr, "      interpolate: %s at step %d/%d\n", why, k, steps);
+      }
       return false;
+    }
     nodes.push_back(node);
     previous = node;
   }
@@ -475,7 +497,8 @@ bool Search::rrtConnect(const PathNode& from, const Config& to, const Contacts& 
       if (!character_.isRootTranslation(j)) d = std::max(d, std::abs(a[j] - b[j]));
     return d;
   };
-  constexpr double kStep = 0.06;  // largest joint change per tree edge [rad]
+  constexpr double kStep = 0.1;  // largest joint change per tree edge [rad]
+  long why[4] = {0, 0, 0, 0};
   // Grows `tree` one step from its node nearest `target`: -1 trapped, else the new node, which
   // is `target` itself when `reached`.
   auto extend = [&](std::vector<TreeNode>& tree, const Config& target, bool& reached) {
@@ -485,15 +508,20 @@ bool Search::rrtConnect(const PathNode& from, const Config& to, const Contacts& 
       const double d = distance(tree[i].q, target);
       if (d < best) best = d, nearest = i;
     }
-    const double t = best <= kStep ? 1.0 : kStep / best;
+    double t = best <= kStep ? 1.0 : kStep / best;
     TreeNode node{tree[nearest].q, {}, int(nearest)};
-    for (int j = 0; j < dof; ++j)
-      if (!character_.isRootTranslation(j)) node.q[j] += t * (target[j] - node.q[j]);
+    // Shorter steps where a small change of angle moves a limb's end a lot.
+    for (int halving = 0;; ++halving, t *= 0.5) {
+      node.q = tree[nearest].q;
+      for (int j = 0; j < dof; ++j)
+        if (!character_.isRootTranslation(j)) node.q[j] += t * (target[j] - node.q[j]);
+      if (!kin_.satisfy(node.q, during, node.pose)) return ++why[0], -1;
+      if (maxJointDisplacement(tree[nearest].pose, node.pose) < 2.0 * params_.transferStep) break;
+      if (halving == 3) return ++why[1], -1;
+    }
     reached = t >= 1.0;
-    if (!kin_.satisfy(node.q, during, node.pose) || !kin_.collisionFree(node.pose, during) ||
-        maxJointDisplacement(tree[nearest].pose, node.pose) >= 2.5 * params_.transferStep ||
-        !kin_.pathClear(tree[nearest].pose, during, node.pose, during))
-      return -1;
+    if (!kin_.collisionFree(node.pose, during)) return ++why[2], -1;
+    if (!kin_.pathClear(tree[nearest].pose, during, node.pose, during)) return ++why[3], -1;
     tree.push_back(node);
     return int(tree.size()) - 1;
   };
@@ -538,8 +566,8 @@ bool Search::rrtConnect(const PathNode& from, const Config& to, const Contacts& 
   }
   static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
   if (trace)
-    std::fprintf(stderr, "    rrt: trees of %zu and %zu postures, from pelvis (%.2f,%.2f) to (%.2f,%.2f)\n", trees[0].size(),
-                 trees[1].size(), from.pose[0].x, from.pose[0].y, trees[1][0].pose[0].x, trees[1][0].pose[0].y);
+    std::fprintf(stderr, "    rrt: trees of %zu and %zu postures, from pelvis (%.2f,%.2f) to (%.2f,%.2f); ik %ld, jump %ld, hit %ld, tunnel %ld\n", trees[0].size(),
+                 trees[1].size(), from.pose[0].x, from.pose[0].y, trees[1][0].pose[0].x, trees[1][0].pose[0].y, why[0], why[1], why[2], why[3]);
   return false;
 }
 
@@ -554,8 +582,6 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
                           const glm::dvec3* rootHint, int samples) {
   if (samples <= 0) samples = params_.postureSynthesisSamples;
   static constexpr int kModeIndex[] = {0, 1, 2, 3, 0};
-  // Half the samples around the new mode's template, half around the others' (a mantle onto
-  // a ledge looks more like kneeling than like hanging).
   Config bases[4];
   for (int m = 0; m < 4; ++m) bases[m] = character_.modePosture(m, s.q);
   glm::dvec3 hint = s.pose[0];
@@ -578,15 +604,18 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
   };
   std::vector<Option> options;
   for (int i = 0; i < samples; ++i) {
-    const Config& base = bases[i % 4 < 2 ? kModeIndex[int(to)] : anyTemplate(random_)];
+    // Bases: the new mode's template, the posture now (its limbs already fit these holds),
+    // any template.
+    const Config& base = i % 4 < 2 ? bases[kModeIndex[int(to)]] : i % 4 == 2 ? s.q : bases[anyTemplate(random_)];
     Config q = base;
     Pose pose;
-    if (i % 2 == 0) {
+    static const bool noTask = std::getenv("CLAMBER_NOTASK") != nullptr;
+    if (i % 2 == 0 || (noTask && !rootHint)) {
       for (int j = 0; j < character_.dof(); ++j)
         if (!character_.isRootTranslation(j)) q[j] += noise(random_);
       character_.clamp(q);
       if (!kin_.satisfy(q, after, pose) || !std::isfinite(kin_.potential(pose))) continue;
-      if (!kin_.collisionFree(pose, after)) continue;
+      if (!kin_.collisionFree(pose, after, kRoom)) continue;
     } else if (!samplePosture(base, after, hint, 0.8, 0.5, q, pose)) {
       continue;
     }
@@ -599,7 +628,9 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
                  target, options.size(), options.empty() ? 0.0 : options.front().discomfort, sampleStats_[0],
                  sampleStats_[1], sampleStats_[2], sampleStats_[3]);
   for (std::size_t o = 0; o < options.size() && o < 4 && !outOfTime(); ++o) {
-    if (options[o].discomfort > params_.postureAcceptable) break;
+    // A first posture of a new mode may be cramped (hands down in front of a squat before
+    // kneeling): the mode's own regrasps and corrections straighten it out.
+    if (options[o].discomfort > (to != s.mode ? params_.transitionAcceptable : params_.postureAcceptable)) break;
     // Hover just off the new hold, then touch down (a release has no hold to touch).
     Config hover = options[o].q;
     if (target >= 0) {
@@ -639,8 +670,10 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     if (!nodes.empty()) previous = nodes.back();
     PathNode landed{options[o].q, {}, after, s.mode, false};
     if (!kin_.satisfy(landed.q, after, landed.pose) || !kin_.pathClear(previous.pose, during, landed.pose, after) ||
-        maxJointDisplacement(previous.pose, landed.pose) > kMaxFrameMotion)
+        maxJointDisplacement(previous.pose, landed.pose) > kMaxFrameMotion) {
+      if (trace) std::fprintf(stderr, "    option %zu: no touchdown\n", o);
       continue;
+    }
     nodes.push_back(landed);
     path_.insert(path_.end(), nodes.begin(), nodes.end());
     s.q = landed.q;
@@ -855,10 +888,10 @@ bool Search::tryMove(const Move& move) {
     if (during.count() == 0) return fail();  // never let go of the only hold
     // Prepare: weight onto the remaining holds and the limb root within reach.
     const glm::dvec3 target = kin_.grasp(move.target).p;
-    // On holds (climbing, hanging) the body often has to move as a whole before a limb can
+    // On holds (crawling, climbing, hanging) the body often has to move as a whole before a limb can
     // reach: when the local adjustment fails, look for a posture of the whole new contact set.
     auto climbingFallback = [&]() {
-      if (to != Mode::Climb && to != Mode::Swing) return false;
+      if (to == Mode::Walk) return false;
       path_.resize(rollback);
       s = state_;
       if (!shiftPosture(s, move.effector, move.target, to, during, after)) return false;
@@ -923,7 +956,7 @@ void Search::randomWalk() {
       if (!kin_.satisfy(q, state_.contacts, pose)) continue;
       if (!std::isfinite(kin_.potential(pose))) continue;
       if (kin_.discomfort(state_.mode, pose, state_.contacts) > 2 * params_.postureAcceptable) continue;
-      if (!kin_.collisionFree(pose, state_.contacts)) continue;
+      if (!kin_.collisionFree(pose, state_.contacts, kRoom)) continue;
       state_.q = q;
       state_.pose = pose;
       record(true);
@@ -933,15 +966,23 @@ void Search::randomWalk() {
 }
 
 // Backtracking (paper 3.3): restart from a uniformly chosen random-walk posture of the
-// solution so far (or any posture when no walk was made yet), then walk again.
+// solution so far, then walk again. "So far" starts at the last change of mode: a mode
+// change is a commitment of the FSM (kneeling before the tunnel, the top of the wall
+// reached) that backtracking within the mode should not throw away. When backtracks in a
+// row make no new best, the window opens one mode segment further back each time.
 void Search::backtrack() {
   ++report_.backtracks;
+  std::vector<std::size_t> segmentStarts{0};
+  for (std::size_t i = 1; i < path_.size(); ++i)
+    if (path_[i].mode != path_[i - 1].mode) segmentStarts.push_back(i);
+  const std::size_t back = std::min<std::size_t>(std::size_t(backtrackWindow_), segmentStarts.size());
+  const std::size_t floor = segmentStarts[segmentStarts.size() - back];
   std::vector<std::size_t> walked;
-  for (std::size_t i = 0; i < path_.size(); ++i)
+  for (std::size_t i = floor; i < path_.size(); ++i)
     if (path_[i].fromRandomWalk) walked.push_back(i);
   std::size_t restart = 0;
   if (walked.empty()) {
-    restart = std::uniform_int_distribution<std::size_t>(0, path_.size() - 1)(random_);
+    restart = std::uniform_int_distribution<std::size_t>(floor, path_.size() - 1)(random_);
   } else {
     restart = walked[std::uniform_int_distribution<std::size_t>(0, walked.size() - 1)(random_)];
   }
@@ -1046,6 +1087,15 @@ bool Search::run() {
       localBest = p;
       stalls = 0;
     } else if (++stalls >= params_.stallRoundsBeforeBacktrack) {
+      // The window of backtracking widens while backtracks bring no new best.
+      if (bestPotential_ < bestAtLastBacktrack_ - params_.progressEpsilon) {
+        backtrackWindow_ = 1;
+        fruitlessBacktracks_ = 0;
+      } else if (++fruitlessBacktracks_ >= params_.backtracksBeforeWidening) {
+        ++backtrackWindow_;
+        fruitlessBacktracks_ = 0;
+      }
+      bestAtLastBacktrack_ = std::min(bestAtLastBacktrack_, bestPotential_);
       backtrack();
       stalls = 0;
       localBest = kin_.potential(state_.pose);

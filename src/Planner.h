@@ -34,10 +34,12 @@ struct PlannerParams {
   int randomWalkRetries = 30;         // tries per step before giving the step up [1, 1e3]
   int stallRoundsBeforeBacktrack = 30;// rounds without progress before backtracking [1, 1e4]
   double progressEpsilon = 0.03;      // a round must lower the best P by this [m, >= 0]
+  int backtracksBeforeWidening = 4;   // fruitless backtracks before reaching one mode further back [1, 1e3]
   // Posture correction (3.4)
   int postureSamples = 12;            // delta-q tried per correction step [1, 1000]
   int postureSteps = 60;              // correction steps at most [0, 1e4]
   double postureAcceptable = 4.0;     // discomfort allowed after a grasp change [>= 1]
+  double transitionAcceptable = 12.0; // the same for the first posture of a new mode [>= 1]
   double posturePotentialSlack = 0.15;// correction may raise P by this much [m, >= 0]
   // Regrasp moves (FSM actions)
   int movesPerRound = 10;             // candidate moves tried per round [1, 100]
