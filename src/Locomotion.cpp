@@ -148,9 +148,17 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
         if (kinematics_.environment().collision->segmentHits(glm::vec3(knee), glm::vec3(knee + 0.8 * ahead)))
           return false;
       }
+      // ...and with the hands no higher than a standing body reaches (holding a bar overhead
+      // after a drop onto a landing, not letting go high up a wall).
       const double feet = std::max(glm::dot(held(after, kLeftFoot).p, up), glm::dot(held(after, kRightFoot).p, up));
       for (int e = kLeftHand; e <= kRightHand; ++e)
-        if (before.holds(e) && glm::dot(held(before, e).p, up) > feet + 1.0) return false;
+        if (before.holds(e) && glm::dot(held(before, e).p, up) > feet + params_.standingReach) return false;
+      // ...and only with the hands behind the feet: a hand on the way ahead (the first bar
+      // reached from a platform) is not let go of again.
+      const double feetAhead = std::min(graspPotential_[std::size_t(after.grasp[kLeftFoot])],
+                                        graspPotential_[std::size_t(after.grasp[kRightFoot])]);
+      for (int e = kLeftHand; e <= kRightHand; ++e)
+        if (before.holds(e) && graspPotential_[std::size_t(before.grasp[std::size_t(e)])] < feetAhead - 0.1) return false;
     }
     return true;
   }
@@ -206,7 +214,9 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
       const Contacts after = apply(contacts, move, 0);
       move.resultMode = classify(after, grasps);
       // A change of mode may need a large change of posture first (kneeling down to crawl).
-      if (distance > reach + (move.resultMode == mode ? params_.reachSlack : params_.transitionReachSlack)) continue;
+      // So may the next bar: a hanging body swings forward before it reaches.
+      const bool bigChange = move.resultMode != mode || mode == Mode::Swing;
+      if (distance > reach + (bigChange ? params_.transitionReachSlack : params_.reachSlack)) continue;
       if (!canUse(move.resultMode, e, grasps[g], params_)) continue;
       if (move.resultMode == Mode::Walk && !headroom_[g]) continue;  // no walking where one cannot stand
       if (!edgeExists(mode, move.resultMode) || !precondition(mode, contacts, after, move.resultMode)) continue;

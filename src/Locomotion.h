@@ -17,6 +17,7 @@ namespace clamber {
 
 struct LocomotionParams {
   double headroom = 1.85;          // free height above the feet needed to walk [m]
+  double standingReach = 2.2;      // highest hold above the feet a standing body holds [m]
   double steepCosine = 0.75;       // a hold is on a steep face when n.up < this
   double walkableCosine = 0.6;     // a foothold for walking when n.up > this
   double reachFraction = 0.97;     // targets farther than this times limb length are out of reach

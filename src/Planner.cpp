@@ -527,7 +527,9 @@ bool Search::rrtConnect(const PathNode& from, const Config& to, const Contacts& 
   };
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   int a = 0;  // the tree grown towards the random sample this round
-  for (int iteration = 0; iteration < params_.connectTreeIterations && !outOfTime(); ++iteration, a = 1 - a) {
+  for (int iteration = 0; iteration < params_.connectTreeIterations && !outOfTime() &&
+                         trees[0].size() + trees[1].size() < 3000;
+       ++iteration, a = 1 - a) {
     Config sample = from.q;
     for (int j = 0; j < dof; ++j)
       if (!character_.isRootTranslation(j)) sample[j] = lo[j] + (hi[j] - lo[j]) * unit(random_);
@@ -537,7 +539,7 @@ bool Search::rrtConnect(const PathNode& from, const Config& to, const Contacts& 
     // Greedily grow the other tree towards the new node.
     const Config meet = trees[a][std::size_t(grown)].q;
     int other = -1;
-    for (int k = 0; k < 200; ++k) {
+    for (int k = 0; k < 40; ++k) {
       const int next = extend(trees[1 - a], meet, reached);
       if (next < 0) break;
       other = next;

@@ -180,11 +180,14 @@ def ground_and_hill_grasps(first, last, hill_slope):
 
 
 def course2d():
-    """The paper's Figure 1 course: walk, hill, crawl tunnel, climbing wall, bars, ledge."""
+    """The paper's Figure 1 course: walk, hill, crawl tunnel, climbing wall, bars, then a drop
+    from the last bar onto a landing where the goal is."""
     hill_slope = 0.4  # rise over run of both hill flanks (0.4 m over 1.0 m)
     bar_xs = frange(14.3, 18.5, 0.6)
     bar_half = 0.03
     bar_centre_y = 4.6
+    landing_top = 2.8   # feet of a body hanging from the last bar reach it with knees bent
+    landing_x = 18.7
     solids = [
         box2d("ground", -1.0, 24.0, -0.5, 0.0),
         Prism("hill", [(2.5, 0.0), (5.5, 0.0), (4.5, 0.4), (3.5, 0.4)]),
@@ -194,7 +197,7 @@ def course2d():
     for i, x in enumerate(bar_xs):
         solids.append(box2d("bar_%d" % (i + 1), x - bar_half, x + bar_half,
                             bar_centre_y - bar_half, bar_centre_y + bar_half))
-    solids.append(box2d("ledge", 19.0, 24.0, 0.0, 4.0))
+    solids.append(box2d("landing", landing_x, 24.0, 0.0, landing_top))
 
     grasps = ground_and_hill_grasps(-0.6, 11.8, hill_slope)  # ground, over the hill, through the tunnel
     for y in frange(0.35, 2.8, 0.35):       # holds on the climbed face
@@ -204,18 +207,16 @@ def course2d():
         grasps.append(grasp((x, 3.0), "load", (0.0, 1.0)))
     for x in bar_xs:                        # under each bar
         grasps.append(grasp((x, bar_centre_y - bar_half), "pendent", (0.0, -1.0)))
-    for y in (2.9, 3.3, 3.65):              # ledge face, reached from the last bar
-        grasps.append(grasp((19.0, y), "hybrid", (-1.0, 0.0)))
-    grasps.append(grasp((19.0, 4.0), "hybrid", (-1.0, 1.0)))
-    for x in frange(19.3, 23.9, 0.2):       # ledge top, where the goal is
-        grasps.append(grasp((x, 4.0), "load", (0.0, 1.0)))
+    grasps.append(grasp((landing_x, landing_top), "hybrid", (-1.0, 1.0)))  # the landing's edge
+    for x in frange(landing_x + 0.2, 23.7, 0.2):  # the landing, where the goal is
+        grasps.append(grasp((x, landing_top), "load", (0.0, 1.0)))
 
     return {
         "dir": "course2d", "mesh": "course.obj", "space": "2d", "character": "planar10",
-        "title": "course2d: the paper's Figure 1 course (walk, hill, tunnel, wall, bars, ledge)",
+        "title": "course2d: the paper's Figure 1 course (walk, hill, tunnel, wall, bars, landing)",
         "solids": solids, "grasps": grasps,
         "start": {"root": [0.5, 0.9, 0.0], "mode": "walk"},
-        "goal": {"root": [22.5, 4.9, 0.0], "tolerance": 0.3},
+        "goal": {"root": [22.5, 3.7, 0.0], "tolerance": 0.3},
         "voxel": 0.05,
     }
 
