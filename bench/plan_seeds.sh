@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Plans one scene over many seeds and reports the success rate (solved and passing verify),
 # the median and worst plan time and the median frame count.
-#   bench/plan_seeds.sh [SCENE.json] [SEEDS] [TIME_LIMIT_S]
+#   [JOBS=2] bench/plan_seeds.sh [SCENE.json] [SEEDS] [TIME_LIMIT_S]
 # defaults: meshes/course2d/scene.json, 20 seeds, the scene's own time limit.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +12,8 @@ clamber=build/tools/clamber
 [ -x "$clamber" ] || { echo "build first: tools/test or cmake --build build" >&2; exit 2; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-for seed in $(seq 1 "$seeds"); do
+run_seed() {
+  seed=$1
   args=(plan "$scene" -o "$out/$seed" --seed "$seed" --quiet)
   [ -n "$limit" ] && args+=(--time-limit "$limit")
   start=$(date +%s%N)
@@ -23,7 +24,11 @@ for seed in $(seq 1 "$seeds"); do
   [ $status -eq 0 ] && "$clamber" verify "$scene" "$out/$seed/motion.json" --quiet >/dev/null 2>&1 && verified=1
   frames=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1])).get('frames', 0))" "$out/$seed/report.json" 2>/dev/null || echo 0)
   echo "$seed $status $verified $(( (end - start) / 1000000 ))e-3 $frames"
-done | python3 -c '
+}
+export -f run_seed
+export scene limit clamber out
+# JOBS=2 runs two seeds at a time (each run is single-threaded).
+seq 1 "$seeds" | xargs -P "${JOBS:-1}" -I{} bash -c 'run_seed {}' | sort -n | python3 -c '
 import sys, statistics
 rows = [line.split() for line in sys.stdin if line.strip()]
 ok = [r for r in rows if r[1] == "0" and r[2] == "1"]

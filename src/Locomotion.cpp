@@ -98,9 +98,12 @@ glm::dvec3 Locomotion::heading(const Contacts& from, const Contacts& to) const {
 bool Locomotion::ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) const {
   // Tested from crawling height up, so rising ground ahead does not count as a ceiling.
   const glm::dvec3 up = kinematics_.up();
+  // Only where the floor goes on under it: bars over a gap are no reason to kneel.
+  const CollisionWorld& world = *kinematics_.environment().collision;
   for (double d : {0.0, 0.3, 0.6, 0.9, 1.2}) {
     const glm::dvec3 base = p + d * ahead;
-    if (kinematics_.environment().collision->segmentHits(glm::vec3(base + 0.6 * up), glm::vec3(base + params_.headroom * up)))
+    if (world.segmentHits(glm::vec3(base + 0.6 * up), glm::vec3(base + params_.headroom * up)) &&
+        world.segmentHits(glm::vec3(base + 0.5 * up), glm::vec3(base - 0.3 * up)))
       return true;
   }
   return false;
@@ -169,9 +172,10 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     return false;
   }
   if (mode == Mode::Climb && to == Mode::Swing) {
-    // Let the feet go only when both hands hang from handholds.
+    // Let the feet go only when both hands hang from handholds one can hang under (bars,
+    // rungs, roofs): on a wall's face the feet stay on the wall.
     for (int e = kLeftHand; e <= kRightHand; ++e)
-      if (!after.holds(e) || held(after, e).type == GraspType::Load) return false;
+      if (!after.holds(e) || held(after, e).type == GraspType::Load || upness(held(after, e)) > -0.5) return false;
     return true;
   }
   if (mode == Mode::Swing && to == Mode::Climb) return true;  // a foot finds a hold
@@ -222,7 +226,9 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
       if (!edgeExists(mode, move.resultMode) || !precondition(mode, contacts, after, move.resultMode)) continue;
       const double progress = from - graspPotential_[g];
       if (progress < params_.minProgress) continue;
-      const double stride = params_.stride[modeIndex(move.resultMode)];
+      // Kneeling down, the hands go a crawling body's length ahead of the leading foot.
+      const double stride = mode == Mode::Walk && move.resultMode == Mode::Crawl ? params_.kneelReach
+                                                                                 : params_.stride[modeIndex(move.resultMode)];
       // A change of mode whose precondition holds is taken early, before the current mode
       // runs into what motivates it (kneeling before the tunnel, not under its roof).
       const double modeTerm = move.resultMode == mode ? -params_.modePenalty[modeIndex(mode)] : params_.transitionBonus;

@@ -25,6 +25,7 @@ struct LocomotionParams {
   double transitionReachSlack = 1.3;  // the same for a move that changes the mode [m]
   double minProgress = 0.02;       // a regrasp must advance its grasp by this much [m]
   double stride[4] = {0.55, 0.30, 0.45, 0.60};  // preferred advance per regrasp: walk, crawl, climb, swing [m]
+  double kneelReach = 0.9;         // hands put down this far ahead of the leading foot to kneel [m]
   double modePenalty[4] = {0.0, 0.30, 0.15, 0.15};  // preference: walk, crawl, climb, swing [m of progress]
   double transitionBonus = 0.5;    // score of a mode change whose precondition holds [m of progress]
 };
