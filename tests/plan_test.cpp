@@ -1,6 +1,7 @@
 // `clamber plan` end to end on small scenes written here: a solved walk that passes
 // `clamber verify`, several seeds, the time limit, and every bad-input case of the planner.
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -137,20 +138,80 @@ TEST(Plan, SeveralSeedsSolveTheWalk) {
 }
 
 TEST(Plan, HonoursItsTimeLimit) {
-  // The bundled wall is not climbed yet: the search runs until its limit, then says so.
-  const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/wall2d/scene.json";
+  // A 2 m block with smooth sides and no holds on it, the goal on top: the wavefront reaches
+  // the goal through the air, no locomotion does, so the search runs until its limit.
   const fs::path folder = scratchFolder("plan_limit");
+  json scene = flatScene(folder);
+  std::ofstream(folder / "ground.obj") << boxObj(-1, -0.5, -1.5, 8, 0, 1.5, 0) + boxObj(2.5, 0, -1.5, 4.5, 2.0, 1.5, 8);
+  json grasps = json::array();
+  for (int i = 0; i < 15; ++i) grasps.push_back({{"p", {-0.6 + 0.2 * i, 0.0, 0.0}}, {"type", "load"}});
+  scene["grasps"] = grasps;
+  scene["goal"]["root"] = {3.5, 2.9, 0.0};
+  const std::string path = writeScene(folder, scene);
   const auto started = std::chrono::steady_clock::now();
-  const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote((folder / "out").string()) +
+  const auto plan = runClamber("plan " + shellQuote(path) + " -o " + shellQuote((folder / "out").string()) +
                                " --quiet --time-limit 2");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  if (plan.exitCode == 0) GTEST_SKIP() << "the wall was solved within 2 s";
   EXPECT_EQ(plan.exitCode, 1) << plan.err;
   EXPECT_LE(seconds, 2.0 * 1.1 + 0.3);  // 10 % over the limit, plus process start-up
+  EXPECT_GE(seconds, 1.5);              // it did search
   EXPECT_NE(plan.err.find("no path"), std::string::npos) << plan.err;
   EXPECT_FALSE(fs::exists(folder / "out" / "motion.json"));  // no output for a failure
   const json report = json::parse(slurpFile((folder / "out" / "report.json").string()));
   EXPECT_FALSE(report["solved"].get<bool>());
+  fs::remove_all(folder);
+}
+
+// The paper's Figure 1 course: every seed solved with all four modes, passing verify. The
+// 20-seed run is bench/plan_seeds.sh; three seeds here.
+TEST(Plan, FigureOneCourseUsesAllFourModes) {
+  const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/course2d/scene.json";
+  const fs::path folder = scratchFolder("plan_course");
+  for (int seed : {1, 2, 3}) {
+    const std::string out = (folder / ("out" + std::to_string(seed))).string();
+    const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out) + " --quiet --time-limit 60 --seed " +
+                                 std::to_string(seed));
+    ASSERT_EQ(plan.exitCode, 0) << "seed " << seed << ": " << plan.err;
+    const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote(out + "/motion.json"));
+    EXPECT_EQ(verify.exitCode, 0) << "seed " << seed << ": " << verify.out << verify.err;
+    const json report = json::parse(slurpFile(out + "/report.json"));
+    for (const char* mode : {"walk", "crawl", "climb", "swing"}) {
+      const json& used = report["modes_used"];
+      EXPECT_NE(std::find(used.begin(), used.end(), mode), used.end()) << "seed " << seed << " never used " << mode;
+    }
+    // It ends standing on the landing: walking, both feet on its top (y = 2.8).
+    const json motion = json::parse(slurpFile(out + "/motion.json"));
+    const json& last = motion["frames"].back();
+    EXPECT_EQ(last["mode"], "walk");
+    EXPECT_NEAR(last["joints_world"][8][1].get<double>(), 2.8, 0.02);
+    EXPECT_NEAR(last["joints_world"][10][1].get<double>(), 2.8, 0.02);
+  }
+  fs::remove_all(folder);
+}
+
+// The paper's Figure 10: climbing the wall, then the climb -> walk transition onto its top.
+TEST(Plan, ClimbingWallTopsOut) {
+  const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/wall2d/scene.json";
+  const fs::path folder = scratchFolder("plan_wall");
+  for (int seed : {1, 2}) {
+    const std::string out = (folder / ("out" + std::to_string(seed))).string();
+    const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out) + " --quiet --time-limit 30 --seed " +
+                                 std::to_string(seed));
+    ASSERT_EQ(plan.exitCode, 0) << "seed " << seed << ": " << plan.err;
+    EXPECT_EQ(runClamber("verify " + shellQuote(scene) + " " + shellQuote(out + "/motion.json")).exitCode, 0);
+    const json motion = json::parse(slurpFile(out + "/motion.json"));
+    // Some frame climbs, a later one walks with both feet on the top (y = 3.5).
+    std::size_t lastClimb = 0, firstTopWalk = 0;
+    for (std::size_t i = 0; i < motion["frames"].size(); ++i) {
+      const json& f = motion["frames"][i];
+      if (f["mode"] == "climb") lastClimb = i;
+      const bool onTop = std::abs(f["joints_world"][8][1].get<double>() - 3.5) < 0.02 &&
+                         std::abs(f["joints_world"][10][1].get<double>() - 3.5) < 0.02;
+      if (f["mode"] == "walk" && onTop && firstTopWalk == 0) firstTopWalk = i;
+    }
+    EXPECT_GT(lastClimb, 0u) << "seed " << seed;
+    EXPECT_GT(firstTopWalk, lastClimb) << "seed " << seed << ": no walking on the top after the climb";
+  }
   fs::remove_all(folder);
 }
 
