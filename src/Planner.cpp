@@ -89,7 +89,7 @@ class Search {
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
   bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
                     const glm::dvec3* rootHint = nullptr, int samples = 0);
-  void placeRoot(Config& q, const glm::dvec3& pelvis) const;
+  const std::vector<glm::dvec3>& rootAxes();
   bool samplePosture(const Config& base, const Contacts& after, const glm::dvec3& rootHint, double spread,
                      double jointNoise, Config& q, Pose& pose);
   bool interpolate(const PathNode& from, const Config& to, const Contacts& during, std::vector<PathNode>& nodes);
@@ -127,6 +127,8 @@ class Search {
     long infeasible = 0, worse = 0, colliding = 0;
   } descentStats_;
 
+  std::vector<glm::dvec3> rootAxes_;  // rootAxes(), per entry of rootCoordinates_
+  std::vector<int> rootCoordinates_;
   long sampleStats_[4] = {0, 0, 0, 0};  // task-space samples: unplaced, out of reach, infeasible, colliding
   State state_;
   Path path_;
@@ -340,11 +342,22 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
   return false;
 }
 
-// Moves the root of q so that the pelvis (joint 0) lies at `pelvis`, the posture unchanged.
-void Search::placeRoot(Config& q, const glm::dvec3& pelvis) const {
-  Pose pose;
-  character_.forwardKinematics(q, pose);
-  character_.anchorAt(q, kLeftFoot, kin_.effectorPosition(pose, kLeftFoot) + (pelvis - pose[0]));
+// How each root translation coordinate moves the body (per unit): orthogonal, constant
+// directions for every character (a planar one's lie in its plane).
+const std::vector<glm::dvec3>& Search::rootAxes() {
+  if (!rootAxes_.empty()) return rootAxes_;
+  Config q = character_.standingPose(glm::dvec3(0.0), {});
+  Pose at, moved;
+  character_.forwardKinematics(q, at);
+  for (int j = 0; j < character_.dof(); ++j) {
+    if (!character_.isRootTranslation(j)) continue;
+    Config step = q;
+    step[j] += 1.0;
+    character_.forwardKinematics(step, moved);
+    rootCoordinates_.push_back(j);
+    rootAxes_.push_back(moved[0] - at[0]);
+  }
+  return rootAxes_;
 }
 
 // Posture synthesis in task space: the joints of `base` with noise, the pelvis within
@@ -379,15 +392,26 @@ bool Search::samplePosture(const Config& base, const Contacts& after, const glm:
       ++sampleStats_[0];
       continue;
     }
+    // The root coordinates move the whole body linearly (rootAxes_): a point of the box is
+    // projected onto what they can reach (a planar body stays in its plane) without FK.
+    const std::vector<glm::dvec3>& axes = rootAxes();
     bool placed = false;
+    glm::dvec3 shift(0.0);
+    Config moved = q;
     for (int tries = 0; tries < 20 && !placed; ++tries) {
-      // The character puts its root where it can (a planar one: in its plane).
-      placeRoot(q, lo + (hi - lo) * glm::dvec3(unit(random_), unit(random_), unit(random_)));
-      character_.forwardKinematics(q, shaped);
+      const glm::dvec3 wanted = lo + (hi - lo) * glm::dvec3(unit(random_), unit(random_), unit(random_)) - shaped[0];
+      moved = q;
+      shift = glm::dvec3(0.0);
+      for (std::size_t k = 0; k < axes.size(); ++k) {
+        const double amount = glm::dot(wanted, axes[k]) / glm::dot(axes[k], axes[k]);
+        moved[rootCoordinates_[k]] += amount;
+        shift += amount * axes[k];
+      }
       placed = true;
       for (int e = 0; e < kEffectorCount && placed; ++e) {
         if (!after.holds(e)) continue;
-        const double d = glm::length(kin_.grasp(after.grasp[std::size_t(e)]).p - shaped[character_.limbRootJoint(e)]);
+        const double d =
+            glm::length(kin_.grasp(after.grasp[std::size_t(e)]).p - (shaped[character_.limbRootJoint(e)] + shift));
         placed = d < 0.99 * character_.limbLength(e) && d > 0.2 * character_.limbLength(e);
       }
     }
@@ -395,6 +419,7 @@ bool Search::samplePosture(const Config& base, const Contacts& after, const glm:
       ++sampleStats_[0];
       continue;
     }
+    q = moved;
     bool reached = true;
     for (int e = 0; e < kEffectorCount && reached; ++e)
       reached = !after.holds(e) || character_.reach(q, e, kin_.grasp(after.grasp[std::size_t(e)]).p);

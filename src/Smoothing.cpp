@@ -97,47 +97,56 @@ bool tryShortcut(Path& path, std::size_t first, std::size_t last, const std::vec
   return true;
 }
 
+// Shortcuts inside one run never change another run, so each run is smoothed on its own
+// copy with attempts in proportion to its length, and the path is put back together once:
+// no per-attempt scan of the whole path, no per-attempt shift of everything after the run.
+void smoothRuns(Path& path, const std::vector<std::pair<std::size_t, std::size_t>>& runs, const std::vector<int>& which,
+                int attemptsPerNode, const ContactKinematics& kin, const SmoothingParams& params, std::mt19937_64& random,
+                const std::function<bool()>& outOfTime) {
+  if (runs.empty()) return;
+  Path out;
+  out.reserve(path.size());
+  std::size_t next = 0;  // first node of `path` not yet copied to `out`
+  for (const auto& run : runs) {
+    out.insert(out.end(), path.begin() + long(next), path.begin() + long(run.first));
+    Path segment(path.begin() + long(run.first), path.begin() + long(run.second) + 1);
+    const std::size_t attempts = std::size_t(attemptsPerNode) * segment.size();
+    for (std::size_t a = 0; a < attempts && segment.size() >= 3 && !outOfTime(); ++a)
+      tryShortcut(segment, 0, segment.size() - 1, which, kin, params, random);
+    out.insert(out.end(), segment.begin(), segment.end());
+    next = run.second + 1;
+  }
+  out.insert(out.end(), path.begin() + long(next), path.end());
+  path.swap(out);
+}
+
 }  // namespace
 
 void smoothPath(Path& path, const ContactKinematics& kin, const SmoothingParams& params,
                 std::mt19937_64& random, const std::function<bool()>& outOfTime) {
   // Pass 1: whole body, within runs of constant contacts.
   {
-    const std::size_t attempts = std::size_t(params.attemptsPerNode) * path.size();
-    for (std::size_t a = 0; a < attempts && !outOfTime(); ++a) {
-      auto runs = contactRuns(path);
-      std::vector<std::pair<std::size_t, std::size_t>> longRuns;
-      for (auto& r : runs)
-        if (r.second >= r.first + 2) longRuns.push_back(r);
-      if (longRuns.empty()) break;
-      std::uniform_int_distribution<std::size_t> pickRun(0, longRuns.size() - 1);
-      const auto run = longRuns[pickRun(random)];
-      tryShortcut(path, run.first, run.second, {}, kin, params, random);
-    }
+    std::vector<std::pair<std::size_t, std::size_t>> longRuns;
+    for (const auto& r : contactRuns(path))
+      if (r.second >= r.first + 2) longRuns.push_back(r);
+    smoothRuns(path, longRuns, {}, params.attemptsPerNode, kin, params, random, outOfTime);
   }
-  // Pass 2: limb by limb, over runs where that limb's own contact does not change.
+  // Pass 2: limb by limb, over runs where that limb is free (its swing phase) while the
+  // number of holds stays the same.
   for (int effector = 0; effector < kEffectorCount && !outOfTime(); ++effector) {
     const std::vector<int> which = kin.character().limbCoordinates(effector);
-    const std::size_t attempts = std::size_t(params.limbAttemptsPerNode) * path.size();
-    for (std::size_t a = 0; a < attempts && !outOfTime(); ++a) {
-      // Runs where this limb is free (its swing phase) or the contact sets agree.
-      std::vector<std::pair<std::size_t, std::size_t>> runs;
-      std::size_t first = 0;
-      for (std::size_t i = 1; i <= path.size(); ++i) {
-        const bool breaks = i == path.size() || path[i].contacts.grasp[std::size_t(effector)] !=
-                                                    path[first].contacts.grasp[std::size_t(effector)] ||
-                            path[i].contacts.count() != path[i - 1].contacts.count() ||
-                            path[i].mode != path[i - 1].mode;
-        if (breaks) {
-          if (!path[first].contacts.holds(effector) && i - 1 >= first + 2) runs.emplace_back(first, i - 1);
-          first = i;
-        }
+    std::vector<std::pair<std::size_t, std::size_t>> runs;
+    std::size_t first = 0;
+    for (std::size_t i = 1; i <= path.size(); ++i) {
+      const bool breaks = i == path.size() ||
+                          path[i].contacts.grasp[std::size_t(effector)] != path[first].contacts.grasp[std::size_t(effector)] ||
+                          path[i].contacts.count() != path[i - 1].contacts.count() || path[i].mode != path[i - 1].mode;
+      if (breaks) {
+        if (!path[first].contacts.holds(effector) && i - 1 >= first + 2) runs.emplace_back(first, i - 1);
+        first = i;
       }
-      if (runs.empty()) break;
-      std::uniform_int_distribution<std::size_t> pickRun(0, runs.size() - 1);
-      const auto run = runs[pickRun(random)];
-      tryShortcut(path, run.first, run.second, which, kin, params, random);
     }
+    smoothRuns(path, runs, which, params.limbAttemptsPerNode, kin, params, random, outOfTime);
   }
 }
 
