@@ -630,7 +630,8 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     Config q;
   };
   std::vector<Option> options;
-  for (int i = 0; i < samples; ++i) {
+  // Enough valid postures to choose from end the sampling early (most shifts are easy).
+  for (int i = 0; i < samples && options.size() < 64; ++i) {
     // Bases: the new mode's template, the posture now (its limbs already fit these holds),
     // any template.
     const Config& base = i % 4 < 2 ? bases[kModeIndex[int(to)]] : i % 4 == 2 ? s.q : bases[anyTemplate(random_)];
