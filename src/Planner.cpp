@@ -790,7 +790,10 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
         for (int g : m.nearEdge)
           if (!taken(g)) steps.push_back({low, g});
     }
-    if (s.contacts.handCount() == 2) steps.push_back({-1, -1});  // hang, then reach over
+    // Hang, then reach over (from one hand on the edge for a moment when the other has
+    // nowhere to go: the feet took the holds beside the edge).
+    if (s.contacts.handCount() == 2 || s.contacts.grasp[kLeftHand] == m.edge || s.contacts.grasp[kRightHand] == m.edge)
+      steps.push_back({-1, -1});
   } else {
     // A free foot onto the top behind the hands (nearest the edge first).
     double handsFrom = kInfinity;
@@ -805,6 +808,11 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
     for (int e = kLeftHand; e <= kRightHand; ++e) {
       const int held = s.contacts.grasp[std::size_t(e)];
       const int other = s.contacts.grasp[std::size_t(e == kLeftHand ? kRightHand : kLeftHand)];
+      if (held < 0 && other >= 0) {  // hanging from one hand: the other onto the top
+        for (std::size_t i = 1; i < m.top.size() && i <= 2; ++i)
+          if (!taken(m.top[i])) steps.push_back({e, m.top[i]});
+        continue;
+      }
       if (held < 0 || other < 0) continue;
       // A hand still on the wall, or the hand behind, moves forward over the top.
       if (held != m.edge && !onTop(held)) {
