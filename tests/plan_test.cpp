@@ -121,6 +121,20 @@ TEST(Plan, SameSeedSameMotion) {
   fs::remove_all(folder);
 }
 
+TEST(Plan, SameSeedSameMotionThroughATopOut) {
+  // The wall's mantle draws many postures and may grow random trees: still one stream.
+  const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/wall2d/scene.json";
+  const fs::path folder = scratchFolder("plan_seed_wall");
+  std::string motions[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string out = (folder / ("out" + std::to_string(run))).string();
+    ASSERT_EQ(runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out) + " --quiet --seed 11").exitCode, 0);
+    motions[run] = slurpFile(out + "/motion.json");
+  }
+  EXPECT_EQ(motions[0], motions[1]);
+  fs::remove_all(folder);
+}
+
 TEST(Plan, SeveralSeedsSolveTheWalk) {
   const fs::path folder = scratchFolder("plan_seeds");
   const std::string scene = writeScene(folder, flatScene(folder));
