@@ -98,12 +98,14 @@ glm::dvec3 Locomotion::heading(const Contacts& from, const Contacts& to) const {
 bool Locomotion::ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) const {
   // Tested from crawling height up, so rising ground ahead does not count as a ceiling.
   const glm::dvec3 up = kinematics_.up();
-  // Only where the floor goes on under it: bars over a gap are no reason to kneel.
+  // Only where the floor goes on under it (bars over a gap are no reason to kneel) and
+  // leaves room to crawl (holds jutting from a wall above the floor are no tunnel).
   const CollisionWorld& world = *kinematics_.environment().collision;
   for (double d : {0.0, 0.3, 0.6, 0.9, 1.2}) {
     const glm::dvec3 base = p + d * ahead;
     if (world.segmentHits(glm::vec3(base + 0.6 * up), glm::vec3(base + params_.headroom * up)) &&
-        world.segmentHits(glm::vec3(base + 0.5 * up), glm::vec3(base - 0.3 * up)))
+        world.segmentHits(glm::vec3(base + 0.5 * up), glm::vec3(base - 0.3 * up)) &&
+        !world.segmentHits(glm::vec3(base + 0.05 * up), glm::vec3(base + 0.55 * up)))
       return true;
   }
   return false;
