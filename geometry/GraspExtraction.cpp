@@ -7,7 +7,8 @@
 //     XZ bucket grid of all non-vertical triangles.
 //  2. edges: vertices welded by exact position, edges keyed by sorted vertex pairs; a convex,
 //     roughly horizontal edge whose normals differ by more than edgeAngleDeg, free on both sides
-//     for a hand, is pendent, or hybrid when a foot fits on its upper face beside it.
+//     for a hand, is pendent, or hybrid when a foot, or at least a toe, fits on its upper face
+//     beside it.
 //  3. bars: connected closed parts thin across their long (PCA) axis give pendent points along
 //     their underside (round bars have no sharp edges).
 // Then points closer than mergeFraction * spacing are merged (hybrid > pendent > load).
@@ -43,6 +44,7 @@ void checkParams(const GraspParams& p) {
   require(p.spacing > 0 && std::isfinite(p.spacing), "spacing must be > 0");
   require(p.footLength > 0 && p.footWidth > 0 && std::isfinite(p.footLength) && std::isfinite(p.footWidth),
           "footLength and footWidth must be > 0");
+  require(p.toeLength > 0 && p.toeLength <= p.footLength, "toeLength must be in (0, footLength]");
   require(p.footHeightTolerance > 0, "footHeightTolerance must be > 0");
   require(p.footLift > 0, "footLift must be > 0");
   require(p.freeHeight > p.footLift && std::isfinite(p.freeHeight), "freeHeight must exceed footLift");
@@ -394,6 +396,8 @@ struct Candidate {
   int probeCount = 0;
   bool mayBeHybrid = false;         // the upper face is load-bearing: try a foot beside the edge
   glm::dvec3 footPoint{0.0};        // where that foot would stand, on the upper face's plane
+  glm::dvec3 inward{0.0};           // unit, in the upper face, from the edge into that face
+  glm::dvec3 along{0.0};            // unit edge direction
 };
 
 class Extractor {
@@ -686,6 +690,8 @@ class Extractor {
         inward = glm::normalize(inward);
         hold.mayBeHybrid = true;
         hold.footPoint = p + inward * (0.5 * params_.footWidth + 0.01);
+        hold.inward = inward;
+        hold.along = direction;
       }
       holds.push_back(hold);
     });
@@ -752,8 +758,32 @@ class Extractor {
     nearObstacle_ = std::make_unique<XZMask>(boxes, footReach, std::max(0.05, 0.5 * params_.spacing));
   }
 
+  // A toe fits on the upper face beside an edge point: samples at 1/4 .. 4/4 of toeLength
+  // inward, on the edge's line and footWidth/2 to either side of it, each supported by the
+  // same surface and not inside a solid, and none behind a wall from the first one.
+  bool toeFits(const Candidate& hold) const {
+    const Face upper = faces_[static_cast<std::size_t>(hold.grasp.face)];
+    const double halfWidth = 0.5 * params_.footWidth;
+    glm::vec3 first(0.0f);
+    bool haveFirst = false;
+    for (double t : {0.25, 0.5, 0.75, 1.0})
+      for (double side : {0.0, -1.0, 1.0}) {
+        const glm::dvec3 q = hold.grasp.p + hold.inward * (t * params_.toeLength) + hold.along * (side * halfWidth);
+        const ColumnSample s = column(q.x, q.z, heightOnPlane(upper, q.x, q.z));
+        if (!s.supported || s.inside) return false;
+        const glm::vec3 lifted(glm::dvec3(q.x, s.height + params_.footLift, q.z));
+        if (!haveFirst) {
+          first = lifted;
+          haveFirst = true;
+        } else if (world_->segmentHits(first, lifted)) {
+          return false;
+        }
+      }
+    return true;
+  }
+
   // Keeps an edge or bar point whose probes are free; an edge becomes hybrid when a foot
-  // fits beside it.
+  // fits beside it, or at least a toe (a jug: scored as half a foothold).
   void finishHold(const Candidate& hold, std::vector<GraspPoint>& points) const {
     const float probe = static_cast<float>(handProbe());
     for (int k = 0; k < hold.probeCount; ++k)
@@ -769,6 +799,10 @@ class Extractor {
           g.type = GraspType::Hybrid;
           g.score = 0.5 * g.score + 0.5 * foot;
         }
+      }
+      if (g.type != GraspType::Hybrid && toeFits(hold)) {
+        g.type = GraspType::Hybrid;
+        g.score = 0.5 * g.score + 0.25;
       }
     }
     points.push_back(g);
@@ -1022,9 +1056,9 @@ class SectionExtractor {
     return true;
   }
 
-  // A foot fits on the run next to its end at arc position `endArc` (0 or the length).
-  bool footFitsBeside(const Run& run, bool atStart) const {
-    const double length = params_.footLength;
+  // `length` of the run next to its start (atStart) or end is free to stand on: a whole
+  // foot (footLength) or a toe (toeLength).
+  bool roomBeside(const Run& run, bool atStart, double length) const {
     if (run.length() < length - 1e-9) return false;
     for (double t : {0.25, 0.5, 0.75, 1.0}) {
       const double s = atStart ? t * length : run.length() - t * length;
@@ -1133,9 +1167,13 @@ class SectionExtractor {
       if (walkable[upper] && runOfSegment[upper] >= 0) {
         const Run& run = runs[static_cast<std::size_t>(runOfSegment[upper])];
         // The corner is where the run starts (outgoing upper segment) or ends (incoming).
-        if (footFitsBeside(run, upper == out)) {
+        // A whole foot beside it scores as a ledge; a toe's room (a jug) as half of one.
+        if (roomBeside(run, upper == out, params_.footLength)) {
           type = GraspType::Hybrid;
           score = 0.5 * edgeScore + 0.5;
+        } else if (roomBeside(run, upper == out, params_.toeLength)) {
+          type = GraspType::Hybrid;
+          score = 0.5 * edgeScore + 0.25;
         }
       }
       points.push_back(makePoint(p, glm::normalize(sum), type, score, index));

@@ -8,7 +8,7 @@
 // extractGrasps / extractSectionGrasps find them automatically from surface geometry
 // (docs/grasps.md): footholds on a lattice over up-facing surfaces with room for a foot
 // and free space above, handholds along convex roughly horizontal edges and thin bars,
-// hybrids on the top edges of ledges a foot fits on.
+// hybrids on the top edges of ledges and jugs a toe fits on.
 
 #include <string>
 #include <vector>
@@ -44,6 +44,11 @@ struct GraspParams {
   // Flat room a foot needs: a footLength x footWidth rectangle, centred on the point, in
   // one of four orientations (0, 45, 90, 135 deg about up), on the same surface.  [m] > 0
   double footLength = 0.25, footWidth = 0.10;
+  // Flat room a toe needs: a holdable edge becomes hybrid when a footWidth-wide strip this
+  // deep (from the edge, inward across its upper face) is free, so a jug shallower than a
+  // whole foot is still a foothold (a climber stands on it with the front of the foot).
+  // Load points still need the whole foot.  [m] (0, footLength]
+  double toeLength = 0.10;
   // "The same surface": footprint samples lie within this height of the tangent plane
   // at the point (a stair riser is a different surface).  [m] > 0
   double footHeightTolerance = 0.05;
@@ -81,8 +86,9 @@ std::vector<GraspPoint> extractGrasps(const TriangleMesh& mesh, const GraspParam
 // 2D: grasps on a plane section, returned in the internal world frame (points on the
 // plane, normals in the plane): footholds on upward-facing segments with footLength of
 // walkable length, pendent points at holdable convex corners (hybrid when the upper
-// adjacent segment is walkable) and at the lowest point of thin closed polygons (bar
-// cross-sections). `face` is -1; `polyline` names the polyline the point lies on.
+// adjacent segment is walkable for toeLength beside the corner) and at the lowest point of
+// thin closed polygons (bar cross-sections). `face` is -1; `polyline` names the polyline
+// the point lies on.
 std::vector<GraspPoint> extractSectionGrasps(const Section& section, const GraspParams& params = {});
 
 }  // namespace clamber

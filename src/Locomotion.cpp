@@ -175,9 +175,16 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
   }
   if (mode == Mode::Climb && to == Mode::Swing) {
     // Let the feet go only when both hands hang from handholds one can hang under (bars,
-    // rungs, roofs): on a wall's face the feet stay on the wall.
-    for (int e = kLeftHand; e <= kRightHand; ++e)
+    // rungs, roofs): on a wall's face the feet stay on the wall...
+    double handsFront = std::numeric_limits<double>::infinity();
+    for (int e = kLeftHand; e <= kRightHand; ++e) {
       if (!after.holds(e) || held(after, e).type == GraspType::Load || upness(held(after, e)) > -0.5) return false;
+      handsFront = std::min(handsFront, graspPotential_[std::size_t(after.grasp[std::size_t(e)])]);
+    }
+    // ...and only feet left behind the leading hand: a foot that found the landing ahead
+    // of the bars stays there.
+    for (int e = kLeftFoot; e <= kRightFoot; ++e)
+      if (before.holds(e) && graspPotential_[std::size_t(before.grasp[std::size_t(e)])] < handsFront) return false;
     return true;
   }
   if (mode == Mode::Swing && to == Mode::Climb) return true;  // a foot finds a hold

@@ -128,6 +128,7 @@ class Search {
   Path path_;
   PlanReport report_;
   long order_ = 0;
+  Contacts contactsBeforeLastMove_{{-2, -2, -2, -2}, {}};  // an FSM move never undoes the one before it
   double bestPotential_ = kInfinity;
   double bestAtLastBacktrack_ = kInfinity;
   int backtrackWindow_ = 1;       // mode segments backtracking may go back into
@@ -628,6 +629,7 @@ bool Search::tryMove(const Move& move) {
     if (trace)
       std::fprintf(stderr, "move %s e%d -> g%d score %.2f OK -> %s pelvis (%.2f,%.2f)\n", modeName(state_.mode),
                    move.effector, move.target, move.score, modeName(to), done.pose[0].x, done.pose[0].y);
+    contactsBeforeLastMove_ = state_.contacts;
     state_ = done;
     state_.mode = to;
     return true;
@@ -763,6 +765,7 @@ void Search::backtrack() {
   path_.resize(restart + 1);
   const PathNode& node = path_.back();
   state_ = State{node.q, node.pose, node.contacts, node.mode};
+  contactsBeforeLastMove_ = Contacts{{-2, -2, -2, -2}, {}};  // no move to undo yet
   randomWalk();
 }
 
@@ -849,6 +852,9 @@ bool Search::run() {
     }
     int tried = 0;
     for (const Move& m : moves) {
+      // No move straight back to the contacts before the last one (a foot put on a hold and
+      // let go of again, round and round).
+      if (!m.mantle && fsm_.apply(state_.contacts, m, 0) == contactsBeforeLastMove_) continue;
       if (tried++ >= params_.movesPerRound || outOfTime()) break;
       if (tryMove(m)) {
         moved = true;

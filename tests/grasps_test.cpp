@@ -151,25 +151,29 @@ TEST(Grasps, StaircaseHasOneFootholdRowPerTread) {
 }
 
 // A 2 x 1 x 1 m box on a floor slab. Its top edges are hybrid where a foot fits beside them:
-// along an x edge (z = 0 or 1) at x = 0.3 .. 1.7 (8; at x = 0.1 and 1.9 the foot would stick
-// out past the corner, so those are pendent), along a z edge at z = 0.3, 0.5, 0.7 (3; z = 0.1
-// and 0.9 pendent): 22 hybrid, 8 pendent. No grasp on the vertical edges or the buried base.
-// The top face: rows z = 0.3 .. 0.7 take any x (10 each, foot along z); rows z = 0.1 and 0.9
-// need the foot along x, x = 0.3 .. 1.7 (8 each): 46 load.
+// along an x edge (z = 0 or 1) at x = 0.3 .. 1.7 (8), along a z edge at z = 0.3, 0.5, 0.7
+// (3): 22, scored 0.5 * 0.9 + 0.5 * foot > 0.7. At x = 0.1 and 1.9 (z = 0.1 and 0.9) the foot
+// would stick out past the corner, but a toe (0.10 m inward, 0.05 m to either side) fits:
+// 8 more hybrids, scored 0.5 * 0.9 + 0.25 = 0.7; no pendent edge point is left. No grasp on
+// the vertical edges or the buried base. The top face: rows z = 0.3 .. 0.7 take any x (10
+// each, foot along z); rows z = 0.1 and 0.9 need the foot along x, x = 0.3 .. 1.7 (8 each):
+// 46 load.
 TEST(Grasps, BoxLedgeHasHybridTopEdgesOnly) {
   TriangleMesh m;
   addBox(m, {-2.0, -0.1, -2.0}, {4.0, 0.0, 3.0});  // floor slab
   addBox(m, {0.0, 0.0, 0.0}, {2.0, 1.0, 1.0});
   const std::vector<GraspPoint> grasps = extractGrasps(m);
   expectOnTheirFaces(m, grasps);
-  int hybrid = 0, pendent = 0, topLoad = 0;
+  int hybrid = 0, toeHybrid = 0, pendent = 0, topLoad = 0;
   for (const GraspPoint& g : grasps) {
     const bool overBox = g.p.x > -0.05 && g.p.x < 2.05 && g.p.z > -0.05 && g.p.z < 1.05;
     EXPECT_FALSE(g.p.y > 0.01 && g.p.y < 0.99) << "on a vertical edge or face: " << g.p.x << " " << g.p.y;
     if (!overBox) continue;
     const bool onTopEdge = near(g.p.y, 1.0) && (near(g.p.x, 0.0) || near(g.p.x, 2.0) || near(g.p.z, 0.0) || near(g.p.z, 1.0));
     if (g.type == GraspType::Hybrid) {
-      ++hybrid;
+      const bool atEnd = near(std::min(g.p.x, 2.0 - g.p.x), 0.1) || near(std::min(g.p.z, 1.0 - g.p.z), 0.1);
+      ++(g.score > 0.7 + 1e-6 ? hybrid : toeHybrid);
+      EXPECT_EQ(g.score > 0.7 + 1e-6, !atEnd) << g.p.x << " " << g.p.z << " score " << g.score;
       EXPECT_TRUE(onTopEdge) << g.p.x << " " << g.p.y << " " << g.p.z;
       EXPECT_GT(g.n.y, 0.7);  // the bisector of top and side: (side + up) / sqrt(2)
     } else if (g.type == GraspType::Pendent) {
@@ -181,8 +185,79 @@ TEST(Grasps, BoxLedgeHasHybridTopEdgesOnly) {
     EXPECT_FALSE(near(g.p.y, 0.0) && g.type != GraspType::Load) << "on the buried base edge";
   }
   EXPECT_EQ(hybrid, 22);
-  EXPECT_EQ(pendent, 8);
+  EXPECT_EQ(toeHybrid, 8);
+  EXPECT_EQ(pendent, 0);
   EXPECT_EQ(topLoad, 46);
+}
+
+// A wall (face x = 0) with two jugs stuck to it, 0.35 m apart as on a climbing route:
+// boxes `depth` deep and 0.05 m tall, tops at y = 1.5 and 1.85, z in [0.4, 1.6].
+TriangleMesh wallWithJugs(double depth) {
+  TriangleMesh m;
+  addBox(m, {0.0, 0.0, 0.0}, {1.0, 3.0, 2.0});
+  for (double top : {1.5, 1.85}) addBox(m, {-depth, top - 0.05, 0.4}, {0.0, top, 1.6});
+  return m;
+}
+
+// The toe rule: no foot stands on the lower 0.12 m jug (the jug above leaves no freeHeight
+// over it), but its top takes a toe (toeLength 0.10 m inward, footWidth/2 to either side),
+// so its outer top edge is hybrid at the z lattice 0.5 .. 1.5 (6 points; a toe there spans
+// z +-0.05, inside [0.4, 1.6]), normal (-1, 1, 0)/sqrt(2), scored 0.5 * 0.9 + 0.25. The edge
+// buried against the wall (x = 0) is no hold (its upward probe lies on the wall), nor are the
+// jug's underside edges. The top edges of the end caps (x = -0.1, z = 0.4 and 1.6) take no
+// toe (it would stick out past the front), so they stay pendent. Nothing is a foothold.
+// The upper jug has open space above: a foot along the edge fits 0.06 m inside it, so its
+// inner lattice points score as a foothold and only its two end points need the toe.
+TEST(Grasps, JugTakesAToeAlongItsOuterTopEdge) {
+  const TriangleMesh m = wallWithJugs(0.12);
+  const std::vector<GraspPoint> grasps = extractGrasps(m);
+  expectOnTheirFaces(m, grasps);
+  std::map<double, std::vector<double>> hybridZ;  // by jug top
+  int capPendent = 0;
+  for (const GraspPoint& g : grasps) {
+    if (g.p.y > 2.0) continue;  // the wall's top
+    EXPECT_TRUE(near(g.p.y, 1.5) || near(g.p.y, 1.85)) << g.p.x << " " << g.p.y << " " << g.p.z;
+    EXPECT_NE(g.type, GraspType::Load);
+    if (g.type == GraspType::Hybrid) {
+      EXPECT_TRUE(near(g.p.x, -0.12)) << g.p.x << " " << g.p.z;
+      EXPECT_NEAR(g.n.x, -std::sqrt(0.5), 1e-6);
+      EXPECT_NEAR(g.n.y, std::sqrt(0.5), 1e-6);
+      const bool end = near(g.p.z, 0.5) || near(g.p.z, 1.5);
+      if (near(g.p.y, 1.5) || end) EXPECT_NEAR(g.score, 0.7, 1e-6) << g.p.y << " " << g.p.z;
+      else EXPECT_GT(g.score, 0.7 + 1e-6) << g.p.y << " " << g.p.z;
+      hybridZ[std::round(g.p.y * 100) / 100].push_back(g.p.z);
+    } else {
+      EXPECT_TRUE(near(g.p.x, -0.1) && (near(g.p.z, 0.4) || near(g.p.z, 1.6))) << g.p.x << " " << g.p.z;
+      ++capPendent;
+    }
+  }
+  ASSERT_EQ(hybridZ.size(), 2u);
+  for (auto& [top, zs] : hybridZ) {
+    ASSERT_EQ(zs.size(), 6u) << top;
+    std::sort(zs.begin(), zs.end());
+    for (int i = 0; i < 6; ++i) EXPECT_TRUE(near(zs[i], 0.5 + 0.2 * i)) << top << " " << zs[i];
+  }
+  EXPECT_EQ(capPendent, 4);
+}
+
+// A jug shallower than toeLength (0.08 m) is a handhold only: its outer top edge is pendent.
+// So is the lower 0.12 m jug when the toe asks for 0.15 m.
+TEST(Grasps, JugShallowerThanAToeStaysPendent) {
+  auto lowerJugHolds = [](const TriangleMesh& m, const GraspParams& params, double x) {
+    std::map<GraspType, int> types;
+    for (const GraspPoint& g : extractGrasps(m, params))
+      if (near(g.p.y, 1.5) && near(g.p.x, x)) ++types[g.type];
+    return types;
+  };
+  std::map<GraspType, int> types = lowerJugHolds(wallWithJugs(0.08), GraspParams{}, -0.08);
+  EXPECT_EQ(types[GraspType::Pendent], 6);
+  EXPECT_EQ(types[GraspType::Hybrid], 0);
+  EXPECT_EQ(types[GraspType::Load], 0);
+  GraspParams longToe;
+  longToe.toeLength = 0.15;
+  types = lowerJugHolds(wallWithJugs(0.12), longToe, -0.12);
+  EXPECT_EQ(types[GraspType::Pendent], 6);
+  EXPECT_EQ(types[GraspType::Hybrid], 0);
 }
 
 // A square bar (0.06 m, along x) and a round one (16-gon, radius 0.035 m, along z): pendent
@@ -311,6 +386,13 @@ TEST(Grasps, BadParametersAreInputErrors) {
   params.slopeLimitDeg = 95;
   EXPECT_THROW(extractGrasps(m, params), InputError);
   params = {};
+  params.toeLength = 0.0;
+  EXPECT_THROW(extractGrasps(m, params), InputError);
+  params = {};
+  params.toeLength = params.footLength + 0.01;  // a toe is part of the foot
+  EXPECT_THROW(extractGrasps(m, params), InputError);
+  EXPECT_THROW(extractSectionGrasps(Section{}, params), InputError);
+  params = {};
   params.spacing = 1e-4;  // 10^8 lattice samples on a 1 m^2 top: refused, not attempted
   EXPECT_THROW(extractGrasps(m, params), InputError);
   TriangleMesh bad = m;
@@ -371,6 +453,33 @@ TEST(SectionGrasps, SliceOfABar) {
   EXPECT_NEAR(grasps[0].n.y, -1.0, 1e-9);
 }
 
+// The toe rule in 2D: the wall with two jugs cut at z = 1. A 0.12 m jug top is too short for
+// a foot (0.25 m) but takes a toe (0.10 m): its outer top corner is hybrid, normal
+// (-1, 1)/sqrt(2), scored 0.5 * 0.9 + 0.25; its corner against the wall and its underside
+// corners give nothing. A 0.08 m jug's outer top corner stays pendent (score 0.9).
+TEST(SectionGrasps, JugTakesAToeAtItsOuterTopCorner) {
+  for (double depth : {0.12, 0.08}) {
+    const TriangleMesh m = wallWithJugs(depth);
+    const Section section = sliceMesh(m, PlaneFrame::fromPointNormal({0, 0, 1}, {0, 0, 1}));
+    const std::vector<GraspPoint> grasps = extractSectionGrasps(section);
+    expectInPlane(section, grasps);
+    std::vector<double> tops;
+    for (const GraspPoint& g : grasps) {
+      if (g.p.y > 2.0) continue;  // the wall's top
+      EXPECT_EQ(g.type, depth > 0.1 ? GraspType::Hybrid : GraspType::Pendent) << depth << " " << g.p.y;
+      EXPECT_NEAR(g.p.x, -depth, 1e-6);
+      EXPECT_NEAR(g.n.x, -std::sqrt(0.5), 1e-9);
+      EXPECT_NEAR(g.n.y, std::sqrt(0.5), 1e-9);
+      EXPECT_NEAR(g.score, depth > 0.1 ? 0.7 : 0.9, 1e-9);
+      tops.push_back(g.p.y);
+    }
+    std::sort(tops.begin(), tops.end());
+    ASSERT_EQ(tops.size(), 2u) << depth;
+    EXPECT_NEAR(tops[0], 1.5, 1e-6);
+    EXPECT_NEAR(tops[1], 1.85, 1e-6);
+  }
+}
+
 // Hand-made sections: the winding of a loop and the direction of an open ground line do
 // not change the answer.
 TEST(SectionGrasps, WindingAndDirectionDoNotMatter) {
@@ -398,28 +507,79 @@ TEST(SectionGrasps, WindingAndDirectionDoNotMatter) {
   }
 }
 
-// The bundled course cut at z = 0 reproduces the course's hand-placed bar holds and the top
-// corners of the wall and the ledge.
+// The bundled course cut at z = 0 reproduces every hand-placed handhold of its scene.json,
+// type and normal: the jugs' outer top corners up the climbing wall (hybrid by the toe
+// rule), the wall's top corner, the bars and the landing's edge. So its scene-auto.json
+// offers a climber the same holds.
 TEST(SectionGrasps, BundledCourseMatchesItsHandPlacedHolds) {
-  const TriangleMesh m = loadMesh(std::string(CLAMBER_SOURCE_DIR) + "/meshes/course2d/course.obj");
+  const std::string folder = std::string(CLAMBER_SOURCE_DIR) + "/meshes/course2d/";
+  const TriangleMesh m = loadMesh(folder + "course.obj");
   const Section section = sliceMesh(m, PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1}));
   const std::vector<GraspPoint> grasps = extractSectionGrasps(section);
   expectInPlane(section, grasps);
-  auto found = [&](double x, double y, GraspType type) {
+  auto found = [&](double x, double y, GraspType type) -> const GraspPoint* {
     for (const GraspPoint& g : grasps)
-      if (g.type == type && std::abs(g.p.x - x) < 0.01 && std::abs(g.p.y - y) < 0.01) return true;
-    return false;
+      if (g.type == type && std::abs(g.p.x - x) < 0.01 && std::abs(g.p.y - y) < 0.01) return &g;
+    return nullptr;
   };
-  for (int i = 0; i < 8; ++i) EXPECT_TRUE(found(14.3 + 0.6 * i, 4.57, GraspType::Pendent)) << "bar " << i;
-  EXPECT_TRUE(found(12.0, 3.0, GraspType::Hybrid));
-  EXPECT_TRUE(found(19.0, 4.0, GraspType::Hybrid));
-  EXPECT_TRUE(found(1.1, 0.0, GraspType::Load));
-  EXPECT_TRUE(found(8.1, 0.0, GraspType::Load));   // under the tunnel roof (1.0 m): crawl room
-  EXPECT_TRUE(found(13.1, 3.0, GraspType::Load));  // the wall's platform
+  std::ifstream file(folder + "scene.json");
+  const nlohmann::json scene = nlohmann::json::parse(file);
+  int handholds = 0;
+  for (const nlohmann::json& hand : scene["grasps"]) {
+    GraspType type;
+    ASSERT_TRUE(parseGraspType(hand["type"].get<std::string>(), type));
+    if (type == GraspType::Load) continue;
+    ++handholds;
+    const double x = hand["p"][0].get<double>(), y = hand["p"][1].get<double>();
+    const GraspPoint* g = found(x, y, type);
+    ASSERT_NE(g, nullptr) << hand.dump();
+    EXPECT_NEAR(g->n.x, hand["n"][0].get<double>(), 1e-5) << hand.dump();
+    EXPECT_NEAR(g->n.y, hand["n"][1].get<double>(), 1e-5) << hand.dump();
+  }
+  EXPECT_EQ(handholds, 8 + 1 + 8 + 1);  // jugs, wall corner, bars, landing edge
+  for (int i = 1; i <= 8; ++i) EXPECT_NE(found(11.88, 0.35 * i, GraspType::Hybrid), nullptr) << "jug " << i;
+  EXPECT_NE(found(1.1, 0.0, GraspType::Load), nullptr);
+  EXPECT_NE(found(8.1, 0.0, GraspType::Load), nullptr);   // under the tunnel roof (1.0 m): crawl room
+  EXPECT_NE(found(13.1, 3.0, GraspType::Load), nullptr);  // the wall's platform
   for (const GraspPoint& g : grasps) {
-    EXPECT_FALSE(g.p.x > 12.0 && g.p.x < 14.0 && g.p.y < 2.9) << "inside the climbing wall";
+    EXPECT_FALSE(g.p.x > 11.99 && g.p.x < 14.0 && g.p.y < 2.9) << "inside the climbing wall";
     EXPECT_FALSE(g.p.y < -0.01) << "under the ground";
   }
+}
+
+// The bundled climbing wall has no grasp list: its z = 0 section gives a hybrid at the outer
+// top corner of each of the route's 9 jugs (x = 0.88, y = 0.35 .. 3.15), one at the top corner
+// (1, 3.5), footholds on the ground before the wall and on its top, and no other hold on the
+// face (the holds of other routes lie off the plane).
+TEST(SectionGrasps, BundledClimbingWallHasAHoldOnEveryJug) {
+  const TriangleMesh m = loadMesh(std::string(CLAMBER_SOURCE_DIR) + "/meshes/climbwall2d/climbwall.obj");
+  const Section section = sliceMesh(m, PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1}));
+  const std::vector<GraspPoint> grasps = extractSectionGrasps(section);
+  expectInPlane(section, grasps);
+  std::vector<double> jugTops;
+  int topLoads = 0, groundLoads = 0, topCorner = 0;
+  for (const GraspPoint& g : grasps) {
+    if (g.type == GraspType::Load) {
+      if (near(g.p.y, 3.5) && g.p.x > 1.0 && g.p.x < 4.0) ++topLoads;
+      if (near(g.p.y, 0.0) && g.p.x < 1.0) ++groundLoads;
+      continue;
+    }
+    if (g.p.x > 1.1 || g.p.x < 0.5) continue;  // the ground's and the wall's far ends
+    EXPECT_EQ(g.type, GraspType::Hybrid) << g.p.x << " " << g.p.y;
+    if (near(g.p.x, 1.0) && near(g.p.y, 3.5)) {
+      ++topCorner;
+      continue;
+    }
+    EXPECT_NEAR(g.p.x, 0.88, 1e-6) << g.p.y;
+    EXPECT_NEAR(g.n.x, -std::sqrt(0.5), 1e-9);
+    jugTops.push_back(g.p.y);
+  }
+  std::sort(jugTops.begin(), jugTops.end());
+  ASSERT_EQ(jugTops.size(), 9u);
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(jugTops[i], 0.35 * (i + 1), 1e-6);
+  EXPECT_EQ(topCorner, 1);
+  EXPECT_EQ(topLoads, 13);     // x = 1.3 .. 3.7: a centred foot fits on the 3 m top
+  EXPECT_EQ(groundLoads, 13);  // x = -1.7 .. 0.7
 }
 
 // --- the CLI ------------------------------------------------------------------------------
@@ -563,7 +723,8 @@ TEST(GraspsCli, PlyHasAHeaderAndOneColouredPointPerGrasp) {
 }
 
 TEST(GraspsCli, BundledMeshesGiveLoadAndPendentPoints) {
-  for (const char* mesh : {"/meshes/course2d/course.obj", "/meshes/rooms3d/rooms.obj"}) {
+  for (const char* mesh :
+       {"/meshes/course2d/course.obj", "/meshes/climbwall2d/climbwall.obj", "/meshes/rooms3d/rooms.obj"}) {
     const Result r = runClamber("grasps " + shellQuote(std::string(CLAMBER_SOURCE_DIR) + mesh));
     ASSERT_EQ(r.exitCode, 0) << mesh << ": " << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;

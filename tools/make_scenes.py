@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generate clamber's bundled scenes: meshes/{course2d,hill2d,wall2d,rooms3d}/.
+"""Generate clamber's bundled scenes: meshes/{course2d,hill2d,wall2d,climbwall2d,rooms3d}/.
 
 Every solid is a closed, outward-wound, triangulated convex prism: a convex polygon in the x-y
 plane extruded along z. 2D scenes extrude from z = -1.5 to +1.5, so the slice plane z = 0 cuts
@@ -9,7 +9,9 @@ run), and the script re-reads what it wrote and checks it before reporting succe
   - each solid is convex, non-degenerate and wound outward (positive volume);
   - every explicit grasp point lies on a solid's surface (within 1e-6 m), inside no solid, with
     its normal pointing into free space;
-  - start and goal roots lie in free space (and in the plane z = 0 for 2D scenes).
+  - start and goal roots lie in free space (and in the plane z = 0 for 2D scenes);
+  - a scene's "auto" variant (course2d/scene-auto.json) differs from scene.json only in
+    "grasps": "auto".
 
 Usage: python3 tools/make_scenes.py      (Python 3 standard library only)
 """
@@ -24,6 +26,14 @@ MESH_DIR = os.path.join(REPO, "meshes")
 
 SURFACE_TOLERANCE = 1e-6   # a grasp point must lie this close to a surface (metres)
 EXTRUSION_HALF_DEPTH = 1.5  # 2D scenes: solids span z in [-1.5, +1.5]
+# A jug on a climbing face: deeper than a toe (GraspParams::toeLength, 0.10 m) so automatic
+# grasps make its outer top corner hybrid, far shallower than a foot (0.25 m).
+JUG_DEPTH = 0.12
+JUG_HEIGHT = 0.05
+# ... and its back is sunk this far into the wall, so the two solids share no face: where a
+# ray crosses two coincident faces, a crossing-parity inside test (CollisionWorld::insideClosed,
+# used by `clamber verify`) counts one crossing instead of two.
+JUG_EMBED = 0.02
 
 
 # --------------------------------------------------------------------------------------------
@@ -179,6 +189,22 @@ def ground_and_hill_grasps(first, last, hill_slope):
     return grasps
 
 
+def jug(name, face_x, top, z0, z1, profile):
+    """A hold on a wall face x = face_x (the wall on the +x side), spanning z in [z0, z1]: a flat
+    top at y = top standing JUG_DEPTH out of the face, over a "box" (a straight front JUG_HEIGHT
+    tall) or a "wedge" (a 3 cm front, then an underside sloping back to the face 9 cm below the
+    top). Its back is sunk JUG_EMBED into the wall."""
+    front, back = face_x - JUG_DEPTH, face_x + JUG_EMBED
+    if profile == "box":
+        polygon = [(front, top - JUG_HEIGHT), (back, top - JUG_HEIGHT), (back, top), (front, top)]
+    else:
+        # The sloping underside meets the face at top - 0.09 and goes on into the wall.
+        slope = (0.09 - 0.03) / JUG_DEPTH
+        polygon = [(front, top - 0.03), (back, top - 0.09 - slope * JUG_EMBED), (back, top),
+                   (front, top)]
+    return Prism(name, polygon, z0, z1)
+
+
 def course2d():
     """The paper's Figure 1 course: walk, hill, crawl tunnel, climbing wall, bars, then a drop
     from the last bar onto a landing where the goal is."""
@@ -188,20 +214,24 @@ def course2d():
     bar_centre_y = 4.6
     landing_top = 2.8   # feet of a body hanging from the last bar reach it with knees bent
     landing_x = 18.7
+    jug_tops = frange(0.35, 2.8, 0.35)   # jugs on the climbed face x = 12, hand- and toe-sized
     solids = [
         box2d("ground", -1.0, 24.0, -0.5, 0.0),
         Prism("hill", [(2.5, 0.0), (5.5, 0.0), (4.5, 0.4), (3.5, 0.4)]),
         box2d("tunnel_roof", 6.5, 9.5, 1.0, 2.5),
-        box2d("climbing_wall", 12.0, 14.0, 0.0, 3.0),
+        box2d("climbing_wall", 12.0, 14.1, 0.0, 3.0),  # the top: a whole foot fits at 13.9
     ]
+    for i, top in enumerate(jug_tops):
+        solids.append(jug("jug_%d" % (i + 1), 12.0, top,
+                          -EXTRUSION_HALF_DEPTH, EXTRUSION_HALF_DEPTH, "box"))
     for i, x in enumerate(bar_xs):
         solids.append(box2d("bar_%d" % (i + 1), x - bar_half, x + bar_half,
                             bar_centre_y - bar_half, bar_centre_y + bar_half))
     solids.append(box2d("landing", landing_x, 24.0, 0.0, landing_top))
 
     grasps = ground_and_hill_grasps(-0.6, 11.8, hill_slope)  # ground, over the hill, through the tunnel
-    for y in frange(0.35, 2.8, 0.35):       # holds on the climbed face
-        grasps.append(grasp((12.0, y), "hybrid", (-1.0, 0.0)))
+    for top in jug_tops:                    # the jugs' outer top corners
+        grasps.append(grasp((12.0 - JUG_DEPTH, top), "hybrid", (-1.0, 1.0)))
     grasps.append(grasp((12.0, 3.0), "hybrid", (-1.0, 1.0)))
     for x in frange(12.3, 13.9, 0.2):       # platform on top of the wall
         grasps.append(grasp((x, 3.0), "load", (0.0, 1.0)))
@@ -215,6 +245,7 @@ def course2d():
         "dir": "course2d", "mesh": "course.obj", "space": "2d", "character": "planar10",
         "title": "course2d: the paper's Figure 1 course (walk, hill, tunnel, wall, bars, landing)",
         "solids": solids, "grasps": grasps,
+        "auto_variant": "scene-auto.json",  # the same scene with "grasps": "auto"
         "start": {"root": [0.5, 0.9, 0.0], "mode": "walk"},
         "goal": {"root": [22.5, 3.7, 0.0], "tolerance": 0.3},
         "voxel": 0.05,
@@ -241,6 +272,39 @@ def wall2d():
         "solids": solids, "grasps": grasps,
         "start": {"root": [0.2, 0.9, 0.0], "mode": "walk"},
         "goal": {"root": [2.8, 4.4, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
+def climbwall2d():
+    """A climbing wall whose holds are geometry, not a grasp list: jugs bolted to the face x = 1,
+    found by automatic grasp extraction on the z = 0 section (docs/grasps.md, the toe rule).
+    Heights and distances as wall2d (which has the same holds placed by hand); the route's
+    jugs straddle z = 0, the others are off the plane, as on a real wall."""
+    face_x, wall_top = 1.0, 3.5
+    solids = [
+        box2d("ground", -2.0, 4.5, -0.5, 0.0),
+        box2d("wall", face_x, 4.0, 0.0, wall_top),
+    ]
+    # The route: a jug every 0.35 m up to 0.35 m below the top (wall2d's hold heights), each
+    # at least 0.15 m wide on both sides of the plane z = 0 (a toe is 0.10 m wide).
+    route = [(0.35, -0.20, 0.25, "box"), (0.70, -0.30, 0.15, "wedge"), (1.05, -0.15, 0.30, "box"),
+             (1.40, -0.25, 0.20, "wedge"), (1.75, -0.20, 0.15, "box"), (2.10, -0.15, 0.35, "wedge"),
+             (2.45, -0.30, 0.15, "box"), (2.80, -0.15, 0.25, "wedge"), (3.15, -0.25, 0.20, "box")]
+    for i, (top, z0, z1, profile) in enumerate(route):
+        solids.append(jug("route_jug_%d" % (i + 1), face_x, top, z0, z1, profile))
+    # Holds of other routes, clear of the plane (not in the 2D world).
+    others = [(0.55, 0.60, 0.90, "wedge"), (0.90, -1.00, -0.70, "box"), (1.25, 0.70, 1.05, "box"),
+              (1.60, -0.75, -0.45, "wedge"), (2.00, 0.45, 0.75, "wedge"), (2.30, -1.20, -0.90, "box"),
+              (2.65, 0.90, 1.25, "box"), (3.00, -0.60, -0.30, "wedge")]
+    for i, (top, z0, z1, profile) in enumerate(others):
+        solids.append(jug("other_jug_%d" % (i + 1), face_x, top, z0, z1, profile))
+    return {
+        "dir": "climbwall2d", "mesh": "climbwall.obj", "space": "2d", "character": "planar10",
+        "title": "climbwall2d: a climbing wall with jugs as geometry (automatic grasps)",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.2, 0.9, 0.0], "mode": "walk"},
+        "goal": {"root": [2.8, wall_top + 0.9, 0.0], "tolerance": 0.3},
         "voxel": 0.05,
     }
 
@@ -464,6 +528,11 @@ def verify_scene(scene):
         data = json.load(handle)
     if data["environment"]["mesh"] != scene["mesh"]:
         problems.append("scene.json names the wrong mesh")
+    if "auto_variant" in scene:
+        with open(os.path.join(folder, scene["auto_variant"])) as handle:
+            variant = json.load(handle)
+        if variant != dict(data, grasps="auto"):
+            problems.append("%s differs from scene.json in more than its grasps" % scene["auto_variant"])
     is_2d = data["space"] == "2d"
 
     def inside_any(point, margin):
@@ -521,7 +590,7 @@ def write_if_changed(path, text):
 
 def main():
     failed = False
-    for scene in (course2d(), hill2d(), wall2d(), rooms3d()):
+    for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
@@ -530,10 +599,15 @@ def main():
                                     scene_text(scene["space"], scene["mesh"], scene["character"],
                                                scene["start"], scene["goal"], scene["grasps"],
                                                scene["voxel"]))
+        if "auto_variant" in scene:
+            changed |= write_if_changed(os.path.join(folder, scene["auto_variant"]),
+                                        scene_text(scene["space"], scene["mesh"], scene["character"],
+                                                   scene["start"], scene["goal"], "auto",
+                                                   scene["voxel"]))
         result = verify_scene(scene)
         lo, hi = result["bounds"]
         grasps = ", ".join("%d %s" % (count, kind) for kind, count in sorted(result["grasps"].items()))
-        print("%-9s %s: %d solids, %d triangles, bounds %s .. %s, grasps: %s%s" % (
+        print("%-11s %s: %d solids, %d triangles, bounds %s .. %s, grasps: %s%s" % (
             scene["dir"], scene["mesh"], result["solids"], result["triangles"],
             fmt_vec(lo), fmt_vec(hi), grasps or "auto", "" if changed else " (unchanged)"))
         for problem in result["problems"]:
