@@ -128,7 +128,19 @@ class Search {
   Path path_;
   PlanReport report_;
   long order_ = 0;
-  Contacts contactsBeforeLastMove_{{-2, -2, -2, -2}, {}};  // an FSM move never undoes the one before it
+  // Contact sets before the last few moves, as the holds of the feet and of the hands
+  // (which foot holds what does not matter): an FSM move does not return to one.
+  using Signature = std::array<int, kEffectorCount>;
+  static Signature signature(const Contacts& c) {
+    Signature s = c.grasp;
+    if (s[kLeftFoot] > s[kRightFoot]) std::swap(s[kLeftFoot], s[kRightFoot]);
+    if (s[kLeftHand] > s[kRightHand]) std::swap(s[kLeftHand], s[kRightHand]);
+    return s;
+  }
+  bool recentlyHeld(const Contacts& c) const {
+    return std::find(recentContacts_.begin(), recentContacts_.end(), signature(c)) != recentContacts_.end();
+  }
+  std::vector<Signature> recentContacts_;
   double bestPotential_ = kInfinity;
   double bestAtLastBacktrack_ = kInfinity;
   int backtrackWindow_ = 1;       // mode segments backtracking may go back into
@@ -629,7 +641,8 @@ bool Search::tryMove(const Move& move) {
     if (trace)
       std::fprintf(stderr, "move %s e%d -> g%d score %.2f OK -> %s pelvis (%.2f,%.2f)\n", modeName(state_.mode),
                    move.effector, move.target, move.score, modeName(to), done.pose[0].x, done.pose[0].y);
-    contactsBeforeLastMove_ = state_.contacts;
+    recentContacts_.push_back(signature(state_.contacts));
+    if (recentContacts_.size() > 6) recentContacts_.erase(recentContacts_.begin());
     state_ = done;
     state_.mode = to;
     return true;
@@ -765,7 +778,7 @@ void Search::backtrack() {
   path_.resize(restart + 1);
   const PathNode& node = path_.back();
   state_ = State{node.q, node.pose, node.contacts, node.mode};
-  contactsBeforeLastMove_ = Contacts{{-2, -2, -2, -2}, {}};  // no move to undo yet
+  recentContacts_.clear();  // no move to undo yet
   randomWalk();
 }
 
@@ -852,9 +865,9 @@ bool Search::run() {
     }
     int tried = 0;
     for (const Move& m : moves) {
-      // No move straight back to the contacts before the last one (a foot put on a hold and
-      // let go of again, round and round).
-      if (!m.mantle && fsm_.apply(state_.contacts, m, 0) == contactsBeforeLastMove_) continue;
+      // No move back to a contact set of the last few moves (a foot put on a hold and let go
+      // of again, round and round, now with one foot, now with the other).
+      if (!m.mantle && recentlyHeld(fsm_.apply(state_.contacts, m, 0))) continue;
       if (tried++ >= params_.movesPerRound || outOfTime()) break;
       if (tryMove(m)) {
         moved = true;

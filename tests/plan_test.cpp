@@ -203,6 +203,23 @@ TEST(Plan, FigureOneCourseUsesAllFourModes) {
   fs::remove_all(folder);
 }
 
+// Issue 4's demos: automatic grasps on a slice. The course with "grasps": "auto" instead of
+// its hand-placed list, and a climbing wall whose holds are modelled as geometry.
+TEST(Plan, AutomaticGraspsPlanTheCourseAndTheClimbingWall) {
+  const fs::path folder = scratchFolder("plan_auto");
+  for (const char* name : {"course2d/scene-auto.json", "climbwall2d/scene.json"}) {
+    const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/" + name;
+    const std::string out = (folder / "out").string();
+    const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out) + " --quiet --time-limit 60");
+    ASSERT_EQ(plan.exitCode, 0) << name << ": " << plan.err;
+    EXPECT_EQ(runClamber("verify " + shellQuote(scene) + " " + shellQuote(out + "/motion.json")).exitCode, 0) << name;
+    const json report = json::parse(slurpFile(out + "/report.json"));
+    const json& used = report["modes_used"];
+    EXPECT_NE(std::find(used.begin(), used.end(), "climb"), used.end()) << name;
+  }
+  fs::remove_all(folder);
+}
+
 // The paper's Figure 10: climbing the wall, then the climb -> walk transition onto its top.
 TEST(Plan, ClimbingWallTopsOut) {
   const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/wall2d/scene.json";
