@@ -1,5 +1,6 @@
 #include "src/Contacts.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -144,6 +145,13 @@ double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts
     in.torsoClearance = environment_.collision->capsuleClearance(capsuleOf(torso, pose, false), 0.5f);
   }
   return clamber::discomfort(mode, in);
+}
+
+glm::dvec3 ContactKinematics::meanHold(const Contacts& c) const {
+  glm::dvec3 sum(0.0);
+  for (int e = 0; e < kEffectorCount; ++e)
+    if (c.holds(e)) sum += grasp(c.grasp[std::size_t(e)]).p;
+  return sum / double(std::max(1, c.count()));
 }
 
 glm::dvec3 ContactKinematics::effectorPosition(const Pose& pose, int effector) const {

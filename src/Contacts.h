@@ -26,6 +26,9 @@ struct Contacts {
   int handCount() const;
   int footCount() const;
   int anchor() const;  // effector holding the oldest contact, -1 when none
+  bool holdsGrasp(int g) const {  // some effector holds grasp g
+    return grasp[0] == g || grasp[1] == g || grasp[2] == g || grasp[3] == g;
+  }
   bool operator==(const Contacts& o) const { return grasp == o.grasp; }
   bool operator!=(const Contacts& o) const { return !(*this == o); }
   std::vector<Contact> list() const;  // for Motion frames
@@ -62,6 +65,8 @@ class ContactKinematics {
   double pointPotential(const glm::dvec3& p) const;
   double discomfort(Mode mode, const Pose& pose, const Contacts& c) const;
   glm::dvec3 effectorPosition(const Pose& pose, int effector) const;
+  // Mean position of the grasps c holds (the origin when it holds none).
+  glm::dvec3 meanHold(const Contacts& c) const;
   glm::dvec3 up() const { return glm::dvec3(0.0, 1.0, 0.0); }
 
  private:

@@ -81,16 +81,8 @@ bool Locomotion::hasHeadroom(const glm::dvec3& p) const {
 
 glm::dvec3 Locomotion::heading(const Contacts& from, const Contacts& to) const {
   // Horizontal direction from the mean of the holds in `from` to the mean of those in `to`.
-  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
-  auto mean = [&](const Contacts& c) {
-    glm::dvec3 sum(0.0);
-    int n = 0;
-    for (int e = 0; e < kEffectorCount; ++e)
-      if (c.holds(e)) sum += grasps[std::size_t(c.grasp[std::size_t(e)])].p, ++n;
-    return n ? sum / double(n) : sum;
-  };
   const glm::dvec3 up = kinematics_.up();
-  glm::dvec3 d = mean(to) - mean(from);
+  glm::dvec3 d = kinematics_.meanHold(to) - kinematics_.meanHold(from);
   d -= glm::dot(d, up) * up;
   return glm::length(d) > 1e-6 ? glm::normalize(d) : glm::dvec3(0.0);
 }
@@ -139,7 +131,7 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     // Stand up only on walkable ground with room above both feet; from a climb only once
     // the handholds are below the shoulders (topping out, paper Figure 10).
     for (int e = kLeftFoot; e <= kRightFoot; ++e)
-      if (!after.holds(e) || upness(held(after, e)) <= params_.walkableCosine || !hasHeadroom(held(after, e).p))
+      if (!after.holds(e) || upness(held(after, e)) <= params_.walkableCosine || !headroom_[std::size_t(after.grasp[std::size_t(e)])])
         return false;
     // Out of a crawl only once no ceiling lies ahead either (no standing up between two roofs).
     if (mode == Mode::Crawl)
@@ -216,9 +208,7 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     }
     for (std::size_t g = 0; g < grasps.size(); ++g) {
       if (int(g) == contacts.grasp[std::size_t(e)]) continue;
-      bool taken = false;
-      for (int o = 0; o < kEffectorCount; ++o) taken = taken || contacts.grasp[std::size_t(o)] == int(g);
-      if (taken || !std::isfinite(graspPotential_[g])) continue;
+      if (contacts.holdsGrasp(int(g)) || !std::isfinite(graspPotential_[g])) continue;
       const double distance = glm::length(grasps[g].p - limbRoot);
       if (distance > reach + params_.transitionReachSlack) continue;  // hopeless even after adjusting
       Move move;
@@ -261,7 +251,7 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     release.score = better ? 10.0 : -1.0;
     moves.push_back(release);
   }
-  // Topping out (climb -> walk through a mantle): both hands at a top edge, the top within reach.
+  // Topping out (climb -> walk through a mantle): a hand at a top edge, the top within reach.
   if (mode == Mode::Climb) {
     Move mantle;
     mantle.mantle = true;
@@ -274,15 +264,21 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
   return moves;
 }
 
-std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& contacts) const {
+int Locomotion::topEdge(const Contacts& contacts) const {
   const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
   const glm::dvec3 up = kinematics_.up();
-  // The edge: the higher of the hands' holds.
   int edge = -1;
   for (int e = kLeftHand; e <= kRightHand; ++e)
     if (contacts.holds(e) && (edge < 0 || glm::dot(grasps[std::size_t(contacts.grasp[std::size_t(e)])].p, up) >
                                               glm::dot(grasps[std::size_t(edge)].p, up)))
       edge = contacts.grasp[std::size_t(e)];
+  return edge;
+}
+
+std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& contacts) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  const glm::dvec3 up = kinematics_.up();
+  const int edge = topEdge(contacts);
   if (edge < 0) return {};
   const glm::dvec3 grip = grasps[std::size_t(edge)].p;
   // Over the edge: horizontally away from the body, towards the hands.
@@ -300,9 +296,7 @@ std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& cont
     const glm::dvec3 d = hold.p - grip;
     const double beyond = glm::dot(d, over);
     if (std::abs(glm::dot(d, up)) > 0.15 || beyond < 0.05 || beyond > 1.6) continue;
-    bool taken = false;
-    for (int e = 0; e < kEffectorCount; ++e) taken = taken || contacts.grasp[std::size_t(e)] == int(g);
-    if (taken) continue;
+    if (contacts.holdsGrasp(int(g))) continue;
     found.push_back({beyond, int(g)});
   }
   std::sort(found.begin(), found.end());

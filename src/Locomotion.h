@@ -67,8 +67,11 @@ class Locomotion {
   // Preconditions of the edge from `mode` to the mode of `after` (headroom, steepness).
   bool precondition(Mode mode, const Contacts& before, const Contacts& after, Mode to) const;
 
-  // The top's footholds a climber with both hands at a top edge can mantle onto, nearest
-  // the edge first (empty when the hands are not at a top edge).
+  // The hold a mantle starts from: the higher of the hands' holds (-1 with no hand held).
+  int topEdge(const Contacts& contacts) const;
+  // The top's footholds a climber with a hand on topEdge() can mantle onto: walkable, with
+  // headroom, level with the edge, up to 1.6 m beyond it, nearest the edge first (empty
+  // when that hand is not at a top edge).
   std::vector<int> topFootholds(const Pose& pose, const Contacts& contacts) const;
 
   // Wavefront distance near grasp g, just off its surface: how far it is from the goal.

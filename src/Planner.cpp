@@ -366,13 +366,7 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
   if (rootHint) {
     hint = *rootHint;
   } else {
-    auto mean = [&](const Contacts& c) {
-      glm::dvec3 sum(0.0);
-      for (int e = 0; e < kEffectorCount; ++e)
-        if (c.holds(e)) sum += kin_.grasp(c.grasp[std::size_t(e)]).p;
-      return c.count() ? sum / double(c.count()) : sum;
-    };
-    if (after.count() > 0 && s.contacts.count() > 0) hint += mean(after) - mean(s.contacts);
+    if (after.count() > 0 && s.contacts.count() > 0) hint += kin_.meanHold(after) - kin_.meanHold(s.contacts);
   }
   std::uniform_int_distribution<int> anyTemplate(0, 3);
   std::normal_distribution<double> noise(0.0, 0.5);
@@ -388,8 +382,7 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     const Config& base = i % 4 < 2 ? bases[kModeIndex[int(to)]] : i % 4 == 2 ? s.q : bases[anyTemplate(random_)];
     Config q = base;
     Pose pose;
-    static const bool noTask = std::getenv("CLAMBER_NOTASK") != nullptr;
-    if (i % 2 == 0 || (noTask && !rootHint)) {
+    if (i % 2 == 0) {
       for (int j = 0; j < character_.dof(); ++j)
         if (!character_.isRootTranslation(j)) q[j] += noise(random_);
       character_.clamp(q);
@@ -472,14 +465,9 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
 // again, and the search stops after a budget of steps.
 bool Search::mantle(State& s, const Move& move) {
   const glm::dvec3 up = kin_.up();
-  int edgeHand = -1;
-  for (int e = kLeftHand; e <= kRightHand; ++e)
-    if (s.contacts.holds(e) && (edgeHand < 0 || glm::dot(kin_.grasp(s.contacts.grasp[std::size_t(e)]).p, up) >
-                                                    glm::dot(kin_.grasp(s.contacts.grasp[std::size_t(edgeHand)]).p, up)))
-      edgeHand = e;
-  if (edgeHand < 0) return false;
   MantleSearch m;
-  m.edge = s.contacts.grasp[std::size_t(edgeHand)];
+  m.edge = fsm_.topEdge(s.contacts);
+  if (m.edge < 0) return false;
   m.top = {m.edge};
   for (std::size_t i = 0; i < move.footholds.size() && i < 10; ++i) m.top.push_back(move.footholds[i]);
   for (std::size_t g = 0; g < env_.grasps.size(); ++g)  // where a free hand hangs next to the edge
@@ -497,17 +485,11 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   const glm::dvec3 up = kin_.up();
   auto onTop = [&](int g) { return g >= 0 && std::find(m.top.begin() + 1, m.top.end(), g) != m.top.end(); };
   auto beyond = [&](int g) { return glm::dot(kin_.grasp(g).p - kin_.grasp(m.edge).p, m.over); };
-  auto meanHold = [&](const Contacts& c) {
-    glm::dvec3 sum(0.0);
-    for (int e = 0; e < kEffectorCount; ++e)
-      if (c.holds(e)) sum += kin_.grasp(c.grasp[std::size_t(e)]).p;
-    return sum / double(std::max(1, c.count()));
-  };
   // Both feet on the top: stand up.
   if (onTop(s.contacts.grasp[kLeftFoot]) && onTop(s.contacts.grasp[kRightFoot])) {
     Contacts feet = s.contacts;
     feet.grasp[kLeftHand] = feet.grasp[kRightHand] = -1;
-    const glm::dvec3 hint = meanHold(feet) + 0.9 * up;
+    const glm::dvec3 hint = kin_.meanHold(feet) + 0.9 * up;
     State t = s;
     const std::size_t mark = path_.size();
     if (shiftPosture(t, -1, -1, Mode::Walk, feet, feet, &hint, 2 * params_.postureSynthesisSamples)) {
@@ -524,10 +506,10 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   std::vector<Step> steps;
   const bool feetOnWall = (s.contacts.holds(kLeftFoot) && !onTop(s.contacts.grasp[kLeftFoot])) ||
                           (s.contacts.holds(kRightFoot) && !onTop(s.contacts.grasp[kRightFoot]));
-  auto taken = [&](int g) {
-    for (int e = 0; e < kEffectorCount; ++e)
-      if (s.contacts.grasp[std::size_t(e)] == g) return true;
-    return false;
+  // A hand onto the top: the two holds nearest the edge that are free.
+  auto ontoTop = [&](int e) {
+    for (std::size_t i = 1; i < m.top.size() && i <= 2; ++i)
+      if (!s.contacts.holdsGrasp(m.top[i])) steps.push_back({e, m.top[i]});
   };
   if (feetOnWall) {
     // Both hands onto the edge or the top, then the feet let go.
@@ -535,11 +517,10 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
     for (int e = kLeftHand; e <= kRightHand; ++e)
       if (s.contacts.grasp[std::size_t(e)] != m.edge && !onTop(s.contacts.grasp[std::size_t(e)])) low = e;
     if (low >= 0) {
-      for (std::size_t i = 1; i < m.top.size() && i <= 2; ++i)
-        if (!taken(m.top[i])) steps.push_back({low, m.top[i]});
+      ontoTop(low);
       if (!s.contacts.holds(low))
         for (int g : m.nearEdge)
-          if (!taken(g)) steps.push_back({low, g});
+          if (!s.contacts.holdsGrasp(g)) steps.push_back({low, g});
     }
     // Hang, then reach over (from one hand on the edge for a moment when the other has
     // nowhere to go: the feet took the holds beside the edge).
@@ -554,27 +535,25 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
       if (s.contacts.holds(e)) continue;
       int placed = 0;
       for (std::size_t i = 1; i < m.top.size() && placed < 3; ++i)
-        if (!taken(m.top[i]) && beyond(m.top[i]) < handsFrom - 0.15) steps.push_back({e, m.top[i]}), ++placed;
+        if (!s.contacts.holdsGrasp(m.top[i]) && beyond(m.top[i]) < handsFrom - 0.15) steps.push_back({e, m.top[i]}), ++placed;
     }
     for (int e = kLeftHand; e <= kRightHand; ++e) {
       const int held = s.contacts.grasp[std::size_t(e)];
       const int other = s.contacts.grasp[std::size_t(e == kLeftHand ? kRightHand : kLeftHand)];
       if (held < 0 && other >= 0) {  // hanging from one hand: the other onto the top
-        for (std::size_t i = 1; i < m.top.size() && i <= 2; ++i)
-          if (!taken(m.top[i])) steps.push_back({e, m.top[i]});
+        ontoTop(e);
         continue;
       }
       if (held < 0 || other < 0) continue;
       // A hand still on the wall, or the hand behind, moves forward over the top.
       if (held != m.edge && !onTop(held)) {
-        for (std::size_t i = 1; i < m.top.size() && i <= 2; ++i)
-          if (!taken(m.top[i])) steps.push_back({e, m.top[i]});
+        ontoTop(e);
         continue;
       }
       if (beyond(held) > beyond(other)) continue;
       int placed = 0;
       for (std::size_t i = 1; i < m.top.size() && placed < 2; ++i)
-        if (!taken(m.top[i]) && beyond(m.top[i]) > beyond(held) + 0.05) steps.push_back({e, m.top[i]}), ++placed;
+        if (!s.contacts.holdsGrasp(m.top[i]) && beyond(m.top[i]) > beyond(held) + 0.05) steps.push_back({e, m.top[i]}), ++placed;
     }
   }
   for (const Step& step : steps) {
@@ -591,7 +570,7 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
       if (during.count() == 0) continue;  // never let go of the only hold
       // The body moves little while a limb changes hold: around where it is, hands shifting
       // it as they move, feet lifting it.
-      hint = s.pose[0] + (isHand(step.effector) ? 0.5 * (meanHold(after) - meanHold(s.contacts)) : 0.15 * up);
+      hint = s.pose[0] + (isHand(step.effector) ? 0.5 * (kin_.meanHold(after) - kin_.meanHold(s.contacts)) : 0.15 * up);
     }
     if (std::find(m.tried.begin(), m.tried.end(), after.grasp) != m.tried.end()) continue;
     m.tried.push_back(after.grasp);
@@ -800,9 +779,7 @@ void Search::startPosture() {
     Config bestQ = state_.q;
     int bestGrasp = -1;
     for (std::size_t g = 0; g < env_.grasps.size(); ++g) {
-      bool taken = false;
-      for (int o = 0; o < kEffectorCount; ++o) taken = taken || state_.contacts.grasp[std::size_t(o)] == int(g);
-      if (taken || !canUse(scene.startMode, e, env_.grasps[g], params_.locomotion)) continue;
+      if (state_.contacts.holdsGrasp(int(g)) || !canUse(scene.startMode, e, env_.grasps[g], params_.locomotion)) continue;
       Config q = state_.q;
       if (!character_.reach(q, e, env_.grasps[g].p)) continue;
       Contacts c = state_.contacts;
