@@ -6,8 +6,8 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/Slice.h"
-#include "src/Heuristics.h"
-#include "src/Planar10.h"
+#include "src/locomotion/Heuristics.h"
+#include "src/character/Planar10.h"
 
 namespace clamber {
 namespace {

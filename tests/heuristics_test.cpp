@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "geometry/Slice.h"
-#include "src/Heuristics.h"
-#include "src/Locomotion.h"
-#include "src/Planar10.h"
+#include "src/locomotion/Heuristics.h"
+#include "src/locomotion/Locomotion.h"
+#include "src/character/Planar10.h"
 
 namespace clamber {
 namespace {

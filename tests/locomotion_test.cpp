@@ -8,12 +8,12 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "src/Character.h"
-#include "src/Contacts.h"
-#include "src/Environment.h"
-#include "src/Locomotion.h"
-#include "src/Planar10.h"
-#include "src/Scene.h"
+#include "src/character/Character.h"
+#include "src/planner/Contacts.h"
+#include "src/scene/Environment.h"
+#include "src/locomotion/Locomotion.h"
+#include "src/character/Planar10.h"
+#include "src/scene/Scene.h"
 
 namespace clamber {
 namespace {

@@ -2,7 +2,7 @@
 // the contact trimming of frameCapsules, the BVH export checked by re-running its forward
 // kinematics (our own parser, and three.js's BVHLoader when node and three are installed),
 // and the preview SVG.
-#include "src/Motion.h"
+#include "src/motion/Motion.h"
 
 #include <gtest/gtest.h>
 
@@ -23,9 +23,9 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/Error.h"
-#include "src/Environment.h"
-#include "src/Preview.h"
-#include "src/Skeleton.h"
+#include "src/scene/Environment.h"
+#include "src/motion/Preview.h"
+#include "src/character/Skeleton.h"
 
 namespace clamber {
 namespace {

@@ -1,7 +1,7 @@
 // verifyMotion on hand-built worlds: a one-leg figure (hip, knee, foot) steps over a floor,
 // hops and lands. The valid motion passes; each corruption fails exactly its own check.
 // Then `clamber verify` end to end: exit 0, 1 and 2.
-#include "src/Verify.h"
+#include "src/motion/Verify.h"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -20,7 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/Collision.h"
-#include "src/Motion.h"
+#include "src/motion/Motion.h"
 
 namespace clamber {
 namespace {

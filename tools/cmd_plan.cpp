@@ -8,11 +8,11 @@
 
 #include "geometry/AtomicWrite.h"
 #include "geometry/Error.h"
-#include "src/Environment.h"
-#include "src/Planar10.h"
-#include "src/Planner.h"
-#include "src/Preview.h"
-#include "src/Verify.h"
+#include "src/scene/Environment.h"
+#include "src/character/Planar10.h"
+#include "src/planner/Planner.h"
+#include "src/motion/Preview.h"
+#include "src/motion/Verify.h"
 #include "tools/Commands.h"
 
 namespace clamber::cli {

@@ -14,10 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/Error.h"
-#include "src/Environment.h"
-#include "src/Motion.h"
-#include "src/Scene.h"
-#include "src/Verify.h"
+#include "src/scene/Environment.h"
+#include "src/motion/Motion.h"
+#include "src/scene/Scene.h"
+#include "src/motion/Verify.h"
 #include "tools/Commands.h"
 
 namespace clamber::cli {

@@ -12,11 +12,11 @@
 #include <functional>
 #include <string>
 
-#include "src/Character.h"
-#include "src/Environment.h"
-#include "src/Locomotion.h"
-#include "src/Motion.h"
-#include "src/Smoothing.h"
+#include "src/character/Character.h"
+#include "src/scene/Environment.h"
+#include "src/locomotion/Locomotion.h"
+#include "src/motion/Motion.h"
+#include "src/planner/Smoothing.h"
 
 namespace clamber {
 

@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "src/Environment.h"
-#include "src/Motion.h"
+#include "src/scene/Environment.h"
+#include "src/motion/Motion.h"
 
 namespace clamber {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "src/Environment.h"
-#include "src/Motion.h"
+#include "src/scene/Environment.h"
+#include "src/motion/Motion.h"
 
 namespace clamber {
 

@@ -17,7 +17,7 @@
 #include "geometry/Grasps.h"
 #include "geometry/Mesh.h"
 #include "geometry/Slice.h"
-#include "src/Scene.h"
+#include "src/scene/Scene.h"
 
 namespace clamber {
 

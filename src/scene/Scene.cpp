@@ -1,4 +1,4 @@
-#include "src/Scene.h"
+#include "src/scene/Scene.h"
 
 #include <cmath>
 #include <filesystem>

@@ -1,4 +1,4 @@
-#include "src/Locomotion.h"
+#include "src/locomotion/Locomotion.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "src/PostureMoves.h"
+#include "src/planner/PostureMoves.h"
 
 #include <algorithm>
 #include <cmath>

@@ -13,7 +13,7 @@
 #include <random>
 #include <vector>
 
-#include "src/Path.h"
+#include "src/planner/Path.h"
 
 namespace clamber {
 

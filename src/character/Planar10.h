@@ -11,7 +11,7 @@
 // 5 r_elbow, 6 r_hand, 7 l_knee, 8 l_foot, 9 r_knee, 10 r_foot.
 
 #include "geometry/Slice.h"
-#include "src/Character.h"
+#include "src/character/Character.h"
 
 namespace clamber {
 

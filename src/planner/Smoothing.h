@@ -11,7 +11,7 @@
 #include <functional>
 #include <random>
 
-#include "src/Path.h"
+#include "src/planner/Path.h"
 
 namespace clamber {
 

@@ -1,4 +1,4 @@
-#include "src/Contacts.h"
+#include "src/planner/Contacts.h"
 
 #include <algorithm>
 #include <cmath>

@@ -8,8 +8,8 @@
 
 #include <glm/vec3.hpp>
 
-#include "src/Character.h"
-#include "src/Scene.h"
+#include "src/character/Character.h"
+#include "src/scene/Scene.h"
 
 namespace clamber {
 

@@ -1,11 +1,11 @@
-#include "src/Skeleton.h"
+#include "src/character/Skeleton.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
 
-#include "src/Motion.h"
+#include "src/motion/Motion.h"
 
 namespace clamber {
 

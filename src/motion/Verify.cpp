@@ -1,7 +1,7 @@
 // `clamber verify` (CONTRACT.md, "What verify checks"). Every check runs over the whole
 // motion and reports each violation it finds; the caller gets the worst figures as well,
 // so a passing motion still says how close it came.
-#include "src/Verify.h"
+#include "src/motion/Verify.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "src/Skeleton.h"
+#include "src/character/Skeleton.h"
 
 namespace clamber {
 

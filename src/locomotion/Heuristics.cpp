@@ -1,4 +1,4 @@
-#include "src/Heuristics.h"
+#include "src/locomotion/Heuristics.h"
 
 #include <algorithm>
 #include <cmath>

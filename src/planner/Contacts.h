@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "geometry/Collision.h"
-#include "src/Character.h"
-#include "src/Environment.h"
-#include "src/Heuristics.h"
-#include "src/Motion.h"
+#include "src/character/Character.h"
+#include "src/scene/Environment.h"
+#include "src/locomotion/Heuristics.h"
+#include "src/motion/Motion.h"
 
 namespace clamber {
 

@@ -1,4 +1,4 @@
-#include "src/Planar10.h"
+#include "src/character/Planar10.h"
 
 #include <algorithm>
 #include <cmath>

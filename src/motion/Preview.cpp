@@ -1,7 +1,7 @@
 // preview.svg: the paper's Figure 1 as a filmstrip. Plane coordinates (a, b) of the 2D
 // scene's plane are drawn with b up; a 3D scene is drawn from above (x right, -z up) with
 // its grasps and the character only.
-#include "src/Preview.h"
+#include "src/motion/Preview.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include "src/Character.h"
+#include "src/character/Character.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "geometry/Error.h"
 #include "geometry/Slice.h"
-#include "src/Planar10.h"
+#include "src/character/Planar10.h"
 
 namespace clamber {
 

@@ -11,8 +11,8 @@
 #include <glm/vec3.hpp>
 
 #include "geometry/Grasps.h"
-#include "src/Scene.h"
-#include "src/Skeleton.h"
+#include "src/scene/Scene.h"
+#include "src/character/Skeleton.h"
 
 namespace clamber {
 

@@ -1,4 +1,4 @@
-#include "src/Planner.h"
+#include "src/planner/Planner.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -12,8 +12,8 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
-#include "src/Path.h"
-#include "src/PostureMoves.h"
+#include "src/planner/Path.h"
+#include "src/planner/PostureMoves.h"
 
 namespace clamber {
 namespace {

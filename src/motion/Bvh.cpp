@@ -17,7 +17,7 @@
 #include <glm/mat3x3.hpp>
 
 #include "geometry/Error.h"
-#include "src/Motion.h"
+#include "src/motion/Motion.h"
 
 namespace clamber {
 

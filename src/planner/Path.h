@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "src/Contacts.h"
+#include "src/planner/Contacts.h"
 
 namespace clamber {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/Error.h"
-#include "src/Motion.h"
+#include "src/motion/Motion.h"
 
 namespace clamber {
 

@@ -13,7 +13,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "src/Skeleton.h"
+#include "src/character/Skeleton.h"
 
 namespace clamber {
 

@@ -1,4 +1,4 @@
-#include "src/Environment.h"
+#include "src/scene/Environment.h"
 
 #include <chrono>
 #include <cmath>

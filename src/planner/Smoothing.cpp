@@ -1,4 +1,4 @@
-#include "src/Smoothing.h"
+#include "src/planner/Smoothing.h"
 
 #include <algorithm>
 #include <cmath>
