@@ -426,7 +426,7 @@ TEST(ReportJson, HasTheContractKeysInOrderAndAFailureReasonWhenUnsolved) {
   for (auto it = solved.begin(); it != solved.end(); ++it) keys.push_back(it.key());
   const std::vector<std::string> expected = {"solved", "seed", "plan_seconds", "frames", "modes_used", "mode_changes",
                                              "grasp_changes", "backtracks", "random_walks", "path_length_m",
-                                             "max_penetration_m", "max_contact_drift_m", "field"};
+                                             "max_penetration_m", "max_contact_drift_m", "field", "segments"};
   EXPECT_EQ(keys, expected);
   EXPECT_EQ(solved["seed"], 7);
   EXPECT_EQ(solved["frames"], 1400);
@@ -440,6 +440,33 @@ TEST(ReportJson, HasTheContractKeysInOrderAndAFailureReasonWhenUnsolved) {
   const Json unsolved = Json::parse(reportToJson(report));
   EXPECT_EQ(unsolved["solved"], false);
   EXPECT_EQ(unsolved["failure_reason"], "time limit reached");
+}
+
+// Segments cut where the mode changes; their roots are written in the scene's axes.
+TEST(ReportJson, SegmentsCutWhereTheModeChangesWithRootsInSceneAxes) {
+  Motion motion;
+  const Mode modes[] = {Mode::Walk, Mode::Walk, Mode::Crawl, Mode::Crawl, Mode::Crawl, Mode::Walk};
+  for (int f = 0; f < 6; ++f) {
+    MotionFrame frame;
+    frame.mode = modes[f];
+    frame.jointsWorld = {dvec3(0.5 * f, 0.9, -1.0), dvec3(0.5 * f, 0.5, -1.0)};  // internal: +Y up
+    motion.frames.push_back(frame);
+  }
+  PlanReport report;
+  report.solved = true;
+  report.segments = motionSegments(motion);
+  ASSERT_EQ(report.segments.size(), 3u);
+  EXPECT_EQ(report.segments[1].mode, Mode::Crawl);
+  EXPECT_EQ(report.segments[1].firstFrame, 2u);
+  EXPECT_EQ(report.segments[1].lastFrame, 4u);
+
+  const Json json = Json::parse(reportToJson(report, WorldFrame{1.0, UpAxis::PlusZ}));
+  const Json expected = Json::parse(R"([
+    {"mode": "walk", "first_frame": 0, "last_frame": 1, "root_first": [0.0, 1.0, 0.9], "root_last": [0.5, 1.0, 0.9]},
+    {"mode": "crawl", "first_frame": 2, "last_frame": 4, "root_first": [1.0, 1.0, 0.9], "root_last": [2.0, 1.0, 0.9]},
+    {"mode": "walk", "first_frame": 5, "last_frame": 5, "root_first": [2.5, 1.0, 0.9], "root_last": [2.5, 1.0, 0.9]}])");
+  EXPECT_EQ(json["segments"], expected);
+  EXPECT_TRUE(motionSegments(Motion{}).empty());
 }
 
 // ---------------------------------------------------------------- BVH

@@ -67,6 +67,31 @@ std::string writeScene(const fs::path& folder, const json& scene) {
   return path;
 }
 
+// report.json's segments (CONTRACT.md) against the motion written with it: consecutive,
+// covering every frame, each frame's mode the segment's, roots those of its end frames, and
+// one segment more than there are mode changes.
+void expectSegmentsMatchMotion(const json& report, const json& motion, const std::string& what) {
+  const json& segments = report.at("segments");
+  const json& frames = motion.at("frames");
+  ASSERT_FALSE(segments.empty()) << what;
+  EXPECT_EQ(segments.size(), report.at("mode_changes").get<std::size_t>() + 1) << what;
+  std::size_t next = 0;
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    const json& segment = segments[s];
+    const std::size_t first = segment.at("first_frame"), last = segment.at("last_frame");
+    ASSERT_EQ(first, next) << what << ": segment " << s << " does not start where the last ended";
+    ASSERT_LE(first, last) << what;
+    ASSERT_LT(last, frames.size()) << what;
+    for (std::size_t f = first; f <= last; ++f)
+      ASSERT_EQ(frames[f].at("mode"), segment.at("mode")) << what << ": frame " << f;
+    if (s > 0) EXPECT_NE(segments[s - 1].at("mode"), segment.at("mode")) << what << ": segment " << s;
+    EXPECT_EQ(segment.at("root_first"), frames[first].at("joints_world")[0]) << what;
+    EXPECT_EQ(segment.at("root_last"), frames[last].at("joints_world")[0]) << what;
+    next = last + 1;
+  }
+  EXPECT_EQ(next, frames.size()) << what << ": the segments do not cover every frame";
+}
+
 TEST(Plan, WalkOnFlatGroundPassesVerify) {
   const fs::path folder = scratchFolder("plan_walk");
   const std::string scene = writeScene(folder, flatScene(folder));
@@ -82,6 +107,7 @@ TEST(Plan, WalkOnFlatGroundPassesVerify) {
   const json motion = json::parse(slurpFile(out + "/motion.json"));
   EXPECT_EQ(motion["format"], "clamber.motion/1");
   EXPECT_GT(motion["frames"].size(), 30u);
+  expectSegmentsMatchMotion(report, motion, "flat walk");
   const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote(out + "/motion.json"));
   EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
   fs::remove_all(folder);
@@ -195,6 +221,7 @@ TEST(Plan, FigureOneCourseUsesAllFourModes) {
     }
     // It ends standing on the landing: walking, both feet on its top (y = 2.8).
     const json motion = json::parse(slurpFile(out + "/motion.json"));
+    expectSegmentsMatchMotion(report, motion, "course2d seed " + std::to_string(seed));
     const json& last = motion["frames"].back();
     EXPECT_EQ(last["mode"], "walk");
     EXPECT_NEAR(last["joints_world"][8][1].get<double>(), 2.8, 0.02);
@@ -216,6 +243,7 @@ TEST(Plan, AutomaticGraspsPlanTheCourseAndTheClimbingWall) {
     const json report = json::parse(slurpFile(out + "/report.json"));
     const json& used = report["modes_used"];
     EXPECT_NE(std::find(used.begin(), used.end(), "climb"), used.end()) << name;
+    expectSegmentsMatchMotion(report, json::parse(slurpFile(out + "/motion.json")), name);
   }
   fs::remove_all(folder);
 }

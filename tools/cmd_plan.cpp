@@ -74,20 +74,21 @@ int runPlan(const PlanOptions& options) {
   } catch (const PlanningFailure& e) {
     failed.failureReason = e.what();
     failed.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
-    writeTextAtomically(reportPath, reportToJson(failed));
+    writeTextAtomically(reportPath, reportToJson(failed, scene.sceneFrame));
     throw;
   }
   result.report.fieldVoxels = environment->fieldVoxels;
   result.report.fieldBuildSeconds = environment->fieldBuildSeconds;
   result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
   if (!result.report.solved) {
-    writeTextAtomically(reportPath, reportToJson(result.report));
+    writeTextAtomically(reportPath, reportToJson(result.report, scene.sceneFrame));
     if (options.partial && scene.space == Space::Planar && !result.motion.frames.empty())
       writeTextAtomically((fs::path(options.outdir) / "partial.svg").string(), previewSvg(*environment, result.motion));
     throw PlanningFailure(result.report.failureReason + " (" + std::to_string(limit) + " s, seed " +
                           std::to_string(scene.planner.seed) + ")");
   }
 
+  result.report.segments = motionSegments(result.motion);
   const VerifyResult check = verifyMotion(*environment, result.motion);
   result.report.maxPenetrationMetres = check.maxPenetration;
   result.report.maxContactDriftMetres = check.maxContactDrift;
@@ -98,7 +99,7 @@ int runPlan(const PlanOptions& options) {
   writeTextAtomically((out / "motion.bvh").string(), motionToBvh(result.motion));
   if (scene.space == Space::Planar)
     writeTextAtomically((out / "preview.svg").string(), previewSvg(*environment, result.motion));
-  writeTextAtomically(reportPath, reportToJson(result.report));
+  writeTextAtomically(reportPath, reportToJson(result.report, scene.sceneFrame));
   say("planned " + std::to_string(result.report.frames) + " frames in " + std::to_string(result.report.planSeconds) +
       " s; " + std::to_string(result.report.graspChanges) + " grasp changes, " +
       std::to_string(result.report.modeChanges) + " mode changes; verify " + (check.passed ? "ok" : "FAILED"));

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Generate clamber's bundled scenes: meshes/{course2d,hill2d,wall2d,climbwall2d,rooms3d}/.
+"""Generate clamber's bundled scenes: meshes/{course2d,hill2d,wall2d,climbwall2d,
+rooms3d,stairs3d,crawl3d}/.
 
 Every solid is a closed, outward-wound, triangulated convex prism: a convex polygon in the x-y
 plane extruded along z. 2D scenes extrude from z = -1.5 to +1.5, so the slice plane z = 0 cuts
@@ -34,6 +35,12 @@ JUG_HEIGHT = 0.05
 # ray crosses two coincident faces, a crossing-parity inside test (CollisionWorld::insideClosed,
 # used by `clamber verify`) counts one crossing instead of two.
 JUG_EMBED = 0.02
+# 3D scenes: the standing humanoid's pelvis above the floor (start and goal roots), and the
+# headroom a standing 1.75 m person needs above it (the check in verify_scene).
+PELVIS_3D = 0.95
+HEADROOM_3D = 0.85
+# A stair slab runs this far into the landing or floor block at its top end, for JUG_EMBED's reason.
+STAIR_EMBED = 0.02
 
 
 # --------------------------------------------------------------------------------------------
@@ -328,6 +335,24 @@ def hill2d():
     }
 
 
+def stair_slabs(name, start, base_y, rise, run, steps, direction, across0, across1, embed):
+    """A straight flight as stacked slabs: slab i (1..steps) spans heights [base_y + rise (i-1),
+    base_y + rise i] and runs from its nosing (start + run (i-1) along `direction`, "+x" or
+    "+z") to the top of the flight plus `embed`, across [across0, across1] on the other axis.
+    Its steps look the same as solid blocks per step, but no two solids share a vertical face:
+    a near-horizontal ray (CollisionWorld::insideClosed) crosses every face it meets once."""
+    end = start + run * steps + embed
+    solids = []
+    for i in range(1, steps + 1):
+        nosing = start + run * (i - 1)
+        y0, y1 = base_y + rise * (i - 1), base_y + rise * i
+        if direction == "+x":
+            solids.append(box3d("%s_%02d" % (name, i), nosing, end, y0, y1, across0, across1))
+        else:
+            solids.append(box3d("%s_%02d" % (name, i), across0, across1, y0, y1, nosing, end))
+    return solids
+
+
 def rooms3d():
     """Two rooms joined by a doorway; stairs up to a mezzanine with a gap across it."""
     wall = 0.2
@@ -349,9 +374,10 @@ def rooms3d():
         box3d("room1_wall_north", wall, divider_x0, 0.0, room1_ceiling, width - wall, width),
         box3d("room1_ceiling", 0.0, divider_x0, room1_ceiling, room1_ceiling + slab, 0.0, width),
         # dividing wall with the doorway (0.9 m wide, 2.1 m high)
-        box3d("divider_south", divider_x0, divider_x1, 0.0, room2_ceiling + slab, wall, door_z0),
+        # It runs the building's full width, closing the outer walls where the rooms meet.
+        box3d("divider_south", divider_x0, divider_x1, 0.0, room2_ceiling + slab, 0.0, door_z0),
         box3d("divider_north", divider_x0, divider_x1, 0.0, room2_ceiling + slab,
-              door_z1, width - wall),
+              door_z1, width),
         box3d("divider_lintel", divider_x0, divider_x1, door_height, room2_ceiling + slab,
               door_z0, door_z1),
         # room 2 (east): outer walls up to its ceiling at 4.0
@@ -361,11 +387,9 @@ def rooms3d():
               width - wall, width),
         box3d("room2_ceiling", divider_x1, length, room2_ceiling, room2_ceiling + slab, 0.0, width),
     ]
-    # Staircase along the south wall, rising towards +x; each step a solid block from the floor.
-    for i in range(1, steps + 1):
-        x0 = stair_end_x - run * (steps - i + 1)
-        solids.append(box3d("stair_step_%02d" % i, x0, x0 + run, 0.0, rise * i,
-                            wall, wall + stair_width))
+    # Staircase along the south wall, rising towards +x (stair_slabs: no face a ray crosses twice).
+    solids += stair_slabs("stair_step", stair_end_x - run * steps, 0.0, rise, run, steps, "+x",
+                          wall, wall + stair_width, STAIR_EMBED)
     # Mezzanine slab across the whole room width, cut by a 0.5 m gap running along z.
     solids.append(box3d("mezzanine_near", stair_end_x, gap_x0, mezzanine_y - slab, mezzanine_y,
                         wall, width - wall))
@@ -375,9 +399,69 @@ def rooms3d():
         "dir": "rooms3d", "mesh": "rooms.obj", "space": "3d", "character": "humanoid",
         "title": "rooms3d: two rooms, a doorway, stairs to a mezzanine with a gap",
         "solids": solids, "grasps": "auto",
-        "start": {"root": [2.0, 0.9, 4.0], "mode": "walk"},
-        "goal": {"root": [11.1, mezzanine_y + 0.9, 4.0], "tolerance": 0.3},
+        "start": {"root": [2.0, PELVIS_3D, 4.0], "mode": "walk"},
+        "goal": {"root": [11.1, mezzanine_y + PELVIS_3D, 4.0], "tolerance": 0.3},
         "voxel": 0.1,
+    }
+
+
+def stairs3d():
+    """A straight flight up to a landing, a quarter turn, a second flight up to an upper floor."""
+    rise, run, steps, flight_width = 0.17, 0.28, 8, 1.4
+    flight1_x0 = 2.0                                  # first nosing; flight 1 rises towards +x
+    landing_x0 = flight1_x0 + run * steps             # 4.24
+    landing_x1 = landing_x0 + flight_width            # 5.64
+    landing_y = rise * steps                          # 1.36
+    flight2_z0 = flight_width                         # flight 2 rises towards +z from the landing
+    upper_z0 = flight2_z0 + run * steps               # 3.64
+    upper_y = 2 * landing_y                           # 2.72
+    solids = [
+        box3d("floor", 0.0, 8.0, -0.2, 0.0, 0.0, 6.0),
+        box3d("landing", landing_x0, landing_x1, 0.0, landing_y, 0.0, flight_width),
+        # The upper floor: a solid block whose top is stood on.
+        box3d("upper_floor", 3.2, 8.0, 0.0, upper_y, upper_z0, 6.0),
+    ]
+    solids += stair_slabs("flight1_step", flight1_x0, 0.0, rise, run, steps, "+x", 0.0,
+                          flight_width, STAIR_EMBED)
+    solids += stair_slabs("flight2_step", flight2_z0, landing_y, rise, run, steps, "+z",
+                          landing_x0, landing_x1, STAIR_EMBED)
+    return {
+        "dir": "stairs3d", "mesh": "stairs.obj", "space": "3d", "character": "humanoid",
+        "title": "stairs3d: a straight flight, a landing, a quarter turn, a second flight",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.8, PELVIS_3D, 0.7], "mode": "walk"},
+        "goal": {"root": [4.9, upper_y + PELVIS_3D, 5.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
+def crawl3d():
+    """A walled corridor with a table across it to crawl under, then a low tunnel."""
+    wall, corridor_z0, corridor_z1, wall_height = 0.2, 1.0, 3.0, 2.4
+    table_x0, table_x1, table_under, table_top, leg = 2.5, 4.0, 0.78, 0.82, 0.05
+    tunnel_x0, tunnel_x1, tunnel_roof = 6.0, 9.0, 0.9
+    solids = [
+        box3d("floor", 0.0, 12.0, -0.2, 0.0, corridor_z0 - wall, corridor_z1 + wall),
+        box3d("wall_south", 0.0, 12.0, 0.0, wall_height, corridor_z0 - wall, corridor_z0),
+        box3d("wall_north", 0.0, 12.0, 0.0, wall_height, corridor_z1, corridor_z1 + wall),
+        # The table spans the corridor: its top, wall to wall, on four legs.
+        box3d("table_top", table_x0, table_x1, table_under, table_top, corridor_z0, corridor_z1),
+        # The tunnel: a block filling the corridor above its roof, up to the walls' height.
+        box3d("tunnel_block", tunnel_x0, tunnel_x1, tunnel_roof, wall_height, corridor_z0,
+              corridor_z1),
+    ]
+    for label, x0 in (("west", table_x0 + 0.05), ("east", table_x1 - 0.05 - leg)):
+        for side, z0 in (("south", corridor_z0 + 0.05), ("north", corridor_z1 - 0.05 - leg)):
+            solids.append(box3d("table_leg_%s_%s" % (label, side), x0, x0 + leg, 0.0, table_under,
+                                z0, z0 + leg))
+    middle = 0.5 * (corridor_z0 + corridor_z1)
+    return {
+        "dir": "crawl3d", "mesh": "crawl.obj", "space": "3d", "character": "humanoid",
+        "title": "crawl3d: a corridor with a table to crawl under and a low tunnel",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.8, PELVIS_3D, middle], "mode": "walk"},
+        "goal": {"root": [11.0, PELVIS_3D, middle], "tolerance": 0.3},
+        "voxel": 0.05,
     }
 
 
@@ -506,6 +590,23 @@ def check_solid(name, vertices, faces):
     return problems, volume
 
 
+def standing_problems(end, root, inside_any):
+    """3D: a person can stand with the pelvis at `root`: a floor PELVIS_3D (+-0.05 m) below it
+    and HEADROOM_3D free above it (probed every 5 mm along the vertical through the root)."""
+    x, y, z = root
+    floor = None
+    for k in range(1, 301):
+        if inside_any((x, y - 0.005 * k, z), -1e-9):
+            floor = y - 0.005 * (k - 1)
+            break
+    problems = []
+    if floor is None or abs((y - floor) - PELVIS_3D) > 0.05:
+        problems.append("%s root %s: no floor %.2f m below it" % (end, root, PELVIS_3D))
+    if any(inside_any((x, y + 0.005 * k, z), 0.0) for k in range(1, int(HEADROOM_3D / 0.005) + 1)):
+        problems.append("%s root %s: less than %.2f m of headroom" % (end, root, HEADROOM_3D))
+    return problems
+
+
 def verify_scene(scene):
     folder = os.path.join(MESH_DIR, scene["dir"])
     mesh_path = os.path.join(folder, scene["mesh"])
@@ -570,6 +671,8 @@ def verify_scene(scene):
         inside = inside_any(root, 0.0)
         if inside:
             problems.append("%s root %s is inside %s" % (end, root, ", ".join(inside)))
+        if not is_2d and data[end].get("mode", "walk") == "walk":
+            problems += standing_problems(end, root, inside_any)
 
     return {"solids": len(solids), "triangles": triangles, "bounds": (lo, hi),
             "grasps": kinds, "problems": problems}
@@ -590,7 +693,8 @@ def write_if_changed(path, text):
 
 def main():
     failed = False
-    for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d()):
+    for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
+                  crawl3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -37,6 +37,17 @@ struct Motion {
   std::vector<MotionFrame> frames;
 };
 
+// A stretch of consecutive frames in one mode (report.json "segments"): the motion is cut
+// where the frames' mode changes, so the segments are consecutive and cover every frame.
+struct MotionSegment {
+  Mode mode = Mode::Walk;
+  std::size_t firstFrame = 0, lastFrame = 0;    // inclusive
+  glm::dvec3 rootFirst{0.0}, rootLast{0.0};     // pelvis at those frames, internal frame
+};
+
+// The motion's segments, in frame order; empty for a motion with no frames.
+std::vector<MotionSegment> motionSegments(const Motion& motion);
+
 // Statistics of a planning run (report.json).
 struct PlanReport {
   bool solved = false;
@@ -50,6 +61,7 @@ struct PlanReport {
   std::size_t fieldVoxels = 0;
   double fieldBuildSeconds = 0.0;
   std::string failureReason;             // when !solved
+  std::vector<MotionSegment> segments;   // of the motion written (empty when unsolved)
 };
 
 // JSON text in the scene's frame (sceneFrame.toFile on every point).
@@ -59,6 +71,7 @@ Motion motionFromJson(const std::string& text, const std::string& path, const Wo
 // BVH: one BVH joint per link (at the link's `from` joint), rest pose = frame 0's link
 // lengths along the skeleton's rest directions, metres, +Y up (internal frame).
 std::string motionToBvh(const Motion& motion);
-std::string reportToJson(const PlanReport& report);
+// report.json; segment roots are written in the scene's frame.
+std::string reportToJson(const PlanReport& report, const WorldFrame& sceneFrame = {});
 
 }  // namespace clamber

@@ -280,7 +280,27 @@ Motion motionFromJson(const std::string& text, const std::string& path, const Wo
   return motion;
 }
 
-std::string reportToJson(const PlanReport& report) {
+std::vector<MotionSegment> motionSegments(const Motion& motion) {
+  std::vector<MotionSegment> segments;
+  auto root = [&](std::size_t f) {
+    const std::vector<glm::dvec3>& joints = motion.frames[f].jointsWorld;
+    return joints.empty() ? glm::dvec3(0.0) : joints[0];
+  };
+  for (std::size_t f = 0; f < motion.frames.size(); ++f) {
+    if (segments.empty() || motion.frames[f].mode != segments.back().mode) {
+      MotionSegment segment;
+      segment.mode = motion.frames[f].mode;
+      segment.firstFrame = f;
+      segment.rootFirst = root(f);
+      segments.push_back(segment);
+    }
+    segments.back().lastFrame = f;
+    segments.back().rootLast = root(f);
+  }
+  return segments;
+}
+
+std::string reportToJson(const PlanReport& report, const WorldFrame& sceneFrame) {
   Json root;
   root["solved"] = report.solved;
   root["seed"] = report.seed;
@@ -296,6 +316,13 @@ std::string reportToJson(const PlanReport& report) {
   root["max_contact_drift_m"] = rounded(report.maxContactDriftMetres);
   root["field"] = {{"voxels", report.fieldVoxels}, {"build_seconds", roundedTo(report.fieldBuildSeconds, 1e6)}};
   if (!report.solved) root["failure_reason"] = report.failureReason;
+  Json segments = Json::array();
+  for (const MotionSegment& segment : report.segments)
+    segments.push_back({{"mode", modeName(segment.mode)}, {"first_frame", segment.firstFrame},
+                        {"last_frame", segment.lastFrame},
+                        {"root_first", vectorJson(sceneFrame.toFile(segment.rootFirst))},
+                        {"root_last", vectorJson(sceneFrame.toFile(segment.rootLast))}});
+  root["segments"] = segments;
   return root.dump(2) + "\n";
 }
 
