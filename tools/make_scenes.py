@@ -39,8 +39,9 @@ JUG_EMBED = 0.02
 # headroom a standing 1.75 m person needs above it (the check in verify_scene).
 PELVIS_3D = 0.95
 HEADROOM_3D = 0.85
-# A stair slab runs this far into the landing or floor block at its top end, for JUG_EMBED's reason.
-STAIR_EMBED = 0.02
+# 3D solids that abut across a face a near-horizontal ray can cross (a stair slab and its
+# landing, a mezzanine and a wall) run this far into each other, for JUG_EMBED's reason.
+EMBED_3D = 0.02
 
 
 # --------------------------------------------------------------------------------------------
@@ -385,16 +386,18 @@ def rooms3d():
         box3d("room2_wall_south", divider_x1, length - wall, 0.0, room2_ceiling, 0.0, wall),
         box3d("room2_wall_north", divider_x1, length - wall, 0.0, room2_ceiling,
               width - wall, width),
-        box3d("room2_ceiling", divider_x1, length, room2_ceiling, room2_ceiling + slab, 0.0, width),
+        box3d("room2_ceiling", divider_x1 - EMBED_3D, length, room2_ceiling, room2_ceiling + slab,
+              0.0, width),
     ]
     # Staircase along the south wall, rising towards +x (stair_slabs: no face a ray crosses twice).
     solids += stair_slabs("stair_step", stair_end_x - run * steps, 0.0, rise, run, steps, "+x",
-                          wall, wall + stair_width, STAIR_EMBED)
+                          wall, wall + stair_width, EMBED_3D)
     # Mezzanine slab across the whole room width, cut by a 0.5 m gap running along z.
     solids.append(box3d("mezzanine_near", stair_end_x, gap_x0, mezzanine_y - slab, mezzanine_y,
                         wall, width - wall))
-    solids.append(box3d("mezzanine_far", gap_x1, length - wall, mezzanine_y - slab, mezzanine_y,
-                        wall, width - wall))
+    # Its far part runs into the east wall (JUG_EMBED's reason: no shared face across a ray).
+    solids.append(box3d("mezzanine_far", gap_x1, length - wall + EMBED_3D, mezzanine_y - slab,
+                        mezzanine_y, wall, width - wall))
     return {
         "dir": "rooms3d", "mesh": "rooms.obj", "space": "3d", "character": "humanoid",
         "title": "rooms3d: two rooms, a doorway, stairs to a mezzanine with a gap",
@@ -422,9 +425,9 @@ def stairs3d():
         box3d("upper_floor", 3.2, 8.0, 0.0, upper_y, upper_z0, 6.0),
     ]
     solids += stair_slabs("flight1_step", flight1_x0, 0.0, rise, run, steps, "+x", 0.0,
-                          flight_width, STAIR_EMBED)
+                          flight_width, EMBED_3D)
     solids += stair_slabs("flight2_step", flight2_z0, landing_y, rise, run, steps, "+z",
-                          landing_x0, landing_x1, STAIR_EMBED)
+                          landing_x0, landing_x1, EMBED_3D)
     return {
         "dir": "stairs3d", "mesh": "stairs.obj", "space": "3d", "character": "humanoid",
         "title": "stairs3d: a straight flight, a landing, a quarter turn, a second flight",
@@ -607,6 +610,52 @@ def standing_problems(end, root, inside_any):
     return problems
 
 
+def ray_parity_problems(solids, inside_any, lo, hi):
+    """3D: what `clamber verify` sees. Its inside test (CollisionWorld::insideClosed) counts the
+    faces a ray towards +x crosses and steps past each hit, so two coincident faces count once.
+    From free points on a grid, the count must be even; an odd one means touching solids
+    share a face a ray crosses (sink one into the other, as JUG_EMBED does)."""
+    triangles = [tuple(vertices[i] for i in face) for _, vertices, faces in solids for face in faces]
+    direction = (1.0, 1.3e-4, 2.1e-4)
+    problems = []
+
+    def crossings(origin):
+        hits = []
+        for a, b, c in triangles:  # Moller-Trumbore
+            e1, e2 = sub(b, a), sub(c, a)
+            pvec = cross(direction, e2)
+            det = dot(e1, pvec)
+            if abs(det) < 1e-15:
+                continue
+            tvec = sub(origin, a)
+            u = dot(tvec, pvec) / det
+            if u < 0.0 or u > 1.0:
+                continue
+            qvec = cross(tvec, e1)
+            v = dot(direction, qvec) / det
+            if v < 0.0 or u + v > 1.0:
+                continue
+            t = dot(e2, qvec) / det
+            if t > 0.0:
+                hits.append(t)
+        hits.sort()
+        return [t for k, t in enumerate(hits) if k == 0 or t - hits[k - 1] > 1e-5]
+
+    # One ray per (y, z) line, cast from beyond the bounds; a free point on the line sees the
+    # hits ahead of it. Lines every 0.1 m in height (thin slabs), 0.5 m across; points 0.25 m apart.
+    for j in range(int((hi[1] - lo[1]) / 0.1)):
+        for k in range(int((hi[2] - lo[2]) / 0.5)):
+            y, z = lo[1] + 0.0531 + 0.1 * j, lo[2] + 0.1723 + 0.5 * k
+            hits = crossings((lo[0] - 1.0, y, z))
+            for i in range(int((hi[0] - lo[0]) / 0.25)):
+                p = (lo[0] + 0.1137 + 0.25 * i, y, z)
+                if not inside_any(p, -0.01) and sum(1 for t in hits if t > p[0] - lo[0] + 1.0) % 2 == 1:
+                    problems.append("free point %s: a +x ray crosses an odd number of faces" % fmt_vec(p))
+                    if len(problems) >= 3:
+                        return problems
+    return problems
+
+
 def verify_scene(scene):
     folder = os.path.join(MESH_DIR, scene["dir"])
     mesh_path = os.path.join(folder, scene["mesh"])
@@ -673,6 +722,9 @@ def verify_scene(scene):
             problems.append("%s root %s is inside %s" % (end, root, ", ".join(inside)))
         if not is_2d and data[end].get("mode", "walk") == "walk":
             problems += standing_problems(end, root, inside_any)
+
+    if not is_2d:
+        problems += ray_parity_problems(solids, inside_any, lo, hi)
 
     return {"solids": len(solids), "triangles": triangles, "bounds": (lo, hi),
             "grasps": kinds, "problems": problems}
