@@ -808,16 +808,17 @@ TEST(Preview, DrawsSectionGraspsCharacterAndLegend) {
   EXPECT_NEAR(y0 - y2, 0.5 * 60.0, 1e-6);
 }
 
-TEST(Preview, ThreeDimensionalScenesAreDrawnFromAbove) {
+TEST(Preview, ThreeDimensionalScenesGetATopAndASideView) {
   Environment environment;
   environment.scene.path = "rooms.json";
   environment.scene.space = Space::Spatial;
   Motion motion = branchingMotion(3, 13);
   const std::string svg = previewSvg(environment, motion);
   EXPECT_NE(svg.find("rooms - 3 frames"), std::string::npos);
-  EXPECT_NE(svg.find("seen from above"), std::string::npos);
-  EXPECT_EQ(countOf(svg, "evenodd"), 0u);
-  EXPECT_EQ(countOf(svg, "<line "), 3 * motion.skeleton.links.size() + 5);
+  EXPECT_NE(svg.find("<g id=\"top-view\">"), std::string::npos);
+  EXPECT_NE(svg.find("<g id=\"side-view\">"), std::string::npos);
+  EXPECT_EQ(countOf(svg, "evenodd"), 0u);  // no mesh, no outline
+  EXPECT_EQ(countOf(svg, "<line "), 2 * 3 * motion.skeleton.links.size() + 5);
 }
 
 }  // namespace

@@ -82,7 +82,7 @@ int runPlan(const PlanOptions& options) {
   result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
   if (!result.report.solved) {
     writeTextAtomically(reportPath, reportToJson(result.report, scene.sceneFrame));
-    if (options.partial && scene.space == Space::Planar && !result.motion.frames.empty())
+    if (options.partial && !result.motion.frames.empty())
       writeTextAtomically((fs::path(options.outdir) / "partial.svg").string(), previewSvg(*environment, result.motion));
     throw PlanningFailure(result.report.failureReason + " (" + std::to_string(limit) + " s, seed " +
                           std::to_string(scene.planner.seed) + ")");
@@ -97,8 +97,7 @@ int runPlan(const PlanOptions& options) {
   const fs::path out(options.outdir);
   writeTextAtomically((out / "motion.json").string(), motionToJson(result.motion, scene.sceneFrame));
   writeTextAtomically((out / "motion.bvh").string(), motionToBvh(result.motion));
-  if (scene.space == Space::Planar)
-    writeTextAtomically((out / "preview.svg").string(), previewSvg(*environment, result.motion));
+  writeTextAtomically((out / "preview.svg").string(), previewSvg(*environment, result.motion));
   writeTextAtomically(reportPath, reportToJson(result.report, scene.sceneFrame));
   say("planned " + std::to_string(result.report.frames) + " frames in " + std::to_string(result.report.planSeconds) +
       " s; " + std::to_string(result.report.graspChanges) + " grasp changes, " +
