@@ -81,6 +81,15 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
     env->collision = std::make_unique<CollisionWorld>(env->mesh);
   }
 
+  // 3D: a root inside a solid is caught here, before any field is built (in 2D the
+  // section's field and the start posture report it).
+  if (scene.space == Space::Spatial && env->solidsClosed) {
+    if (env->collision->insideClosed(glm::vec3(scene.startRoot)))
+      throw InputError(scene.path, "start.root: inside a solid of the mesh " + scene.meshPath);
+    if (env->collision->insideClosed(glm::vec3(scene.goalRoot)))
+      throw InputError(scene.path, "goal.root: inside a solid of the mesh " + scene.meshPath);
+  }
+
   if (scene.autoGrasps) {
     // From the surface (geometry/Grasps.h): in 2D from the plane's section, so every point
     // lies on the 2D world the planner sees.

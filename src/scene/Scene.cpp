@@ -119,6 +119,8 @@ Scene loadScene(const std::string& path) {
   scene.meshFrame = WorldFrame{scale, up};
   scene.sceneFrame = WorldFrame{1.0, up};
 
+  if (scene.space == Space::Spatial && root.contains("plane"))
+    r.fail("plane", "a 3d scene plans in the whole mesh and takes no plane (\"plane\" is for \"space\": \"2d\")");
   if (scene.space == Space::Planar) {
     const json& plane = r.member(root, "plane", "");
     const glm::dvec3 origin = r.vector3(r.member(plane, "origin", "plane"), "plane.origin");
