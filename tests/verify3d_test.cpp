@@ -175,13 +175,13 @@ TEST(Verify3d, EndsAreCheckedAgainstTheScene) {
 
 // ---------------------------------------------------------------- clamber verify on rooms3d
 
-// A scene over the bundled rooms3d mesh whose start and goal are the walk's ends.
-std::string roomsScene(const std::filesystem::path& folder, const Motion& motion) {
+// A scene over a bundled mesh whose start and goal are the walk's ends.
+std::string sceneOver(const std::filesystem::path& folder, const Motion& motion, const std::string& mesh) {
   const dvec3 start = motion.frames.front().jointsWorld[0], goal = motion.frames.back().jointsWorld[0];
   const nlohmann::json scene = {
       {"format", "clamber.scene/1"},
       {"space", "3d"},
-      {"environment", {{"mesh", std::string(CLAMBER_SOURCE_DIR) + "/meshes/rooms3d/rooms.obj"}, {"up", "+y"}}},
+      {"environment", {{"mesh", std::string(CLAMBER_SOURCE_DIR) + "/meshes/" + mesh}, {"up", "+y"}}},
       {"character", "humanoid"},
       {"start", {{"root", {start.x, start.y, start.z}}, {"mode", "walk"}}},
       {"goal", {{"root", {goal.x, goal.y, goal.z}}, {"tolerance", 0.3}}},
@@ -189,6 +189,10 @@ std::string roomsScene(const std::filesystem::path& folder, const Motion& motion
   const std::string path = (folder / "scene.json").string();
   std::ofstream(path) << scene.dump(2);
   return path;
+}
+
+std::string roomsScene(const std::filesystem::path& folder, const Motion& motion) {
+  return sceneOver(folder, motion, "rooms3d/rooms.obj");
 }
 
 TEST(Verify3dCommand, WalkThroughTheDoorwayOfRooms3dPasses) {
@@ -221,6 +225,30 @@ TEST(Verify3dCommand, WalkThroughTheDividingWallOfRooms3dFails) {
   EXPECT_NE(r.out.find("collision: l_thigh penetrates by"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("collision: l_thigh is inside a solid"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("frames (collision)\n"), std::string::npos) << r.out;
+  std::filesystem::remove_all(folder);
+}
+
+// crawl3d: walking up to the table passes; walking on into it (its top at 0.78-0.82 m, a
+// walker's thighs at that height) does not.
+TEST(Verify3dCommand, WalkingIntoCrawl3dsTableFails) {
+  using namespace clamber::testing;
+  const std::filesystem::path folder = scratchFolder("verify3d_table");
+  for (int steps : {4, 9}) {
+    Walk3dOptions options;
+    options.start = {0.8, 0.95, 2.0};  // crawl3d's start; the table spans x 2.5-4.0
+    options.steps = steps;
+    const Motion motion = walker3dMotion(options);
+    const std::string scene = sceneOver(folder, motion, "crawl3d/crawl.obj");
+    std::ofstream(folder / "motion.json") << motionToJson(motion, WorldFrame{});
+    const CliResult r = runClamber("verify " + shellQuote(scene) + " " + shellQuote((folder / "motion.json").string()));
+    if (steps == 4) {
+      EXPECT_EQ(r.exitCode, 0) << "ends at x " << motion.frames.back().jointsWorld[0].x << ": " << r.out << r.err;
+    } else {
+      EXPECT_EQ(r.exitCode, 1) << r.out << r.err;
+      EXPECT_NE(r.out.find("collision: r_thigh penetrates by"), std::string::npos) << r.out;
+      EXPECT_NE(r.out.find("frames (collision)\n"), std::string::npos) << r.out;
+    }
+  }
   std::filesystem::remove_all(folder);
 }
 
