@@ -23,6 +23,8 @@ find_package(OpenMesh CONFIG REQUIRED)  # CONFIG: CGAL ships a FindOpenMesh that
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(TinyGLTF REQUIRED)  # Debian libtinygltf-dev: a shared library, not header-only
+find_package(PNG REQUIRED)       # libpng: --png slices, screenshot checks in the tests
 
 add_compile_options(-Wall -Wextra)
 

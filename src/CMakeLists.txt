@@ -4,4 +4,4 @@ add_library(clamber_core STATIC ${core_sources})
 target_include_directories(clamber_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clamber_core
   PUBLIC clamber_fields clamber_geometry glm::glm
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb TinyGLTF::TinyGLTF)

@@ -670,22 +670,21 @@ TEST(Bvh, RejectsASkeletonThatIsNotOneTree) {
   EXPECT_THROW(motionToBvh(motion), InputError);
 }
 
-// three.js's BVHLoader (what a web viewer would use): run when node and the three package
-// are present (CLAMBER_THREE_DIR, or /tmp/clamber-three, holding node_modules/three).
+// three.js's BVHLoader (what a web viewer would use), from the three package tools/setup
+// installs in viewer/node_modules (or CLAMBER_THREE_DIR, holding node_modules/three).
 std::string findThree() {
   std::vector<std::string> candidates;
   if (const char* dir = std::getenv("CLAMBER_THREE_DIR")) candidates.push_back(dir);
-  candidates.push_back("/tmp/clamber-three");
-  candidates.push_back(std::string(CLAMBER_SOURCE_DIR) + "/tests");
+  candidates.push_back(std::string(CLAMBER_SOURCE_DIR) + "/viewer");
   for (const std::string& dir : candidates)
     if (std::filesystem::exists(dir + "/node_modules/three/examples/jsm/loaders/BVHLoader.js")) return dir;
   return "";
 }
 
 TEST(Bvh, ThreeJsLoaderReadsTheSameSkeletonAndPositions) {
-  if (std::system("node --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "node is not installed";
+  ASSERT_EQ(std::system("node --version > /dev/null 2>&1"), 0) << "node is not installed: run tools/setup";
   const std::string three = findThree();
-  if (three.empty()) GTEST_SKIP() << "the npm package three is not installed (set CLAMBER_THREE_DIR)";
+  ASSERT_FALSE(three.empty()) << "the npm package three is not installed in viewer/node_modules: run tools/setup";
   const Motion motion = branchingMotion(10, 11);
   const std::filesystem::path folder = std::filesystem::temp_directory_path() / ("clamber-bvh-" + std::to_string(::getpid()));
   std::filesystem::create_directories(folder);

@@ -1,20 +1,25 @@
 // clamber field MESH --voxel S --goal X,Y,Z -o FIELD.vdb: voxelise, run the wavefront from
-// the goal (paper 3.2) and write FIELD.vdb (CONTRACT.md).
+// the goal (paper 3.2) and write FIELD.vdb (CONTRACT.md). With --png SLICE.png --at AXIS=H,
+// also one slice of the distance field as a colour image (fields/SliceImage.h).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <glm/common.hpp>
 #include <glm/vector_relational.hpp>
 
+#include "fields/SliceImage.h"
 #include "fields/VdbExport.h"
 #include "fields/Voxelize.h"
 #include "fields/Wavefront.h"
+#include "geometry/AtomicWrite.h"
 #include "geometry/Error.h"
 #include "geometry/Mesh.h"
 #include "tools/Commands.h"
@@ -24,6 +29,7 @@ namespace {
 
 struct FieldOptions {
   std::string meshPath, outputPath, goalText, up = "y";
+  std::string pngPath, sliceAt;  // --png SLICE.png --at AXIS=H (mesh file axes, metres)
   double voxelSize = 0.0;
   double scale = 1.0;
   double memoryCapGiB = 4.0;
@@ -34,6 +40,26 @@ std::string formatPoint(const glm::dvec3& p) {
   char text[128];
   std::snprintf(text, sizeof text, "(%g,%g,%g)", p.x, p.y, p.z);
   return text;
+}
+
+// "--at y=1.5" on the mesh file's axes -> the slice's axis and position in the internal frame.
+SliceRequest parseSliceAt(const std::string& text, const WorldFrame& world) {
+  const std::size_t equals = text.find('=');
+  const std::string axisName = text.substr(0, equals);
+  if (equals == std::string::npos || axisName.size() != 1 || std::string("xyz").find(axisName) == std::string::npos)
+    throw InputError("--at must be AXIS=H with AXIS x, y or z, got '" + text + "'");
+  char* end = nullptr;
+  const std::string valueText = text.substr(equals + 1);
+  const double value = std::strtod(valueText.c_str(), &end);
+  if (valueText.empty() || *end != '\0' || !std::isfinite(value))
+    throw InputError("--at " + text + ": the position must be a finite number of metres");
+  glm::dvec3 fileAxis(0.0);
+  fileAxis[int(std::string("xyz").find(axisName))] = 1.0;
+  const glm::dvec3 internal = world.directionToInternal(fileAxis);
+  SliceRequest request;
+  request.axis = std::abs(internal.x) > 0.5 ? 0 : std::abs(internal.y) > 0.5 ? 1 : 2;
+  request.at = value * internal[request.axis];
+  return request;
 }
 
 int runField(const FieldOptions& options) {
@@ -58,6 +84,16 @@ int runField(const FieldOptions& options) {
   }
 
   const WorldFrame world = meshFrameFromOptions(options.scale, options.up);
+  if (options.pngPath.empty() != options.sliceAt.empty())
+    throw InputError(mesh, "--png and --at go together: --png SLICE.png --at y=H");
+  std::optional<SliceRequest> slice;
+  if (!options.sliceAt.empty()) {
+    try {
+      slice = parseSliceAt(options.sliceAt, world);
+    } catch (const InputError& e) {
+      throw InputError(mesh, e.what());
+    }
+  }
   const TriangleMesh triangles = loadMesh(mesh, world);
 
   // The goal is in metres on the mesh file's axes; the field lives in the internal frame.
@@ -92,7 +128,16 @@ int runField(const FieldOptions& options) {
                                " is occupied");
   }
   const DistanceMap distance = computeWavefront(voxels.frame, voxels.occupancy, goalCell);
+  std::string png;  // made before any output is written: a slice outside the field writes nothing
+  if (slice) {
+    try {
+      png = encodePng(distanceSliceImage(voxels, distance, *slice));
+    } catch (const InputError& e) {
+      throw InputError(mesh, e.what());
+    }
+  }
   writeFieldVdb(options.outputPath, voxels, distance, goal);
+  if (slice) writeTextAtomically(options.pngPath, png);
 
   if (!options.quiet) {
     std::size_t occupied = 0;
@@ -124,6 +169,8 @@ void addFieldCommand(CLI::App& app, Run& run) {
   sub->add_option("--up", options->up, "the mesh file's up axis: y (default) or z")
       ->check(CLI::IsMember({"y", "z"}));
   sub->add_option("--memory-cap-gb", options->memoryCapGiB, "refuse grids needing more memory [GiB] (default 4)");
+  sub->add_option("--png", options->pngPath, "also write one slice of the distance field as a colour image (needs --at)");
+  sub->add_option("--at", options->sliceAt, "the slice for --png: AXIS=H, the plane AXIS = H m on the mesh file's axes (e.g. y=1.2)");
   sub->add_flag("--quiet", options->quiet, "print nothing on success");
   sub->callback([&run, options] { run = [options] { return runField(*options); }; });
 }

@@ -1,4 +1,4 @@
-// clamber plan SCENE.json -o OUTDIR [--seed N] [--time-limit S] [--quiet]
+// clamber plan SCENE.json -o OUTDIR [--seed N] [--time-limit S] [--quiet] [--no-viewer]
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -11,8 +11,10 @@
 #include "src/scene/Environment.h"
 #include "src/character/Planar10.h"
 #include "src/planner/Planner.h"
+#include "src/motion/Gltf.h"
 #include "src/motion/Preview.h"
 #include "src/motion/Verify.h"
+#include "src/motion/Viewer.h"
 #include "tools/Commands.h"
 
 namespace clamber::cli {
@@ -24,6 +26,7 @@ struct PlanOptions {
   double timeLimit = -1.0;   // <0: the scene's planner.time_limit_s
   bool quiet = false;
   bool partial = false;      // on failure, draw the last attempt to OUTDIR/partial.svg
+  bool noViewer = false;     // skip OUTDIR/viewer.html
 };
 
 int runPlan(const PlanOptions& options) {
@@ -48,6 +51,11 @@ int runPlan(const PlanOptions& options) {
   auto say = [&](const std::string& line) {
     if (!options.quiet) std::cerr << "clamber: " << line << "\n";
   };
+
+  std::string whyNoViewer;
+  std::optional<std::string> viewerPage;
+  if (!options.noViewer && !(viewerPage = loadViewerPage(whyNoViewer)))
+    say("warning: viewer.html will not be written: " + whyNoViewer);
 
   PlanReport failed;
   failed.seed = scene.planner.seed;
@@ -96,6 +104,9 @@ int runPlan(const PlanOptions& options) {
   const fs::path out(options.outdir);
   writeTextAtomically((out / "motion.json").string(), motionToJson(result.motion, scene.sceneFrame));
   writeTextAtomically((out / "motion.bvh").string(), motionToBvh(result.motion));
+  const std::string glb = motionToGlb(result.motion, environment->mesh, gltfOptions(scene, *character, result.motion));
+  writeTextAtomically((out / "motion.glb").string(), glb);
+  if (viewerPage) writeTextAtomically((out / "viewer.html").string(), viewerHtml(*viewerPage, glb));
   if (scene.space == Space::Planar)
     writeTextAtomically((out / "preview.svg").string(), previewSvg(*environment, result.motion));
   writeTextAtomically(reportPath, reportToJson(result.report));
@@ -109,12 +120,13 @@ int runPlan(const PlanOptions& options) {
 
 void addPlanCommand(CLI::App& app, Run& run) {
   auto options = std::make_shared<PlanOptions>();
-  auto* sub = app.add_subcommand("plan", "plan a motion: writes OUTDIR/motion.json, motion.bvh, report.json, preview.svg");
+  auto* sub = app.add_subcommand("plan", "plan a motion: writes OUTDIR/motion.json, motion.bvh, motion.glb, report.json, preview.svg, viewer.html");
   sub->add_option("scene", options->scene, "scene.json (clamber.scene/1)")->required();
   sub->add_option("-o,--output", options->outdir, "output folder")->required();
   sub->add_option("--seed", options->seed, "random seed (default: the scene's planner.seed)");
   sub->add_option("--time-limit", options->timeLimit, "time limit in seconds (default: the scene's planner.time_limit_s)");
   sub->add_flag("--quiet", options->quiet, "no progress output");
+  sub->add_flag("--no-viewer", options->noViewer, "do not write OUTDIR/viewer.html");
   sub->add_flag("--partial", options->partial, "on failure, draw the search's last attempt to OUTDIR/partial.svg");
   sub->callback([&run, options] { run = [options] { return runPlan(*options); }; });
 }

@@ -1,0 +1,305 @@
+// The outputs where users look at them: motion.glb through the Khronos glTF-Validator,
+// three.js's GLTFLoader and Blender's glTF importer; viewer.html in headless Chromium from
+// file://; FIELD.vdb in Blender; `clamber field --png` slices. Each check runs the real tool,
+// installed by tools/setup (node packages in viewer/node_modules, Debian chromium and blender).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "geometry/Png.h"
+#include "src/scene/Scene.h"
+#include "tests/support/RunClamber.h"
+
+namespace {
+
+using namespace clamber::testing;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+const std::string kSource = CLAMBER_SOURCE_DIR;
+const std::string kViewerPackages = kSource + "/viewer";
+const std::string kHillScene = kSource + "/meshes/hill2d/scene.json";
+
+struct Shell {
+  int exitCode = -1;
+  std::string out, err;
+};
+
+// Runs a shell command with stdout and stderr captured to files in `folder`.
+Shell runShell(const std::string& command, const fs::path& folder) {
+  const std::string outPath = (folder / "shell.out").string(), errPath = (folder / "shell.err").string();
+  const int status = std::system((command + " >" + shellQuote(outPath) + " 2>" + shellQuote(errPath) + " </dev/null").c_str());
+  Shell result;
+  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = slurpFile(outPath);
+  result.err = slurpFile(errPath);
+  return result;
+}
+
+// hill2d planned once per test process (each test runs in its own process under CTest).
+const fs::path& plannedHill() {
+  static const fs::path folder = [] {
+    const fs::path out = scratchFolder("hill_plan");
+    const CliResult plan = runClamber("plan " + shellQuote(kHillScene) + " -o " + shellQuote(out.string()) + " --quiet");
+    if (plan.exitCode != 0) throw std::runtime_error("clamber plan hill2d failed: " + plan.err);
+    return out;
+  }();
+  return folder;
+}
+
+// motion.json's joints_world, converted to glTF's frame (the internal frame: metres, +Y up).
+std::vector<std::vector<glm::dvec3>> jointsInGltfFrame(const fs::path& folder, const std::string& scenePath) {
+  const clamber::Scene scene = clamber::loadScene(scenePath);
+  const json motion = json::parse(slurpFile((folder / "motion.json").string()));
+  std::vector<std::vector<glm::dvec3>> frames;
+  for (const json& frame : motion["frames"]) {
+    frames.emplace_back();
+    for (const json& p : frame["joints_world"])
+      frames.back().push_back(scene.sceneFrame.toInternal({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()}));
+  }
+  return frames;
+}
+
+std::vector<std::string> jointNames(const fs::path& folder) {
+  const json motion = json::parse(slurpFile((folder / "motion.json").string()));
+  std::vector<std::string> names;
+  for (const json& joint : motion["skeleton"]["joints"]) names.push_back(joint["name"]);
+  return names;
+}
+
+std::vector<std::size_t> sampledFrames(std::size_t frameCount) { return {0, frameCount / 2, frameCount - 1}; }
+
+std::string frameArguments(const std::vector<std::size_t>& frames) {
+  std::string text;
+  for (std::size_t f : frames) text += " " + std::to_string(f);
+  return text;
+}
+
+double distance(const json& p, const glm::dvec3& q) {
+  return std::hypot(p[0].get<double>() - q.x, p[1].get<double>() - q.y, p[2].get<double>() - q.z);
+}
+
+json gltfCheck(const fs::path& glb, const std::vector<std::size_t>& frames) {
+  const fs::path folder = scratchFolder("gltf_check");
+  const Shell node = runShell("timeout 120 node " + shellQuote(kSource + "/tests/gltf_check.mjs") + " " +
+                                  shellQuote(glb.string()) + " " + shellQuote(kViewerPackages) + frameArguments(frames),
+                              folder);
+  if (node.exitCode != 0) throw std::runtime_error("gltf_check.mjs failed (run tools/setup): " + node.err);
+  return json::parse(node.out);
+}
+
+TEST(Gltf, KhronosValidatorReportsNoErrorsAndNoWarnings) {
+  const json result = gltfCheck(plannedHill() / "motion.glb", {});
+  EXPECT_EQ(result["validator"]["errors"], 0) << result["validator"]["messages"].dump(1);
+  EXPECT_EQ(result["validator"]["warnings"], 0) << result["validator"]["messages"].dump(1);
+}
+
+TEST(Gltf, ThreeJsLoaderSeesTheSkeletonAnimationAndJointPositions) {
+  const fs::path& folder = plannedHill();
+  const auto joints = jointsInGltfFrame(folder, kHillScene);
+  const json motion = json::parse(slurpFile((folder / "motion.json").string()));
+  const double fps = motion["fps"];
+  const std::vector<std::size_t> frames = sampledFrames(joints.size());
+  const json result = gltfCheck(folder / "motion.glb", frames);
+
+  EXPECT_EQ(result["names"].get<std::vector<std::string>>(), jointNames(folder));
+  EXPECT_EQ(result["frames"].get<std::size_t>(), joints.size());
+  EXPECT_NEAR(result["duration"].get<double>(), double(joints.size() - 1) / fps, 1e-4);
+  EXPECT_EQ(result["extras"]["modes"].get<std::size_t>(), joints.size());
+  for (const char* node : {"environment", "grasps", "grasps_load", "goal", "centre_of_mass_path"})
+    EXPECT_NE(std::find(result["nodes"].begin(), result["nodes"].end(), node), result["nodes"].end()) << node;
+  for (std::size_t f : frames) {
+    const json& positions = result["positions"][std::to_string(f)];
+    ASSERT_EQ(positions.size(), joints[f].size()) << "frame " << f;
+    for (std::size_t j = 0; j < positions.size(); ++j)
+      EXPECT_LT(distance(positions[j], joints[f][j]), 1e-3) << "frame " << f << " joint " << j;
+  }
+}
+
+// Blender: `blender -b --factory-startup --python tests/blender_check.py -- ARGS`.
+json blenderCheck(const std::string& arguments) {
+  const fs::path folder = scratchFolder("blender_check");
+  const Shell blender = runShell("timeout 300 blender -b --factory-startup --python-exit-code 3 --python " +
+                                     shellQuote(kSource + "/tests/blender_check.py") + " -- " + arguments,
+                                 folder);
+  const std::size_t at = blender.out.rfind("CLAMBER_JSON: ");
+  if (blender.exitCode != 0 || at == std::string::npos)
+    throw std::runtime_error("blender failed (run tools/setup): exit " + std::to_string(blender.exitCode) + "\n" +
+                             blender.out.substr(blender.out.size() > 3000 ? blender.out.size() - 3000 : 0) + blender.err);
+  return json::parse(blender.out.substr(at + 14, blender.out.find('\n', at) - at - 14));
+}
+
+TEST(Gltf, BlenderImporterSeesTheSkeletonAnimationAndJointPositions) {
+  const fs::path& folder = plannedHill();
+  const auto joints = jointsInGltfFrame(folder, kHillScene);
+  const json motion = json::parse(slurpFile((folder / "motion.json").string()));
+  const std::vector<std::size_t> frames = sampledFrames(joints.size());
+  const json result = blenderCheck("glb " + shellQuote((folder / "motion.glb").string()) + " " +
+                                   std::to_string(motion["fps"].get<int>()) + frameArguments(frames));
+
+  const std::vector<std::string> names = jointNames(folder);
+  EXPECT_EQ(result["bones"].get<std::size_t>(), names.size());
+  EXPECT_NEAR(result["frame_end"].get<double>() - result["frame_start"].get<double>(), double(joints.size() - 1), 1e-3);
+  for (std::size_t f : frames) {
+    const json& heads = result["positions"][std::to_string(f)];
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      ASSERT_TRUE(heads.contains(names[j])) << names[j];
+      EXPECT_LT(distance(heads[names[j]], joints[f][j]), 1e-3) << "frame " << f << " joint " << names[j];
+    }
+  }
+}
+
+TEST(Vdb, BlenderImportsTheFieldAsAVolumeWithItsThreeGrids) {
+  const fs::path folder = scratchFolder("vdb_blender");
+  const std::string vdb = (folder / "field.vdb").string();
+  const CliResult field = runClamber("field " + shellQuote(kSource + "/meshes/hill2d/hill.obj") +
+                                     " --voxel 0.1 --goal 7.5,0.2,0 -o " + shellQuote(vdb) + " --quiet");
+  ASSERT_EQ(field.exitCode, 0) << field.err;
+  const json result = blenderCheck("vdb " + shellQuote(vdb));
+  EXPECT_EQ(result["type"], "VOLUME");
+  EXPECT_TRUE(result["loaded"].get<bool>());
+  EXPECT_EQ(result["grids"]["occupancy"], "BOOLEAN");
+  EXPECT_EQ(result["grids"]["distance"], "FLOAT");
+  EXPECT_EQ(result["grids"]["sdf"], "FLOAT");
+}
+
+// Headless Chromium, WebGL through SwiftShader, the page opened from file:// with no flag
+// that loosens file access. Returns the screenshot and the browser's log.
+struct BrowserRun {
+  clamber::RgbImage screenshot;
+  std::string log;
+};
+
+BrowserRun openInChromium(const fs::path& page, std::size_t frame) {
+  const fs::path folder = scratchFolder("chromium_" + std::to_string(frame));
+  const fs::path shot = folder / "shot.png";
+  const Shell chromium = runShell(
+      "timeout 120 chromium --headless=new --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader "
+      "--window-size=1000,700 --virtual-time-budget=8000 --enable-logging=stderr --v=0 --no-first-run "
+      "--user-data-dir=" + shellQuote((folder / "profile").string()) + " --screenshot=" + shellQuote(shot.string()) + " " +
+          shellQuote("file://" + page.string() + "#frame=" + std::to_string(frame)),
+      folder);
+  if (chromium.exitCode != 0 || !fs::exists(shot))
+    throw std::runtime_error("chromium failed (run tools/setup): " + chromium.err);
+  return {clamber::decodePng(slurpFile(shot.string()), shot.string()), chromium.err};
+}
+
+// The body's material is orange (Gltf.cpp): its lit and shaded pixels keep r > g > b.
+bool isBodyPixel(const std::uint8_t* p) {
+  const int r = p[0], g = p[1], b = p[2];
+  return r > 90 && g > 0.3 * r && g < 0.8 * r && b < 0.35 * r;
+}
+
+struct PixelStats {
+  std::size_t body = 0, distinctColours = 0;
+  double bodyX = 0, bodyY = 0;  // centroid of the body's pixels
+};
+
+PixelStats pixelStats(const clamber::RgbImage& image) {
+  PixelStats stats;
+  std::map<int, int> colours;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.at(x, y);
+      colours[(p[0] >> 3) << 10 | (p[1] >> 3) << 5 | (p[2] >> 3)]++;
+      if (!isBodyPixel(p)) continue;
+      ++stats.body;
+      stats.bodyX += x;
+      stats.bodyY += y;
+    }
+  if (stats.body) {
+    stats.bodyX /= double(stats.body);
+    stats.bodyY /= double(stats.body);
+  }
+  stats.distinctColours = colours.size();
+  return stats;
+}
+
+TEST(Viewer, ChromiumPlaysThePageFromFileAndTheCharacterMoves) {
+  const fs::path page = plannedHill() / "viewer.html";
+  ASSERT_TRUE(fs::exists(page)) << "clamber plan wrote no viewer.html (run tools/setup, then rebuild)";
+  const auto joints = jointsInGltfFrame(plannedHill(), kHillScene);
+  std::vector<PixelStats> stats;
+  for (std::size_t frame : sampledFrames(joints.size())) {
+    const BrowserRun run = openInChromium(page, frame);
+    EXPECT_NE(run.log.find("clamber-viewer: ready frame=" + std::to_string(frame)), std::string::npos) << run.log;
+    for (const char* bad : {"Uncaught", "clamber-viewer: Could", "ERROR:CONSOLE", "CONSOLE(0)] \"clamber-viewer: "})
+      EXPECT_EQ(run.log.find(bad), std::string::npos) << bad << "\n" << run.log;
+    stats.push_back(pixelStats(run.screenshot));
+    EXPECT_GT(stats.back().distinctColours, 20u) << "frame " << frame << ": the canvas looks blank";
+    EXPECT_GT(stats.back().body, 50u) << "frame " << frame << ": no character pixels";
+  }
+  for (std::size_t i = 1; i < stats.size(); ++i)
+    EXPECT_GT(std::hypot(stats[i].bodyX - stats[i - 1].bodyX, stats[i].bodyY - stats[i - 1].bodyY), 5.0)
+        << "the character did not move between sampled frames " << i - 1 << " and " << i;
+}
+
+TEST(Viewer, NoViewerFlagSkipsThePage) {
+  const fs::path out = scratchFolder("no_viewer");
+  const CliResult plan = runClamber("plan " + shellQuote(kHillScene) + " -o " + shellQuote(out.string()) + " --quiet --no-viewer");
+  ASSERT_EQ(plan.exitCode, 0) << plan.err;
+  EXPECT_TRUE(fs::exists(out / "motion.glb"));
+  EXPECT_FALSE(fs::exists(out / "viewer.html"));
+}
+
+TEST(Plan, AnOutputFolderThatCannotBeWrittenIsExit2WithNoPartialGlbOrHtml) {
+  // /proc exists and is a folder that no one, not even root, can create files in.
+  const CliResult plan = runClamber("plan " + shellQuote(kHillScene) + " -o /proc --quiet");
+  EXPECT_EQ(plan.exitCode, 2);
+  EXPECT_EQ(std::count(plan.err.begin(), plan.err.end(), '\n'), 1) << plan.err;
+  EXPECT_NE(plan.err.find("/proc"), std::string::npos) << plan.err;
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(name.find("motion"), std::string::npos) << name;
+    EXPECT_EQ(name.find("viewer"), std::string::npos) << name;
+  }
+}
+
+TEST(FieldPng, SliceShowsObstaclesAndDistanceGrowingFromTheGoal) {
+  const fs::path folder = scratchFolder("field_png");
+  const std::string png = (folder / "slice.png").string(), vdb = (folder / "field.vdb").string();
+  const CliResult field = runClamber("field " + shellQuote(kSource + "/meshes/hill2d/hill.obj") +
+                                     " --voxel 0.1 --goal 7.5,0.2,0 -o " + shellQuote(vdb) + " --png " + shellQuote(png) +
+                                     " --at z=0 --quiet");
+  ASSERT_EQ(field.exitCode, 0) << field.err;
+  const clamber::RgbImage image = clamber::decodePng(slurpFile(png), png);
+  std::size_t obstacle = 0, goal = 0, nearBlue = 0, farRed = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = image.at(x, y);
+      obstacle += p[0] == 28 && p[1] == 28 && p[2] == 32;
+      goal += p[0] == 255 && p[1] == 255 && p[2] == 255;
+      // The goal (x = 7.5 m) is near the right end: blue there, red at the far left.
+      if (x > image.width * 3 / 4) nearBlue += p[2] > 100 && p[0] < 100;
+      if (x < image.width / 8) farRed += p[0] > 180 && p[2] < 80;
+    }
+  EXPECT_GT(obstacle, 0u) << "no obstacle cells drawn";
+  EXPECT_GT(goal, 0u) << "no goal cell drawn";
+  EXPECT_GT(nearBlue, 0u) << "cells near the goal are not drawn near the ramp's start";
+  EXPECT_GT(farRed, 0u) << "cells far from the goal are not drawn near the ramp's end";
+}
+
+TEST(FieldPng, SliceOutsideTheFieldIsExit2AndWritesNothing) {
+  const fs::path folder = scratchFolder("field_png_bad");
+  const std::string png = (folder / "slice.png").string(), vdb = (folder / "field.vdb").string();
+  for (const std::string at : {"z=50", "w=1", "y=abc"}) {
+    const CliResult field = runClamber("field " + shellQuote(kSource + "/meshes/hill2d/hill.obj") +
+                                       " --voxel 0.1 --goal 7.5,0.2,0 -o " + shellQuote(vdb) + " --png " +
+                                       shellQuote(png) + " --at " + at + " --quiet");
+    EXPECT_EQ(field.exitCode, 2) << at;
+    EXPECT_EQ(std::count(field.err.begin(), field.err.end(), '\n'), 1) << field.err;
+    EXPECT_NE(field.err.find("--at"), std::string::npos) << field.err;
+    EXPECT_FALSE(fs::exists(png)) << at;
+    EXPECT_FALSE(fs::exists(vdb)) << at;
+  }
+}
+
+}  // namespace
