@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/Png.h"
+#include "src/motion/Gltf.h"
 #include "src/scene/Scene.h"
 #include "tests/support/RunClamber.h"
 
@@ -135,6 +136,63 @@ json blenderCheck(const std::string& arguments) {
     throw std::runtime_error("blender failed (run tools/setup): exit " + std::to_string(blender.exitCode) + "\n" +
                              blender.out.substr(blender.out.size() > 3000 ? blender.out.size() - 3000 : 0) + blender.err);
   return json::parse(blender.out.substr(at + 14, blender.out.find('\n', at) - at - 14));
+}
+
+// A branching 3D skeleton (not planar10): links swing round all three axes, one past a half
+// turn, so the per-joint rotations are exercised off the plane.
+clamber::Motion spatialMotion() {
+  clamber::Motion motion;
+  motion.fps = 24;
+  const std::vector<std::pair<std::string, int>> joints = {
+      {"root", -1}, {"spine", 0}, {"neck", 1}, {"l_arm", 1}, {"l_hand", 3}, {"r_arm", 1}, {"r_hand", 5}, {"leg", 0}};
+  for (const auto& [name, parent] : joints) motion.skeleton.joints.push_back({name, parent});
+  for (std::size_t j = 1; j < joints.size(); ++j) {
+    clamber::SkeletonLink link;
+    link.name = "link_" + joints[j].first;
+    link.from = joints[j].second;
+    link.to = int(j);
+    link.radius = 0.05;
+    motion.skeleton.links.push_back(link);
+  }
+  for (int f = 0; f < 60; ++f) {
+    const double t = f / 59.0;
+    clamber::MotionFrame frame;
+    std::vector<glm::dvec3> offsets = {
+        {1.0 + 2.0 * t, 0.9, -0.5 * t},                                  // root, world
+        {0.1 * std::sin(3 * t), 0.5, 0.1 * std::cos(2 * t)},              // spine
+        {0.0, 0.25, 0.0},                                                 // neck
+        {0.3 * std::cos(4 * t), 0.3 * std::sin(4 * t), 0.1},              // l_arm: a full turn
+        {0.0, -0.25 * std::cos(2 * t), 0.25 * std::sin(2 * t)},           // l_hand
+        {-0.3, 0.0, 0.3 * std::sin(5 * t)},                               // r_arm
+        {-0.2 * std::sin(7 * t), -0.2 * std::cos(7 * t), 0.05},           // r_hand
+        {0.05 * t, -0.9, 0.2 * std::sin(6 * t)}};                         // leg
+    for (std::size_t j = 0; j < joints.size(); ++j)
+      frame.jointsWorld.push_back(joints[j].second < 0 ? offsets[j] : frame.jointsWorld[std::size_t(joints[j].second)] + offsets[j]);
+    frame.mode = f < 30 ? clamber::Mode::Walk : clamber::Mode::Climb;
+    motion.frames.push_back(frame);
+  }
+  return motion;
+}
+
+TEST(Gltf, AnySpatialSkeletonValidatesAndReproducesEveryJointInThreeJs) {
+  const clamber::Motion motion = spatialMotion();
+  clamber::TriangleMesh ground;
+  ground.vertices = {{-1, 0, -1}, {5, 0, -1}, {5, 0, 1}, {-1, 0, 1}};
+  ground.triangles = {{0, 2, 1}, {0, 3, 2}};
+  const fs::path folder = scratchFolder("spatial_glb");
+  const fs::path glb = folder / "motion.glb";
+  std::ofstream(glb, std::ios::binary) << clamber::motionToGlb(motion, ground);
+  std::vector<std::size_t> frames;
+  for (std::size_t f = 0; f < motion.frames.size(); f += 7) frames.push_back(f);
+  const json result = gltfCheck(glb, frames);
+  EXPECT_EQ(result["validator"]["errors"], 0) << result["validator"]["messages"].dump(1);
+  EXPECT_EQ(result["validator"]["warnings"], 0) << result["validator"]["messages"].dump(1);
+  EXPECT_EQ(result["joints"].get<std::size_t>(), motion.skeleton.joints.size());
+  EXPECT_NEAR(result["duration"].get<double>(), 59.0 / 24.0, 1e-4);
+  for (std::size_t f : frames)
+    for (std::size_t j = 0; j < motion.skeleton.joints.size(); ++j)
+      EXPECT_LT(distance(result["positions"][std::to_string(f)][j], motion.frames[f].jointsWorld[j]), 1e-3)
+          << "frame " << f << " joint " << j;
 }
 
 TEST(Gltf, BlenderImporterSeesTheSkeletonAnimationAndJointPositions) {

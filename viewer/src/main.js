@@ -39,7 +39,7 @@ function frameCamera(camera, controls, box) {
   const size = box.getSize(new THREE.Vector3());
   const halfHeight = Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
   const fit = Math.max(size.x / (2 * halfHeight * camera.aspect), size.y / (2 * halfHeight), 1);
-  const distance = 1.1 * fit + size.z / 2;
+  const distance = 1.25 * fit + size.z / 2;
   camera.position.copy(centre).add(new THREE.Vector3(0.08, 0.22, 1).normalize().multiplyScalar(distance));
   camera.near = distance / 100;
   camera.far = distance * 10;
