@@ -230,24 +230,23 @@ TEST(Vdb, BlenderImportsTheFieldAsAVolumeWithItsThreeGrids) {
 }
 
 // Headless Chromium, WebGL through SwiftShader, the page opened from file:// with no flag
-// that loosens file access. Returns the screenshot and the browser's log.
+// that loosens file access, driven by tests/viewer_check.mjs: one browser for all the frames.
 struct BrowserRun {
-  clamber::RgbImage screenshot;
-  std::string log;
+  json result;                                // viewer_check.mjs's report
+  std::vector<clamber::RgbImage> screenshots;  // one per frame asked for
 };
 
-BrowserRun openInChromium(const fs::path& page, std::size_t frame) {
-  const fs::path folder = scratchFolder("chromium_" + std::to_string(frame));
-  const fs::path shot = folder / "shot.png";
-  const Shell chromium = runShell(
-      "timeout 120 chromium --headless=new --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader "
-      "--window-size=1000,700 --virtual-time-budget=8000 --enable-logging=stderr --v=0 --no-first-run "
-      "--user-data-dir=" + shellQuote((folder / "profile").string()) + " --screenshot=" + shellQuote(shot.string()) + " " +
-          shellQuote("file://" + page.string() + "#frame=" + std::to_string(frame)),
-      folder);
-  if (chromium.exitCode != 0 || !fs::exists(shot))
-    throw std::runtime_error("chromium failed (run tools/setup): " + chromium.err);
-  return {clamber::decodePng(slurpFile(shot.string()), shot.string()), chromium.err};
+BrowserRun openInChromium(const fs::path& page, const std::vector<std::size_t>& frames) {
+  const fs::path folder = scratchFolder("chromium");
+  const Shell node = runShell("timeout 200 node " + shellQuote(kSource + "/tests/viewer_check.mjs") + " " +
+                                  shellQuote(page.string()) + " " + shellQuote(folder.string()) + frameArguments(frames),
+                              folder);
+  if (node.exitCode != 0) throw std::runtime_error("viewer_check.mjs failed (run tools/setup): " + node.err);
+  BrowserRun run;
+  run.result = json::parse(node.out);
+  for (const json& shot : run.result["screenshots"])
+    run.screenshots.push_back(clamber::decodePng(slurpFile(shot.get<std::string>()), shot.get<std::string>()));
+  return run;
 }
 
 // The body's material is orange (Gltf.cpp): its lit and shaded pixels keep r > g > b.
@@ -284,20 +283,20 @@ PixelStats pixelStats(const clamber::RgbImage& image) {
 TEST(Viewer, ChromiumPlaysThePageFromFileAndTheCharacterMoves) {
   const fs::path page = plannedHill() / "viewer.html";
   ASSERT_TRUE(fs::exists(page)) << "clamber plan wrote no viewer.html (run tools/setup, then rebuild)";
-  const auto joints = jointsInGltfFrame(plannedHill(), kHillScene);
+  const std::vector<std::size_t> frames = sampledFrames(jointsInGltfFrame(plannedHill(), kHillScene).size());
+  const BrowserRun run = openInChromium(page, frames);
+  ASSERT_TRUE(run.result["ready"].is_string()) << "the page never drew a frame: " << run.result.dump(1);
+  EXPECT_EQ(run.result["errors"], json::array()) << run.result.dump(1);
+  ASSERT_EQ(run.screenshots.size(), frames.size());
   std::vector<PixelStats> stats;
-  for (std::size_t frame : sampledFrames(joints.size())) {
-    const BrowserRun run = openInChromium(page, frame);
-    EXPECT_NE(run.log.find("clamber-viewer: ready frame=" + std::to_string(frame)), std::string::npos) << run.log;
-    for (const char* bad : {"Uncaught", "clamber-viewer: Could", "ERROR:CONSOLE", "CONSOLE(0)] \"clamber-viewer: "})
-      EXPECT_EQ(run.log.find(bad), std::string::npos) << bad << "\n" << run.log;
-    stats.push_back(pixelStats(run.screenshot));
-    EXPECT_GT(stats.back().distinctColours, 20u) << "frame " << frame << ": the canvas looks blank";
-    EXPECT_GT(stats.back().body, 50u) << "frame " << frame << ": no character pixels";
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    stats.push_back(pixelStats(run.screenshots[i]));
+    EXPECT_GT(stats.back().distinctColours, 20u) << "frame " << frames[i] << ": the canvas looks blank";
+    EXPECT_GT(stats.back().body, 50u) << "frame " << frames[i] << ": no character pixels";
   }
   for (std::size_t i = 1; i < stats.size(); ++i)
     EXPECT_GT(std::hypot(stats[i].bodyX - stats[i - 1].bodyX, stats[i].bodyY - stats[i - 1].bodyY), 5.0)
-        << "the character did not move between sampled frames " << i - 1 << " and " << i;
+        << "the character did not move between frames " << frames[i - 1] << " and " << frames[i];
 }
 
 TEST(Viewer, NoViewerFlagSkipsThePage) {
