@@ -10,5 +10,11 @@ foreach(source ${test_sources})
     CLAMBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CLAMBER_BINARY="$<TARGET_FILE:clamber>")
   add_dependencies(${name} clamber)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # outputs_test starts Chromium and Blender, which take both cores: its tests run alone, so
+  # that the timing tests (Plan.HonoursItsTimeLimit) measure clamber rather than a browser.
+  set(serial "")
+  if(name STREQUAL "outputs_test")
+    set(serial RUN_SERIAL TRUE)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${serial})
 endforeach()

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -136,6 +137,50 @@ json blenderCheck(const std::string& arguments) {
     throw std::runtime_error("blender failed (run tools/setup): exit " + std::to_string(blender.exitCode) + "\n" +
                              blender.out.substr(blender.out.size() > 3000 ? blender.out.size() - 3000 : 0) + blender.err);
   return json::parse(blender.out.substr(at + 14, blender.out.find('\n', at) - at - 14));
+}
+
+// hill2d rewritten on +Z-up axes (file (x, y, z) = internal (x, -z, y)): motion.glb must still
+// be +Y up, with the pelvis standing 0.9 m above the ground along glTF's +Y.
+fs::path zUpHillScene() {
+  const fs::path folder = scratchFolder("hill_z_up");
+  std::ifstream obj(kSource + "/meshes/hill2d/hill.obj");
+  std::ofstream rotated(folder / "hill.obj");
+  for (std::string line; std::getline(obj, line);) {
+    double x, y, z;
+    if (line.rfind("v ", 0) == 0 && std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3)
+      rotated << "v " << x << " " << -z << " " << y << "\n";
+    else
+      rotated << line << "\n";
+  }
+  json scene = json::parse(slurpFile(kHillScene));
+  const auto toFile = [](const json& p) { return json::array({p[0], -p[2].get<double>(), p[1]}); };
+  scene["environment"]["up"] = "+z";
+  scene["plane"]["normal"] = toFile(scene["plane"]["normal"]);
+  scene["start"]["root"] = toFile(scene["start"]["root"]);
+  scene["goal"]["root"] = toFile(scene["goal"]["root"]);
+  for (json& grasp : scene["grasps"]) {
+    grasp["p"] = toFile(grasp["p"]);
+    grasp["n"] = toFile(grasp["n"]);
+  }
+  std::ofstream(folder / "scene.json") << scene.dump(1);
+  return folder / "scene.json";
+}
+
+TEST(Gltf, AZUpSceneStillGivesAYUpFile) {
+  const fs::path scene = zUpHillScene();
+  const fs::path out = scene.parent_path() / "out";
+  const CliResult plan = runClamber("plan " + shellQuote(scene.string()) + " -o " + shellQuote(out.string()) + " --quiet --no-viewer");
+  ASSERT_EQ(plan.exitCode, 0) << plan.err;
+  const auto joints = jointsInGltfFrame(out, scene.string());
+  const json result = gltfCheck(out / "motion.glb", {0, joints.size() - 1});
+  EXPECT_EQ(result["validator"]["errors"], 0);
+  const json& pelvis = result["positions"]["0"][0];
+  EXPECT_NEAR(pelvis[0].get<double>(), 0.5, 1e-3);
+  EXPECT_NEAR(pelvis[1].get<double>(), 0.9, 1e-3);  // up is +Y
+  EXPECT_NEAR(pelvis[2].get<double>(), 0.0, 1e-3);
+  for (const std::string frame : {std::string("0"), std::to_string(joints.size() - 1)})
+    for (std::size_t j = 0; j < joints[0].size(); ++j)
+      EXPECT_LT(distance(result["positions"][frame][j], joints[std::stoul(frame)][j]), 1e-3) << frame << " " << j;
 }
 
 // A branching 3D skeleton (not planar10): links swing round all three axes, one past a half
