@@ -66,6 +66,17 @@ function start(gltf) {
   // The body moves far from its bind pose: its bind-pose bounds would cull it.
   gltf.scene.traverse((object) => { if (object.isSkinnedMesh) object.frustumCulled = false; });
   const grasps = gltf.scene.getObjectByName('grasps');
+  // A 2D scene's mesh is a slab in front of its plane (z = 0): see through it, or the grasp
+  // markers on walls and under bars would hide inside it.
+  const environment = gltf.scene.getObjectByName('environment');
+  if (environment) {
+    environment.traverse((object) => {
+      if (!object.material) return;
+      object.material.transparent = true;
+      object.material.opacity = 0.6;
+      object.material.depthWrite = false;
+    });
+  }
 
   const clip = gltf.animations[0];
   const extras = (gltf.parser.json.animations[0] || {}).extras || {};
