@@ -575,6 +575,67 @@ def verify_scene(scene):
             "grasps": kinds, "problems": problems}
 
 
+def walk_scene(name, mesh, title, solids, start, goal):
+    """A 2D walking scene with automatic grasps: pelvis heights 0.9 m above the start and goal
+    surfaces."""
+    return {
+        "dir": name, "mesh": mesh, "space": "2d", "character": "planar10", "title": title,
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [start[0], start[1] + 0.9, 0.0], "mode": "walk"},
+        "goal": {"root": [goal[0], goal[1] + 0.9, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
+def steps2d():
+    """Single rises walked over: a 0.25 m kerb, then a 0.5 m block, up and down each."""
+    return walk_scene("steps2d", "steps.obj", "steps2d: a 0.25 m kerb and a 0.5 m block to step up and down",
+                      [box2d("ground", -1.0, 10.0, -0.5, 0.0), box2d("kerb", 1.5, 2.7, 0.0, 0.25),
+                       box2d("block", 4.0, 5.6, 0.0, 0.5)],
+                      (0.3, 0.0), (8.0, 0.0))
+
+
+def stairs2d():
+    """A game level's stairs: three 0.4 m risers with 0.5 m treads up to a landing, three down."""
+    solids = [box2d("ground", -1.0, 10.0, -0.5, 0.0)]
+    for i, (x0, top) in enumerate([(2.0, 0.4), (2.5, 0.8), (3.0, 1.2)]):
+        solids.append(box2d("up_%d" % (i + 1), x0, x0 + 0.5, 0.0, top))
+    solids.append(box2d("landing", 3.5, 5.0, 0.0, 1.2))
+    for i, (x0, top) in enumerate([(5.0, 0.8), (5.5, 0.4)]):
+        solids.append(box2d("down_%d" % (i + 1), x0, x0 + 0.5, 0.0, top))
+    return walk_scene("stairs2d", "stairs.obj", "stairs2d: 0.4 m risers up to a landing and down again",
+                      solids, (0.3, 0.0), (8.0, 0.0))
+
+
+def rise2d():
+    """A 0.8 m rise, too high for a step: hands on the top, then a knee or a high step up."""
+    return walk_scene("rise2d", "rise.obj", "rise2d: a 0.8 m rise to climb onto with the hands on its top",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), box2d("rise", 2.0, 7.0, 0.0, 0.8)],
+                      (0.3, 0.0), (4.0, 0.8))
+
+
+def mantle2d():
+    """A 1.4 m top at chest height, a smooth face below it: press up onto the top."""
+    return walk_scene("mantle2d", "mantle.obj", "mantle2d: a 1.4 m top to mantle onto from standing",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), box2d("block", 2.0, 7.0, 0.0, 1.4)],
+                      (0.3, 0.0), (4.2, 1.4))
+
+
+def scramble2d():
+    """A 1.2 m ridge with 45 deg flanks, too steep to walk: scramble up and down on hands and feet."""
+    return walk_scene("scramble2d", "scramble.obj", "scramble2d: a ridge with 45 degree flanks",
+                      [box2d("ground", -1.0, 10.0, -0.5, 0.0),
+                       Prism("ridge", [(2.0, 0.0), (5.6, 0.0), (4.4, 1.2), (3.2, 1.2)])],
+                      (0.3, 0.0), (7.5, 0.0))
+
+
+def ledgedown2d():
+    """A 2.4 m ledge with a smooth face: hang from its edge, then drop to the ground below."""
+    return walk_scene("ledgedown2d", "ledgedown.obj", "ledgedown2d: lower off a 2.4 m ledge",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), box2d("ledge", -1.0, 2.0, 0.0, 2.4)],
+                      (0.6, 2.4), (4.0, 0.0))
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -590,7 +651,8 @@ def write_if_changed(path, text):
 
 def main():
     failed = False
-    for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d()):
+    for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(),
+                  steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(), ledgedown2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -72,6 +72,19 @@ Locomotion::Locomotion(const ContactKinematics& kinematics, const LocomotionPara
     graspPotential_.push_back(best);
     headroom_.push_back(hasHeadroom(g.p));
   }
+  const glm::dvec3 up = kinematics.up();
+  for (std::size_t g = 0; g < env.grasps.size(); ++g) {
+    bool step = false;
+    for (std::size_t f = 0; f < env.grasps.size() && !step && env.grasps[g].type != GraspType::Load; ++f) {
+      const GraspPoint& foot = env.grasps[f];
+      if (f == g || foot.type == GraspType::Pendent || upness(foot) <= params_.walkableCosine || !headroom_[f]) continue;
+      glm::dvec3 d = foot.p - env.grasps[g].p;
+      const double rise = glm::dot(d, up);
+      d -= rise * up;
+      step = std::abs(rise) < 0.05 && glm::length(d) < params_.stride[0];
+    }
+    stepEdge_.push_back(step);
+  }
 }
 
 bool Locomotion::hasHeadroom(const glm::dvec3& p) const {
@@ -95,6 +108,9 @@ bool Locomotion::ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) cons
   const CollisionWorld& world = *kinematics_.environment().collision;
   for (double d : {0.0, 0.3, 0.6, 0.9, 1.2}) {
     const glm::dvec3 base = p + d * ahead;
+    // Scanned through free space at a crawler's mid height: a wall or a rise ahead ends the
+    // scan (its top seen from inside it is no ceiling).
+    if (d > 0.0 && world.segmentHits(glm::vec3(p + 0.3 * up), glm::vec3(base + 0.3 * up))) break;
     if (world.segmentHits(glm::vec3(base + 0.6 * up), glm::vec3(base + params_.headroom * up)) &&
         world.segmentHits(glm::vec3(base + 0.5 * up), glm::vec3(base - 0.3 * up)) &&
         !world.segmentHits(glm::vec3(base + 0.05 * up), glm::vec3(base + 0.55 * up)))
@@ -119,6 +135,19 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
   const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
   auto held = [&](const Contacts& c, int e) -> const GraspPoint& { return grasps[std::size_t(c.grasp[std::size_t(e)])]; };
   if (to == Mode::Free) return false;
+  if (mode == to && to == Mode::Walk) {
+    // A walking step lands within a step's length of the standing foot (the leading foot
+    // does not run ahead of a trailing one left behind a kerb).
+    const glm::dvec3 up = kinematics_.up();
+    for (int e = kLeftFoot; e <= kRightFoot; ++e) {
+      const int other = e == kLeftFoot ? kRightFoot : kLeftFoot;
+      if (!after.holds(e) || after.grasp[std::size_t(e)] == before.grasp[std::size_t(e)] || !after.holds(other)) continue;
+      glm::dvec3 d = held(after, e).p - held(after, other).p;
+      d -= glm::dot(d, up) * up;
+      if (glm::length(d) > params_.stepLength) return false;
+    }
+    return true;
+  }
   if (mode == to) return true;
   if (mode == Mode::Walk && to == Mode::Crawl) {
     // Go down on all fours only where a ceiling stops standing: at the new hand hold or
@@ -160,9 +189,18 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     return true;
   }
   if (mode == Mode::Walk && to == Mode::Climb) {
-    // Take a handhold on a steep face or overhead.
-    for (int e = kLeftHand; e <= kRightHand; ++e)
-      if (after.holds(e) && !before.holds(e)) return upness(held(after, e)) < params_.steepCosine;
+    // Take a handhold on a steep face or overhead, but not the edge of a step low enough to
+    // walk up (a kerb, a stair, a 0.5 m block: the walker steps onto its top instead).
+    const glm::dvec3 up = kinematics_.up();
+    double feet = -std::numeric_limits<double>::infinity();
+    for (int e = kLeftFoot; e <= kRightFoot; ++e)
+      if (before.holds(e)) feet = std::max(feet, glm::dot(held(before, e).p, up));
+    for (int e = kLeftHand; e <= kRightHand; ++e) {
+      if (!after.holds(e) || before.holds(e)) continue;
+      const int g = after.grasp[std::size_t(e)];
+      if (stepEdge_[std::size_t(g)] && glm::dot(grasps[std::size_t(g)].p, up) - feet <= params_.stepRise + 0.02) return false;
+      return upness(held(after, e)) < params_.steepCosine;
+    }
     return false;
   }
   if (mode == Mode::Climb && to == Mode::Swing) {

@@ -28,6 +28,8 @@ struct LocomotionParams {
   double kneelReach = 0.9;         // hands put down this far ahead of the leading foot to kneel [m]
   double modePenalty[4] = {0.0, 0.30, 0.15, 0.15};  // preference: walk, crawl, climb, swing [m of progress]
   double transitionBonus = 0.5;    // score of a mode change whose precondition holds [m of progress]
+  double stepLength = 0.8;         // a walking foot lands at most this far from the other foot [m]
+  double stepRise = 0.5;           // highest rise a walker steps up without the hands [m]
 };
 
 // Whether `effector` may hold grasp g in mode m.
@@ -88,6 +90,9 @@ class Locomotion {
   LocomotionParams params_;
   std::vector<double> graspPotential_;
   std::vector<bool> headroom_;  // standing room above each grasp
+  // Per grasp: it is the edge of a step, with standing room on a foothold level with it
+  // within a stride (walkers step onto such a top when it is low enough, not grab it).
+  std::vector<bool> stepEdge_;
 };
 
 }  // namespace clamber

@@ -88,6 +88,8 @@ class Search {
   bool correctPosture(State& s, Mode mode, const Contacts& evaluateWith, int steps, double targetDiscomfort,
                       double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget, bool recordSteps);
   bool tryMove(const Move& move);
+  // A walking step onto a hold more than kHighStep above or below a foot's hold.
+  bool highStep(const Contacts& contacts, const Move& move) const;
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
   bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
                     const glm::dvec3* rootHint = nullptr, int samples = 0);
@@ -591,6 +593,17 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   return false;
 }
 
+bool Search::highStep(const Contacts& contacts, const Move& move) const {
+  constexpr double kHighStep = 0.15;  // [m]: lower steps are made by the swing arc alone
+  if (move.target < 0 || isHand(move.effector)) return false;
+  const glm::dvec3 up = kin_.up();
+  for (int e = kLeftFoot; e <= kRightFoot; ++e)  // from the stance foot or from the swinging foot's old hold
+    if (contacts.holds(e) &&
+        std::abs(glm::dot(kin_.grasp(move.target).p - kin_.grasp(contacts.grasp[std::size_t(e)]).p, up)) > kHighStep)
+      return true;
+  return false;
+}
+
 // One FSM edge: release and/or acquire, with the posture corrections around it.
 bool Search::tryMove(const Move& move) {
   const std::size_t rollback = path_.size();
@@ -658,8 +671,10 @@ bool Search::tryMove(const Move& move) {
     const glm::dvec3 target = kin_.grasp(move.target).p;
     // On holds (crawling, climbing, hanging) the body often has to move as a whole before a limb can
     // reach: when the local adjustment fails, look for a posture of the whole new contact set.
+    // So does a walker's high step (a kerb, a stair, a block up to stepRise): the body rises
+    // or lowers over the stance foot while the leg swings up or down.
     auto climbingFallback = [&]() {
-      if (to == Mode::Walk) return false;
+      if (to == Mode::Walk && !highStep(s.contacts, move)) return false;
       path_.resize(rollback);
       s = state_;
       if (!shiftPosture(s, move.effector, move.target, to, during, after)) return false;
