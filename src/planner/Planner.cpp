@@ -79,8 +79,10 @@ class Search {
   template <class Objective>
   bool descentStep(State& s, const Objective& objective, double& value, int samples, double minDecrease,
                    int aimEffector = -1, const glm::dvec3& aimTarget = {});
+  // With `freeOf` (the contacts once the limb has let go), points where the limb would hit
+  // the world are passed over while a clear one exists (a shin beside a riser).
   glm::dvec3 offHold(int effector, const glm::dvec3& on, const glm::dvec3& normal, const Config& from,
-                     const Pose& fromPose) const;
+                     const Pose& fromPose, const Contacts* freeOf = nullptr) const;
   // Points a free limb at a target: exactly on it when in reach, else stretched towards it.
   void aim(Config& q, Pose& pose, int effector, const glm::dvec3& target) const;
 
@@ -263,7 +265,7 @@ bool Search::correctPosture(State& s, Mode mode, const Contacts& evaluateWith, i
 // `from` with the least joint motion — lifting a straight leg straight up would swing the knee
 // by 10 cm, lifting the heel back a little moves it hardly at all.
 glm::dvec3 Search::offHold(int effector, const glm::dvec3& on, const glm::dvec3& normal, const Config& from,
-                           const Pose& fromPose) const {
+                           const Pose& fromPose, const Contacts* freeOf) const {
   const int link = character_.skeleton().effectors[std::size_t(effector)].link;
   const double clearance = character_.skeleton().links[std::size_t(link)].radius + 0.012;
   glm::dvec3 side = fromPose[character_.limbRootJoint(effector)] - on;
@@ -271,6 +273,7 @@ glm::dvec3 Search::offHold(int effector, const glm::dvec3& on, const glm::dvec3&
   side = glm::length(side) > 1e-9 ? glm::normalize(side) : glm::dvec3(0.0);
   glm::dvec3 best = on + clearance * normal;
   double bestMotion = kInfinity;
+  bool bestClear = false;
   for (double angle : {0.0, 0.4, -0.4, 0.8, -0.8, 1.1, -1.1}) {
     const glm::dvec3 point = on + (clearance / std::cos(angle)) * (std::cos(angle) * normal + std::sin(angle) * side);
     Config q = from;
@@ -278,7 +281,9 @@ glm::dvec3 Search::offHold(int effector, const glm::dvec3& on, const glm::dvec3&
     Pose pose;
     character_.forwardKinematics(q, pose);
     const double motion = maxJointDisplacement(fromPose, pose);
-    if (motion < bestMotion) bestMotion = motion, best = point;
+    const bool clear = freeOf && kin_.limbCollisionFree(pose, *freeOf, effector);
+    if ((clear && !bestClear) || (clear == bestClear && motion < bestMotion))
+      bestMotion = motion, best = point, bestClear = clear;
   }
   return best;
 }
@@ -290,7 +295,7 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
   const glm::dvec3 start = kin_.effectorPosition(s.pose, effector);
   const bool wasHeld = s.contacts.holds(effector);
   const glm::dvec3 startNormal = wasHeld ? kin_.grasp(s.contacts.grasp[std::size_t(effector)]).n : kin_.up();
-  const glm::dvec3 liftOff = wasHeld ? offHold(effector, start, startNormal, s.q, s.pose) : start;
+  const glm::dvec3 liftOff = wasHeld ? offHold(effector, start, startNormal, s.q, s.pose, &during) : start;
   Config atGoal = s.q;
   Pose atGoalPose = s.pose;
   if (character_.reach(atGoal, effector, goal.p)) character_.forwardKinematics(atGoal, atGoalPose);
@@ -425,15 +430,24 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     for (int e = 0; e < kEffectorCount && ok; ++e) {
       if (!s.contacts.holds(e) || during.holds(e)) continue;
       const GraspPoint& held = kin_.grasp(s.contacts.grasp[std::size_t(e)]);
-      ok = character_.reach(lifted.q, e, offHold(e, held.p, held.n, lifted.q, s.pose));
+      ok = character_.reach(lifted.q, e, offHold(e, held.p, held.n, lifted.q, s.pose, &during));
     }
-    if (!ok) continue;
+    if (!ok) {
+      if (trace) std::fprintf(stderr, "    option %zu: no lift-off\n", o);
+      continue;
+    }
     if (lifted.contacts != previous.contacts) {
       character_.forwardKinematics(lifted.q, lifted.pose);
       if (!kin_.satisfy(lifted.q, during, lifted.pose) || !kin_.collisionFree(lifted.pose, during) ||
           !kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during) ||
-          maxJointDisplacement(previous.pose, lifted.pose) > kMaxFrameMotion)
+          maxJointDisplacement(previous.pose, lifted.pose) > kMaxFrameMotion) {
+        if (trace)
+          std::fprintf(stderr, "    option %zu: lifted posture invalid (%d %d %d %.3f)\n", o,
+                       kin_.satisfy(lifted.q, during, lifted.pose), kin_.collisionFree(lifted.pose, during),
+                       kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during),
+                       maxJointDisplacement(previous.pose, lifted.pose));
         continue;
+      }
       nodes.push_back(lifted);
       previous = lifted;
     }
@@ -594,7 +608,7 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
 }
 
 bool Search::highStep(const Contacts& contacts, const Move& move) const {
-  constexpr double kHighStep = 0.15;  // [m]: lower steps are made by the swing arc alone
+  constexpr double kHighStep = 0.3;  // [m]: lower steps (a kerb, a hill) are made by the swing arc alone
   if (move.target < 0 || isHand(move.effector)) return false;
   const glm::dvec3 up = kin_.up();
   for (int e = kLeftFoot; e <= kRightFoot; ++e)  // from the stance foot or from the swinging foot's old hold
