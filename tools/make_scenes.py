@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Generate clamber's bundled scenes: meshes/{course2d,hill2d,wall2d,climbwall2d,rooms3d}/.
+"""Generate clamber's bundled scenes: meshes/{course2d,hill2d,wall2d,climbwall2d,rooms3d} and the
+locomotion scenes of issue 9 (steps2d, stairs2d, rise2d, mantle2d, scramble2d, ledgedown2d).
 
 Every solid is a closed, outward-wound, triangulated convex prism: a convex polygon in the x-y
 plane extruded along z. 2D scenes extrude from z = -1.5 to +1.5, so the slice plane z = 0 cuts
