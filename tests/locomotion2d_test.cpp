@@ -60,9 +60,7 @@ void planEachSeed(const std::string& name, const std::function<void(const json& 
 }
 
 // A 0.25 m kerb and a 0.5 m block: walked over, hands free, a foot on the block's top
-// (y = 0.5) while the other stands on the ground (y = 0). Seeds 1 and 4: seeds 2 and 3 do
-// not solve within 60 s (the rear foot is left below the block's edge with the pelvis over
-// it and cannot lift off: docs/locomotion.md, "Not yet").
+// (y = 0.5) while the other stands on the ground (y = 0).
 TEST(Locomotion2d, StepsUpAndDownHalfAMetreWhileWalking) {
   planEachSeed("steps2d", [](const json& motion, int seed) {
     bool highStep = false, handUsed = false;
@@ -74,7 +72,7 @@ TEST(Locomotion2d, StepsUpAndDownHalfAMetreWhileWalking) {
     }
     EXPECT_TRUE(highStep) << "seed " << seed << ": no step between the ground and the block's top";
     EXPECT_FALSE(handUsed) << "seed " << seed;
-  }, {1, 4});
+  });
 }
 
 // A 0.8 m rise with a smooth face: hands on its top (y = 0.8) while the feet are still on

@@ -438,18 +438,18 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     }
     if (lifted.contacts != previous.contacts) {
       character_.forwardKinematics(lifted.q, lifted.pose);
-      if (!kin_.satisfy(lifted.q, during, lifted.pose) || !kin_.collisionFree(lifted.pose, during) ||
-          !kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during) ||
-          maxJointDisplacement(previous.pose, lifted.pose) > kMaxFrameMotion) {
-        if (trace)
-          std::fprintf(stderr, "    option %zu: lifted posture invalid (%d %d %d %.3f)\n", o,
-                       kin_.satisfy(lifted.q, during, lifted.pose), kin_.collisionFree(lifted.pose, during),
-                       kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during),
-                       maxJointDisplacement(previous.pose, lifted.pose));
+      const bool liftValid = kin_.satisfy(lifted.q, during, lifted.pose) && kin_.collisionFree(lifted.pose, during) &&
+                             kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during) &&
+                             maxJointDisplacement(previous.pose, lifted.pose) <= kMaxFrameMotion;
+      if (liftValid) {
+        nodes.push_back(lifted);
+        previous = lifted;
+      } else if (target < 0 || isHand(effector)) {
+        if (trace) std::fprintf(stderr, "    option %zu: lifted posture invalid\n", o);
         continue;
       }
-      nodes.push_back(lifted);
-      previous = lifted;
+      // A foot whose lift-off along its hold's normal is blocked (a shin beside a riser) leaves
+      // by the connection itself: the whole body moves as the foot comes off.
     }
     if (!moves_.connect(previous, hover, during, nodes)) {
       if (trace) std::fprintf(stderr, "    option %zu: no connection\n", o);
