@@ -79,8 +79,10 @@ class Search {
   template <class Objective>
   bool descentStep(State& s, const Objective& objective, double& value, int samples, double minDecrease,
                    int aimEffector = -1, const glm::dvec3& aimTarget = {});
+  // With `freeOf` (the contacts once the limb has let go), points where the limb would hit
+  // the world are passed over while a clear one exists (a shin beside a riser).
   glm::dvec3 offHold(int effector, const glm::dvec3& on, const glm::dvec3& normal, const Config& from,
-                     const Pose& fromPose) const;
+                     const Pose& fromPose, const Contacts* freeOf = nullptr) const;
   // Points a free limb at a target: exactly on it when in reach, else stretched towards it.
   void aim(Config& q, Pose& pose, int effector, const glm::dvec3& target) const;
 
@@ -88,6 +90,8 @@ class Search {
   bool correctPosture(State& s, Mode mode, const Contacts& evaluateWith, int steps, double targetDiscomfort,
                       double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget, bool recordSteps);
   bool tryMove(const Move& move);
+  // A walking step onto a hold more than kHighStep above or below a foot's hold.
+  bool highStep(const Contacts& contacts, const Move& move) const;
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
   bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
                     const glm::dvec3* rootHint = nullptr, int samples = 0);
@@ -261,7 +265,7 @@ bool Search::correctPosture(State& s, Mode mode, const Contacts& evaluateWith, i
 // `from` with the least joint motion — lifting a straight leg straight up would swing the knee
 // by 10 cm, lifting the heel back a little moves it hardly at all.
 glm::dvec3 Search::offHold(int effector, const glm::dvec3& on, const glm::dvec3& normal, const Config& from,
-                           const Pose& fromPose) const {
+                           const Pose& fromPose, const Contacts* freeOf) const {
   const int link = character_.skeleton().effectors[std::size_t(effector)].link;
   const double clearance = character_.skeleton().links[std::size_t(link)].radius + 0.012;
   glm::dvec3 side = fromPose[character_.limbRootJoint(effector)] - on;
@@ -269,6 +273,7 @@ glm::dvec3 Search::offHold(int effector, const glm::dvec3& on, const glm::dvec3&
   side = glm::length(side) > 1e-9 ? glm::normalize(side) : glm::dvec3(0.0);
   glm::dvec3 best = on + clearance * normal;
   double bestMotion = kInfinity;
+  bool bestClear = false;
   for (double angle : {0.0, 0.4, -0.4, 0.8, -0.8, 1.1, -1.1}) {
     const glm::dvec3 point = on + (clearance / std::cos(angle)) * (std::cos(angle) * normal + std::sin(angle) * side);
     Config q = from;
@@ -276,7 +281,9 @@ glm::dvec3 Search::offHold(int effector, const glm::dvec3& on, const glm::dvec3&
     Pose pose;
     character_.forwardKinematics(q, pose);
     const double motion = maxJointDisplacement(fromPose, pose);
-    if (motion < bestMotion) bestMotion = motion, best = point;
+    const bool clear = freeOf && kin_.limbCollisionFree(pose, *freeOf, effector);
+    if ((clear && !bestClear) || (clear == bestClear && motion < bestMotion))
+      bestMotion = motion, best = point, bestClear = clear;
   }
   return best;
 }
@@ -288,7 +295,7 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
   const glm::dvec3 start = kin_.effectorPosition(s.pose, effector);
   const bool wasHeld = s.contacts.holds(effector);
   const glm::dvec3 startNormal = wasHeld ? kin_.grasp(s.contacts.grasp[std::size_t(effector)]).n : kin_.up();
-  const glm::dvec3 liftOff = wasHeld ? offHold(effector, start, startNormal, s.q, s.pose) : start;
+  const glm::dvec3 liftOff = wasHeld ? offHold(effector, start, startNormal, s.q, s.pose, &during) : start;
   Config atGoal = s.q;
   Pose atGoalPose = s.pose;
   if (character_.reach(atGoal, effector, goal.p)) character_.forwardKinematics(atGoal, atGoalPose);
@@ -423,17 +430,26 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     for (int e = 0; e < kEffectorCount && ok; ++e) {
       if (!s.contacts.holds(e) || during.holds(e)) continue;
       const GraspPoint& held = kin_.grasp(s.contacts.grasp[std::size_t(e)]);
-      ok = character_.reach(lifted.q, e, offHold(e, held.p, held.n, lifted.q, s.pose));
+      ok = character_.reach(lifted.q, e, offHold(e, held.p, held.n, lifted.q, s.pose, &during));
     }
-    if (!ok) continue;
+    if (!ok) {
+      if (trace) std::fprintf(stderr, "    option %zu: no lift-off\n", o);
+      continue;
+    }
     if (lifted.contacts != previous.contacts) {
       character_.forwardKinematics(lifted.q, lifted.pose);
-      if (!kin_.satisfy(lifted.q, during, lifted.pose) || !kin_.collisionFree(lifted.pose, during) ||
-          !kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during) ||
-          maxJointDisplacement(previous.pose, lifted.pose) > kMaxFrameMotion)
+      const bool liftValid = kin_.satisfy(lifted.q, during, lifted.pose) && kin_.collisionFree(lifted.pose, during) &&
+                             kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during) &&
+                             maxJointDisplacement(previous.pose, lifted.pose) <= kMaxFrameMotion;
+      if (liftValid) {
+        nodes.push_back(lifted);
+        previous = lifted;
+      } else if (target < 0 || isHand(effector)) {
+        if (trace) std::fprintf(stderr, "    option %zu: lifted posture invalid\n", o);
         continue;
-      nodes.push_back(lifted);
-      previous = lifted;
+      }
+      // A foot whose lift-off along its hold's normal is blocked (a shin beside a riser) leaves
+      // by the connection itself: the whole body moves as the foot comes off.
     }
     if (!moves_.connect(previous, hover, during, nodes)) {
       if (trace) std::fprintf(stderr, "    option %zu: no connection\n", o);
@@ -591,6 +607,17 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   return false;
 }
 
+bool Search::highStep(const Contacts& contacts, const Move& move) const {
+  constexpr double kHighStep = 0.3;  // [m]: lower steps (a kerb, a hill) are made by the swing arc alone
+  if (move.target < 0 || isHand(move.effector)) return false;
+  const glm::dvec3 up = kin_.up();
+  for (int e = kLeftFoot; e <= kRightFoot; ++e)  // from the stance foot or from the swinging foot's old hold
+    if (contacts.holds(e) &&
+        std::abs(glm::dot(kin_.grasp(move.target).p - kin_.grasp(contacts.grasp[std::size_t(e)]).p, up)) > kHighStep)
+      return true;
+  return false;
+}
+
 // One FSM edge: release and/or acquire, with the posture corrections around it.
 bool Search::tryMove(const Move& move) {
   const std::size_t rollback = path_.size();
@@ -658,8 +685,10 @@ bool Search::tryMove(const Move& move) {
     const glm::dvec3 target = kin_.grasp(move.target).p;
     // On holds (crawling, climbing, hanging) the body often has to move as a whole before a limb can
     // reach: when the local adjustment fails, look for a posture of the whole new contact set.
+    // So does a walker's high step (a kerb, a stair, a block up to stepRise): the body rises
+    // or lowers over the stance foot while the leg swings up or down.
     auto climbingFallback = [&]() {
-      if (to == Mode::Walk) return false;
+      if (to == Mode::Walk && !highStep(s.contacts, move)) return false;
       path_.resize(rollback);
       s = state_;
       if (!shiftPosture(s, move.effector, move.target, to, during, after)) return false;
