@@ -12,6 +12,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CLAMBER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CLAMBER_BUILD_BENCH "Build the benchmarks" ON)
+option(CLAMBER_BUILD_PYTHON "Build the Python module (build/python/clamber)" ON)
+# Debian's interpreter is the one pybind11-dev and python3-numpy serve; a pyenv or venv
+# python3 first on PATH would not see them. -DPython3_EXECUTABLE=... picks another.
+if(CLAMBER_BUILD_PYTHON AND NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the clamber module")
+endif()
+# The static libraries also go into the Python module (a shared object) and other projects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # TBB must be found before OpenVDB (BUILDING-NOTES: duplicate export-set targets otherwise).
 find_package(TBB CONFIG REQUIRED)
@@ -31,6 +39,10 @@ add_subdirectory(geometry)
 add_subdirectory(fields)
 add_subdirectory(src)
 add_subdirectory(tools)
+if(CLAMBER_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+include(cmake/Install.cmake)
 
 if(CLAMBER_BUILD_TESTS)
   enable_testing()

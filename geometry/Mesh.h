@@ -31,6 +31,11 @@ struct WorldFrame {
   glm::dvec3 directionToFile(const glm::dvec3& internalDirection) const;
 };
 
+// A file's frame from a scale and an up-axis name (y, +y, z or +z, either case), as the
+// CLI's --scale and --up and the Python module take them; throws InputError for a scale that
+// is not a positive finite number or another axis name.
+WorldFrame worldFrameFrom(double scale, const std::string& up);
+
 // Loads OBJ, OFF, PLY or STL (chosen by extension, case-insensitive) into the internal
 // frame. Throws InputError("FILE: reason") for a missing, empty, truncated or
 // unreadable file, an unknown extension, out-of-range face indices, non-finite

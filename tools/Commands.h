@@ -21,6 +21,7 @@ void addGraspsCommand(CLI::App& app, Run& run);
 void addSliceCommand(CLI::App& app, Run& run);
 void addPlanCommand(CLI::App& app, Run& run);
 void addVerifyCommand(CLI::App& app, Run& run);
+void addBatchCommand(CLI::App& app, Run& run);
 
 // "X,Y,Z" -> vector; throws InputError naming `what` on anything else (NaN included).
 glm::dvec3 parseVector3(const std::string& text, const std::string& what);

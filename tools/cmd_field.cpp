@@ -9,12 +9,8 @@
 #include <memory>
 #include <string>
 
-#include <glm/common.hpp>
-#include <glm/vector_relational.hpp>
-
+#include "fields/GoalField.h"
 #include "fields/VdbExport.h"
-#include "fields/Voxelize.h"
-#include "fields/Wavefront.h"
 #include "geometry/Error.h"
 #include "geometry/Mesh.h"
 #include "tools/Commands.h"
@@ -30,12 +26,6 @@ struct FieldOptions {
   bool quiet = false;
 };
 
-std::string formatPoint(const glm::dvec3& p) {
-  char text[128];
-  std::snprintf(text, sizeof text, "(%g,%g,%g)", p.x, p.y, p.z);
-  return text;
-}
-
 int runField(const FieldOptions& options) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
@@ -45,54 +35,18 @@ int runField(const FieldOptions& options) {
     throw InputError(mesh, "--scale must be a positive number, got " + std::to_string(options.scale));
   if (!(options.memoryCapGiB > 0.0) || !std::isfinite(options.memoryCapGiB))
     throw InputError(mesh, "--memory-cap-gb must be a positive number");
-  if (!(options.voxelSize > 0.0) || !std::isfinite(options.voxelSize)) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%g", options.voxelSize);
-    throw InputError(mesh, "voxel size must be a positive finite number of metres, got " + std::string(text));
-  }
   glm::dvec3 goalGiven;
   try {
     goalGiven = parseVector3(options.goalText, "--goal");
   } catch (const InputError& e) {
     throw InputError(mesh, e.what());
   }
-
   const WorldFrame world = meshFrameFromOptions(options.scale, options.up);
-  const TriangleMesh triangles = loadMesh(mesh, world);
-
-  // The goal is in metres on the mesh file's axes; the field lives in the internal frame.
-  const glm::dvec3 goal = world.directionToInternal(goalGiven);
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-  for (const glm::vec3& v : triangles.vertices) {
-    lo = glm::min(lo, glm::dvec3(v));
-    hi = glm::max(hi, glm::dvec3(v));
-  }
-  if (glm::any(glm::lessThan(goal, lo)) || glm::any(glm::greaterThan(goal, hi))) {
-    const glm::dvec3 a = world.directionToFile(lo), b = world.directionToFile(hi);
-    throw InputError(mesh, "goal " + formatPoint(goalGiven) + " is outside the mesh bounds [" +
-                               formatPoint(glm::min(a, b)) + ", " + formatPoint(glm::max(a, b)) + "]");
-  }
-
-  VoxelizeOptions voxelOptions;
-  voxelOptions.frame.voxelSize = options.voxelSize;
-  voxelOptions.memoryCapBytes =
-      std::size_t(std::min(options.memoryCapGiB * double(std::size_t(1) << 30), 1.0e18));
-  VoxelField voxels;
-  try {
-    voxels = voxelize(triangles, voxelOptions);
-  } catch (const InputError& e) {
-    throw InputError(mesh, e.what());
-  }
-
-  const glm::ivec3 goalCell = voxels.frame.cellOf(goal);
-  if (voxels.occupancy.at(goalCell)) {
-    char cell[96];
-    std::snprintf(cell, sizeof cell, "(%d,%d,%d)", goalCell.x, goalCell.y, goalCell.z);
-    throw InputError(mesh, "goal " + formatPoint(goalGiven) + " is inside a wall: its cell " + cell +
-                               " is occupied");
-  }
-  const DistanceMap distance = computeWavefront(voxels.frame, voxels.occupancy, goalCell);
-  writeFieldVdb(options.outputPath, voxels, distance, goal);
+  const std::size_t memoryCap = std::size_t(std::min(options.memoryCapGiB * double(std::size_t(1) << 30), 1.0e18));
+  const GoalField field = computeGoalField(mesh, world, options.voxelSize, goalGiven, memoryCap);
+  const VoxelField& voxels = field.voxels;
+  const DistanceMap& distance = field.distance;
+  writeFieldVdb(options.outputPath, voxels, distance, field.goal);
 
   if (!options.quiet) {
     std::size_t occupied = 0;

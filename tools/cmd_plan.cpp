@@ -4,15 +4,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include <glm/geometric.hpp>
-
-#include "geometry/AtomicWrite.h"
 #include "geometry/Error.h"
-#include "src/scene/Environment.h"
-#include "src/character/Planar10.h"
-#include "src/planner/Planner.h"
-#include "src/motion/Preview.h"
-#include "src/motion/Verify.h"
+#include "src/motion/PlanOutputs.h"
+#include "src/planner/PlanScene.h"
 #include "tools/Commands.h"
 
 namespace clamber::cli {
@@ -27,8 +21,7 @@ struct PlanOptions {
 };
 
 int runPlan(const PlanOptions& options) {
-  using Clock = std::chrono::steady_clock;
-  const auto started = Clock::now();
+  const auto started = std::chrono::steady_clock::now();
   Scene scene = loadScene(options.scene);
   if (options.seed >= 0) scene.planner.seed = static_cast<unsigned long long>(options.seed);
   if (options.timeLimit >= 0.0) {
@@ -41,68 +34,22 @@ int runPlan(const PlanOptions& options) {
   fs::create_directories(options.outdir, ec);
   if (ec || !fs::is_directory(options.outdir)) throw InputError(options.outdir, "cannot create output folder");
 
-  const double limit = scene.planner.timeLimitSeconds;
-  auto at = [&](double fraction) {
-    return started + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(fraction * limit));
-  };
   auto say = [&](const std::string& line) {
     if (!options.quiet) std::cerr << "clamber: " << line << "\n";
   };
-
-  PlanReport failed;
-  failed.seed = scene.planner.seed;
-  const std::string reportPath = (fs::path(options.outdir) / "report.json").string();
-  const std::unique_ptr<Environment> environment = buildEnvironment(scene, true);
-  say("field: " + std::to_string(environment->fieldVoxels) + " cells in " +
-      std::to_string(environment->fieldBuildSeconds) + " s, " + std::to_string(environment->grasps.size()) +
-      " grasp points");
-
-  std::unique_ptr<CharacterModel> character;
-  if (scene.space == Space::Planar) {
-    const double along = glm::dot(scene.goalRoot - scene.startRoot, scene.plane->u);
-    character = makePlanar10(*scene.plane, along >= 0 ? 1.0 : -1.0);
-  } else {
-    character = makeCharacter(scene.character, nullptr);
-  }
-
-  PlannerParams params;
   ProgressSink progress;
   if (!options.quiet) progress = [&](const std::string& line) { say(line); };
-  PlanResult result;
-  try {
-    result = planMotion(*environment, *character, params, scene.planner.seed, at(0.85), at(0.95), progress);
-  } catch (const PlanningFailure& e) {
-    failed.failureReason = e.what();
-    failed.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
-    writeTextAtomically(reportPath, reportToJson(failed));
-    throw;
-  }
-  result.report.fieldVoxels = environment->fieldVoxels;
-  result.report.fieldBuildSeconds = environment->fieldBuildSeconds;
-  result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
-  if (!result.report.solved) {
-    writeTextAtomically(reportPath, reportToJson(result.report));
-    if (options.partial && scene.space == Space::Planar && !result.motion.frames.empty())
-      writeTextAtomically((fs::path(options.outdir) / "partial.svg").string(), previewSvg(*environment, result.motion));
-    throw PlanningFailure(result.report.failureReason + " (" + std::to_string(limit) + " s, seed " +
-                          std::to_string(scene.planner.seed) + ")");
-  }
 
-  const VerifyResult check = verifyMotion(*environment, result.motion);
-  result.report.maxPenetrationMetres = check.maxPenetration;
-  result.report.maxContactDriftMetres = check.maxContactDrift;
-  for (const std::string& failure : check.failures) say("warning: " + failure);
+  const ScenePlan plan = planScene(scene, started, progress);
+  const PlanReport& report = plan.result.report;
+  writePlanOutputs(options.outdir, *plan.environment, plan.result.motion, report, options.partial);
+  if (!report.solved) throw PlanningFailure(plan.failureMessage);
 
-  const fs::path out(options.outdir);
-  writeTextAtomically((out / "motion.json").string(), motionToJson(result.motion, scene.sceneFrame));
-  writeTextAtomically((out / "motion.bvh").string(), motionToBvh(result.motion));
-  if (scene.space == Space::Planar)
-    writeTextAtomically((out / "preview.svg").string(), previewSvg(*environment, result.motion));
-  writeTextAtomically(reportPath, reportToJson(result.report));
-  say("planned " + std::to_string(result.report.frames) + " frames in " + std::to_string(result.report.planSeconds) +
-      " s; " + std::to_string(result.report.graspChanges) + " grasp changes, " +
-      std::to_string(result.report.modeChanges) + " mode changes; verify " + (check.passed ? "ok" : "FAILED"));
-  return check.passed ? 0 : 1;
+  for (const std::string& failure : plan.check.failures) say("warning: " + failure);
+  say("planned " + std::to_string(report.frames) + " frames in " + std::to_string(report.planSeconds) + " s; " +
+      std::to_string(report.graspChanges) + " grasp changes, " + std::to_string(report.modeChanges) +
+      " mode changes; verify " + (plan.check.passed ? "ok" : "FAILED"));
+  return plan.check.passed ? 0 : 1;
 }
 
 }  // namespace

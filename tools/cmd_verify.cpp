@@ -4,14 +4,9 @@
 // every check holds, 1 when any fails (the files were fine, the motion is not), 2 when a
 // file is missing or malformed. The failures, or one "verify: ok" line, go to stdout.
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "geometry/Error.h"
 #include "src/scene/Environment.h"
@@ -30,17 +25,6 @@ struct VerifyCommandOptions {
   bool json = false;   // the result as one JSON object
 };
 
-std::string readFile(const std::string& path, const std::string& what) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) throw InputError(path, "cannot open " + what + " (no such file)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open " + what);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(path, "cannot read " + what);
-  return buffer.str();
-}
-
 std::string figure(double metres) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.4f m", metres);
@@ -49,24 +33,12 @@ std::string figure(double metres) {
 
 int runVerify(const VerifyCommandOptions& options) {
   const Scene scene = loadScene(options.scenePath);
-  const std::string text = readFile(options.motionPath, "motion file");
-  const Motion motion = motionFromJson(text, options.motionPath, scene.sceneFrame);
+  const Motion motion = loadMotion(options.motionPath, scene.sceneFrame);
   const std::unique_ptr<Environment> environment = buildEnvironment(scene, false);
   const VerifyResult result = verifyMotion(*environment, motion);
 
   if (options.json) {
-    nlohmann::ordered_json out;
-    out["passed"] = result.passed;
-    out["frames"] = motion.frames.size();
-    out["failed_checks"] = result.failedChecks;
-    out["failure_count"] = result.failureCount;
-    out["failures"] = result.failures;
-    out["max_penetration_m"] = result.maxPenetration;
-    out["max_contact_drift_m"] = result.maxContactDrift;
-    out["max_contact_distance_m"] = result.maxContactDistance;
-    out["max_joint_step_m"] = result.maxJointStep;
-    out["max_link_length_error_m"] = result.maxLinkLengthError;
-    std::cout << out.dump(2) << "\n";
+    std::cout << verifyResultToJson(result, motion.frames.size()) << "\n";
   } else if (!options.quiet) {
     if (result.passed) {
       std::cout << "verify: ok: " << motion.frames.size() << " frames, max penetration " << figure(result.maxPenetration)

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   clamber::cli::addSliceCommand(app, run);
   clamber::cli::addPlanCommand(app, run);
   clamber::cli::addVerifyCommand(app, run);
+  clamber::cli::addBatchCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -56,6 +56,9 @@ struct PlanReport {
 std::string motionToJson(const Motion& motion, const WorldFrame& sceneFrame);
 // Parses motion.json back into the internal frame; throws InputError naming `path` and element.
 Motion motionFromJson(const std::string& text, const std::string& path, const WorldFrame& sceneFrame);
+// Reads and parses a motion.json file; throws InputError naming `path` when it is missing,
+// unreadable or malformed.
+Motion loadMotion(const std::string& path, const WorldFrame& sceneFrame);
 // BVH: one BVH joint per link (at the link's `from` joint), rest pose = frame 0's link
 // lengths along the skeleton's rest directions, metres, +Y up (internal frame).
 std::string motionToBvh(const Motion& motion);

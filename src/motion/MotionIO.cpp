@@ -2,6 +2,9 @@
 // read back into the internal one; reading is strict and names the element that is wrong.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -297,6 +300,17 @@ std::string reportToJson(const PlanReport& report) {
   root["field"] = {{"voxels", report.fieldVoxels}, {"build_seconds", roundedTo(report.fieldBuildSeconds, 1e6)}};
   if (!report.solved) root["failure_reason"] = report.failureReason;
   return root.dump(2) + "\n";
+}
+
+Motion loadMotion(const std::string& path, const WorldFrame& sceneFrame) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) throw InputError(path, "cannot open motion file (no such file)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open motion file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(path, "cannot read motion file");
+  return motionFromJson(buffer.str(), path, sceneFrame);
 }
 
 }  // namespace clamber

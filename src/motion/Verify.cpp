@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
 
 #include "src/character/Skeleton.h"
 
@@ -321,6 +322,21 @@ VerifyResult verifyMotion(const Environment& environment, const Motion& motion, 
   }
   failures.finish(result);
   return result;
+}
+
+std::string verifyResultToJson(const VerifyResult& result, std::size_t frameCount) {
+  nlohmann::ordered_json out;
+  out["passed"] = result.passed;
+  out["frames"] = frameCount;
+  out["failed_checks"] = result.failedChecks;
+  out["failure_count"] = result.failureCount;
+  out["failures"] = result.failures;
+  out["max_penetration_m"] = result.maxPenetration;
+  out["max_contact_drift_m"] = result.maxContactDrift;
+  out["max_contact_distance_m"] = result.maxContactDistance;
+  out["max_joint_step_m"] = result.maxJointStep;
+  out["max_link_length_error_m"] = result.maxLinkLengthError;
+  return out.dump(2);
 }
 
 }  // namespace clamber

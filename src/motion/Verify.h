@@ -40,6 +40,10 @@ struct VerifyResult {
   double maxLinkLengthError = 0.0;
 };
 
+// The result as `clamber verify --json` prints it (one JSON object, 2-space indent):
+// passed, frames, failed_checks, failure_count, failures and the max_* figures in metres.
+std::string verifyResultToJson(const VerifyResult& result, std::size_t frameCount);
+
 VerifyResult verifyMotion(const Environment& environment, const Motion& motion,
                           const VerifyOptions& options = {});
 
