@@ -1,7 +1,12 @@
 """`clamber batch` end to end: parallel runs, the summary, bad jobs lines, resuming, shards."""
 import json
+import os
+import pathlib
+import signal
+import subprocess
+import time
 
-from conftest import SOURCE_DIR, run_cli
+from conftest import BINARY, SOURCE_DIR, run_cli
 
 
 def write_jobs(folder, lines):
@@ -91,3 +96,35 @@ def test_bad_batch_options_exit_2_with_one_line(tmp_path):
     ):
         code, _, err = run_cli("batch", *arguments)
         assert code == 2 and len(err.splitlines()) == 1 and message in err, err
+
+
+def child_running(parent, marker, timeout=60):
+    """The pid of a child process of `parent` whose command line holds `marker`."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        for stat in pathlib.Path("/proc").glob("[0-9]*/stat"):
+            try:
+                fields = stat.read_text().rsplit(")", 1)[1].split()
+                if int(fields[1]) == parent and marker in (stat.parent / "cmdline").read_bytes():
+                    return int(stat.parent.name)
+            except (OSError, IndexError, ValueError):
+                continue
+        time.sleep(0.05)
+    raise AssertionError(f"no child of {parent} running {marker!r}")
+
+
+def test_a_crashed_run_loses_only_itself(tmp_path):
+    jobs = write_jobs(tmp_path, [
+        f'{{"scene": "{SOURCE_DIR}/meshes/course2d/scene.json", "seeds": [7], "time_limit_s": 60}}',
+        f'{{"scene": "{SOURCE_DIR}/meshes/hill2d/scene.json", "seeds": [1], "time_limit_s": 30}}',
+    ])
+    batch = subprocess.Popen([BINARY, "batch", str(jobs), "-o", str(tmp_path / "out"), "--jobs", "2", "--quiet"])
+    try:
+        os.kill(child_running(batch.pid, b"course2d"), signal.SIGSEGV)  # as if that run crashed
+        assert batch.wait(timeout=300) == 0
+    finally:
+        if batch.poll() is None:
+            batch.kill()
+    crashed, other = read_summary(tmp_path / "out" / "summary.jsonl")
+    assert not crashed["solved"] and crashed["error"] == "crashed: signal 11 (Segmentation fault)"
+    assert other["solved"] and other["frames"] > 0
