@@ -20,3 +20,11 @@ cmake --build "$work/app" >"$work/build.log" 2>&1 || { cat "$work/build.log" >&2
 output=$("$work/app/app" "$source_dir/meshes/wall2d/scene.json")
 echo "install test: $output"
 [[ $output =~ ^triangles\ [1-9][0-9]*\ grasps\ [1-9][0-9]*$ ]] || { echo "install test: unexpected output" >&2; exit 1; }
+# The Python module, when built, installs as a package the interpreter imports from the prefix.
+if [ -d "$build_dir/python/clamber" ]; then
+  package=$(find "$work/prefix/lib" -path '*-packages/clamber/__init__.py' | head -n 1)
+  [ -n "$package" ] || { echo "install test: the Python module was not installed" >&2; exit 1; }
+  (cd "$work" && PYTHONPATH=$(dirname "$(dirname "$package")") /usr/bin/python3 -c \
+    "import clamber, sys; s = clamber.load_scene(sys.argv[1]); assert clamber.__file__.startswith(sys.argv[2]); print('install test: python', s.space)" \
+    "$source_dir/meshes/wall2d/scene.json" "$work/prefix")
+fi
