@@ -2,6 +2,9 @@
 // read back into the internal one; reading is strict and names the element that is wrong.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -324,6 +327,17 @@ std::string reportToJson(const PlanReport& report, const WorldFrame& sceneFrame)
                         {"root_last", vectorJson(sceneFrame.toFile(segment.rootLast))}});
   root["segments"] = segments;
   return root.dump(2) + "\n";
+}
+
+Motion loadMotion(const std::string& path, const WorldFrame& sceneFrame) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) throw InputError(path, "cannot open motion file (no such file)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open motion file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw InputError(path, "cannot read motion file");
+  return motionFromJson(buffer.str(), path, sceneFrame);
 }
 
 }  // namespace clamber

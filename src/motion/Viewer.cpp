@@ -41,9 +41,11 @@ std::filesystem::path defaultPagePath() {
 
 }  // namespace
 
-std::optional<std::string> loadViewerPage(std::string& whyNot) {
+std::optional<std::string> loadViewerPage(std::string& whyNot, const std::filesystem::path& folder) {
   const char* override = std::getenv("CLAMBER_VIEWER_PAGE");
-  const std::filesystem::path path = override && *override ? std::filesystem::path(override) : defaultPagePath();
+  const std::filesystem::path path = override && *override ? std::filesystem::path(override)
+                                     : !folder.empty()      ? folder / "clamber-viewer.html"
+                                                            : defaultPagePath();
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) {
