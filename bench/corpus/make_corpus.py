@@ -1,0 +1,340 @@
+#!/usr/bin/env python3
+"""Builds clamber's real-mesh corpus: 2D scenes cut from meshes shipped in Debian packages.
+
+    bench/corpus/make_corpus.py [--cache DIR] [--only NAME,...]
+
+Fetches the packages with `apt-get download` (nothing is installed; each .deb is unpacked with
+`dpkg-deb -x` into the cache), converts the meshes (Quake 3 levels through q3bsp.py, Extreme
+Tux Racer elevation maps into terrain strips, CGAL's sample meshes scaled into rocks on a
+ground plane) and writes one folder per scene, CACHE/scenes/NAME/{scene.json,mesh.obj}, plus
+CACHE/scenes/index.tsv (name, what it covers, measured features). The same packages give the
+same files: no randomness, sorted output, fixed number formatting.
+
+The table SCENES below is the corpus: per scene the source mesh, the slice plane, and start and
+goal as positions along the plane; the script puts them on the ground (the pelvis PELVIS_M above
+the floor found under them, profile.py). A package or mesh that fails to download or convert is
+reported by name and its scenes skipped; the exit status is then 1, but every other scene is
+written. CACHE defaults to $CLAMBER_CORPUS_CACHE or ~/.cache/clamber-corpus (outside git).
+"""
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pngread  # noqa: E402
+import profile as prof  # noqa: E402
+import q3bsp  # noqa: E402
+
+QUAKE_UNIT_M = 0.0254   # one Quake unit is an inch: a 56-unit player is 1.42 m, stairs rise 16 units (0.41 m)
+LANDING_M = 2.0         # flat ground before and after a terrain window [m]
+PELVIS_M = 0.9          # start and goal roots stand this far above the floor under them
+OPENARENA_PK3 = "unpacked/openarena-088-data/usr/share/games/openarena/baseoa/pak6-patch088.pk3"
+ETR_COURSES = "unpacked/extremetuxracer-data/usr/share/games/etr/courses"
+CGAL_DATA = "unpacked/libcgal-demo/usr/share/doc/libcgal-dev/data.tar.gz"
+
+
+class CorpusError(Exception):
+    pass
+
+
+def cache_dir():
+    return os.environ.get("CLAMBER_CORPUS_CACHE") or os.path.join(os.path.expanduser("~"), ".cache", "clamber-corpus")
+
+
+# --- packages -------------------------------------------------------------------------------
+
+def fetch(package, cache):
+    """Downloads and unpacks one Debian package into CACHE/unpacked/PACKAGE (once)."""
+    target = os.path.join(cache, "unpacked", package)
+    if os.path.isdir(target):
+        return target
+    debs = os.path.join(cache, "debs")
+    os.makedirs(debs, exist_ok=True)
+    existing = [f for f in os.listdir(debs) if f.startswith(package + "_") and f.endswith(".deb")]
+    if not existing:
+        r = subprocess.run(["apt-get", "download", package], cwd=debs, capture_output=True, text=True)
+        existing = [f for f in os.listdir(debs) if f.startswith(package + "_") and f.endswith(".deb")]
+        if r.returncode != 0 or not existing:
+            reason = (r.stderr.strip().splitlines() or ["no .deb written"])[-1]
+            raise CorpusError("package %s: apt-get download failed: %s" % (package, reason))
+    partial = target + ".partial"
+    shutil.rmtree(partial, ignore_errors=True)
+    r = subprocess.run(["dpkg-deb", "-x", os.path.join(debs, sorted(existing)[-1]), partial],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise CorpusError("package %s: dpkg-deb -x failed: %s" % (package, r.stderr.strip()))
+    os.rename(partial, target)
+    return target
+
+
+# --- mesh sources: each returns (vertices, triangles) in metres, +Z up -----------------------
+
+def openarena_level(cache, level):
+    fetch("openarena-088-data", cache)
+    try:
+        with zipfile.ZipFile(os.path.join(cache, OPENARENA_PK3)) as pk3:
+            data = pk3.read("maps/%s.bsp" % level)
+    except (OSError, KeyError, zipfile.BadZipFile) as e:
+        raise CorpusError("openarena level %s: %s" % (level, e))
+    try:
+        vertices, triangles = q3bsp.read_bsp(data)
+    except (q3bsp.BspError, Exception) as e:  # a malformed level is reported, never a crash
+        raise CorpusError("openarena level %s: %s" % (level, e))
+    return [tuple(c * QUAKE_UNIT_M for c in v) for v in vertices], triangles
+
+
+def etr_elevation(cache, course, column_m, rows):
+    """A strip of an Extreme Tux Racer course, 5 samples wide around `column_m` (metres across
+    the course), over elevation-map rows rows[0]..rows[1] (Y grows down the fall line), between
+    two flat landings. ETR's rule: height = scale * (value -
+    127) / 255, with the whole course tilted down `angle` degrees along its length (Y here)."""
+    root = fetch("extremetuxracer-data", cache)
+    folder = None
+    for group in ("default", "extras"):
+        candidate = os.path.join(cache, ETR_COURSES, group, course)
+        if os.path.isdir(candidate):
+            folder = candidate
+    if folder is None or root is None:
+        raise CorpusError("extremetuxracer course %s: not found" % course)
+    dim = open(os.path.join(folder, "course.dim"), encoding="latin-1").read()
+
+    def field(name):
+        i = dim.find("[%s]" % name)
+        if i < 0:
+            raise CorpusError("extremetuxracer course %s: course.dim has no [%s]" % (course, name))
+        text = dim[i + len(name) + 2:].split("[")[0].split("#")[0].split()[0]
+        return float(text)
+    width, length, angle, scale = field("width"), field("length"), field("angle"), field("scale")
+    try:
+        nx, ny, image = pngread.read_grey(open(os.path.join(folder, "elev.png"), "rb").read())
+    except (OSError, pngread.PngError) as e:
+        raise CorpusError("extremetuxracer course %s: elev.png: %s" % (course, e))
+    dx, dy = width / (nx - 1), length / (ny - 1)
+    column = int(round(column_m / dx))
+    columns = range(max(0, column - 2), min(nx, column + 3))
+    first, last = max(0, rows[0]), min(ny - 1, rows[1])
+    if last - first < 2 or len(columns) < 2:
+        raise CorpusError("extremetuxracer course %s: window outside the map" % course)
+    tilt = math.tan(math.radians(angle))
+    # Flat landings of LANDING_M at both ends, at the end rows' heights: somewhere to stand
+    # before and after a slope too steep to stand on.
+    stations = [(0.0, first)] + [(LANDING_M + (r - first) * dy, r) for r in range(first, last + 1)]
+    stations.append((stations[-1][0] + LANDING_M, last))
+    vertices, index = [], {}
+    for k, (y, r) in enumerate(stations):
+        for c in columns:
+            index[(k, c)] = len(vertices)
+            vertices.append((c * dx - column * dx, y, scale * (image[r][c] - 127) / 255.0 - (r - first) * dy * tilt))
+    triangles = []
+    for k in range(len(stations) - 1):
+        for c in list(columns)[:-1]:
+            a, b, d, e = index[(k, c)], index[(k, c + 1)], index[(k + 1, c)], index[(k + 1, c + 1)]
+            triangles += [(a, b, e), (a, e, d)]
+    return vertices, triangles
+
+
+def _read_off(text, name):
+    words = text.split("#")[0].split() if False else " ".join(l.split("#")[0] for l in text.splitlines()).split()
+    if not words or not words[0].endswith("OFF"):
+        raise CorpusError("%s: not an OFF file" % name)
+    nv, nf = int(words[1]), int(words[2])
+    pos = 4
+    vertices = []
+    for _ in range(nv):
+        vertices.append(tuple(float(w) for w in words[pos:pos + 3]))
+        pos += 3
+    triangles = []
+    for _ in range(nf):
+        k = int(words[pos])
+        face = [int(w) for w in words[pos + 1:pos + 1 + k]]
+        pos += 1 + k
+        triangles += [(face[0], face[i], face[i + 1]) for i in range(1, k - 1)]
+    return vertices, triangles
+
+
+def cgal_rock(cache, member, height, ground_half_length=7.0):
+    """One of CGAL's sample meshes as a rock: its +Y turned to +Z, scaled to `height` metres,
+    standing 0.02 m sunk into a flat ground strip (x in +-ground_half_length, y in +-3)."""
+    root = fetch("libcgal-demo", cache)
+    import tarfile
+    try:
+        with tarfile.open(os.path.join(cache, CGAL_DATA)) as tar:
+            text = tar.extractfile("data/meshes/%s" % member).read().decode("latin-1")
+        vertices, triangles = _read_off(text, member)
+    except (OSError, KeyError, ValueError, IndexError, tarfile.TarError) as e:
+        raise CorpusError("cgal mesh %s: %s" % (member, e))
+    if root is None or not vertices:
+        raise CorpusError("cgal mesh %s: empty" % member)
+    vertices = [(x, -z, y) for x, y, z in vertices]  # CGAL's samples are +Y up
+    lo = [min(v[k] for v in vertices) for k in range(3)]
+    hi = [max(v[k] for v in vertices) for k in range(3)]
+    s = height / (hi[2] - lo[2])
+    cx, cy = (lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2
+    vertices = [((x - cx) * s, (y - cy) * s, (z - lo[2]) * s - 0.02) for x, y, z in vertices]
+    g = len(vertices)
+    L = ground_half_length
+    vertices += [(-L, -3.0, 0.0), (L, -3.0, 0.0), (L, 3.0, 0.0), (-L, 3.0, 0.0)]
+    triangles = triangles + [(g, g + 1, g + 2), (g, g + 2, g + 3)]
+    return vertices, triangles
+
+
+SOURCES = {"openarena": openarena_level, "etr": etr_elevation, "cgal": cgal_rock}
+
+# --- the corpus -----------------------------------------------------------------------------
+# plane: the slice is x = offset ("x") or y = offset ("y") in the mesh's metres (+Z up); a is
+# then the remaining horizontal coordinate (y or x). start/goal: [a, highest floor height to
+# accept] (None: the highest floor there).
+SCENES = [
+    # OpenArena levels (windows found by find_windows.py): stairs, rises, ledges, drops, low
+    # ceilings, a gap; all inside buildings.
+    {"name": "oa-stairs-up", "covers": "stairs up, 6 risers of 0.41 m, interior",
+     "source": ("openarena", "aggressor"), "plane": ("x", -3.5), "start": (17.93, 0.9), "goal": (11.93, 3.3)},
+    {"name": "oa-stairs-down", "covers": "stairs down, 6 risers of 0.41 m, interior",
+     "source": ("openarena", "aggressor"), "plane": ("x", -3.5), "start": (11.93, 3.3), "goal": (17.93, 0.9)},
+    {"name": "oa-stairs-low", "covers": "stairs up, 3 risers of 0.2 m, interior",
+     "source": ("openarena", "czest1dm"), "plane": ("x", -31.5), "start": (30.12, -1.6), "goal": (24.12, -1.0)},
+    {"name": "oa-rise-0.2", "covers": "single rise 0.2 m",
+     "source": ("openarena", "ps37ctf2"), "plane": ("x", -25.5), "start": (15.53, 0.05), "goal": (21.53, 0.25)},
+    {"name": "oa-rise-0.4", "covers": "single rise 0.41 m, interior",
+     "source": ("openarena", "aggressor"), "plane": ("y", 4.5), "start": (-13.19, 3.3), "goal": (-7.19, 3.7)},
+    {"name": "oa-rise-0.65", "covers": "single rise 0.65 m",
+     "source": ("openarena", "oa_shouse"), "plane": ("x", -11.5), "start": (32.48, 7.5), "goal": (26.48, 8.2)},
+    {"name": "oa-ledge-0.8", "covers": "ledge 0.81 m to climb onto",
+     "source": ("openarena", "czest1dm"), "plane": ("x", -1.5), "start": (18.12, -2.4), "goal": (12.12, -1.6)},
+    {"name": "oa-ledge-1.3", "covers": "ledge 1.33 m to climb onto (chest height)",
+     "source": ("openarena", "oa_shouse"), "plane": ("x", -15.5), "start": (28.48, 6.8), "goal": (22.48, 8.2)},
+    {"name": "oa-drop-1.6", "covers": "drop 1.63 m, interior",
+     "source": ("openarena", "czest1dm"), "plane": ("x", -27.5), "start": (21.12, 0.05), "goal": (27.12, -1.6)},
+    {"name": "oa-drop-1.85", "covers": "drop 1.85 m",
+     "source": ("openarena", "oa_shouse"), "plane": ("x", -17.5), "start": (20.48, 8.2), "goal": (26.48, 6.3)},
+    {"name": "oa-low-ceiling", "covers": "low ceiling, 1.42 m headroom, interior",
+     "source": ("openarena", "czest1dm"), "plane": ("y", 35.5), "start": (-9.81, -2.4), "goal": (-3.81, -2.4)},
+    {"name": "oa-gap", "covers": "gap of 0.8 m in the floor a stride crosses, interior",
+     "source": ("openarena", "aggressor"), "plane": ("y", -1.5), "start": (11.81, 3.3), "goal": (5.81, 3.3)},
+    # Extreme Tux Racer terrain strips between flat landings: slopes 5-60 degrees.
+    {"name": "etr-slope-5", "covers": "terrain, gentle slope (5 deg)",
+     "source": ("etr", "keep_country_tidy", 25.0, (2323, 2330)), "plane": ("x", 0.0), "start": (10.0, None), "goal": (1.0, None)},
+    {"name": "etr-slope-15", "covers": "terrain slope 15 deg, up",
+     "source": ("etr", "explore_mountains", 30.0, (158, 162)), "plane": ("x", 0.0), "start": (11.0, None), "goal": (1.0, None)},
+    {"name": "etr-slope-25-up", "covers": "terrain slope 25 deg, up",
+     "source": ("etr", "bunny_hill", 27.0, (219, 223)), "plane": ("x", 0.0), "start": (11.0, None), "goal": (1.0, None)},
+    {"name": "etr-slope-25-down", "covers": "terrain slope 25 deg, down",
+     "source": ("etr", "bunny_hill", 27.0, (219, 223)), "plane": ("x", 0.0), "start": (1.0, None), "goal": (11.0, None)},
+    {"name": "etr-slope-35", "covers": "terrain slope 35 deg, up (scramble)",
+     "source": ("etr", "chinese_wall", 30.0, (200, 203)), "plane": ("x", 0.0), "start": (7.5, None), "goal": (1.0, None)},
+    {"name": "etr-slope-45", "covers": "terrain slope 45 deg, up (scramble)",
+     "source": ("etr", "penguins_cant_fly", 18.0, (314, 317)), "plane": ("x", 0.0), "start": (7.2, None), "goal": (1.0, None)},
+    {"name": "etr-slope-60", "covers": "terrain slope 60 deg, up (rock face)",
+     "source": ("etr", "inception", 75.0, (0, 4)), "plane": ("x", 0.0), "start": (7.0, None), "goal": (1.0, None)},
+    # CGAL sample meshes as rocks on flat ground.
+    {"name": "rock-0.5", "covers": "boulder 0.5 m high, rounded, to step over",
+     "source": ("cgal", "blobby.off", 0.5), "plane": ("y", 0.0), "start": (-3.0, 0.1), "goal": (3.0, 0.1)},
+    {"name": "rock-1.5", "covers": "boulder 1.5 m high, rounded top, to climb over",
+     "source": ("cgal", "blobby.off", 1.5), "plane": ("y", 0.0), "start": (-4.0, 0.1), "goal": (4.0, 0.1)},
+    {"name": "rock-top-1.2", "covers": "rounded rock 1.2 m high: stand on its top",
+     "source": ("cgal", "ellipe0.003.off", 1.2), "plane": ("y", 0.0), "start": (-3.5, 0.1), "goal": (0.0, None)},
+]
+
+
+def write_obj(path, vertices, triangles):
+    with open(path + ".tmp", "w") as f:
+        f.write("# clamber corpus mesh, metres, +Z up (bench/corpus/make_corpus.py)\n")
+        for v in vertices:
+            f.write("v %.5f %.5f %.5f\n" % v)
+        for t in triangles:
+            f.write("f %d %d %d\n" % (t[0] + 1, t[1] + 1, t[2] + 1))
+    os.replace(path + ".tmp", path)
+
+
+def world_point(plane, a, height):
+    axis, offset = plane
+    return [offset, a, height] if axis == "x" else [a, offset, height]
+
+
+def build_scene(spec, cache, meshes):
+    key = (spec["source"][0],) + tuple(json.dumps(x) for x in spec["source"][1:])
+    if key not in meshes:
+        meshes[key] = SOURCES[spec["source"][0]](cache, *spec["source"][1:])
+    vertices, triangles = meshes[key]
+    axis, offset = spec["plane"]
+    axis_index = 0 if axis == "x" else 1
+    # a plane too far from the mesh would slice nothing: keep only triangles near it
+    near = [t for t in triangles
+            if min(vertices[i][axis_index] for i in t) <= offset + 3.0
+            and max(vertices[i][axis_index] for i in t) >= offset - 3.0]
+    profile = prof.Profile(prof.slice_triangles(vertices, near, axis_index, offset))
+    ends = []
+    for label in ("start", "goal"):
+        a, below = spec[label]
+        floor = profile.ground_below(a, math.inf if below is None else below, prof.STANDING_HEADROOM)
+        if floor is None:
+            raise CorpusError("scene %s: no floor with standing headroom under the %s (a = %.2f)"
+                              % (spec["name"], label, a))
+        ends.append((a, floor[0]))
+    path = profile.walk(ends[0][0], ends[1][0], ends[0][1] + 0.05)
+    features = prof.describe(path) if path else {}
+    # keep the mesh small: the triangles within 3 m of the plane and 4 m of the walk
+    a_lo, a_hi = min(ends[0][0], ends[1][0]) - 4.0, max(ends[0][0], ends[1][0]) + 4.0
+    other = 1 - axis_index
+    kept = [t for t in near if min(vertices[i][other] for i in t) <= a_hi and max(vertices[i][other] for i in t) >= a_lo]
+    used = sorted({i for t in kept for i in t})
+    renumber = {old: new for new, old in enumerate(used)}
+    folder = os.path.join(cache, "scenes", spec["name"])
+    os.makedirs(folder, exist_ok=True)
+    write_obj(os.path.join(folder, "mesh.obj"), [vertices[i] for i in used],
+              [tuple(renumber[i] for i in t) for t in kept])
+    normal = [1.0, 0.0, 0.0] if axis == "x" else [0.0, 1.0, 0.0]
+    scene = {
+        "format": "clamber.scene/1",
+        "space": "2d",
+        "environment": {"mesh": "mesh.obj", "up": "+z", "scale": 1.0},
+        "plane": {"origin": world_point(spec["plane"], 0.0, 0.0), "normal": normal},
+        "character": "planar10",
+        "start": {"root": [round(x, 4) for x in world_point(spec["plane"], ends[0][0], ends[0][1] + PELVIS_M)],
+                  "mode": "walk"},
+        "goal": {"root": [round(x, 4) for x in world_point(spec["plane"], ends[1][0], ends[1][1] + PELVIS_M)],
+                 "tolerance": 0.3},
+        "grasps": "auto",
+        "planner": {"seed": 1, "time_limit_s": 60, "voxel": 0.05},
+    }
+    with open(os.path.join(folder, "scene.json.tmp"), "w") as f:
+        json.dump(scene, f, indent=1, sort_keys=False)
+        f.write("\n")
+    os.replace(os.path.join(folder, "scene.json.tmp"), os.path.join(folder, "scene.json"))
+    return features, len(kept)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--cache", default=cache_dir(), help="download and output folder (outside git)")
+    parser.add_argument("--only", default="", help="comma-separated scene names")
+    args = parser.parse_args()
+    only = {n for n in args.only.split(",") if n}
+    os.makedirs(os.path.join(args.cache, "scenes"), exist_ok=True)
+    meshes, failures, rows = {}, [], []
+    for spec in SCENES:
+        if only and spec["name"] not in only:
+            continue
+        try:
+            features, count = build_scene(spec, args.cache, meshes)
+        except CorpusError as e:
+            failures.append(spec["name"])
+            print("make_corpus: skipped %s: %s" % (spec["name"], e), file=sys.stderr)
+            continue
+        rows.append("%s\t%s\t%d\t%s" % (spec["name"], spec["covers"], count, json.dumps(features, sort_keys=True)))
+        print("%-22s %6d triangles  %s" % (spec["name"], count, json.dumps(features, sort_keys=True)))
+    with open(os.path.join(args.cache, "scenes", "index.tsv"), "w") as f:
+        f.write("name\tcovers\ttriangles\tmeasured\n" + "".join(r + "\n" for r in rows))
+    print("make_corpus: %d scenes written to %s, %d skipped%s"
+          % (len(rows), os.path.join(args.cache, "scenes"), len(failures),
+             (": " + ", ".join(failures)) if failures else ""))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
