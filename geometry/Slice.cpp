@@ -245,6 +245,8 @@ std::vector<Polyline2> stitchOpen(std::vector<Polyline2> open, double tolerance)
   return result;
 }
 
+constexpr double kHorizontalTolerance = 1e-6;  // |up projected onto the plane|
+
 }  // namespace
 
 // --- PlaneFrame --------------------------------------------------------------------------
@@ -260,13 +262,25 @@ PlaneFrame PlaneFrame::fromPointNormal(const glm::dvec3& origin, const glm::dvec
   frame.normal = normal / length;
   const glm::dvec3 up(0.0, 1.0, 0.0);
   const glm::dvec3 upInPlane = up - glm::dot(up, frame.normal) * frame.normal;
-  // Below ~0.06 degrees from up the in-plane "up" is mostly rounding noise.
-  if (glm::length(upInPlane) < 1e-6)
-    throw InputError("plane normal " + formatVector(normal) +
-                     " is parallel to up: no vertical direction in the plane");
+  // Below ~0.06 degrees from up the in-plane "up" is mostly rounding noise: treat the
+  // plane as horizontal.
+  if (glm::length(upInPlane) < kHorizontalTolerance) {
+    // Horizontal: a plan view. u is world +X; v = normal x u, so from above (normal +Y)
+    // v is -Z and (a, b) reads like a map with +X to the right; u x v = normal as for
+    // any other plane.
+    frame.normal = frame.normal.y > 0.0 ? up : -up;
+    frame.u = glm::dvec3(1.0, 0.0, 0.0);
+    frame.v = glm::cross(frame.normal, frame.u);
+    return frame;
+  }
   frame.v = glm::normalize(upInPlane);
   frame.u = glm::cross(frame.v, frame.normal);
   return frame;
+}
+
+bool PlaneFrame::horizontal() const {
+  const glm::dvec3 up(0.0, 1.0, 0.0);
+  return glm::length(up - glm::dot(up, normal) * normal) < kHorizontalTolerance;
 }
 
 glm::dvec2 PlaneFrame::toPlane(const glm::dvec3& world) const {

@@ -3,7 +3,10 @@
 //
 // A plane is given by a point and a normal. Plane coordinates (a, b) of a world point
 // are measured along u and v, where v is the world up (+Y) projected onto the plane and
-// u = v x normal; the world point of (a, b) is origin + a*u + b*v.
+// u = v x normal; the world point of (a, b) is origin + a*u + b*v. A horizontal plane
+// (normal within ~0.06 degrees of +-Y) has no up in it: there the normal is snapped to
+// +-Y, u = +X and v = normal x u (seen from above: +X right, -Z up the page). In every
+// case u x v = normal.
 
 #include <vector>
 
@@ -20,9 +23,10 @@ struct PlaneFrame {
   glm::dvec3 u{1.0, 0.0, 0.0};
   glm::dvec3 v{0.0, 1.0, 0.0};
 
-  // Throws InputError when the normal is zero, non-finite, or parallel to up (+Y),
-  // since then no "up" direction exists in the plane.
+  // Throws InputError when the origin or normal is non-finite or the normal is zero.
   static PlaneFrame fromPointNormal(const glm::dvec3& origin, const glm::dvec3& normal);
+  // True when the normal is along up: v is then not "up" (2D planning needs a vertical plane).
+  bool horizontal() const;
   glm::dvec2 toPlane(const glm::dvec3& world) const;   // orthogonal projection
   glm::dvec3 toWorld(const glm::dvec2& plane) const;
   double signedDistance(const glm::dvec3& world) const;  // along the normal

@@ -267,17 +267,37 @@ TEST(PlaneFrame, TiltedFrameIsOrthonormalAndRoundTrips) {
 }
 
 TEST(PlaneFrame, DegenerateNormalsAreInputErrors) {
-  for (const glm::dvec3& n : {glm::dvec3(0, 1, 0), glm::dvec3(0, -3, 0), glm::dvec3(1e-9, 1, 0),
-                              glm::dvec3(0, 0, 0), glm::dvec3(NAN, 0, 1), glm::dvec3(0, INFINITY, 1)})
+  for (const glm::dvec3& n : {glm::dvec3(0, 0, 0), glm::dvec3(NAN, 0, 1), glm::dvec3(0, INFINITY, 1)})
     EXPECT_THROW(PlaneFrame::fromPointNormal({0, 0, 0}, n), InputError) << n.x << "," << n.y << "," << n.z;
   EXPECT_THROW(PlaneFrame::fromPointNormal({NAN, 0, 0}, {0, 0, 1}), InputError);
   try {
-    PlaneFrame::fromPointNormal({0, 0, 0}, {0, 1, 0});
+    PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 0});
     FAIL() << "no exception";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "plane normal (0,1,0) is parallel to up: no vertical direction in the plane");
+    EXPECT_STREQ(e.what(), "plane normal (0,0,0) is zero or not finite");
   }
   EXPECT_NO_THROW(PlaneFrame::fromPointNormal({0, 0, 0}, {1e-3, 1, 0}));  // steep but usable
+  EXPECT_FALSE(PlaneFrame::fromPointNormal({0, 0, 0}, {1e-3, 1, 0}).horizontal());
+}
+
+// The documented rule for horizontal planes: u = +X, v = normal x u, normal snapped to +-Y.
+TEST(PlaneFrame, HorizontalPlanesGetAPlanViewFrame) {
+  const PlaneFrame above = PlaneFrame::fromPointNormal({1, 2, 3}, {0, 5, 0});
+  EXPECT_TRUE(above.horizontal());
+  EXPECT_EQ(above.normal, glm::dvec3(0, 1, 0));
+  EXPECT_EQ(above.u, glm::dvec3(1, 0, 0));
+  EXPECT_EQ(above.v, glm::dvec3(0, 0, -1));
+  const PlaneFrame below = PlaneFrame::fromPointNormal({0, 0, 0}, {1e-9, -1, 0});  // within tolerance
+  EXPECT_TRUE(below.horizontal());
+  EXPECT_EQ(below.normal, glm::dvec3(0, -1, 0));
+  EXPECT_EQ(below.u, glm::dvec3(1, 0, 0));
+  EXPECT_EQ(below.v, glm::dvec3(0, 0, 1));
+  for (const PlaneFrame& f : {above, below}) {
+    EXPECT_NEAR(glm::length(glm::cross(f.u, f.v) - f.normal), 0.0, 1e-15);
+    const glm::dvec3 w = f.toWorld({0.25, -0.5});
+    EXPECT_NEAR(glm::length(f.toPlane(w) - glm::dvec2(0.25, -0.5)), 0.0, 1e-12);
+    EXPECT_NEAR(f.signedDistance(w), 0.0, 1e-12);
+  }
 }
 
 // --- sliceMesh ----------------------------------------------------------------------------
@@ -503,6 +523,47 @@ TEST(SliceMesh, SectionPointsLieOnTheMesh) {
 
 // --- extrudeSection -----------------------------------------------------------------------
 
+// Horizontal cuts against analytic answers. Box [1,3]x[2,4]x[3,5] at y = 3: the square
+// x in [1,3], z in [3,5]; with u = +X, v = -Z and origin (0,3,0) that is a in [1,3], b in [-5,-3].
+TEST(SliceMesh, HorizontalCutOfABoxIsItsFootprint) {
+  const TriangleMesh cube = makeCube({1, 2, 3}, 2);
+  const PlaneFrame plane = PlaneFrame::fromPointNormal({0, 3, 0}, {0, 1, 0});
+  const Section s = sliceMesh(cube, plane);
+  expectUnitSquareSection(s, 1.0, -5.0, 2.0);
+  EXPECT_NEAR(s.totalLength(), crossingLengthSum(cube, plane), 1e-5);
+  // Seen from above with u x v = up, the loop's corners are where the rule puts them.
+  for (const glm::dvec2& p : s.polylines[0].points) {
+    const glm::dvec3 w = plane.toWorld(p);
+    EXPECT_NEAR(w.y, 3.0, 1e-9);
+    EXPECT_NEAR(std::min(std::abs(w.x - 1), std::abs(w.x - 3)) * std::min(std::abs(w.z - 3), std::abs(w.z - 5)), 0.0, 1e-6);
+  }
+}
+
+// A sphere of radius R cut at height h above its centre: a circle of radius sqrt(R^2 - h^2)
+// around the centre's projection. The UV sphere's vertices lie on the sphere and its rings are
+// horizontal, so every section point is within the chord sagitta of the circle.
+TEST(SliceMesh, HorizontalCutOfASphereIsACircle) {
+  const glm::dvec3 centre(0.5, 1.0, -2.0);
+  const double radius = 1.5, height = 0.6;
+  const int segments = 64;
+  const TriangleMesh sphere = makeUvSphere(centre, radius, 48, segments);
+  const PlaneFrame plane = PlaneFrame::fromPointNormal({0, centre.y + height, 0}, {0, 1, 0});
+  const Section s = sliceMesh(sphere, plane);
+  ASSERT_EQ(s.polylines.size(), 1u);
+  EXPECT_TRUE(s.polylines[0].closed);
+  const double circle = std::sqrt(radius * radius - height * height);
+  const glm::dvec2 middle = plane.toPlane(centre);
+  EXPECT_NEAR(middle.x, 0.5, 1e-12);
+  EXPECT_NEAR(middle.y, 2.0, 1e-12);  // b = -z
+  // The ring polygons between latitude rings: allow the sagitta of a segment and of a ring step.
+  const double tolerance = radius * (1 - std::cos(kPi / segments)) + radius * (1 - std::cos(kPi / 48)) + 1e-6;
+  for (const glm::dvec2& p : s.polylines[0].points) EXPECT_NEAR(glm::length(p - middle), circle, tolerance);
+  EXPECT_NEAR(s.totalLength(), 2 * kPi * circle, 2 * kPi * circle * 0.01);
+  // Counter-clockwise seen from above (+Y), in the (u, v) frame whose u x v is +Y: area positive or
+  // negative by the mesh's winding, but its size is the disc's.
+  EXPECT_NEAR(std::abs(signedArea(s.polylines[0])), kPi * circle * circle, kPi * circle * circle * 0.02);
+}
+
 TEST(ExtrudeSection, DistanceIsPlanarDistanceAndSlabOffset) {
   const PlaneFrame plane = PlaneFrame::fromPointNormal({0.2, 0.1, 0.4}, {0.3, 0.2, 1.0});
   Section section;
@@ -649,9 +710,6 @@ TEST_F(SliceCommand, UpZAndScaleAreHonoured) {
   }
   EXPECT_NEAR(length, 8.0, 1e-5);  // a 2 m square
 
-  const CommandResult vertical = run(mesh + " --up z --origin 0,0,0 --normal 0,0,1 -o " + path("v.json"));
-  EXPECT_EQ(vertical.exitCode, 2);
-  EXPECT_FALSE(std::filesystem::exists(path("v.json")));
 }
 
 TEST_F(SliceCommand, NegativeComponentsParseAsValues) {
@@ -671,25 +729,53 @@ TEST_F(SliceCommand, NegativeComponentsParseAsValues) {
   }
 }
 
-TEST_F(SliceCommand, PlaneThatMissesWritesEmptyResultAndWarns) {
+TEST_F(SliceCommand, PlaneThatMissesIsBadInput) {
   const std::string mesh = writeCubeObj("cube.obj", {1, 2, 3}, 2);
-  const CommandResult r = run(mesh + " --origin 0,0,40 --normal 0,0,1 -o " + path("s.json") +
-                              " --svg " + path("s.svg"));
+  for (const std::string& plane : {std::string("--origin 0,0,40 --normal 0,0,1"), std::string("--origin 0,40,0 --normal 0,1,0")}) {
+    const CommandResult r = run(mesh + " " + plane + " -o " + path("s.json") + " --svg " + path("s.svg"));
+    EXPECT_EQ(r.exitCode, 2) << plane;
+    EXPECT_EQ(lineCount(r.stderrText), 1) << r.stderrText;
+    EXPECT_NE(r.stderrText.find("misses the mesh"), std::string::npos) << r.stderrText;
+    EXPECT_NE(r.stderrText.find(mesh), std::string::npos) << r.stderrText;
+    EXPECT_FALSE(std::filesystem::exists(path("s.json")));
+    EXPECT_FALSE(std::filesystem::exists(path("s.svg")));
+  }
+}
+
+TEST_F(SliceCommand, HorizontalPlaneFollowsTheDocumentedRule) {
+  // +Y-up file: u = +X, v = -Z. +Z-up file: the same rule in the internal frame is u = +X, v = +Y.
+  const std::string mesh = writeCubeObj("cube.obj", {1, 2, 3}, 2);
+  CommandResult r = run(mesh + " --origin 0,3,0 --normal 0,1,0 -o " + path("y.json"));
   ASSERT_EQ(r.exitCode, 0) << r.stderrText;
-  EXPECT_EQ(lineCount(r.stderrText), 1) << r.stderrText;
-  EXPECT_NE(r.stderrText.find("warning"), std::string::npos);
-  const nlohmann::json j = readJson(path("s.json"));
-  EXPECT_EQ(j["format"], "clamber.slice/1");
-  EXPECT_TRUE(j["polylines"].is_array());
-  EXPECT_TRUE(j["polylines"].empty());
-  EXPECT_TRUE(std::filesystem::exists(path("s.svg")));
+  nlohmann::json j = readJson(path("y.json"));
+  expectVector(j["normal"], {0, 1, 0});
+  expectVector(j["u"], {1, 0, 0});
+  expectVector(j["v"], {0, 0, -1});
+  Section s;
+  auto readLine = [](const nlohmann::json& line) {
+    Polyline2 poly;
+    poly.closed = line["closed"].get<bool>();
+    for (const auto& p : line["points"]) poly.points.emplace_back(p[0].get<double>(), p[1].get<double>());
+    return poly;
+  };
+  ASSERT_EQ(j["polylines"].size(), 1u);
+  s.polylines.push_back(readLine(j["polylines"][0]));
+  expectUnitSquareSection(s, 1.0, -5.0, 2.0);
+
+  r = run(mesh + " --up z --origin 0,0,4 --normal 0,0,1 -o " + path("z.json"));
+  ASSERT_EQ(r.exitCode, 0) << r.stderrText;
+  j = readJson(path("z.json"));
+  expectVector(j["normal"], {0, 0, 1});
+  expectVector(j["u"], {1, 0, 0});
+  expectVector(j["v"], {0, 1, 0});
+  s.polylines = {readLine(j["polylines"][0])};
+  expectUnitSquareSection(s, 1.0, 2.0, 2.0);  // x in [1,3], y in [2,4] as read from above
 }
 
 TEST_F(SliceCommand, BadInputExitsTwoWithOneLineAndNoOutput) {
   const std::string mesh = writeCubeObj("cube.obj", {1, 2, 3}, 2);
   const std::string out = " -o " + path("s.json");
   const std::string cases[] = {
-      mesh + " --origin 0,0,4 --normal 0,1,0" + out,    // parallel to up
       mesh + " --origin 0,0,4 --normal 0,0,0" + out,    // zero
       mesh + " --origin 0,0,4 --normal 1,2" + out,      // not three numbers
       mesh + " --origin 0,0,nan --normal 0,0,1" + out,  // not finite

@@ -2,8 +2,9 @@
 //
 // Writes the plane section as "clamber.slice/1" (CONTRACT.md). --origin and --normal are in
 // the file's frame and units (like the mesh's coordinates); the output uses the file's axes
-// and metres (scaled by --scale, as `grasps` does). A plane that misses the mesh is not an
-// error: an empty section is written and one warning line goes to stderr (docs/slice.md).
+// and metres (scaled by --scale, as `grasps` does). Any plane may be cut; a horizontal one
+// gets u and v by the rule in geometry/Slice.h. A plane that misses the mesh is bad input
+// (exit 2, one line, nothing written; docs/slice.md).
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -130,8 +131,7 @@ std::string sliceSvg(const Section& section) {
   svg << "<line x1=\"" << lo.x << "\" y1=\"" << barY << "\" x2=\"" << lo.x + barLength << "\" y2=\""
       << barY << "\" stroke=\"#000000\" stroke-width=\"3\" vector-effect=\"non-scaling-stroke\"/>\n"
       << "<text x=\"" << lo.x << "\" y=\"" << barY + 1.3 * fontSize << "\" font-family=\"sans-serif\" "
-      << "font-size=\"" << fontSize << "\">" << barLength << " m"
-      << (empty ? " (empty section: the plane misses the mesh)" : "") << "</text>\n"
+      << "font-size=\"" << fontSize << "\">" << barLength << " m</text>\n"
       << "</svg>\n";
   return svg.str();
 }
@@ -144,10 +144,6 @@ int runSlice(const SliceOptions& options) {
   try {
     plane = PlaneFrame::fromPointNormal(origin, normal);
   } catch (const InputError& e) {
-    // The library speaks of the internal +Y-up frame; with --up z say it in the file's terms.
-    if (frame.up == UpAxis::PlusZ && glm::length(normal) > 0.0)
-      throw InputError("--normal " + options.normalText +
-                       ": plane normal is parallel to up (+Z in this file): no vertical direction in the plane");
     throw InputError("--normal " + options.normalText + ": " + e.what());
   }
 
@@ -161,11 +157,11 @@ int runSlice(const SliceOptions& options) {
     throw InputError(options.meshPath, reason);
   }
 
+  if (section.polylines.empty())
+    throw InputError(options.meshPath, "the plane (origin " + options.originText + ", normal " +
+                                           options.normalText + ") misses the mesh: the section is empty");
   writeTextAtomically(options.outputPath, sliceJson(section, frame));
   if (!options.svgPath.empty()) writeTextAtomically(options.svgPath, sliceSvg(section));
-  if (section.polylines.empty())
-    std::cerr << "clamber: warning: the plane misses " << options.meshPath
-              << ": wrote an empty section to " << options.outputPath << "\n";
   return 0;
 }
 
@@ -178,7 +174,7 @@ void addSliceCommand(CLI::App& app, Run& run) {
   sub->add_option("MESH", options->meshPath, "mesh file (OBJ, OFF, PLY, STL)")->required();
   sub->add_option("--origin", options->originText, "a point of the plane, X,Y,Z in file units")
       ->required();
-  sub->add_option("--normal", options->normalText, "plane normal X,Y,Z in the file's frame; not parallel to up")
+  sub->add_option("--normal", options->normalText, "plane normal X,Y,Z in the file's frame (any direction; horizontal planes: docs/slice.md)")
       ->required();
   sub->add_option("-o,--output", options->outputPath, "SLICE.json to write")->required();
   sub->add_option("--svg", options->svgPath, "also draw the section as SVG");

@@ -129,6 +129,8 @@ Scene loadScene(const std::string& path) {
     } catch (const InputError& e) {
       r.fail("plane.normal", e.what());
     }
+    if (scene.plane->horizontal())
+      r.fail("plane.normal", "is parallel to up: a 2d scene is planned in a vertical plane");
   }
 
   scene.character = r.text(r.member(root, "character", ""), "character");
