@@ -14,6 +14,7 @@
 #include "geometry/Error.h"
 #include "src/planner/Path.h"
 #include "src/planner/PostureMoves.h"
+#include "src/planner/StartCheck.h"
 
 namespace clamber {
 namespace {
@@ -803,6 +804,9 @@ void Search::startPosture() {
   const bool supported = scene.startMode == Mode::Walk ? state_.contacts.footCount() > 0
                          : scene.startMode == Mode::Swing ? state_.contacts.handCount() > 0
                                                           : state_.contacts.count() >= 2;
+  if (!supported && scene.startMode == Mode::Walk && env_.section)
+    throw InputError(scene.path, describeUnstandableStart(*env_.section, character_, scene.character,
+                                                          scene.startRoot, scene.sceneFrame));
   if (!supported)
     throw InputError(scene.path, std::string("start: unsupported: no hold within reach of start.root for mode ") +
                                      modeName(scene.startMode));

@@ -1,0 +1,75 @@
+#include "src/planner/StartCheck.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <glm/geometric.hpp>
+
+namespace clamber {
+
+StandingRange standingPelvisRange(const CharacterModel& character, const PlaneFrame& plane) {
+  // Pelvis heights in 5 mm steps up to a little past the leg's length; the ground is the
+  // plane's b = 0 line, the pelvis over a = 0.
+  StandingRange range;
+  const double legLength = character.limbLength(kLeftFoot);
+  for (double h = 0.05; h <= legLength + 0.05; h += 0.005) {
+    const glm::dvec3 root = plane.toWorld({0.0, h});
+    Config q = character.standingPose(root, plane.u);
+    bool stands = false;
+    for (double offset = -0.2; offset <= 0.2 + 1e-9 && !stands; offset += 0.05) {
+      Config trial = q;
+      stands = character.reach(trial, kLeftFoot, plane.toWorld({offset, 0.0}));
+    }
+    if (!stands) continue;
+    if (range.min > range.max) range.min = h;
+    range.max = h;
+  }
+  return range;
+}
+
+std::optional<glm::dvec3> groundBelow(const Section& section, const glm::dvec3& root) {
+  const glm::dvec2 p = section.plane.toPlane(root);
+  std::optional<double> best;
+  for (const Polyline2& line : section.polylines) {
+    const std::size_t n = line.points.size();
+    const std::size_t segments = line.closed ? n : (n > 0 ? n - 1 : 0);
+    for (std::size_t i = 0; i < segments; ++i) {
+      const glm::dvec2 a = line.points[i], b = line.points[(i + 1) % n];
+      if (a.x == b.x || p.x < std::min(a.x, b.x) || p.x > std::max(a.x, b.x)) continue;
+      const double height = a.y + (p.x - a.x) / (b.x - a.x) * (b.y - a.y);
+      if (height <= p.y && (!best || height > *best)) best = height;
+    }
+  }
+  if (!best) return std::nullopt;
+  return section.plane.toWorld({p.x, *best});
+}
+
+std::string describeUnstandableStart(const Section& section, const CharacterModel& character,
+                                     const std::string& characterName, const glm::dvec3& root,
+                                     const WorldFrame& sceneFrame) {
+  char text[320];
+  const std::optional<glm::dvec3> ground = groundBelow(section, root);
+  const StandingRange range = standingPelvisRange(character, section.plane);
+  char stands[160];
+  if (range.min <= range.max)
+    std::snprintf(stands, sizeof stands, "%s stands with its pelvis %.2f-%.2f m above it", characterName.c_str(),
+                  range.min, range.max);
+  else
+    std::snprintf(stands, sizeof stands, "%s cannot stand here", characterName.c_str());
+  if (!ground) {
+    const glm::dvec3 rootInScene = sceneFrame.toFile(root);
+    std::snprintf(text, sizeof text,
+                  "start.root: unsupported: no ground below (%.3g, %.3g, %.3g) in the plane's section; %s",
+                  rootInScene.x, rootInScene.y, rootInScene.z, stands);
+    return text;
+  }
+  const double height = glm::dot(root - *ground, section.plane.v);
+  const glm::dvec3 at = sceneFrame.toFile(*ground);
+  std::snprintf(text, sizeof text,
+                "start.root: unsupported: the pelvis is %.3f m above the ground at (%.3g, %.3g, %.3g); %s",
+                height, at.x + 0.0, at.y + 0.0, at.z + 0.0, stands);
+  return text;
+}
+
+}  // namespace clamber
