@@ -16,6 +16,10 @@
 
 namespace clamber {
 
+// Free room kept around a mesh's bounds when planning or building a field for it: a standing
+// character's height, so a goal standing on the mesh's top (a rock, a roof) lies in the grid. [m]
+constexpr double kStandingRoomMetres = 2.5;
+
 struct VoxelizeOptions {
   GridFrame frame;                          // voxel size [m, > 0], origin and axes
   bool planar = false;                      // 2D: only the layer k = 0 (axisW is the plane normal)

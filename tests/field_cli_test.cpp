@@ -100,8 +100,9 @@ TEST_F(FieldCli, WritesFieldWithHandCheckedDistances) {
   EXPECT_EQ(field.units, "m");
   EXPECT_TRUE(field.sameTransform);
   EXPECT_TRUE(field.sdfIsLevelSet);
-  EXPECT_EQ(field.occupancy.box.min, glm::ivec3(-2, -2, -2));
-  EXPECT_EQ(field.occupancy.box.max, glm::ivec3(14, 6, 6));
+  // The mesh's cells [0,12]x[0,4]x[0,4] padded by 2.5 m = 10 cells (kStandingRoomMetres).
+  EXPECT_EQ(field.occupancy.box.min, glm::ivec3(-10, -10, -10));
+  EXPECT_EQ(field.occupancy.box.max, glm::ivec3(22, 14, 14));
   EXPECT_EQ(field.distance.at({6, 2, 2}), 0.0f);
   EXPECT_EQ(field.distance.at({5, 2, 2}), 0.25f);
   EXPECT_EQ(field.distance.at({6, 2, 3}), 0.25f);
@@ -145,8 +146,16 @@ TEST_F(FieldCli, GarbageMesh) {
 }
 
 TEST_F(FieldCli, GoalOutsideBounds) {
-  expectBadInput(mesh("cubes.obj") + " --voxel 0.25 --goal 5,0.5,0.5 -o " + output(), "cubes.obj",
-                 "goal (5,0.5,0.5) is outside the mesh bounds [(0,0,0), (3,1,1)]");
+  expectBadInput(mesh("cubes.obj") + " --voxel 0.25 --goal 9,0.5,0.5 -o " + output(), "cubes.obj",
+                 "goal (9,0.5,0.5) is outside the grid (the mesh bounds and 2.5 m around them) "
+                 "[(-2.5,-2.5,-2.5), (5.5,3.5,3.5)]");
+}
+
+// A goal standing on the mesh's top (above its bounds) is inside the padded grid, as for the planner.
+TEST_F(FieldCli, GoalAboveTheMeshTop) {
+  const Result result = run(mesh("cubes.obj") + " --voxel 0.25 --goal 1.5,2.0,0.5 -o " + output() + " --quiet");
+  ASSERT_EQ(result.exitCode, 0) << result.err;
+  EXPECT_TRUE(fs::exists(output()));
 }
 
 TEST_F(FieldCli, GoalInsideWall) {

@@ -62,19 +62,24 @@ int runField(const FieldOptions& options) {
 
   // The goal is in metres on the mesh file's axes; the field lives in the internal frame.
   const glm::dvec3 goal = world.directionToInternal(goalGiven);
+  // The grid reaches kStandingRoomMetres past the mesh's bounds, as the planner's does, so a
+  // goal standing on the mesh's top is inside it.
   glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
   for (const glm::vec3& v : triangles.vertices) {
     lo = glm::min(lo, glm::dvec3(v));
     hi = glm::max(hi, glm::dvec3(v));
   }
+  lo -= glm::dvec3(kStandingRoomMetres);
+  hi += glm::dvec3(kStandingRoomMetres);
   if (glm::any(glm::lessThan(goal, lo)) || glm::any(glm::greaterThan(goal, hi))) {
     const glm::dvec3 a = world.directionToFile(lo), b = world.directionToFile(hi);
-    throw InputError(mesh, "goal " + formatPoint(goalGiven) + " is outside the mesh bounds [" +
+    throw InputError(mesh, "goal " + formatPoint(goalGiven) + " is outside the grid (the mesh bounds and 2.5 m around them) [" +
                                formatPoint(glm::min(a, b)) + ", " + formatPoint(glm::max(a, b)) + "]");
   }
 
   VoxelizeOptions voxelOptions;
   voxelOptions.frame.voxelSize = options.voxelSize;
+  voxelOptions.paddingCells = int(std::ceil(kStandingRoomMetres / options.voxelSize));
   voxelOptions.memoryCapBytes =
       std::size_t(std::min(options.memoryCapGiB * double(std::size_t(1) << 30), 1.0e18));
   VoxelField voxels;

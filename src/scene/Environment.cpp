@@ -117,8 +117,8 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
       options.frame.axisV = scene.plane->v;
       options.frame.axisW = scene.plane->normal;
     }
-    // Room above the highest surface for a standing character (2.5 m).
-    options.paddingCells = int(std::ceil(2.5 / scene.planner.voxelSize));
+    // Room above the highest surface for a standing character.
+    options.paddingCells = int(std::ceil(kStandingRoomMetres / scene.planner.voxelSize));
     VoxelField voxels;
     try {
       voxels = voxelize(env->mesh, options);
