@@ -26,6 +26,7 @@
 #include "geometry/Collision.h"
 #include "geometry/Error.h"
 #include "geometry/Grasps.h"
+#include "geometry/Orientation.h"
 
 namespace clamber {
 
@@ -50,6 +51,7 @@ void checkParams(const GraspParams& p) {
   require(p.freeHeight > p.footLift && std::isfinite(p.freeHeight), "freeHeight must exceed footLift");
   require(p.handWidth > 0 && std::isfinite(p.handWidth), "handWidth must be > 0");
   require(p.edgeAngleDeg > 0 && p.edgeAngleDeg < 180, "edgeAngleDeg must be in (0, 180)");
+  require(p.rimWidth > 0 && p.rimWidth <= 0.5, "rimWidth must be in (0, 0.5] m");
   require(p.edgeMaxRise >= 0 && p.edgeMaxRise <= 1, "edgeMaxRise must be in [0, 1]");
   require(p.barMaxThickness > 0 && std::isfinite(p.barMaxThickness), "barMaxThickness must be > 0");
   require(p.barMinLength >= 0 && std::isfinite(p.barMinLength), "barMinLength must be >= 0");
@@ -1067,6 +1069,129 @@ class SectionExtractor {
     return true;
   }
 
+  // A holdable rim of a polyline: the vertex where the hand goes, the segments that bound
+  // the rimWidth stretch around it, and the surface's total turn across it [rad].
+  struct Rim {
+    std::size_t vertex = 0, before = 0, after = 0;
+    double turn = 0.0;
+  };
+
+  // A sharp vertex (one convex turn beyond edgeAngleDeg) is a rim on its own, as it always
+  // was. Blunt convex vertices whose surrounding rimWidth of arc turns by more than
+  // edgeAngleDeg in all (blunt turns only: convex positive, concave negative) make rounded
+  // or chamfered rims: neighbouring ones (within rimWidth / 2) are one rim, held at the
+  // vertex of the largest turn, ties at the one nearest the middle of the group.
+  std::vector<Rim> findRims(const Polyline2& line, std::size_t segmentCount,
+                            const std::vector<glm::dvec2>& normals) const {
+    const std::vector<glm::dvec2>& pts = line.points;
+    const std::size_t n = pts.size();
+    const bool closed = line.closed;
+    const std::size_t vertexCount = n;
+    // Arc length at each vertex (closed: of the loop, with `perimeter` for wrap-around).
+    std::vector<double> arc(vertexCount + 1, 0.0);
+    for (std::size_t i = 0; i < segmentCount; ++i) arc[i + 1] = arc[i] + glm::length(pts[(i + 1) % n] - pts[i]);
+    const double perimeter = arc[segmentCount];
+    // Signed turn at each interior vertex.
+    std::vector<double> turn(vertexCount, 0.0);
+    std::vector<char> convex(vertexCount, 0);
+    for (std::size_t v = closed ? 0 : 1; v < (closed ? n : n - 1); ++v) {
+      const std::size_t in = (v + segmentCount - 1) % segmentCount, out = v % segmentCount;
+      const glm::dvec2 n1 = normals[in], n2 = normals[out];
+      if (glm::dot(n1, n1) == 0.0 || glm::dot(n2, n2) == 0.0) continue;
+      const double angle = std::acos(std::clamp(glm::dot(n1, n2), -1.0, 1.0));
+      const glm::dvec2 d2 = pts[(v + 1) % n] - pts[v];
+      convex[v] = glm::dot(n1, d2) < 0.0;
+      turn[v] = convex[v] ? angle : -angle;
+    }
+    const double threshold = params_.edgeAngleDeg * kDegree;
+    std::vector<Rim> rims;
+    std::vector<char> sharp(vertexCount, 0);
+    for (std::size_t v = 0; v < vertexCount; ++v)
+      if (convex[v] && turn[v] > threshold) {
+        sharp[v] = 1;
+        rims.push_back({v, (v + segmentCount - 1) % segmentCount, v % segmentCount, turn[v]});
+      }
+    auto bluntTurn = [&](std::size_t u) { return sharp[u] ? 0.0 : turn[u]; };
+    const double half = 0.5 * params_.rimWidth;
+    auto arcDistance = [&](std::size_t a, std::size_t b) {  // along the line, a before b
+      double d = arc[b] - arc[a];
+      if (closed && d < 0) d += perimeter;
+      return d;
+    };
+    // The stretch around v: vertices within `half` before and after it, and the segments
+    // that hold its two ends.
+    struct Window {
+      double turn = 0.0;
+      std::size_t before = 0, after = 0;
+    };
+    auto window = [&](std::size_t v) {
+      Window w;
+      w.turn = bluntTurn(v);
+      std::size_t steps = 0, u = v, segment = (v + segmentCount - 1) % segmentCount;
+      while (steps++ < vertexCount) {  // backwards
+        if (!closed && u == 0) break;
+        const std::size_t previous = closed ? (u + n - 1) % n : u - 1;
+        if (previous == v || arcDistance(previous, v) > half) break;
+        u = previous;
+        w.turn += bluntTurn(u);
+        segment = (u + segmentCount - 1) % segmentCount;
+        if (!closed && u == 0) segment = 0;
+      }
+      w.before = segment;
+      steps = 0, u = v, segment = v % segmentCount;
+      while (steps++ < vertexCount) {  // forwards
+        if (!closed && u + 1 >= n) break;
+        const std::size_t next = (u + 1) % n;
+        if (next == v || arcDistance(v, next) > half) break;
+        u = next;
+        w.turn += bluntTurn(u);
+        segment = closed ? u % segmentCount : std::min(u, segmentCount - 1);
+      }
+      w.after = segment;
+      return w;
+    };
+    std::vector<Window> windows(vertexCount);
+    std::vector<char> candidate(vertexCount, 0);
+    for (std::size_t v = 0; v < vertexCount; ++v)
+      if (convex[v] && !sharp[v]) {
+        windows[v] = window(v);
+        candidate[v] = windows[v].turn > threshold;
+      }
+    // Group candidates that follow one another within `half`; a closed loop's groups
+    // start after a gap so a group never wraps into two.
+    std::size_t first = 0;
+    if (closed) {
+      bool found = false;
+      for (std::size_t v = 0; v < n && !found; ++v)
+        if (candidate[v] && !candidate[(v + n - 1) % n]) first = v, found = true;
+    }
+    std::vector<std::size_t> group;
+    auto flush = [&] {
+      if (group.empty()) return;
+      const double middle = 0.5 * arcDistance(group.front(), group.back());
+      std::size_t best = group.front();
+      double bestTurn = -HUGE_VAL, bestOffset = HUGE_VAL;
+      for (std::size_t v : group) {
+        const double offset = std::abs(arcDistance(group.front(), v) - middle);
+        if (windows[v].turn > bestTurn + 1e-9 || (windows[v].turn > bestTurn - 1e-9 && offset < bestOffset)) {
+          best = v;
+          bestTurn = windows[v].turn;
+          bestOffset = offset;
+        }
+      }
+      rims.push_back({best, windows[best].before, windows[best].after, windows[best].turn});
+      group.clear();
+    };
+    for (std::size_t step = 0; step < vertexCount; ++step) {
+      const std::size_t v = (first + step) % vertexCount;
+      if (!candidate[v]) continue;
+      if (!group.empty() && arcDistance(group.back(), v) > half) flush();
+      group.push_back(v);
+    }
+    flush();
+    return rims;
+  }
+
   void addPolyline(int index, std::vector<GraspPoint>& points) const {
     const Polyline2& line = section_.polylines[static_cast<std::size_t>(index)];
     const std::vector<glm::dvec2>& pts = line.points;
@@ -1144,34 +1269,32 @@ class SectionExtractor {
       }
     }
 
-    // Convex corners.
-    const double cosEdge = std::cos(params_.edgeAngleDeg * kDegree);
-    const std::size_t firstCorner = line.closed ? 0 : 1;
-    const std::size_t cornerEnd = line.closed ? n : n - 1;
-    for (std::size_t v = firstCorner; v < cornerEnd; ++v) {
-      const std::size_t in = (v + segmentCount - 1) % segmentCount, out = v % segmentCount;
-      const glm::dvec2 n1 = normals[in], n2 = normals[out];
-      if (glm::dot(n1, n1) == 0.0 || glm::dot(n2, n2) == 0.0) continue;
-      const glm::dvec2 d2 = pts[(v + 1) % n] - pts[v];
-      if (glm::dot(n1, d2) >= 0.0) continue;            // concave or straight
-      if (glm::dot(n1, n2) >= cosEdge) continue;        // too blunt to hold
+    // Holdable rims: the surface's total turn over a hand-sized stretch (rimWidth of arc,
+    // centred on a convex vertex) must exceed edgeAngleDeg, so a rounded or chamfered rim
+    // made of many blunt facets holds like one sharp corner.
+    const std::vector<Rim> rims = findRims(line, segmentCount, normals);
+    for (const Rim& rim : rims) {
+      const glm::dvec2 n1 = normals[rim.before], n2 = normals[rim.after];
       const glm::dvec2 sum = n1 + n2;
       if (glm::length(sum) < 1e-9) continue;
-      const glm::dvec2 p = pts[v];
-      if (!handFits(p, n1) || !handFits(p, n2)) continue;
-      const std::size_t upper = n1.y >= n2.y ? in : out;
-      if (normals[upper].y <= 0.0) continue;  // a hand hooks over a corner from above
-      const double edgeScore = edgeHoldScore(glm::dot(n1, n2));
+      const glm::dvec2 p = pts[rim.vertex];
+      // A sharp corner: a hand fits on both faces. A rim of several facets curves away
+      // under a probe off one face, so there the hand is probed along the rim's normal.
+      const bool sharp = rim.before == (rim.vertex + segmentCount - 1) % segmentCount && rim.after == rim.vertex % segmentCount;
+      if (sharp ? !handFits(p, n1) || !handFits(p, n2) : !handFits(p, glm::normalize(sum))) continue;
+      const std::size_t upper = n1.y >= n2.y ? rim.before : rim.after;
+      if (normals[upper].y <= 0.0) continue;  // a hand hooks over a rim from above
+      const double edgeScore = edgeHoldScore(std::cos(std::min(rim.turn, kPi)));  // a sum may pass 180 deg
       GraspType type = GraspType::Pendent;
       double score = edgeScore;
       if (walkable[upper] && runOfSegment[upper] >= 0) {
         const Run& run = runs[static_cast<std::size_t>(runOfSegment[upper])];
-        // The corner is where the run starts (outgoing upper segment) or ends (incoming).
+        // The rim is where the run starts (the segment after it is the upper one) or ends.
         // A whole foot beside it scores as a ledge; a toe's room (a jug) as half of one.
-        if (roomBeside(run, upper == out, params_.footLength)) {
+        if (roomBeside(run, upper == rim.after, params_.footLength)) {
           type = GraspType::Hybrid;
           score = 0.5 * edgeScore + 0.5;
-        } else if (roomBeside(run, upper == out, params_.toeLength)) {
+        } else if (roomBeside(run, upper == rim.after, params_.toeLength)) {
           type = GraspType::Hybrid;
           score = 0.5 * edgeScore + 0.25;
         }
@@ -1235,7 +1358,10 @@ std::vector<GraspPoint> extractGrasps(const TriangleMesh& mesh, const GraspParam
   for (const glm::uvec3& t : mesh.triangles)
     if (t.x >= mesh.vertices.size() || t.y >= mesh.vertices.size() || t.z >= mesh.vertices.size())
       throw InputError("mesh: a triangle has a vertex index out of range");
-  Extractor extractor(mesh, params);
+  // Outward normals are what the load and edge tests read: fix faces wound the wrong way.
+  TriangleMesh oriented = mesh;
+  orientByFreeSpace(oriented);
+  Extractor extractor(oriented, params);
   return extractor.run();
 }
 

@@ -62,6 +62,10 @@ struct GraspParams {
   // An edge is holdable when its faces' normals differ by more than this, and it is
   // convex (bulges outward).  [deg] (0, 180)
   double edgeAngleDeg = 60;
+  // 2D sections: an edge is judged over this much arc around a convex vertex, the total
+  // turn of the surface across it against edgeAngleDeg, so a rounded or chamfered rim
+  // (many blunt facets) holds like a sharp one. About a hand's contact width.  [m] (0, 0.5]
+  double rimWidth = 0.10;
   // Edges and bars count as roughly horizontal while |direction.y| is below this.  [0, 1]
   double edgeMaxRise = 0.5;
   // A closed part thinner than this across its long axis is a bar (held around).  [m] > 0

@@ -884,6 +884,9 @@ std::vector<std::string> MeshReport::problems() const {
   if (nonManifoldEdges > 0)
     lines.push_back(plural(nonManifoldEdges, "non-manifold edge", "non-manifold edges") +
                     " (shared by three or more triangles)");
+  if (downFacingUnderOpenSky > 0)
+    lines.push_back(plural(downFacingUnderOpenSky, "face faces", "faces face") +
+                    " down with open space above (wound the wrong way?): grasp extraction orients them by free space");
   return lines;
 }
 

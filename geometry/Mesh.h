@@ -47,6 +47,9 @@ struct MeshReport {
   std::size_t duplicateTriangles = 0;   // same vertex set as an earlier triangle
   std::size_t boundaryEdges = 0;        // used by exactly one triangle
   std::size_t nonManifoldEdges = 0;     // used by three or more triangles
+  // Normal down, nothing above: wound the wrong way (Orientation.h). analyseMesh leaves it
+  // 0 (it needs a ray-tracing pass); `clamber info` fills it in.
+  std::size_t downFacingUnderOpenSky = 0;
   bool closed() const { return boundaryEdges == 0 && nonManifoldEdges == 0; }
   bool usable() const { return triangleCount > 0 && nonFiniteVertices == 0; }
   std::vector<std::string> problems() const;  // one human-readable line per kind found

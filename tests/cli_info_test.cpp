@@ -64,6 +64,20 @@ TEST(CliInfo, OpenSquareListsItsBoundary) {
   EXPECT_NE(r.out.find("  - 4 boundary edges"), std::string::npos) << r.out;
 }
 
+// A terrain whose two faces both wind downwards (normals -Y, open sky above): reported, and
+// counted in --json.
+TEST(CliInfo, DownWoundTerrainIsReported) {
+  const std::string path = writeTemporary("down.obj", "v 0 0 0\nv 2 0 0\nv 2 0 2\nv 0 0 2\nf 1 2 3\nf 1 3 4\n");
+  const Result r = runClamber("info " + shellQuote(path));
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("  - 2 faces face down with open space above (wound the wrong way?): grasp extraction "
+                       "orients them by free space"), std::string::npos) << r.out;
+  const Result j = runClamber("info " + shellQuote(path) + " --json");
+  ASSERT_EQ(j.exitCode, 0) << j.err;
+  EXPECT_EQ(nlohmann::json::parse(j.out)["down_facing_open_above"], 2);
+  fs::remove(path);
+}
+
 TEST(CliInfo, JsonWithScaleAndUpAxis) {
   const Result r = runClamber("info " + shellQuote(kData + "box_quads.obj") + " --scale 2 --up z --json");
   ASSERT_EQ(r.exitCode, 0) << r.err;

@@ -24,6 +24,7 @@
 #include "geometry/Error.h"
 #include "geometry/Grasps.h"
 #include "geometry/Mesh.h"
+#include "geometry/Orientation.h"
 #include "geometry/Slice.h"
 
 namespace clamber {
@@ -376,6 +377,60 @@ TEST(Grasps, EmptyAndVerticalMeshesGiveNothing) {
   EXPECT_TRUE(extractGrasps(wall).empty());
 }
 
+// An open terrain, gently rolling, cells x cells quads over size x size metres, its faces wound
+// so every normal points down (common in game data) when `flipped`.
+TriangleMesh rollingTerrain(int cells, double size, bool flipped) {
+  TriangleMesh m;
+  for (int i = 0; i <= cells; ++i)
+    for (int k = 0; k <= cells; ++k) {
+      const double x = size * i / cells, z = size * k / cells;
+      m.vertices.emplace_back(x, 0.1 * std::sin(x) * std::cos(z), z);
+    }
+  auto id = [&](int i, int k) { return static_cast<unsigned>(i * (cells + 1) + k); };
+  for (int i = 0; i < cells; ++i)
+    for (int k = 0; k < cells; ++k) {
+      const unsigned a = id(i, k), b = id(i + 1, k), c = id(i + 1, k + 1), d = id(i, k + 1);
+      if (flipped) {
+        m.triangles.emplace_back(a, b, c);
+        m.triangles.emplace_back(a, c, d);
+      } else {
+        m.triangles.emplace_back(a, c, b);
+        m.triangles.emplace_back(a, d, c);
+      }
+    }
+  return m;
+}
+
+// Faces wound the wrong way are oriented by free space: the down-wound terrain gives exactly
+// the load points of the up-wound one, with normals up, in 3D and in a 2D section.
+TEST(Grasps, TerrainWoundUpsideDownStillGivesLoadPoints) {
+  const TriangleMesh up = rollingTerrain(20, 4.0, false), down = rollingTerrain(20, 4.0, true);
+  EXPECT_EQ(countDownFacingUnderOpenSky(up), 0u);
+  EXPECT_EQ(countDownFacingUnderOpenSky(down), down.triangles.size());
+  const std::vector<GraspPoint> expected = extractGrasps(up), got = extractGrasps(down);
+  ASSERT_GT(ofType(expected, GraspType::Load).size(), 100u);
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].type, expected[i].type);
+    EXPECT_NEAR(glm::length(got[i].p - expected[i].p), 0.0, 1e-9);
+    EXPECT_GT(got[i].n.y, 0.9);
+  }
+  const PlaneFrame plane = PlaneFrame::fromPointNormal({0, 0, 2.05}, {0, 0, 1});
+  const std::vector<GraspPoint> section = extractSectionGrasps(sliceMesh(down, plane));
+  EXPECT_GE(ofType(section, GraspType::Load).size(), 15u);
+  for (const GraspPoint& g : section) EXPECT_GT(g.n.y, 0.9);
+  // A closed box keeps its bottom face (its top is above it); a top wound inwards is flipped back.
+  TriangleMesh box;
+  addBox(box, {0, 0, 0}, {1, 1, 1});
+  EXPECT_EQ(countDownFacingUnderOpenSky(box), 0u);
+  TriangleMesh wrongTop = box;
+  for (glm::uvec3& t : wrongTop.triangles)
+    if (wrongTop.vertices[t.x].y == 1.0f && wrongTop.vertices[t.y].y == 1.0f && wrongTop.vertices[t.z].y == 1.0f)
+      std::swap(t.y, t.z);
+  EXPECT_EQ(orientByFreeSpace(wrongTop), 2u);
+  EXPECT_EQ(wrongTop.triangles, box.triangles);
+}
+
 TEST(Grasps, BadParametersAreInputErrors) {
   TriangleMesh m;
   addBox(m, {0, 0, 0}, {1, 1, 1});
@@ -511,6 +566,81 @@ TEST(SectionGrasps, WindingAndDirectionDoNotMatter) {
 // type and normal: the jugs' outer top corners up the climbing wall (hybrid by the toe
 // rule), the wall's top corner, the bars and the landing's edge. So its scene-auto.json
 // offers a climber the same holds.
+// Rounded and chamfered rims (GraspParams::rimWidth). The section of a 2 x 1 m block
+// standing on nothing, counter-clockwise, whose two top corners are replaced by `corner`:
+// a quarter circle of radius r in `facets` segments (a tessellated cylinder edge cut across),
+// or a 45-degree chamfer of leg c (facets = 1).
+Section blockWithTopCorners(double r, int facets) {
+  Section section;
+  section.plane = PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1});
+  Polyline2 loop;
+  loop.closed = true;
+  loop.points = {{0.0, 0.0}, {2.0, 0.0}};
+  for (int k = 0; k <= facets; ++k) {  // right top corner, from the side up to the top
+    const double angle = 0.5 * kPi * k / facets;
+    loop.points.emplace_back(2.0 - r + r * std::cos(angle), 1.0 - r + r * std::sin(angle));
+  }
+  for (int k = 0; k <= facets; ++k) {  // left top corner, from the top down to the side
+    const double angle = 0.5 * kPi + 0.5 * kPi * k / facets;
+    loop.points.emplace_back(r + r * std::cos(angle), 1.0 - r + r * std::sin(angle));
+  }
+  if (facets == 1) {  // a chamfer: the same two points per corner, joined by one segment
+    loop.points = {{0.0, 0.0}, {2.0, 0.0}, {2.0, 1.0 - r}, {2.0 - r, 1.0}, {r, 1.0}, {0.0, 1.0 - r}};
+  }
+  section.polylines.push_back(loop);
+  return section;
+}
+
+std::vector<GraspPoint> rimHolds(const Section& section) {
+  std::vector<GraspPoint> holds;
+  for (const GraspPoint& g : extractSectionGrasps(section))
+    if (g.type != GraspType::Load) holds.push_back(g);
+  return holds;
+}
+
+// A 4 cm radius in 8 facets of 11.25 degrees each: no facet pair is sharp, but across a
+// hand's 10 cm the surface turns the whole 90 degrees, so each top rim holds once, at the
+// facet vertex at 45 degrees (the middle of the arc), with normal (+-1, 1)/sqrt(2); a foot
+// fits on the top beside it: hybrid. A 25 cm radius turns 0.10 / 0.25 rad = 23 degrees
+// across 10 cm: no hold anywhere on it.
+TEST(SectionGrasps, RoundedRimHoldsWhenItTurnsEnoughAcrossAHand) {
+  const double r = 0.04;
+  const std::vector<GraspPoint> holds = rimHolds(blockWithTopCorners(r, 8));
+  ASSERT_EQ(holds.size(), 2u);
+  for (const GraspPoint& g : holds) {
+    EXPECT_EQ(g.type, GraspType::Hybrid);
+    const double side = g.p.x > 1.0 ? 1.0 : -1.0;
+    const glm::dvec2 centre(side > 0 ? 2.0 - r : r, 1.0 - r);
+    EXPECT_NEAR(g.p.x, centre.x + side * r * std::sqrt(0.5), 1e-9);
+    EXPECT_NEAR(g.p.y, centre.y + r * std::sqrt(0.5), 1e-9);
+    EXPECT_NEAR(g.n.x, side * std::sqrt(0.5), 1e-9);
+    EXPECT_NEAR(g.n.y, std::sqrt(0.5), 1e-9);
+  }
+  // Narrower hands judge less of the arc: at 2 cm the rim turns only 0.02 / 0.04 rad = 29 degrees.
+  GraspParams narrow;
+  narrow.rimWidth = 0.02;
+  for (const GraspPoint& g : extractSectionGrasps(blockWithTopCorners(r, 8), narrow))
+    EXPECT_EQ(g.type, GraspType::Load);
+  EXPECT_TRUE(rimHolds(blockWithTopCorners(0.25, 16)).empty());
+}
+
+// A 3 cm chamfer is two 45-degree corners 4.2 cm apart: 90 degrees across a hand, one hold
+// per rim at one of its two corners. A 30 cm chamfer's corners are 42 cm apart and turn 45
+// degrees each: no hold. A square corner (the box test above) holds as before.
+TEST(SectionGrasps, ChamferedRimHoldsWhenItsCornersAreWithinAHand) {
+  const double c = 0.03;
+  const std::vector<GraspPoint> holds = rimHolds(blockWithTopCorners(c, 1));
+  ASSERT_EQ(holds.size(), 2u);
+  for (const GraspPoint& g : holds) {
+    EXPECT_EQ(g.type, GraspType::Hybrid);
+    const glm::dvec2 corner(g.p.x > 1.0 ? 2.0 : 0.0, 1.0);
+    const glm::dvec2 p(g.p.x, g.p.y);
+    EXPECT_NEAR(glm::length(p - corner), c, 1e-9);  // at one end of the chamfer
+    EXPECT_NEAR(g.n.y, std::sqrt(0.5), 1e-9);
+  }
+  EXPECT_TRUE(rimHolds(blockWithTopCorners(0.3, 1)).empty());
+}
+
 TEST(SectionGrasps, BundledCourseMatchesItsHandPlacedHolds) {
   const std::string folder = std::string(CLAMBER_SOURCE_DIR) + "/meshes/course2d/";
   const TriangleMesh m = loadMesh(folder + "course.obj");

@@ -11,6 +11,7 @@
 
 #include "geometry/Error.h"
 #include "geometry/Mesh.h"
+#include "geometry/Orientation.h"
 #include "tools/Commands.h"
 
 namespace clamber::cli {
@@ -34,7 +35,8 @@ int runInfo(const InfoOptions& options) {
   const WorldFrame frame = meshFrameFromOptions(options.scale, options.up);
 
   const TriangleMesh mesh = loadMesh(options.meshPath, frame);
-  const MeshReport report = analyseMesh(mesh);
+  MeshReport report = analyseMesh(mesh);
+  if (report.nonFiniteVertices == 0) report.downFacingUnderOpenSky = countDownFacingUnderOpenSky(mesh);
   if (!report.usable()) throw InputError(options.meshPath, "mesh is not usable");  // loadMesh refuses these
   const std::vector<std::string> problems = report.problems();
 
@@ -53,6 +55,7 @@ int runInfo(const InfoOptions& options) {
         {"duplicate_triangles", report.duplicateTriangles},
         {"boundary_edges", report.boundaryEdges},
         {"non_manifold_edges", report.nonManifoldEdges},
+        {"down_facing_open_above", report.downFacingUnderOpenSky},
         {"problems", problems},
     };
     std::cout << out.dump(2) << "\n";
