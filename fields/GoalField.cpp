@@ -37,14 +37,20 @@ GoalField computeGoalField(const std::string& meshPath, const WorldFrame& frame,
     lo = glm::min(lo, glm::dvec3(v));
     hi = glm::max(hi, glm::dvec3(v));
   }
+  // The grid reaches kStandingRoomMetres past the mesh's bounds, as the planner's does, so a
+  // goal standing on the mesh's top is inside it.
+  lo -= glm::dvec3(kStandingRoomMetres);
+  hi += glm::dvec3(kStandingRoomMetres);
   if (glm::any(glm::lessThan(field.goal, lo)) || glm::any(glm::greaterThan(field.goal, hi))) {
     const glm::dvec3 a = frame.directionToFile(lo), b = frame.directionToFile(hi);
-    throw InputError(meshPath, "goal " + formatPoint(goalInFileAxes) + " is outside the mesh bounds [" +
+    throw InputError(meshPath, "goal " + formatPoint(goalInFileAxes) +
+                                   " is outside the grid (the mesh bounds and 2.5 m around them) [" +
                                    formatPoint(glm::min(a, b)) + ", " + formatPoint(glm::max(a, b)) + "]");
   }
 
   VoxelizeOptions voxelOptions;
   voxelOptions.frame.voxelSize = voxelSize;
+  voxelOptions.paddingCells = int(std::ceil(kStandingRoomMetres / voxelSize));
   voxelOptions.memoryCapBytes = memoryCapBytes;
   try {
     field.voxels = voxelize(triangles, voxelOptions);
