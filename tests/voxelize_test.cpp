@@ -14,27 +14,12 @@
 #include "fields/VdbExport.h"
 #include "fields/Voxelize.h"
 #include "geometry/Error.h"
+#include "tests/support/Meshes.h"
 
 namespace clamber {
 namespace {
 
-// Axis-aligned box, 12 outward-facing triangles. `skipFace` drops one face (0..5:
-// -x, +x, -y, +y, -z, +z) to make the mesh open.
-TriangleMesh makeBox(const glm::vec3& lo, const glm::vec3& hi, int skipFace = -1) {
-  TriangleMesh mesh;
-  for (int n = 0; n < 8; ++n)
-    mesh.vertices.push_back({(n & 1) ? hi.x : lo.x, (n & 2) ? hi.y : lo.y, (n & 4) ? hi.z : lo.z});
-  // Quads as (a, b, c, d) counter-clockwise seen from outside.
-  const unsigned quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
-                                {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-  for (int f = 0; f < 6; ++f) {
-    if (f == skipFace) continue;
-    const unsigned* q = quads[f];
-    mesh.triangles.push_back({q[0], q[1], q[2]});
-    mesh.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return mesh;
-}
+using clamber::testing::makeBox;
 
 TriangleMesh makeQuad(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec3& d) {
   TriangleMesh mesh;

@@ -5,6 +5,7 @@
 
 #include "geometry/Error.h"
 #include "geometry/Slice.h"
+#include "src/character/Humanoid.h"
 #include "src/character/Planar10.h"
 
 namespace clamber {
@@ -24,7 +25,11 @@ std::unique_ptr<CharacterModel> makeCharacter(const std::string& name, const Pla
     if (!plane) throw InputError("character planar10 needs a plane");
     return makePlanar10(*plane, 1.0);
   }
-  throw InputError("character \"" + name + "\" is not available yet (planar10 is)");
+  if (name == "humanoid") {
+    if (plane) throw InputError("character humanoid is spatial: it plans 3d scenes, not a plane");
+    return makeHumanoid();
+  }
+  throw InputError("character \"" + name + "\" is not available (planar10 and humanoid are)");
 }
 
 }  // namespace clamber

@@ -38,6 +38,12 @@ struct Pose {
 enum Effector : int { kLeftFoot = 0, kRightFoot = 1, kLeftHand = 2, kRightHand = 3, kEffectorCount = 4 };
 inline bool isHand(int effector) { return effector >= kLeftHand; }
 
+// A surface point a limb holds, with its outward normal (zero when unknown).
+struct Hold {
+  glm::dvec3 point{0.0};
+  glm::dvec3 normal{0.0};
+};
+
 // Joint indices of the body landmarks the heuristics read.
 struct Landmarks {
   int pelvis = 0, neck = 1, headTop = 2;
@@ -70,13 +76,23 @@ class CharacterModel {
   // `effector` reaches `target` with the body fixed. False when out of reach or beyond a
   // joint limit (q unchanged then).
   virtual bool reach(Config& q, int effector, const glm::dvec3& target) const = 0;
+  // The same for a hold on a surface: a spatial character also orients the effector to the
+  // hold (a foot flat on it, a hand's forearm on its free side) and, given `world`, picks a
+  // collision-free elbow/knee. By default the hold's normal and the world are not needed.
+  virtual bool reachHold(Config& q, int effector, const Hold& hold, const CollisionWorld* world) const {
+    (void)world;
+    return reach(q, effector, hold.point);
+  }
+  // Re-rooting at a hold: by default anchorAt; a spatial character also lays a foot flat.
+  virtual void anchorAtHold(Config& q, int effector, const Hold& hold) const { anchorAt(q, effector, hold.point); }
   // The coordinates of q that move only this limb (limb-by-limb smoothing, paper 3.5).
   virtual std::vector<int> limbCoordinates(int effector) const = 0;
   // Joint where the limb attaches to the body (hip or shoulder) and the limb's full length.
   virtual int limbRootJoint(int effector) const = 0;
   virtual double limbLength(int effector) const = 0;
 
-  // A relaxed standing configuration with the pelvis at `root`, facing `forward`.
+  // A relaxed standing configuration with the pelvis at `root`, facing `forward` (its
+  // horizontal part; a zero vector keeps the character's default facing).
   virtual Config standingPose(const glm::dvec3& root, const glm::dvec3& forward) const = 0;
   // q with its joint angles set to a typical posture of a locomotion mode (0 walk, 1 crawl,
   // 2 climb, 3 swing), root unchanged: where the planner starts looking for the posture of a
