@@ -183,6 +183,27 @@ TEST(Humanoid, FootLiesFlatOnASlopeAndTheKneePointsForward) {
   }
 }
 
+// A foot in the air (no hold, as on a step's arc) is levelled as far as the ankle allows;
+// the sole point still lands on the target and the toes stay above the sole's level.
+TEST(Humanoid, FootInTheAirReachesItsTargetWithTheToesUp) {
+  auto c = humanoid();
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> offset(-0.35, 0.35), lift(0.0, 0.3);
+  int solved = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Config q = c->standingPose({0, 0.92, 0}, {1, 0, 0});
+    const glm::dvec3 target(offset(random), lift(random), -0.09 + 0.3 * offset(random));
+    if (!c->reach(q, kLeftFoot, target)) continue;
+    ++solved;
+    const Pose pose = poseOf(*c, q);
+    const glm::dvec3 sole = pose[effectorJoint(*c, kLeftFoot)];
+    EXPECT_LT(glm::length(sole - target), 1e-6);
+    EXPECT_GE(pose[joint(*c, "l_toe")].y - sole.y, HumanoidDimensions{}.footRadius - 1e-9);
+    EXPECT_TRUE(c->withinLimits(q));
+  }
+  EXPECT_GT(solved, 100);
+}
+
 // Swivel choice: a box where the preferred knee would be makes the IK turn the knee aside.
 TEST(Humanoid, SwivelTurnsTheKneeAwayFromAnObstacle) {
   auto c = humanoid();

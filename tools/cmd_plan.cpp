@@ -30,6 +30,10 @@ int runPlan(const PlanOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
   Scene scene = loadScene(options.scene);
+  // The humanoid and its IK exist (src/character/Humanoid.h), but the planner does not yet
+  // find 3D walks (docs/planner.md, "3D"): refuse rather than search for a minute in vain.
+  if (scene.space == Space::Spatial)
+    throw InputError(scene.path, "3d planning is not available yet (the humanoid character is; the 3D locomotion rules are not)");
   if (options.seed >= 0) scene.planner.seed = static_cast<unsigned long long>(options.seed);
   if (options.timeLimit >= 0.0) {
     if (!(options.timeLimit > 0.0) || !std::isfinite(options.timeLimit) || options.timeLimit > 1e6)

@@ -49,7 +49,7 @@ constexpr Range kLegRanges[kLegStride] = {
     {-30 * kDeg, 45 * kDeg},   // abduction: 30 adduction .. 45
     {-45 * kDeg, 45 * kDeg},   // rotation: 45 external .. 45 internal
     {0.0, 135 * kDeg},         // knee flexion
-    {-50 * kDeg, 20 * kDeg},   // ankle: 50 plantarflexion .. 20 dorsiflexion
+    {-50 * kDeg, 30 * kDeg},   // ankle: 50 plantarflexion .. 30 dorsiflexion (bearing weight, knee bent)
     {-15 * kDeg, 35 * kDeg},   // 15 eversion .. 35 inversion
 };
 constexpr Range kTrunkRanges[kArms] = {
@@ -224,75 +224,47 @@ class Humanoid final : public CharacterModel {
 
   bool reachHold(Config& q, int effector, const Hold& hold, const CollisionWorld* world) const override {
     const bool hand = isHand(effector);
-    const int side = (effector == kLeftFoot || effector == kLeftHand) ? 0 : 1;
-    const double sign = sideSign(side);
-    const bool hasNormal = glm::length(hold.normal) > 0.5;
-    const glm::dvec3 normal = hasNormal ? glm::normalize(hold.normal) : glm::dvec3(0, 1, 0);
-    Frames f;
-    frames(q, f);
-    Pose pose;
-    forwardKinematics(q, pose);
-    const Mat& parent = hand ? f.chest : f.pelvis;
-    const glm::dvec3 root = pose[limbRootJoint(effector)];
-    // A foot's ankle stands off the surface along its normal: the foot then rests flat.
-    const glm::dvec3 end = hand ? hold.point : hold.point + d_.ankleHeight * normal;
-    const double l1 = hand ? d_.upperArm : d_.thigh, l2 = hand ? d_.forearm : d_.shin;
-    const glm::dvec3 delta = end - root;
-    const double distance = glm::length(delta);
-    if (distance > l1 + l2 - 1e-9 || distance < std::fabs(l1 - l2) + 0.1) return false;
-    const glm::dvec3 axis = delta / distance;
-    const double cosBeta = std::clamp((l1 * l1 + distance * distance - l2 * l2) / (2 * l1 * distance), -1.0, 1.0);
-    const double sinBeta = std::sqrt(1.0 - cosBeta * cosBeta);
-    // The circle of the middle joint: its reference direction is where the knee or elbow
-    // prefers to point — knees forward, elbows down, back and out.
-    glm::dvec3 preferred = hand ? parent * glm::normalize(glm::dvec3(-0.3, -1.0, sign * 0.6)) : parent[0];
-    glm::dvec3 e1 = perpendicular(preferred, axis);
-    if (glm::length(e1) < 0.2) e1 = perpendicular(hand ? parent * glm::dvec3(0, 0, sign) : parent[1], axis);
-    if (glm::length(e1) < 1e-6) return false;
-    e1 = glm::normalize(e1);
-    const glm::dvec3 e2 = glm::cross(axis, e1);
-    const int base = hand ? kArms + side * kArmStride : kLegs + side * kLegStride;
-    const int count = hand ? kArmStride : kLegStride;
-
+    const bool onSurface = glm::length(hold.normal) > 0.5;
+    const glm::dvec3 normal = onSurface ? glm::normalize(hold.normal) : glm::dvec3(0, 1, 0);
     Config firstWithinLimits;
     bool haveFallback = false;
     for (double swivel : kSwivels) {
-      const glm::dvec3 circle = std::cos(swivel) * e1 + std::sin(swivel) * e2;
-      const glm::dvec3 middle = root + l1 * (cosBeta * axis + sinBeta * circle);
-      const glm::dvec3 upperDirection = (middle - root) / l1;
-      const glm::dvec3 lowerDirection = (end - middle) / l2;
-      // The limb's frame: y against the upper link; x where the knee points (the elbow
-      // points along -x: the forearm folds forwards, the shin backwards).
-      glm::dvec3 x = perpendicular(circle, upperDirection);
-      if (glm::length(x) < 1e-9) continue;
-      x = (hand ? -1.0 : 1.0) * glm::normalize(x);
-      const glm::dvec3 y = -upperDirection;
-      const Mat limbFrame(x, y, glm::cross(x, y));
-      const glm::dvec3 angles = limbAngles(glm::transpose(parent) * limbFrame, sign);
       Config candidate = q;
-      candidate[base] = angles.x;
-      candidate[base + 1] = angles.y;
-      candidate[base + 2] = angles.z;
-      candidate[base + 3] = std::acos(std::clamp(glm::dot(upperDirection, lowerDirection), -1.0, 1.0));
-      if (!hand) {
-        const Mat shin = limbFrame * rotZ(-candidate[base + 3]);
-        const glm::dvec2 ankle = flatAnkle(shin, normal, sign);
-        candidate[base + 4] = ankle.x;
-        candidate[base + 5] = ankle.y;
+      bool solved = false;
+      if (hand) {
+        solved = solveLimb(candidate, effector, hold.point, swivel, normal, true);
+      } else {
+        // The ankle stands off the surface along its normal, so the foot rests flat on a
+        // hold. In the air the foot is only levelled as far as the ankle allows: the ankle
+        // target is then corrected until the sole point is on the target.
+        glm::dvec3 ankleTarget = hold.point + d_.ankleHeight * normal;
+        for (int iteration = 0; iteration < 8 && !solved; ++iteration) {
+          candidate = q;
+          if (!solveLimb(candidate, effector, ankleTarget, swivel, normal, onSurface)) break;
+          Pose pose;
+          forwardKinematics(candidate, pose);
+          const glm::dvec3 sole = pose[effectorJoint(effector)];
+          // In the air the toe capsule stays above the sole's level (a foot pointing down
+          // further would scrape the floor it leaves or lands on).
+          const glm::dvec3 toe = pose[std::size_t(effectorJoint(effector) + 1)];
+          solved = glm::length(sole - hold.point) < 1e-8 &&
+                   (onSurface || glm::dot(toe - sole, normal) >= d_.footRadius);
+          ankleTarget += hold.point - sole;
+        }
       }
-      bool within = true;
-      for (int k = 0; k < count; ++k) {
-        const Range r = rangeOf(base + k);
-        within = within && candidate[base + k] >= r.lo && candidate[base + k] <= r.hi;
-      }
-      if (!within) continue;
-      // A hand's forearm comes to its hold from the free side of the surface.
-      const bool handOriented = !hand || !hasNormal || glm::dot(-lowerDirection, normal) >= 0.0;
+      if (!solved) continue;
       if (!haveFallback) {
         firstWithinLimits = candidate;
         haveFallback = true;
       }
-      if (!handOriented) continue;
+      // A hand's forearm comes to its hold from the free side of the surface.
+      if (hand && onSurface) {
+        Pose pose;
+        forwardKinematics(candidate, pose);
+        const int elbow = landmarks_.elbows[effector == kLeftHand ? 0 : 1];
+        const glm::dvec3 forearm = pose[elbow] - pose[effectorJoint(effector)];
+        if (glm::dot(forearm, normal) < 0.0) continue;
+      }
       if (world && !limbFree(candidate, effector, *world)) continue;
       q = candidate;
       return true;
@@ -386,6 +358,67 @@ class Humanoid final : public CharacterModel {
       f.shin[s] = f.thigh[s] * rotZ(-q[leg + 3]);
       f.foot[s] = f.shin[s] * rotZ(q[leg + 4]) * rotX(sign * q[leg + 5]);
     }
+  }
+
+  // One two-link solution: the limb's end (hand, or ankle) at `end` with the elbow or knee at
+  // `swivel` on its circle. A foot's sole normal turns onto `footUp`: exactly when `flat`
+  // (false if the ankle cannot), else clamped into the ankle's range. False when out of
+  // reach or beyond a limit; q's limb coordinates are set otherwise.
+  bool solveLimb(Config& q, int effector, const glm::dvec3& end, double swivel, const glm::dvec3& footUp,
+                 bool flat) const {
+    const bool hand = isHand(effector);
+    const int side = (effector == kLeftFoot || effector == kLeftHand) ? 0 : 1;
+    const double sign = sideSign(side);
+    Frames f;
+    frames(q, f);
+    const Mat& parent = hand ? f.chest : f.pelvis;
+    const glm::dvec3 pelvis(q[kX], q[kY], q[kZ]);
+    const glm::dvec3 root = hand ? pelvis + f.lumbar * glm::dvec3(0, d_.lowerSpine, 0) +
+                                       f.chest * glm::dvec3(0, d_.upperSpine, sign * d_.clavicle)
+                                 : pelvis + f.pelvis * glm::dvec3(0, 0, sign * d_.hipHalfWidth);
+    const double l1 = hand ? d_.upperArm : d_.thigh, l2 = hand ? d_.forearm : d_.shin;
+    const glm::dvec3 delta = end - root;
+    const double distance = glm::length(delta);
+    if (distance > l1 + l2 - 1e-9 || distance < std::fabs(l1 - l2) + 0.1) return false;
+    const glm::dvec3 axis = delta / distance;
+    const double cosBeta = std::clamp((l1 * l1 + distance * distance - l2 * l2) / (2 * l1 * distance), -1.0, 1.0);
+    const double sinBeta = std::sqrt(1.0 - cosBeta * cosBeta);
+    // The circle's reference direction is where the knee or elbow prefers to point: knees
+    // forward, elbows down, back and out.
+    const glm::dvec3 preferred = hand ? parent * glm::normalize(glm::dvec3(-0.3, -1.0, sign * 0.6)) : parent[0];
+    glm::dvec3 e1 = perpendicular(preferred, axis);
+    if (glm::length(e1) < 0.2) e1 = perpendicular(hand ? parent * glm::dvec3(0, 0, sign) : parent[1], axis);
+    if (glm::length(e1) < 1e-6) return false;
+    e1 = glm::normalize(e1);
+    const glm::dvec3 circle = std::cos(swivel) * e1 + std::sin(swivel) * glm::cross(axis, e1);
+    const glm::dvec3 middle = root + l1 * (cosBeta * axis + sinBeta * circle);
+    const glm::dvec3 upperDirection = (middle - root) / l1;
+    const glm::dvec3 lowerDirection = (end - middle) / l2;
+    // The limb's frame: y against the upper link; x where the knee points (the elbow points
+    // along -x: the forearm folds forwards, the shin backwards).
+    glm::dvec3 x = perpendicular(circle, upperDirection);
+    if (glm::length(x) < 1e-9) return false;
+    x = (hand ? -1.0 : 1.0) * glm::normalize(x);
+    const glm::dvec3 y = -upperDirection;
+    const Mat limbFrame(x, y, glm::cross(x, y));
+    const glm::dvec3 angles = limbAngles(glm::transpose(parent) * limbFrame, sign);
+    const int base = hand ? kArms + side * kArmStride : kLegs + side * kLegStride;
+    Config candidate = q;
+    candidate[base] = angles.x;
+    candidate[base + 1] = angles.y;
+    candidate[base + 2] = angles.z;
+    candidate[base + 3] = std::acos(std::clamp(glm::dot(upperDirection, lowerDirection), -1.0, 1.0));
+    if (!hand) {
+      const glm::dvec2 ankle = flatAnkle(limbFrame * rotZ(-candidate[base + 3]), footUp, sign);
+      candidate[base + 4] = flat ? ankle.x : std::clamp(ankle.x, kLegRanges[4].lo, kLegRanges[4].hi);
+      candidate[base + 5] = flat ? ankle.y : std::clamp(ankle.y, kLegRanges[5].lo, kLegRanges[5].hi);
+    }
+    for (int k = 0; k < (hand ? kArmStride : kLegStride); ++k) {
+      const Range r = rangeOf(base + k);
+      if (candidate[base + k] < r.lo || candidate[base + k] > r.hi) return false;
+    }
+    q = candidate;
+    return true;
   }
 
   // Dorsiflexion and inversion that turn the sole's normal (the foot's y) onto `normal`,

@@ -50,9 +50,13 @@ ContactKinematics::ContactKinematics(const CharacterModel& character, const Envi
 bool ContactKinematics::satisfy(Config& q, const Contacts& c, Pose& pose) const {
   const int anchor = c.anchor();
   if (anchor >= 0) {
-    character_.anchorAt(q, anchor, grasp(c.grasp[std::size_t(anchor)]).p);
-    for (int e = 0; e < kEffectorCount; ++e)
-      if (e != anchor && c.holds(e) && !character_.reach(q, e, grasp(c.grasp[std::size_t(e)]).p)) return false;
+    const GraspPoint& anchored = grasp(c.grasp[std::size_t(anchor)]);
+    character_.anchorAtHold(q, anchor, Hold{anchored.p, anchored.n});
+    for (int e = 0; e < kEffectorCount; ++e) {
+      if (e == anchor || !c.holds(e)) continue;
+      const GraspPoint& held = grasp(c.grasp[std::size_t(e)]);
+      if (!character_.reachHold(q, e, Hold{held.p, held.n}, environment_.collision.get())) return false;
+    }
   }
   if (!character_.withinLimits(q)) return false;
   character_.forwardKinematics(q, pose);

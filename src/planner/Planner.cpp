@@ -766,7 +766,7 @@ void Search::backtrack() {
 void Search::startPosture() {
   const Scene& scene = env_.scene;
   state_.mode = scene.startMode;
-  state_.q = character_.standingPose(scene.startRoot, {});
+  state_.q = character_.standingPose(scene.startRoot, scene.goalRoot - scene.startRoot);  // facing the goal
   character_.forwardKinematics(state_.q, state_.pose);
   std::vector<int> limbs;
   switch (scene.startMode) {
