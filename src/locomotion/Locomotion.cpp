@@ -183,6 +183,32 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
   return false;
 }
 
+// How far `p` lies out from `from` towards the foot's own side, horizontally across the body;
+// NaN for a planar character (one hip point: there is no across).
+double Locomotion::outwardOf(const Pose& pose, int foot, const glm::dvec3& from, const glm::dvec3& p) const {
+  const Landmarks& l = kinematics_.character().landmarks();
+  const glm::dvec3 up = kinematics_.up();
+  glm::dvec3 leftward = pose[l.hips[0]] - pose[l.hips[1]];
+  leftward -= glm::dot(leftward, up) * up;
+  if (glm::length(leftward) < 1e-6) return std::numeric_limits<double>::quiet_NaN();
+  const double across = glm::dot(p - from, glm::normalize(leftward));
+  return foot == kLeftFoot ? across : -across;
+}
+
+bool Locomotion::footOnItsSide(const Pose& pose, int foot, const glm::dvec3& p) const {
+  const double outward = outwardOf(pose, foot, pose[kinematics_.character().landmarks().pelvis], p);
+  return std::isnan(outward) || outward >= 0.5 * params_.minStepWidth;
+}
+
+// A walking foot lands beside the other foot on its own side (no crossed legs), 8 to 45 cm
+// apart across the body; in 2D the rule is off.
+bool Locomotion::withinStepWidth(const Pose& pose, const Contacts& contacts, int foot, const glm::dvec3& target) const {
+  const int other = foot == kLeftFoot ? kRightFoot : kLeftFoot;
+  if (!contacts.holds(other)) return footOnItsSide(pose, foot, target);
+  const double outward = outwardOf(pose, foot, kinematics_.grasp(contacts.grasp[std::size_t(other)]).p, target);
+  return std::isnan(outward) || (outward >= params_.minStepWidth && outward <= params_.maxStepWidth);
+}
+
 std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& contacts, Mode mode) const {
   const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
   const CharacterModel& character = kinematics_.character();
@@ -222,6 +248,7 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
       if (distance > reach + (bigChange ? params_.transitionReachSlack : params_.reachSlack)) continue;
       if (!canUse(move.resultMode, e, grasps[g], params_)) continue;
       if (move.resultMode == Mode::Walk && !headroom_[g]) continue;  // no walking where one cannot stand
+      if (move.resultMode == Mode::Walk && !isHand(e) && !withinStepWidth(pose, contacts, e, grasps[g].p)) continue;
       if (!edgeExists(mode, move.resultMode) || !precondition(mode, contacts, after, move.resultMode)) continue;
       const double progress = from - graspPotential_[g];
       if (progress < params_.minProgress) continue;

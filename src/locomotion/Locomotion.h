@@ -24,6 +24,7 @@ struct LocomotionParams {
   double reachSlack = 0.10;        // candidates up to this far beyond reach (the body may adjust) [m]
   double transitionReachSlack = 1.3;  // the same for a move that changes the mode [m]
   double minProgress = 0.02;       // a regrasp must advance its grasp by this much [m]
+  double minStepWidth = 0.08, maxStepWidth = 0.45;  // a walking foot's distance across from the other (3D) [m]
   double stride[4] = {0.55, 0.30, 0.45, 0.60};  // preferred advance per regrasp: walk, crawl, climb, swing [m]
   double kneelReach = 0.9;         // hands put down this far ahead of the leading foot to kneel [m]
   double modePenalty[4] = {0.0, 0.30, 0.15, 0.15};  // preference: walk, crawl, climb, swing [m of progress]
@@ -77,9 +78,13 @@ class Locomotion {
   // Wavefront distance near grasp g, just off its surface: how far it is from the goal.
   double graspPotential(int g) const { return graspPotential_[std::size_t(g)]; }
   const LocomotionParams& params() const { return params_; }
+  // A foothold on the foot's own side of the pelvis, across the body (always in 2D).
+  bool footOnItsSide(const Pose& pose, int foot, const glm::dvec3& p) const;
 
  private:
   bool hasHeadroom(const glm::dvec3& p) const;
+  bool withinStepWidth(const Pose& pose, const Contacts& contacts, int foot, const glm::dvec3& target) const;
+  double outwardOf(const Pose& pose, int foot, const glm::dvec3& from, const glm::dvec3& p) const;
   // A ceiling lower than standing height above p or up to 1.2 m beyond it along `ahead`.
   bool ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) const;
   glm::dvec3 heading(const Contacts& from, const Contacts& to) const;

@@ -780,6 +780,7 @@ void Search::startPosture() {
     int bestGrasp = -1;
     for (std::size_t g = 0; g < env_.grasps.size(); ++g) {
       if (state_.contacts.holdsGrasp(int(g)) || !canUse(scene.startMode, e, env_.grasps[g], params_.locomotion)) continue;
+      if (!isHand(e) && !fsm_.footOnItsSide(state_.pose, e, env_.grasps[g].p)) continue;  // no crossed legs (3D)
       Config q = state_.q;
       if (!character_.reach(q, e, env_.grasps[g].p)) continue;
       Contacts c = state_.contacts;
