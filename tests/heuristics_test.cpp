@@ -6,6 +6,7 @@
 #include "geometry/Slice.h"
 #include "src/locomotion/Heuristics.h"
 #include "src/locomotion/Locomotion.h"
+#include "src/character/Humanoid.h"
 #include "src/character/Planar10.h"
 
 namespace clamber {
@@ -48,6 +49,46 @@ TEST(Heuristics, UprightStanceBeatsALean) {
   EXPECT_LT(uprightSpine(a, {}), uprightSpine(b, {}));
   EXPECT_LT(discomfort(Mode::Walk, a), discomfort(Mode::Walk, b));
   EXPECT_NEAR(uprightSpine(a, {}), 1.0 + std::pow(0.05 / 0.35, 2), 1e-9);  // standingPose leans 0.05 rad
+}
+
+// walkingPelvis by hand: tilt and yaw beyond their free angles cost 1 + (excess / scale)^2.
+TEST(Heuristics, WalkingPelvisUprightAndFacingTheWayAhead) {
+  const std::unique_ptr<CharacterModel> humanoid = makeHumanoid();
+  const HeuristicWeights w;
+  auto value = [&](double yaw, double pitch, double roll) {
+    Config q = humanoid->standingPose({0, 0.95, 0}, {1, 0, 0});
+    q[3] = yaw;
+    q[4] = pitch;
+    q[5] = roll;
+    Pose pose;
+    humanoid->forwardKinematics(q, pose);
+    PostureInput in;
+    in.pose = &pose;
+    in.travel = glm::dvec3(1, 0, 0);
+    return walkingPelvis(in, w);
+  };
+  EXPECT_NEAR(value(0.0, 0.0, 0.0), 1.0, 1e-12);
+  EXPECT_NEAR(value(0.2, 0.1, -0.1), 1.0, 1e-12);                 // within the free angles
+  EXPECT_NEAR(value(0.75, 0.0, 0.0), 1.0 + std::pow(0.5 / 0.25, 2), 1e-9);   // turned 0.75 rad off
+  EXPECT_NEAR(value(-0.75, 0.0, 0.0), value(0.75, 0.0, 0.0), 1e-9);
+  EXPECT_NEAR(value(0.0, 0.45, 0.0), 1.0 + std::pow(0.3 / 0.15, 2), 1e-9);   // leaning 0.45 rad forward
+  EXPECT_NEAR(value(0.0, 0.0, 0.45), value(0.0, 0.45, 0.0), 1e-9);           // or sideways
+  // Travel unknown: the facing does not count.
+  Config q = humanoid->standingPose({0, 0.95, 0}, {1, 0, 0});
+  q[3] = 1.5;
+  Pose pose;
+  humanoid->forwardKinematics(q, pose);
+  PostureInput in;
+  in.pose = &pose;
+  EXPECT_NEAR(walkingPelvis(in, w), 1.0, 1e-12);  // turned 1.5 rad, upright
+}
+
+TEST(Heuristics, WalkingPelvisIsInertForAPlanarCharacter) {
+  Posed p;
+  p.q[2] = 0.8;
+  PostureInput in = p.input({{0.0, 0.0, 0.0}});
+  in.travel = glm::dvec3(0, 0, 1);
+  EXPECT_EQ(walkingPelvis(in, {}), 1.0);
 }
 
 TEST(Heuristics, BalanceWantsTheCentreOfMassOverTheFeet) {

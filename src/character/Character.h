@@ -32,6 +32,9 @@ struct Config {
 struct Pose {
   std::array<glm::dvec3, kMaxJoints> joints{};
   int size = 0;
+  // The root's body axes (unit, internal frame) for a spatial character; zero for a planar
+  // one, whose root orientation the joints already show.
+  glm::dvec3 rootUp{0.0}, rootForward{0.0};
   const glm::dvec3& operator[](int i) const { return joints[std::size_t(i)]; }
 };
 

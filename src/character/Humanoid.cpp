@@ -165,6 +165,8 @@ class Humanoid final : public CharacterModel {
     pose.size = kJoints;
     auto& p = pose.joints;
     p[jPelvis] = glm::dvec3(q[kX], q[kY], q[kZ]);
+    pose.rootUp = f.pelvis * glm::dvec3(0, 1, 0);
+    pose.rootForward = f.pelvis * glm::dvec3(1, 0, 0);
     p[jSpine] = p[jPelvis] + f.lumbar * glm::dvec3(0, d_.lowerSpine, 0);
     p[jNeck] = p[jSpine] + f.chest * glm::dvec3(0, d_.upperSpine, 0);
     p[jHead] = p[jNeck] + f.head * glm::dvec3(0, d_.head, 0);

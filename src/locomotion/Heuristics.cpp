@@ -141,10 +141,20 @@ double wallClearance(const PostureInput& in, const HeuristicWeights& w) {
   return cost(w.climbClearance - in.torsoClearance, w.climbClearanceScale);
 }
 
+double walkingPelvis(const PostureInput& in, const HeuristicWeights& w) {
+  const Pose& p = *in.pose;
+  if (glm::length(p.rootUp) < 0.5) return 1.0;
+  double value = cost(angleBetween(p.rootUp, in.up) - w.pelvisTiltFree, w.pelvisTiltScale);
+  glm::dvec3 forward = p.rootForward - glm::dot(p.rootForward, in.up) * in.up;
+  if (glm::length(in.travel) > 0.5 && glm::length(forward) > 1e-6)
+    value *= cost(angleBetween(forward, in.travel) - w.facingFree, w.facingScale);
+  return value;
+}
+
 double discomfort(Mode mode, const PostureInput& in, const HeuristicWeights& w) {
   switch (mode) {
     case Mode::Walk:
-      return balance(in, w) * uprightSpine(in, w) * headUp(in, w) * handDown(in, w);
+      return balance(in, w) * uprightSpine(in, w) * headUp(in, w) * handDown(in, w) * walkingPelvis(in, w);
     case Mode::Crawl:
       return balance(in, w) * headUp(in, w) * handDown(in, w) * kneesDown(in, w);
     case Mode::Climb:

@@ -23,6 +23,7 @@ struct PostureInput {
   int contactCount = 0;
   std::array<bool, kEffectorCount> inContact{};
   double torsoClearance = 1.0;           // torso capsule to the surface [m] (climbing only)
+  glm::dvec3 travel{0.0};                // horizontal unit direction of travel at the pelvis (zero: unknown)
 };
 
 struct HeuristicWeights {
@@ -39,6 +40,10 @@ struct HeuristicWeights {
   double reachComfort = 0.97;      // limb extension (root-effector / length) free of cost
   double climbClearance = 0.22;    // torso kept this far off the face when climbing [m]
   double climbClearanceScale = 0.08;  // [m]
+  double pelvisTiltFree = 0.15;    // pelvis tilt from up that costs nothing (walking) [rad]
+  double pelvisTiltScale = 0.15;   // tilt beyond that giving value 2 [rad]
+  double facingFree = 0.25;        // pelvis yaw off the travel direction that costs nothing [rad]
+  double facingScale = 0.25;       // yaw beyond that giving value 2 [rad]
 };
 
 double balance(const PostureInput& in, const HeuristicWeights& w);
@@ -51,6 +56,11 @@ double kneesDown(const PostureInput& in, const HeuristicWeights& w);
 // Not in Table 1: a climber's torso held off the face leaves the limbs room to move (a 2D
 // figure's knees fold towards the wall). Used for climbing only; docs/heuristics.md.
 double wallClearance(const PostureInput& in, const HeuristicWeights& w);
+
+// Not in Table 1: a walker's pelvis upright and facing the way it travels (a 3D body's spine
+// may stay upright while the pelvis under it leans and turns). 1 for a planar character
+// (Pose::rootUp zero) and, for the facing, where the travel direction is unknown.
+double walkingPelvis(const PostureInput& in, const HeuristicWeights& w);
 
 // The product of the heuristics Table 1 assigns to `mode`.
 double discomfort(Mode mode, const PostureInput& in, const HeuristicWeights& w = {});

@@ -129,6 +129,16 @@ double ContactKinematics::pointPotential(const glm::dvec3& p) const {
   return (*environment_.potential)(p) + kGoalPull * glm::length(p - environment_.scene.goalRoot);
 }
 
+glm::dvec3 ContactKinematics::travelDirection(const glm::dvec3& p) const {
+  constexpr double h = 0.25;
+  const glm::dvec3 ex(h, 0.0, 0.0), ez(0.0, 0.0, h);  // horizontal axes of the internal frame (+y up)
+  const glm::dvec3 downhill(pointPotential(p - ex) - pointPotential(p + ex), 0.0,
+                            pointPotential(p - ez) - pointPotential(p + ez));
+  const double length = glm::length(downhill);
+  if (!std::isfinite(length) || length < 1e-9) return glm::dvec3(0.0);
+  return downhill / length;
+}
+
 double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts& c) const {
   PostureInput in;
   in.pose = &pose;
@@ -148,6 +158,8 @@ double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts
     const SkeletonLink& torso = character_.skeleton().links[std::size_t(torsoLink_)];
     in.torsoClearance = environment_.collision->capsuleClearance(capsuleOf(torso, pose, false), 0.5f);
   }
+  // The facing needs the way ahead; a planar character has no root axes to face it with.
+  if (mode == Mode::Walk && glm::length(pose.rootUp) > 0.5) in.travel = travelDirection(pose[0]);
   return clamber::discomfort(mode, in);
 }
 

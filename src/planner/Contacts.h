@@ -63,6 +63,9 @@ class ContactKinematics {
   double potential(const Pose& pose) const;
   // The same measure for one point: wavefront distance plus the goal pull.
   double pointPotential(const glm::dvec3& p) const;
+  // Horizontal unit direction in which the potential falls fastest at p (central
+  // differences 0.25 m apart, wider than a wavefront cell); zero where it is flat or unknown.
+  glm::dvec3 travelDirection(const glm::dvec3& p) const;
   double discomfort(Mode mode, const Pose& pose, const Contacts& c) const;
   glm::dvec3 effectorPosition(const Pose& pose, int effector) const;
   // Mean position of the grasps c holds (the origin when it holds none).

@@ -118,7 +118,7 @@ class Search {
   // Why moves fail (progress lines): out of reach, transfer blocked, bad final posture.
   struct MoveStats {
     long tried = 0, unreachable = 0, blocked = 0, uncomfortable = 0, done = 0;
-    long ikFail = 0, hit = 0, tunnel = 0;
+    long ikFail = 0, hit = 0, tunnel = 0, jump = 0;
   } moveStats_;
   struct DescentStats {
     long infeasible = 0, worse = 0, colliding = 0;
@@ -331,6 +331,7 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
         break;
       }
       if (maxJointDisplacement(trial.pose, pose) > kMaxFrameMotion) {  // CONTRACT check 5
+        ++moveStats_.jump;
         ok = false;
         break;
       }
@@ -881,7 +882,7 @@ bool Search::run() {
            << report_.backtracks << " backtracks; moves " << moveStats_.done << "/" << moveStats_.tried
            << " (unreachable " << moveStats_.unreachable << ", blocked " << moveStats_.blocked << ", uncomfortable "
            << moveStats_.uncomfortable << "; transfer: ik " << moveStats_.ikFail << ", hit " << moveStats_.hit
-           << ", tunnel " << moveStats_.tunnel << "); descent samples: infeasible " << descentStats_.infeasible
+           << ", tunnel " << moveStats_.tunnel << ", jump " << moveStats_.jump << "); descent samples: infeasible " << descentStats_.infeasible
            << ", worse " << descentStats_.worse << ", colliding " << descentStats_.colliding;
       progress_(line.str());
     }
