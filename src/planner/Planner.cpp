@@ -123,7 +123,7 @@ class Search {
   // Why moves fail (progress lines): out of reach, transfer blocked, bad final posture.
   struct MoveStats {
     long tried = 0, unreachable = 0, blocked = 0, uncomfortable = 0, done = 0;
-    long ikFail = 0, hit = 0, tunnel = 0;
+    long ikFail = 0, hit = 0, tunnel = 0, jump = 0;
   } moveStats_;
   struct DescentStats {
     long infeasible = 0, worse = 0, colliding = 0;
@@ -339,6 +339,7 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
         break;
       }
       if (maxJointDisplacement(trial.pose, pose) > kMaxFrameMotion) {  // CONTRACT check 5
+        ++moveStats_.jump;
         ok = false;
         break;
       }
@@ -796,7 +797,7 @@ void Search::backtrack() {
 void Search::startPosture() {
   const Scene& scene = env_.scene;
   state_.mode = scene.startMode;
-  state_.q = character_.standingPose(scene.startRoot, {});
+  state_.q = character_.standingPose(scene.startRoot, scene.goalRoot - scene.startRoot);  // facing the goal
   character_.forwardKinematics(state_.q, state_.pose);
   std::vector<int> limbs;
   switch (scene.startMode) {
@@ -810,6 +811,7 @@ void Search::startPosture() {
     int bestGrasp = -1;
     for (std::size_t g = 0; g < env_.grasps.size(); ++g) {
       if (state_.contacts.holdsGrasp(int(g)) || !canUse(scene.startMode, e, env_.grasps[g], params_.locomotion)) continue;
+      if (!isHand(e) && !fsm_.footOnItsSide(state_.pose, e, env_.grasps[g].p)) continue;  // no crossed legs (3D)
       Config q = state_.q;
       if (!character_.reach(q, e, env_.grasps[g].p)) continue;
       Contacts c = state_.contacts;
@@ -913,7 +915,7 @@ bool Search::run() {
            << report_.backtracks << " backtracks; moves " << moveStats_.done << "/" << moveStats_.tried
            << " (unreachable " << moveStats_.unreachable << ", blocked " << moveStats_.blocked << ", uncomfortable "
            << moveStats_.uncomfortable << "; transfer: ik " << moveStats_.ikFail << ", hit " << moveStats_.hit
-           << ", tunnel " << moveStats_.tunnel << "); descent samples: infeasible " << descentStats_.infeasible
+           << ", tunnel " << moveStats_.tunnel << ", jump " << moveStats_.jump << "); descent samples: infeasible " << descentStats_.infeasible
            << ", worse " << descentStats_.worse << ", colliding " << descentStats_.colliding;
       progress_(line.str());
     }
