@@ -26,6 +26,14 @@ find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
+# CLAMBER_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer, every report fatal
+# (tools/test builds this in build-asan/ beside the Release build; docs/reliability.md).
+option(CLAMBER_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(CLAMBER_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
 # One library per folder; dependencies point one way: tools -> src -> fields -> geometry.
 add_subdirectory(geometry)
 add_subdirectory(fields)

@@ -4,4 +4,5 @@ add_library(clamber_geometry STATIC ${geometry_sources})
 target_include_directories(clamber_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clamber_geometry
   PUBLIC glm::glm
-  PRIVATE OpenMeshCore OpenMeshTools embree CGAL::CGAL TBB::tbb nlohmann_json::nlohmann_json)
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE OpenMeshCore OpenMeshTools embree CGAL::CGAL TBB::tbb)

@@ -20,6 +20,7 @@
 #include <memory>
 #include <numeric>
 #include <string>
+#include <tuple>
 
 #include <glm/geometric.hpp>
 
@@ -214,6 +215,7 @@ class FaceTable {
       const double length = glm::length(cross);
       if (length > 1e-14 && std::isfinite(length)) normals_[t] = cross / length;
     }
+    dropRepeatedFaces();
   }
   std::size_t size() const { return normals_.size(); }
   bool valid(std::size_t t) const { return normals_[t] != glm::dvec3(0.0); }
@@ -226,6 +228,28 @@ class FaceTable {
   }
 
  private:
+  // A face repeated in the file (the same three corner positions, either winding) counts
+  // once, as its first copy: copies add no geometry, and every copy lengthened each column
+  // query through it (4,000 copies of one triangle took 14 s, quadratic). O(n log n).
+  void dropRepeatedFaces() {
+    using Key = std::array<float, 9>;
+    auto keyOf = [&](std::size_t t) {
+      const glm::uvec3& tri = mesh_.triangles[t];
+      std::array<glm::vec3, 3> p{mesh_.vertices[tri.x], mesh_.vertices[tri.y], mesh_.vertices[tri.z]};
+      std::sort(p.begin(), p.end(), [](const glm::vec3& u, const glm::vec3& v) {
+        return std::tie(u.x, u.y, u.z) < std::tie(v.x, v.y, v.z);
+      });
+      return Key{p[0].x, p[0].y, p[0].z, p[1].x, p[1].y, p[1].z, p[2].x, p[2].y, p[2].z};
+    };
+    std::vector<std::pair<Key, std::size_t>> keys;
+    keys.reserve(normals_.size());
+    for (std::size_t t = 0; t < normals_.size(); ++t)
+      if (valid(t)) keys.emplace_back(keyOf(t), t);
+    std::sort(keys.begin(), keys.end());
+    for (std::size_t i = 1; i < keys.size(); ++i)
+      if (keys[i].first == keys[i - 1].first) normals_[keys[i].second] = glm::dvec3(0.0);
+  }
+
   Face corners(std::size_t t) const {
     const glm::uvec3& tri = mesh_.triangles[t];
     Face f;

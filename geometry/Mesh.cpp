@@ -40,6 +40,8 @@
 
 #include "geometry/AtomicWrite.h"
 #include "geometry/Error.h"
+#include "geometry/InputFile.h"
+#include "geometry/Limits.h"
 
 namespace clamber {
 
@@ -140,6 +142,13 @@ std::string outOfRange(long long index, std::size_t vertexCount) {
          " vertices)";
 }
 
+// "N vertices (limit 16777216, kMeshVertices)": the one phrase every over-limit message uses.
+[[noreturn]] void overLimit(const std::string& path, const std::string& where, unsigned long long count,
+                            const char* what, std::uint64_t limit, const char* limitName) {
+  throw InputError(path, where + std::to_string(count) + " " + what + ", over the limit of " +
+                             std::to_string(limit) + " (" + limitName + ")");
+}
+
 void rejectBinary(const std::string& path, std::string_view text, const char* format) {
   const void* nul = std::memchr(text.data(), '\0', text.size());
   if (nul)
@@ -159,7 +168,7 @@ ScanResult scanObj(const std::string& path, std::string_view text) {
   rejectBinary(path, text, "OBJ");
   LineReader lines(text);
   std::string_view line, token;
-  std::size_t vertexCount = 0;
+  std::size_t vertexCount = 0, triangles = 0;
   // Face lines with an index beyond the vertices seen so far (OBJ allows forward
   // references): checked once the total is known, first offender first.
   std::vector<std::pair<std::size_t, long long>> forwardReferences;
@@ -167,7 +176,8 @@ ScanResult scanObj(const std::string& path, std::string_view text) {
     std::string_view rest = line;
     if (!nextToken(rest, token) || token[0] == '#') continue;
     if (token == "v") {
-      ++vertexCount;
+      if (++vertexCount > limits::kMeshVertices)
+        overLimit(path, atLine(lines.lineNumber()), vertexCount, "vertices", limits::kMeshVertices, "kMeshVertices");
       for (int axis = 0; axis < 3; ++axis) {
         double value = 0.0;
         if (!nextToken(rest, token))
@@ -193,8 +203,13 @@ ScanResult scanObj(const std::string& path, std::string_view text) {
         const long long resolved = index < 0 ? static_cast<long long>(vertexCount) + index + 1 : index;
         if (resolved < 1) throw InputError(path, atLine(lines.lineNumber()) + outOfRange(index, vertexCount));
         largest = std::max(largest, resolved);
-        ++corners;
+        if (++corners > int(limits::kFaceCorners))
+          overLimit(path, atLine(lines.lineNumber()), corners, "corners in one face", limits::kFaceCorners,
+                    "kFaceCorners");
       }
+      triangles += std::size_t(std::max(corners - 2, 0));
+      if (triangles > limits::kMeshTriangles)
+        overLimit(path, atLine(lines.lineNumber()), triangles, "triangles", limits::kMeshTriangles, "kMeshTriangles");
       if (corners < 3)
         throw InputError(path, atLine(lines.lineNumber()) + "face has " + std::to_string(corners) +
                                    " corners, at least 3 needed (truncated file?)");
@@ -229,9 +244,26 @@ ScanResult scanOff(const std::string& path, std::string_view text) {
   const std::string_view header = token;
   std::string_view flag;
   std::string_view probe = rest;
-  if (nextToken(probe, flag) && flag == "BINARY") return {};  // the importer checks binary OFF
+  // 4OFF (4D points) and nOFF (n-D points): OpenMesh's reader skips its size checks for
+  // them and spins on a huge count. clamber's worlds are 3D.
   if (header.find('4') != std::string_view::npos || header.find('n') != std::string_view::npos)
-    return {};  // non-3D variants: left to the importer's checks
+    throw InputError(path, "'" + std::string(header) + "' (an OFF of other than 3D points) is not supported");
+  if (nextToken(probe, flag) && flag == "BINARY") {
+    // Big-endian int32 counts after the header line; each vertex needs 12 bytes at least
+    // and each face 4 per corner: refuse counts the file is too short to hold.
+    const std::size_t bodyStart = text.size() - lines.rest().size();
+    if (text.size() < bodyStart + 12) throw InputError(path, "binary OFF ends before its counts (truncated file?)");
+    auto bigEndian = [&](std::size_t at) {
+      const auto* b = reinterpret_cast<const unsigned char*>(text.data() + at);
+      return (std::uint32_t(b[0]) << 24) | (std::uint32_t(b[1]) << 16) | (std::uint32_t(b[2]) << 8) | b[3];
+    };
+    const std::uint64_t vertices = bigEndian(bodyStart), faces = bigEndian(bodyStart + 4);
+    if (vertices > limits::kMeshVertices) overLimit(path, "", vertices, "vertices", limits::kMeshVertices, "kMeshVertices");
+    if (faces > limits::kMeshTriangles) overLimit(path, "", faces, "faces", limits::kMeshTriangles, "kMeshTriangles");
+    if (12 * vertices + 16 * faces > text.size() - bodyStart - 12)
+      throw InputError(path, "file is shorter than its binary OFF counts say (truncated file?)");
+    return {};
+  }
   rejectBinary(path, text, "OFF");
 
   long long counts[2] = {0, 0};
@@ -246,7 +278,12 @@ ScanResult scanOff(const std::string& path, std::string_view text) {
       throw InputError(path, atLine(lines.lineNumber()) + "bad " + (i == 0 ? "vertex" : "face") +
                                  " count " + quoted(token));
   }
+  if (std::uint64_t(counts[0]) > limits::kMeshVertices)
+    overLimit(path, atLine(lines.lineNumber()), counts[0], "vertices", limits::kMeshVertices, "kMeshVertices");
+  if (std::uint64_t(counts[1]) > limits::kMeshTriangles)
+    overLimit(path, atLine(lines.lineNumber()), counts[1], "faces", limits::kMeshTriangles, "kMeshTriangles");
   const std::size_t vertexCount = static_cast<std::size_t>(counts[0]);
+  std::uint64_t triangles = 0;
   for (std::size_t v = 0; v < vertexCount; ++v) {
     if (!nextContentLine(rest))
       throw InputError(path, "file ends after " + std::to_string(v) + " of " +
@@ -276,6 +313,10 @@ ScanResult scanOff(const std::string& path, std::string_view text) {
     if (corners < 3)
       throw InputError(path, atLine(lines.lineNumber()) + "face " + std::to_string(f) + " has " +
                                  std::to_string(corners) + " corners, at least 3 needed");
+    if (std::uint64_t(corners) > limits::kFaceCorners)
+      overLimit(path, atLine(lines.lineNumber()), corners, "corners in one face", limits::kFaceCorners, "kFaceCorners");
+    if ((triangles += std::uint64_t(corners - 2)) > limits::kMeshTriangles)
+      overLimit(path, atLine(lines.lineNumber()), triangles, "triangles", limits::kMeshTriangles, "kMeshTriangles");
     for (long long c = 0; c < corners; ++c) {
       long long index = 0;
       if (!nextToken(rest, token))
@@ -296,6 +337,7 @@ struct PlyProperty {
   bool isList = false;
   int countBytes = 0;  // list length type
   int valueBytes = 0;  // scalar type, or list item type
+  bool isReal = false; // scalar float or double
 };
 struct PlyElement {
   std::string name;
@@ -327,7 +369,11 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
     std::string_view rest = line;
     if (!nextToken(rest, token)) continue;
     if (token == "format") {
-      if (nextToken(rest, token)) format = std::string(token);
+      // "format ascii 1.0": OpenMesh's header parser hangs on a format line with no version.
+      std::string_view version;
+      if (!nextToken(rest, token) || !nextToken(rest, version) || version != "1.0")
+        throw InputError(path, atLine(lines.lineNumber()) + "PLY format line must read 'format TYPE 1.0'");
+      format = std::string(token);
     } else if (token == "element") {
       PlyElement element;
       std::string_view countText;
@@ -337,6 +383,9 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
         throw InputError(path, atLine(lines.lineNumber()) + "bad element line in the PLY header");
       element.name = std::string(token);
       element.count = static_cast<unsigned long long>(count);
+      if (element.count > limits::kPlyElementRows)
+        overLimit(path, atLine(lines.lineNumber()) + "element " + element.name + ": ", element.count, "rows",
+                  limits::kPlyElementRows, "kPlyElementRows");
       elements.push_back(element);
     } else if (token == "property") {
       if (elements.empty())
@@ -354,6 +403,7 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
         property.valueBytes = plyTypeBytes(itemType);
       } else {
         property.valueBytes = plyTypeBytes(type);
+        property.isReal = type == "float" || type == "float32" || type == "double" || type == "float64";
       }
       if (property.valueBytes == 0 || (property.isList && property.countBytes == 0) || !nextToken(rest, token))
         throw InputError(path, atLine(lines.lineNumber()) + "unknown property type in the PLY header");
@@ -364,6 +414,18 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
     }
   }
   if (!headerEnded) throw InputError(path, "PLY header has no end_header (truncated file?)");
+  for (const PlyElement& e : elements) {
+    // A row of no properties takes no bytes: the reader would count to 10^18 for nothing.
+    if (e.count > 0 && e.properties.empty())
+      throw InputError(path, "PLY element '" + e.name + "' has " + std::to_string(e.count) + " rows but no properties");
+    if (e.name != "vertex") continue;
+    if (e.count > limits::kMeshVertices)
+      overLimit(path, "", e.count, "vertices", limits::kMeshVertices, "kMeshVertices");
+    for (const PlyProperty& p : e.properties)
+      // The reader reads x, y, z as float or double only, and complains once per vertex.
+      if ((p.name == "x" || p.name == "y" || p.name == "z") && (p.isList || p.valueBytes < 4 || !p.isReal))
+        throw InputError(path, "PLY vertex property " + p.name + " must be float or double");
+  }
   rejectBinary(path, text.substr(0, text.size() - lines.rest().size()), "PLY header");
 
   const std::string_view body = lines.rest();
@@ -383,6 +445,38 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
     }
     if (minimumBytes > static_cast<long double>(body.size()))
       throw InputError(path, "file is shorter than its PLY header says (truncated file?)");
+    // Walk the rows: a list's length is data, and the reader allocates it before reading.
+    const bool bigEndian = format == "binary_big_endian";
+    std::size_t at = 0;
+    auto readCount = [&](int bytes) {
+      std::uint64_t value = 0;
+      for (int b = 0; b < bytes; ++b) {
+        const std::uint64_t byte = static_cast<unsigned char>(body[at + std::size_t(b)]);
+        value |= byte << (8 * (bigEndian ? bytes - 1 - b : b));
+      }
+      at += std::size_t(bytes);
+      return value;
+    };
+    for (const PlyElement& e : elements)
+      for (unsigned long long row = 0; row < e.count; ++row)
+        for (const PlyProperty& p : e.properties) {
+          auto truncated = [&] {
+            return InputError(path, "file ends inside " + e.name + " " + std::to_string(row) + " of " +
+                                        std::to_string(e.count) + " (truncated file?)");
+          };
+          if (!p.isList) {
+            if (body.size() - at < std::size_t(p.valueBytes)) throw truncated();
+            at += std::size_t(p.valueBytes);
+            continue;
+          }
+          if (body.size() - at < std::size_t(p.countBytes)) throw truncated();
+          const std::uint64_t length = readCount(p.countBytes);
+          if (length > limits::kFaceCorners)
+            overLimit(path, e.name + " " + std::to_string(row) + ": ", length, "list entries",
+                      limits::kFaceCorners, "kFaceCorners");
+          if (body.size() - at < length * std::uint64_t(p.valueBytes)) throw truncated();
+          at += std::size_t(length) * std::size_t(p.valueBytes);
+        }
     return {};  // values and indices are checked by the importer
   }
   if (format != "ascii") throw InputError(path, "unknown PLY format '" + format + "'");
@@ -423,6 +517,9 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
         if (!parseInteger(token, length) || length < 0)
           throw InputError(path, here() + e.name + " " + std::to_string(row) + ": bad list length " +
                                      quoted(token));
+        if (std::uint64_t(length) > limits::kFaceCorners)
+          overLimit(path, here() + e.name + " " + std::to_string(row) + ": ", length, "list entries",
+                    limits::kFaceCorners, "kFaceCorners");
         const bool isIndexList = isFace && (p.name == "vertex_indices" || p.name == "vertex_index");
         for (long long i = 0; i < length; ++i) {
           if (!next(token)) throw truncated();
@@ -526,6 +623,12 @@ class CollectingImporter : public OpenMesh::IO::BaseImporter {
 
   VertexHandle add_vertex(const Vec3f& p) override { return add_vertex(Vec3d(p[0], p[1], p[2])); }
   VertexHandle add_vertex(const Vec3d& p) override {
+    // Unscanned variants (binary PLY, OFF and STL) are held to the limits here too.
+    if (vertices.size() >= limits::kMeshVertices) {
+      if (firstProblem.empty())
+        firstProblem = "more than " + std::to_string(limits::kMeshVertices) + " vertices (limit kMeshVertices)";
+      return VertexHandle(-1);
+    }
     vertices.emplace_back(p[0], p[1], p[2]);
     return VertexHandle(static_cast<int>(vertices.size() - 1));
   }
@@ -543,6 +646,11 @@ class CollectingImporter : public OpenMesh::IO::BaseImporter {
         return FaceHandle(static_cast<int>(face));
       }
     }
+    if (triangles.size() + corners.size() > limits::kMeshTriangles) {
+      if (firstProblem.empty())
+        firstProblem = "more than " + std::to_string(limits::kMeshTriangles) + " triangles (limit kMeshTriangles)";
+      return FaceHandle(static_cast<int>(face));
+    }
     for (std::size_t i = 1; i + 1 < corners.size(); ++i)  // fan, in file order
       triangles.emplace_back(corners[0].idx(), corners[i].idx(), corners[i + 1].idx());
     return FaceHandle(static_cast<int>(face));
@@ -553,9 +661,8 @@ class CollectingImporter : public OpenMesh::IO::BaseImporter {
   std::size_t n_edges() const override { return 0; }
   void reserve(unsigned int vertexCount, unsigned int, unsigned int faceCount) override {
     // Header counts are untrusted: cap what we reserve up front.
-    constexpr unsigned int kMaxReserve = 1u << 24;
-    vertices.reserve(std::min(vertexCount, kMaxReserve));
-    triangles.reserve(std::min(faceCount, kMaxReserve));
+    vertices.reserve(std::min<std::size_t>(vertexCount, limits::kMeshVertices));
+    triangles.reserve(std::min<std::size_t>(faceCount, limits::kMeshTriangles));
   }
 
   // Attributes clamber does not use.
@@ -643,21 +750,24 @@ std::string lowerExtension(const std::string& path) {
   return extension;
 }
 
-std::string readWholeFile(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) throw InputError(path, "file not found");
-  if (fs::is_directory(status)) throw InputError(path, "is a folder, not a mesh file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot be opened for reading");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw InputError(path, "cannot be read (not a regular file?)");
-  in.seekg(0, std::ios::beg);
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  if (!in.read(bytes.data(), size)) throw InputError(path, "read error");
-  return bytes;
+// OBJ lines naming other files (mtllib, and call/csh of old OBJ dialects) blanked out,
+// line numbers kept: OpenMesh's reader opens a material file wherever mtllib points
+// (/dev/zero: read forever), and clamber needs no materials. Reading never follows a path
+// a file names.
+std::string withoutFileReferences(const std::string& text) {
+  std::string result;
+  LineReader lines(text);
+  std::string_view line;
+  std::size_t lineStart = 0;
+  while (lines.next(line)) {
+    std::string_view rest = line, token;
+    if (nextToken(rest, token) && (token == "mtllib" || token == "call" || token == "csh")) {
+      if (result.empty()) result = text;
+      std::fill(result.begin() + long(lineStart), result.begin() + long(lineStart + line.size()), ' ');
+    }
+    lineStart += line.size() + 1;
+  }
+  return result;  // empty: nothing to blank
 }
 
 }  // namespace
@@ -665,8 +775,8 @@ std::string readWholeFile(const std::string& path) {
 // ---------------------------------------------------------------------------------------
 
 TriangleMesh loadMesh(const std::string& path, const WorldFrame& frame) {
-  if (!(frame.scale > 0.0) || !std::isfinite(frame.scale))
-    throw InputError(path, "scale must be a positive finite number, got " + std::to_string(frame.scale));
+  if (!(frame.scale >= limits::kScaleMin && frame.scale <= limits::kScaleMax))
+    throw InputError(path, "scale must be in [1e-6, 1e6], got " + nlohmann::json(frame.scale).dump());
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "file not found");
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder, not a mesh file");
@@ -674,7 +784,7 @@ TriangleMesh loadMesh(const std::string& path, const WorldFrame& frame) {
   if (extension.empty()) throw InputError(path, "no file extension (OBJ, OFF, PLY and STL are read)");
   if (extension != "obj" && extension != "off" && extension != "ply" && extension != "stl")
     throw InputError(path, "unknown mesh format '." + extension + "' (OBJ, OFF, PLY and STL are read)");
-  const std::string bytes = readWholeFile(path);
+  const std::string bytes = readInputFile(path, limits::kMeshFileBytes, "mesh file");
   if (bytes.empty()) throw InputError(path, "file is empty");
 
   ScanResult scan;
@@ -699,8 +809,10 @@ TriangleMesh loadMesh(const std::string& path, const WorldFrame& frame) {
     OpenMesh::IO::Options options;
     if (extension == "stl" && isBinaryStl(bytes)) options += OpenMesh::IO::Options::Binary;
     // OpenMesh's OFF reader stops at '#' comment lines after the header; ours skips them.
-    const std::string uncommented = extension == "off" && scan.checked ? withoutComments(bytes) : std::string();
-    MemoryStreamBuffer buffer(uncommented.empty() ? bytes : uncommented);
+    const std::string rewritten = extension == "off" && scan.checked ? withoutComments(bytes)
+                                  : extension == "obj"                ? withoutFileReferences(bytes)
+                                                                      : std::string();
+    MemoryStreamBuffer buffer(rewritten.empty() ? bytes : rewritten);
     std::istream stream(&buffer);
     bool read = false;
     try {
@@ -725,6 +837,10 @@ TriangleMesh loadMesh(const std::string& path, const WorldFrame& frame) {
   mesh.vertices.reserve(importer.vertices.size());
   for (std::size_t v = 0; v < importer.vertices.size(); ++v) {
     const glm::dvec3 p = frame.toInternal(importer.vertices[v]);
+    const double largest = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    if (std::isfinite(largest) && largest > limits::kCoordinateMetres)
+      throw InputError(path, "vertex " + std::to_string(v) + " lies beyond the coordinate limit of 1e6 m" +
+                                 (frame.scale != 1.0 ? " after scaling" : "") + " (kCoordinateMetres)");
     if (!representable(p.x) || !representable(p.y) || !representable(p.z))
       throw InputError(path, "vertex " + std::to_string(v) + " has a non-finite coordinate" +
                                  (std::isfinite(importer.vertices[v].x) && std::isfinite(importer.vertices[v].y) &&

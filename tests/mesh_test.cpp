@@ -585,10 +585,10 @@ TEST(LoadMeshErrors, NoTriangles) {
 
 TEST(LoadMeshErrors, BadScale) {
   const std::string path = writeBytes("scale.obj", objText(box()));
-  for (double scale : {0.0, -1.0, double(NAN), double(INFINITY)}) {
+  for (double scale : {0.0, -1.0, double(NAN), double(INFINITY), 1e-300, 1e7}) {
     WorldFrame frame;
     frame.scale = scale;
-    expectInputError(path, "scale must be a positive finite number", frame);
+    expectInputError(path, "scale must be in [1e-6, 1e6]", frame);
   }
 }
 

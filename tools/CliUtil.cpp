@@ -2,6 +2,7 @@
 #include <sstream>
 
 #include "geometry/Error.h"
+#include "geometry/Limits.h"
 #include "tools/Commands.h"
 
 namespace clamber::cli {
@@ -17,9 +18,9 @@ glm::dvec3 parseVector3(const std::string& text, const std::string& what) {
 }
 
 WorldFrame meshFrameFromOptions(double scale, const std::string& up) {
-  if (!(scale > 0.0) || !std::isfinite(scale)) {
+  if (!(scale >= limits::kScaleMin && scale <= limits::kScaleMax)) {
     std::ostringstream message;
-    message << "--scale must be a positive number, got " << scale;
+    message << "--scale must be in [1e-6, 1e6], got " << scale;
     throw InputError(message.str());
   }
   WorldFrame frame;

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/Error.h"
+#include "geometry/InputFile.h"
+#include "geometry/Limits.h"
 #include "src/scene/Environment.h"
 #include "src/motion/Motion.h"
 #include "src/scene/Scene.h"
@@ -30,17 +32,6 @@ struct VerifyCommandOptions {
   bool json = false;   // the result as one JSON object
 };
 
-std::string readFile(const std::string& path, const std::string& what) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) throw InputError(path, "cannot open " + what + " (no such file)");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open " + what);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(path, "cannot read " + what);
-  return buffer.str();
-}
-
 std::string figure(double metres) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.4f m", metres);
@@ -49,7 +40,7 @@ std::string figure(double metres) {
 
 int runVerify(const VerifyCommandOptions& options) {
   const Scene scene = loadScene(options.scenePath);
-  const std::string text = readFile(options.motionPath, "motion file");
+  const std::string text = readInputFile(options.motionPath, limits::kJsonFileBytes, "motion file");
   const Motion motion = motionFromJson(text, options.motionPath, scene.sceneFrame);
   const std::unique_ptr<Environment> environment = buildEnvironment(scene, false);
   const VerifyResult result = verifyMotion(*environment, motion);

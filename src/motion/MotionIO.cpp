@@ -6,6 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/Error.h"
+#include "geometry/InputFile.h"
+#include "geometry/Limits.h"
+#include "src/character/Character.h"
 #include "src/motion/Motion.h"
 
 namespace clamber {
@@ -69,8 +72,25 @@ class Reader {
   glm::dvec3 vector3(const Json& value, const std::string& element) const {
     if (!value.is_array() || value.size() != 3) fail(element, "expected 3 finite numbers [x, y, z]");
     glm::dvec3 v;
-    for (int i = 0; i < 3; ++i) v[i] = number(value[std::size_t(i)], element + "[" + std::to_string(i) + "]");
+    for (int i = 0; i < 3; ++i) v[i] = bounded(value[std::size_t(i)], element + "[" + std::to_string(i) + "]");
     return v;
+  }
+  // A finite number within limits::kCoordinateMetres (a coordinate, or any other value that
+  // reaches geometry: 1e19 made Embree assert).
+  double bounded(const Json& value, const std::string& element) const {
+    const double x = number(value, element);
+    if (std::abs(x) > limits::kCoordinateMetres)
+      fail(element, "beyond the coordinate limit of 1e6 (kCoordinateMetres), got " + value.dump());
+    return x;
+  }
+  // An array of at most `limit` entries (`limitName` from geometry/Limits.h).
+  const Json& boundedArray(const Json& value, const std::string& element, std::uint64_t limit,
+                           const char* limitName) const {
+    array(value, element);
+    if (value.size() > limit)
+      fail(element, std::to_string(value.size()) + " entries, over the limit of " + std::to_string(limit) + " (" +
+                        limitName + ")");
+    return value;
   }
   glm::dvec3 unitVector(const Json& value, const std::string& element) const {
     const glm::dvec3 v = vector3(value, element);
@@ -89,7 +109,8 @@ std::string indexed(const std::string& element, std::size_t i) {
 
 Skeleton readSkeleton(const Reader& r, const Json& node, const WorldFrame& sceneFrame) {
   Skeleton skeleton;
-  const Json& joints = r.array(r.member(node, "joints", "skeleton"), "skeleton.joints");
+  const Json& joints = r.boundedArray(r.member(node, "joints", "skeleton"), "skeleton.joints",
+                                      limits::kSkeletonJoints, "kSkeletonJoints");
   if (joints.empty()) r.fail("skeleton.joints", "expected at least one joint");
   const long jointCount = long(joints.size());
   for (std::size_t i = 0; i < joints.size(); ++i) {
@@ -103,7 +124,8 @@ Skeleton readSkeleton(const Reader& r, const Json& node, const WorldFrame& scene
     skeleton.joints.push_back(joint);
   }
 
-  const Json& links = r.array(r.member(node, "links", "skeleton"), "skeleton.links");
+  const Json& links = r.boundedArray(r.member(node, "links", "skeleton"), "skeleton.links",
+                                     limits::kSkeletonJoints, "kSkeletonJoints");
   for (std::size_t i = 0; i < links.size(); ++i) {
     const std::string element = indexed("skeleton.links", i);
     SkeletonLink link;
@@ -111,9 +133,9 @@ Skeleton readSkeleton(const Reader& r, const Json& node, const WorldFrame& scene
     link.from = r.integer(r.member(links[i], "from", element), element + ".from", 0, jointCount - 1);
     link.to = r.integer(r.member(links[i], "to", element), element + ".to", 0, jointCount - 1);
     if (link.from == link.to) r.fail(element, "from and to are the same joint");
-    link.length = r.number(r.member(links[i], "length", element), element + ".length");
+    link.length = r.bounded(r.member(links[i], "length", element), element + ".length");
     if (!(link.length > 0.0)) r.fail(element + ".length", "must be positive");
-    link.radius = r.number(r.member(links[i], "radius", element), element + ".radius");
+    link.radius = r.bounded(r.member(links[i], "radius", element), element + ".radius");
     if (link.radius < 0.0) r.fail(element + ".radius", "must not be negative");
     if (links[i].contains("rest_direction"))
       link.restDirection = sceneFrame.directionToInternal(
@@ -136,18 +158,18 @@ Skeleton readSkeleton(const Reader& r, const Json& node, const WorldFrame& scene
   }
 
   if (node.contains("limits")) {
-    const Json& limits = r.array(node["limits"], "skeleton.limits");
+    const Json& limitNodes = r.boundedArray(node["limits"], "skeleton.limits", limits::kSkeletonJoints, "kSkeletonJoints");
     const long linkCount = long(skeleton.links.size());
-    for (std::size_t i = 0; i < limits.size(); ++i) {
+    for (std::size_t i = 0; i < limitNodes.size(); ++i) {
       const std::string element = indexed("skeleton.limits", i);
       HingeLimit limit;
-      limit.name = r.text(r.member(limits[i], "name", element), element + ".name");
-      limit.parentLink = r.integer(r.member(limits[i], "parent_link", element), element + ".parent_link", 0, linkCount - 1);
-      limit.childLink = r.integer(r.member(limits[i], "child_link", element), element + ".child_link", 0, linkCount - 1);
-      limit.axis = sceneFrame.directionToInternal(r.unitVector(r.member(limits[i], "axis", element), element + ".axis"));
-      if (limits[i].contains("offset")) limit.offset = r.number(limits[i]["offset"], element + ".offset");
-      limit.min = r.number(r.member(limits[i], "min", element), element + ".min");
-      limit.max = r.number(r.member(limits[i], "max", element), element + ".max");
+      limit.name = r.text(r.member(limitNodes[i], "name", element), element + ".name");
+      limit.parentLink = r.integer(r.member(limitNodes[i], "parent_link", element), element + ".parent_link", 0, linkCount - 1);
+      limit.childLink = r.integer(r.member(limitNodes[i], "child_link", element), element + ".child_link", 0, linkCount - 1);
+      limit.axis = sceneFrame.directionToInternal(r.unitVector(r.member(limitNodes[i], "axis", element), element + ".axis"));
+      if (limitNodes[i].contains("offset")) limit.offset = r.number(limitNodes[i]["offset"], element + ".offset");
+      limit.min = r.number(r.member(limitNodes[i], "min", element), element + ".min");
+      limit.max = r.number(r.member(limitNodes[i], "max", element), element + ".max");
       if (limit.min > limit.max) r.fail(element, "min is greater than max");
       skeleton.limits.push_back(limit);
     }
@@ -207,15 +229,8 @@ std::string motionToJson(const Motion& motion, const WorldFrame& sceneFrame) {
 }
 
 Motion motionFromJson(const std::string& text, const std::string& path, const WorldFrame& sceneFrame) {
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    // nlohmann reports a byte offset; a line number is what a user can find.
-    const std::size_t offset = std::min<std::size_t>(e.byte, text.size());
-    const long line = 1 + long(std::count(text.begin(), text.begin() + long(offset), '\n'));
-    throw InputError(path, "line " + std::to_string(line) + ": malformed JSON");
-  }
+  if (text.size() > limits::kJsonFileBytes) throw InputError(path, "motion file over the limit (kJsonFileBytes)");
+  const Json root = parseJsonDocument(text, path);
   const Reader r(path);
   if (!root.is_object()) r.fail("(top level)", "expected a JSON object");
 
@@ -228,7 +243,7 @@ Motion motionFromJson(const std::string& text, const std::string& path, const Wo
   motion.skeleton = readSkeleton(r, r.member(root, "skeleton", ""), sceneFrame);
   const Skeleton& skeleton = motion.skeleton;
 
-  const Json& grasps = r.array(r.member(root, "grasps", ""), "grasps");
+  const Json& grasps = r.boundedArray(r.member(root, "grasps", ""), "grasps", limits::kGraspPoints, "kGraspPoints");
   for (std::size_t i = 0; i < grasps.size(); ++i) {
     const std::string element = indexed("grasps", i);
     const int id = r.integer(r.member(grasps[i], "id", element), element + ".id", 0, long(grasps.size()) - 1);
@@ -242,7 +257,7 @@ Motion motionFromJson(const std::string& text, const std::string& path, const Wo
     motion.grasps.push_back(g);
   }
 
-  const Json& frames = r.array(r.member(root, "frames", ""), "frames");
+  const Json& frames = r.boundedArray(r.member(root, "frames", ""), "frames", limits::kMotionFrames, "kMotionFrames");
   if (frames.empty()) r.fail("frames", "expected at least one frame");
   const std::size_t jointCount = skeleton.joints.size();
   motion.frames.reserve(frames.size());
@@ -250,8 +265,15 @@ Motion motionFromJson(const std::string& text, const std::string& path, const Wo
     const std::string element = indexed("frames", f);
     const Json& node = frames[f];
     MotionFrame frame;
+    // q is the character's configuration; joints_world is what verify checks, so q must at
+    // least be well-formed: one length in every frame (1..kMaxDof), each value bounded.
     const Json& q = r.array(r.member(node, "q", element), element + ".q");
-    for (std::size_t i = 0; i < q.size(); ++i) frame.q.push_back(r.number(q[i], indexed(element + ".q", i)));
+    if (q.empty() || q.size() > std::size_t(kMaxDof))
+      r.fail(element + ".q", "expected 1 to " + std::to_string(kMaxDof) + " values, got " + std::to_string(q.size()));
+    if (f > 0 && q.size() != motion.frames[0].q.size())
+      r.fail(element + ".q", "has " + std::to_string(q.size()) + " values, frame 0 has " +
+                                 std::to_string(motion.frames[0].q.size()));
+    for (std::size_t i = 0; i < q.size(); ++i) frame.q.push_back(r.bounded(q[i], indexed(element + ".q", i)));
     const std::string mode = r.text(r.member(node, "mode", element), element + ".mode");
     if (!parseMode(mode, frame.mode))
       r.fail(element + ".mode", "unknown mode \"" + mode + "\" (walk, crawl, climb, swing or free)");

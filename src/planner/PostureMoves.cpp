@@ -111,7 +111,10 @@ bool PostureMoves::sample(const Config& base, const Contacts& after, const glm::
 
 // Joint interpolation from `from` to `to` holding `during`, appending the postures to `nodes`;
 // false (nodes partly appended) at the first invalid or tunnelling step.
-bool PostureMoves::interpolate(const PathNode& from, const Config& to, const Contacts& during, std::vector<PathNode>& nodes) {
+bool PostureMoves::interpolate(const PathNode& fromNode, const Config& to, const Contacts& during, std::vector<PathNode>& nodes) {
+  // `fromNode` may be an element of `nodes` (nodes.back() when chaining through a via
+  // posture): push_back below can reallocate it away, so work from a copy.
+  const PathNode from = fromNode;
   Pose toPose;
   character_.forwardKinematics(to, toPose);
   const int steps = std::max(1, int(std::ceil(maxJointDisplacement(from.pose, toPose) / params_.transferStep)));

@@ -2,12 +2,12 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "geometry/Error.h"
+#include "geometry/InputFile.h"
+#include "geometry/Limits.h"
 
 namespace clamber {
 
@@ -33,7 +33,7 @@ bool parseMode(const std::string& name, Mode& out) {
 
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 // Reads typed fields of one JSON file, naming the element in every error.
 class Reader {
@@ -58,10 +58,22 @@ class Reader {
     if (!value.is_string()) fail(element, "expected a string");
     return value.get<std::string>();
   }
+  // A number in [lower, upper]; `range` says it for the message ("(0, 100] m").
+  double number(const json& value, const std::string& element, double lower, double upper,
+                const std::string& range) const {
+    const double x = number(value, element);
+    if (!(x >= lower && x <= upper)) fail(element, "must be in " + range + ", got " + value.dump());
+    return x;
+  }
+  // Points and directions: three finite numbers within limits::kCoordinateMetres.
   glm::dvec3 vector3(const json& value, const std::string& element) const {
     if (!value.is_array() || value.size() != 3) fail(element, "expected 3 finite numbers [x, y, z]");
     glm::dvec3 v;
-    for (int i = 0; i < 3; ++i) v[i] = number(value[i], element + "[" + std::to_string(i) + "]");
+    for (int i = 0; i < 3; ++i) {
+      v[i] = number(value[i], element + "[" + std::to_string(i) + "]");
+      if (std::abs(v[i]) > limits::kCoordinateMetres)
+        fail(element + "[" + std::to_string(i) + "]", "beyond the coordinate limit of 1e6 m (kCoordinateMetres)");
+    }
     return v;
   }
 
@@ -73,20 +85,7 @@ class Reader {
 
 Scene loadScene(const std::string& path) {
   namespace fs = std::filesystem;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open scene file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  json root;
-  try {
-    root = json::parse(buffer.str());
-  } catch (const json::parse_error& e) {
-    // nlohmann reports a byte offset; turn it into a line number for the user.
-    const std::string text = buffer.str();
-    const std::size_t offset = std::min<std::size_t>(e.byte, text.size());
-    const long line = 1 + std::count(text.begin(), text.begin() + long(offset), '\n');
-    throw InputError(path, "line " + std::to_string(line) + ": malformed JSON");
-  }
+  const json root = readJsonFile(path, "scene file");
   const Reader r(path);
   if (!root.is_object()) r.fail("(top level)", "expected a JSON object");
 
@@ -113,8 +112,7 @@ Scene loadScene(const std::string& path) {
   }
   double scale = 1.0;
   if (environment.contains("scale")) {
-    scale = r.number(environment["scale"], "environment.scale");
-    if (!(scale > 0.0) || scale > 1e6) r.fail("environment.scale", "must be positive (and at most 1e6)");
+    scale = r.number(environment["scale"], "environment.scale", limits::kScaleMin, limits::kScaleMax, "[1e-6, 1e6]");
   }
   scene.meshFrame = WorldFrame{scale, up};
   scene.sceneFrame = WorldFrame{1.0, up};
@@ -146,8 +144,8 @@ Scene loadScene(const std::string& path) {
   const json& goal = r.member(root, "goal", "");
   scene.goalRoot = scene.sceneFrame.toInternal(r.vector3(r.member(goal, "root", "goal"), "goal.root"));
   if (goal.contains("tolerance")) {
-    scene.goalTolerance = r.number(goal["tolerance"], "goal.tolerance");
-    if (!(scene.goalTolerance > 0.0)) r.fail("goal.tolerance", "must be positive");
+    scene.goalTolerance = r.number(goal["tolerance"], "goal.tolerance", 0.0, limits::kGoalToleranceMetres, "(0, 100] m");
+    if (!(scene.goalTolerance > 0.0)) r.fail("goal.tolerance", "must be in (0, 100] m, got 0");
   }
 
   const json& grasps = r.member(root, "grasps", "");
@@ -155,6 +153,9 @@ Scene loadScene(const std::string& path) {
     if (grasps.get<std::string>() != "auto") r.fail("grasps", "expected \"auto\" or a list of grasp points");
     scene.autoGrasps = true;
   } else if (grasps.is_array()) {
+    if (grasps.size() > limits::kGraspPoints)
+      r.fail("grasps", std::to_string(grasps.size()) + " grasp points, over the limit of " +
+                           std::to_string(limits::kGraspPoints) + " (kGraspPoints)");
     for (std::size_t i = 0; i < grasps.size(); ++i) {
       const std::string element = "grasps[" + std::to_string(i) + "]";
       GraspPoint g;
@@ -180,18 +181,33 @@ Scene loadScene(const std::string& path) {
     const json& planner = root["planner"];
     if (!planner.is_object()) r.fail("planner", "expected an object");
     if (planner.contains("seed")) {
-      const double seed = r.number(planner["seed"], "planner.seed");
-      if (seed < 0 || seed != std::floor(seed) || seed > 1.8e19) r.fail("planner.seed", "expected a non-negative integer");
-      scene.planner.seed = planner["seed"].get<unsigned long long>();
+      // Integers only: a JSON double cannot hold every seed, and 1.8e19 would saturate.
+      const json& seed = planner["seed"];
+      if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<long long>() >= 0))
+        r.fail("planner.seed", "expected an integer in [0, 2^64), got " + seed.dump());
+      scene.planner.seed = seed.get<unsigned long long>();
     }
     if (planner.contains("time_limit_s")) {
-      scene.planner.timeLimitSeconds = r.number(planner["time_limit_s"], "planner.time_limit_s");
-      if (!(scene.planner.timeLimitSeconds > 0.0)) r.fail("planner.time_limit_s", "must be positive");
+      scene.planner.timeLimitSeconds = r.number(planner["time_limit_s"], "planner.time_limit_s", 0.0,
+                                                limits::kTimeLimitSeconds, "(0, 1e6] s");
+      if (!(scene.planner.timeLimitSeconds > 0.0)) r.fail("planner.time_limit_s", "must be in (0, 1e6] s, got 0");
     }
-    if (planner.contains("voxel")) {
-      scene.planner.voxelSize = r.number(planner["voxel"], "planner.voxel");
-      if (!(scene.planner.voxelSize > 0.0)) r.fail("planner.voxel", "must be positive");
-    }
+    if (planner.contains("voxel"))
+      scene.planner.voxelSize = r.number(planner["voxel"], "planner.voxel", limits::kVoxelMin, limits::kVoxelMax,
+                                         "[1e-4, 100] m");
+  }
+
+  if (scene.plane) {
+    // A 2D world is the plane's section: a start, goal or grasp off it cannot be reached.
+    auto checkInPlane = [&](const glm::dvec3& p, const std::string& element) {
+      const double distance = std::abs(scene.plane->signedDistance(p));
+      if (distance > limits::kPlaneDistanceMetres)
+        r.fail(element, "lies " + json(distance).dump() + " m off the scene's plane (at most 0.001 m)");
+    };
+    checkInPlane(scene.startRoot, "start.root");
+    checkInPlane(scene.goalRoot, "goal.root");
+    for (std::size_t i = 0; i < scene.grasps.size(); ++i)
+      checkInPlane(scene.grasps[i].p, "grasps[" + std::to_string(i) + "].p");
   }
   return scene;
 }
