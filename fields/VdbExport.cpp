@@ -2,14 +2,17 @@
 #include "fields/VdbExport.h"
 
 #include <algorithm>
+#include <sstream>
 #include <vector>
 
 #include <openvdb/openvdb.h>
+#include <openvdb/io/Stream.h>
 #include <openvdb/tools/Prune.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
 #include "fields/SdfVolume.h"
+
 #include "geometry/AtomicWrite.h"
 #include "geometry/Error.h"
 
@@ -102,15 +105,16 @@ void writeFieldVdb(const std::string& path, const VoxelField& voxels, const Dist
     addFieldMetadata(*grid, voxels.frame, voxels.occupancy.box, goalWorld);
   }
 
-  writeFileAtomically(path, [&](const std::string& temporary) {
-    try {
-      openvdb::io::File file(temporary);
-      file.write(grids, fileMeta);
-      file.close();
-    } catch (const openvdb::Exception& e) {
-      throw InputError(path, std::string("cannot write VDB: ") + e.what());
-    }
-  });
+  // Serialised in memory, then written by the checked writer: io::File ignores failed
+  // writes (a full disk left a truncated .vdb and exit 0).
+  std::ostringstream bytes(std::ios_base::out | std::ios_base::binary);
+  try {
+    openvdb::io::Stream(bytes).write(grids, fileMeta);
+  } catch (const openvdb::Exception& e) {
+    throw InputError(path, std::string("cannot write VDB: ") + e.what());
+  }
+  if (!bytes) throw InputError(path, "cannot write VDB: serialisation failed");
+  writeTextAtomically(path, bytes.str());
 }
 
 FieldReadback readFieldVdb(const std::string& path) {

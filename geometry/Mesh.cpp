@@ -784,7 +784,16 @@ TriangleMesh loadMesh(const std::string& path, const WorldFrame& frame) {
   if (extension.empty()) throw InputError(path, "no file extension (OBJ, OFF, PLY and STL are read)");
   if (extension != "obj" && extension != "off" && extension != "ply" && extension != "stl")
     throw InputError(path, "unknown mesh format '." + extension + "' (OBJ, OFF, PLY and STL are read)");
-  const std::string bytes = readInputFile(path, limits::kMeshFileBytes, "mesh file");
+  return loadMeshFromBytes(readInputFile(path, limits::kMeshFileBytes, "mesh file"), extension, path, frame);
+}
+
+TriangleMesh loadMeshFromBytes(const std::string& bytes, const std::string& extension, const std::string& path,
+                               const WorldFrame& frame) {
+  if (!(frame.scale >= limits::kScaleMin && frame.scale <= limits::kScaleMax))
+    throw InputError(path, "scale must be in [1e-6, 1e6], got " + nlohmann::json(frame.scale).dump());
+  if (extension != "obj" && extension != "off" && extension != "ply" && extension != "stl")
+    throw InputError(path, "unknown mesh format '." + extension + "' (OBJ, OFF, PLY and STL are read)");
+  if (bytes.size() > limits::kMeshFileBytes) throw InputError(path, "mesh file is over the limit (kMeshFileBytes)");
   if (bytes.empty()) throw InputError(path, "file is empty");
 
   ScanResult scan;
@@ -1004,33 +1013,27 @@ std::vector<std::string> MeshReport::problems() const {
 }
 
 void saveObj(const TriangleMesh& mesh, const std::string& path) {
-  writeFileAtomically(path, [&](const std::string& temporary) {
-    std::string text;
-    text.reserve(40 * mesh.vertices.size() + 30 * mesh.triangles.size());
-    char number[64];
-    auto append = [&](float value) {
-      // Shortest text that reads back as the same float.
-      const auto result = std::to_chars(number, number + sizeof number, value);
-      text.append(number, result.ptr);
-    };
-    for (const glm::vec3& v : mesh.vertices) {
-      text += "v ";
-      append(v.x);
-      text += ' ';
-      append(v.y);
-      text += ' ';
-      append(v.z);
-      text += '\n';
-    }
-    for (const glm::uvec3& t : mesh.triangles) {
-      text += "f " + std::to_string(t.x + 1) + ' ' + std::to_string(t.y + 1) + ' ' + std::to_string(t.z + 1) + '\n';
-    }
-    std::ofstream out(temporary, std::ios::binary);
-    if (!out) throw InputError(path, "cannot open for writing");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) throw InputError(path, "write failed");
-  });
+  std::string text;
+  text.reserve(40 * mesh.vertices.size() + 30 * mesh.triangles.size());
+  char number[64];
+  auto append = [&](float value) {
+    // Shortest text that reads back as the same float.
+    const auto result = std::to_chars(number, number + sizeof number, value);
+    text.append(number, result.ptr);
+  };
+  for (const glm::vec3& v : mesh.vertices) {
+    text += "v ";
+    append(v.x);
+    text += ' ';
+    append(v.y);
+    text += ' ';
+    append(v.z);
+    text += '\n';
+  }
+  for (const glm::uvec3& t : mesh.triangles) {
+    text += "f " + std::to_string(t.x + 1) + ' ' + std::to_string(t.y + 1) + ' ' + std::to_string(t.z + 1) + '\n';
+  }
+  writeTextAtomically(path, text);
 }
 
 }  // namespace clamber

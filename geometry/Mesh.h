@@ -35,7 +35,14 @@ struct WorldFrame {
 // frame. Throws InputError("FILE: reason") for a missing, empty, truncated or
 // unreadable file, an unknown extension, out-of-range face indices, non-finite
 // coordinates, or a mesh with no triangles.
+// Limits (file size, counts, corners per face, coordinates): geometry/Limits.h. Reading
+// never follows a path the file names (an OBJ's mtllib is ignored).
 TriangleMesh loadMesh(const std::string& path, const WorldFrame& frame = {});
+
+// The same from bytes already read; `extension` is "obj", "off", "ply" or "stl" and `path`
+// only names the input in errors (the fuzz targets use this).
+TriangleMesh loadMeshFromBytes(const std::string& bytes, const std::string& extension, const std::string& path,
+                               const WorldFrame& frame = {});
 
 // What `clamber info` prints. Open meshes (boundary edges) are normal: terrains, rooms.
 struct MeshReport {

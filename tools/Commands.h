@@ -25,6 +25,13 @@ void addVerifyCommand(CLI::App& app, Run& run);
 // "X,Y,Z" -> vector; throws InputError naming `what` on anything else (NaN included).
 glm::dvec3 parseVector3(const std::string& text, const std::string& what);
 
+// A seed: decimal digits only, 0 <= seed < 2^64 ("-5", "1e3" and 18446744073709551616 are
+// refused). Throws InputError naming `what`.
+unsigned long long parseSeed(const std::string& text, const std::string& what);
+
+// A time limit in seconds: a finite number in (0, limits::kTimeLimitSeconds]. Throws InputError.
+double parseTimeLimit(const std::string& text, const std::string& what);
+
 // A mesh file's frame from the --scale and --up options (y, +y, z or +z, either case);
 // throws InputError for a scale that is not a positive finite number or another axis.
 WorldFrame meshFrameFromOptions(double scale, const std::string& up);

@@ -41,8 +41,6 @@ int runField(const FieldOptions& options) {
   const Clock::time_point start = Clock::now();
   const std::string& mesh = options.meshPath;
 
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale))
-    throw InputError(mesh, "--scale must be a positive number, got " + std::to_string(options.scale));
   if (!(options.memoryCapGiB > 0.0) || !std::isfinite(options.memoryCapGiB))
     throw InputError(mesh, "--memory-cap-gb must be a positive number");
   if (!(options.voxelSize > 0.0) || !std::isfinite(options.voxelSize)) {

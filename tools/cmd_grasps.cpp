@@ -97,9 +97,14 @@ int runGrasps(const GraspsOptions& options) {
     inFile.push_back({frame.directionToFile(g.p), frame.directionToFile(g.n), &g});
 
   const std::string json = graspsJson(inFile);
-  if (options.outputPath.empty()) std::cout << json << std::flush;
-  else writeTextAtomically(options.outputPath, json);
-  if (!options.plyPath.empty()) writeTextAtomically(options.plyPath, graspsPly(inFile));
+  OutputSet outputs;  // the json and the ply together, or neither
+  if (!options.outputPath.empty()) outputs.addText(options.outputPath, json);
+  if (!options.plyPath.empty()) outputs.addText(options.plyPath, graspsPly(inFile));
+  outputs.commit();
+  if (options.outputPath.empty()) {
+    std::cout << json << std::flush;
+    if (!std::cout) throw InputError("standard output: write failed");
+  }
   if (grasps.empty())
     std::cerr << "clamber: warning: " << options.meshPath
               << ": no surface to stand on or hold (no up-facing room for a foot, no holdable edge or bar); "

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -20,8 +21,8 @@ namespace {
 
 struct PlanOptions {
   std::string scene, outdir;
-  long long seed = -1;       // -1: the scene's planner.seed
-  double timeLimit = -1.0;   // <0: the scene's planner.time_limit_s
+  std::optional<std::string> seed;       // unset: the scene's planner.seed
+  std::optional<std::string> timeLimit;  // unset: the scene's planner.time_limit_s
   bool quiet = false;
   bool partial = false;      // on failure, draw the last attempt to OUTDIR/partial.svg
 };
@@ -30,12 +31,8 @@ int runPlan(const PlanOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
   Scene scene = loadScene(options.scene);
-  if (options.seed >= 0) scene.planner.seed = static_cast<unsigned long long>(options.seed);
-  if (options.timeLimit >= 0.0) {
-    if (!(options.timeLimit > 0.0) || !std::isfinite(options.timeLimit) || options.timeLimit > 1e6)
-      throw InputError("--time-limit must be a positive number of seconds, got " + std::to_string(options.timeLimit));
-    scene.planner.timeLimitSeconds = options.timeLimit;
-  }
+  if (options.seed) scene.planner.seed = parseSeed(*options.seed, "--seed");
+  if (options.timeLimit) scene.planner.timeLimitSeconds = parseTimeLimit(*options.timeLimit, "--time-limit");
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(options.outdir, ec);
@@ -74,16 +71,20 @@ int runPlan(const PlanOptions& options) {
   } catch (const PlanningFailure& e) {
     failed.failureReason = e.what();
     failed.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
-    writeTextAtomically(reportPath, reportToJson(failed));
+    OutputSet outputs;
+    outputs.addText(reportPath, reportToJson(failed));
+    outputs.commit();
     throw;
   }
   result.report.fieldVoxels = environment->fieldVoxels;
   result.report.fieldBuildSeconds = environment->fieldBuildSeconds;
   result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
   if (!result.report.solved) {
-    writeTextAtomically(reportPath, reportToJson(result.report));
+    OutputSet outputs;
+    outputs.addText(reportPath, reportToJson(result.report));
     if (options.partial && scene.space == Space::Planar && !result.motion.frames.empty())
-      writeTextAtomically((fs::path(options.outdir) / "partial.svg").string(), previewSvg(*environment, result.motion));
+      outputs.addText((fs::path(options.outdir) / "partial.svg").string(), previewSvg(*environment, result.motion));
+    outputs.commit();
     throw PlanningFailure(result.report.failureReason + " (" + std::to_string(limit) + " s, seed " +
                           std::to_string(scene.planner.seed) + ")");
   }
@@ -94,11 +95,13 @@ int runPlan(const PlanOptions& options) {
   for (const std::string& failure : check.failures) say("warning: " + failure);
 
   const fs::path out(options.outdir);
-  writeTextAtomically((out / "motion.json").string(), motionToJson(result.motion, scene.sceneFrame));
-  writeTextAtomically((out / "motion.bvh").string(), motionToBvh(result.motion));
-  if (scene.space == Space::Planar)
-    writeTextAtomically((out / "preview.svg").string(), previewSvg(*environment, result.motion));
-  writeTextAtomically(reportPath, reportToJson(result.report));
+  // All of the run's files or none of them (geometry/AtomicWrite.h): add new outputs here.
+  OutputSet outputs;
+  outputs.addText((out / "motion.json").string(), motionToJson(result.motion, scene.sceneFrame));
+  outputs.addText((out / "motion.bvh").string(), motionToBvh(result.motion));
+  if (scene.space == Space::Planar) outputs.addText((out / "preview.svg").string(), previewSvg(*environment, result.motion));
+  outputs.addText(reportPath, reportToJson(result.report));
+  outputs.commit();
   say("planned " + std::to_string(result.report.frames) + " frames in " + std::to_string(result.report.planSeconds) +
       " s; " + std::to_string(result.report.graspChanges) + " grasp changes, " +
       std::to_string(result.report.modeChanges) + " mode changes; verify " + (check.passed ? "ok" : "FAILED"));
@@ -112,8 +115,14 @@ void addPlanCommand(CLI::App& app, Run& run) {
   auto* sub = app.add_subcommand("plan", "plan a motion: writes OUTDIR/motion.json, motion.bvh, report.json, preview.svg");
   sub->add_option("scene", options->scene, "scene.json (clamber.scene/1)")->required();
   sub->add_option("-o,--output", options->outdir, "output folder")->required();
-  sub->add_option("--seed", options->seed, "random seed (default: the scene's planner.seed)");
-  sub->add_option("--time-limit", options->timeLimit, "time limit in seconds (default: the scene's planner.time_limit_s)");
+  // Kept as text and parsed by parseSeed/parseTimeLimit: CLI11's own conversion saturates
+  // 2^64 and lets nan through.
+  sub->add_option_function<std::string>(
+      "--seed", [options](const std::string& text) { options->seed = text; },
+      "random seed, an integer in [0, 2^64) (default: the scene's planner.seed)");
+  sub->add_option_function<std::string>(
+      "--time-limit", [options](const std::string& text) { options->timeLimit = text; },
+      "time limit in seconds, in (0, 1e6] (default: the scene's planner.time_limit_s)");
   sub->add_flag("--quiet", options->quiet, "no progress output");
   sub->add_flag("--partial", options->partial, "on failure, draw the search's last attempt to OUTDIR/partial.svg");
   sub->callback([&run, options] { run = [options] { return runPlan(*options); }; });

@@ -161,8 +161,10 @@ int runSlice(const SliceOptions& options) {
     throw InputError(options.meshPath, reason);
   }
 
-  writeTextAtomically(options.outputPath, sliceJson(section, frame));
-  if (!options.svgPath.empty()) writeTextAtomically(options.svgPath, sliceSvg(section));
+  OutputSet outputs;  // the json and the svg together, or neither
+  outputs.addText(options.outputPath, sliceJson(section, frame));
+  if (!options.svgPath.empty()) outputs.addText(options.svgPath, sliceSvg(section));
+  outputs.commit();
   if (section.polylines.empty())
     std::cerr << "clamber: warning: the plane misses " << options.meshPath
               << ": wrote an empty section to " << options.outputPath << "\n";

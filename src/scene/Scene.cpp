@@ -84,8 +84,12 @@ class Reader {
 }  // namespace
 
 Scene loadScene(const std::string& path) {
+  return sceneFromJson(readInputFile(path, limits::kJsonFileBytes, "scene file"), path);
+}
+
+Scene sceneFromJson(const std::string& text, const std::string& path) {
   namespace fs = std::filesystem;
-  const json root = readJsonFile(path, "scene file");
+  const json root = parseJsonDocument(text, path);
   const Reader r(path);
   if (!root.is_object()) r.fail("(top level)", "expected a JSON object");
 

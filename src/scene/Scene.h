@@ -46,6 +46,12 @@ struct Scene {
   PlannerSettings planner;
 };
 
+// Reads and validates `path`. Numbers have the ranges of geometry/Limits.h (coordinates
+// within 1e6 m, seed an integer in [0, 2^64), time limit (0, 1e6] s, goal.tolerance
+// (0, 100] m, scale [1e-6, 1e6], voxel [1e-4, 100] m); a 2D scene's start, goal and listed
+// grasps lie within 1 mm of its plane. Throws InputError naming the element.
 Scene loadScene(const std::string& path);
+// The same from the file's text (`path` names it in errors and locates the mesh).
+Scene sceneFromJson(const std::string& text, const std::string& path);
 
 }  // namespace clamber
