@@ -2,7 +2,7 @@
 # with clang, AddressSanitizer and UndefinedBehaviorSanitizer:
 #   cmake -S fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14
 #   cmake --build build-fuzz
-# Each target links only the readers' own sources (no OpenVDB, no Embree), so the build
+# Each target links only the readers' own sources (no OpenVDB, no CGAL), so the build
 # takes about a minute. tools/test runs each target briefly; bench/fuzz_campaign.sh runs long.
 cmake_minimum_required(VERSION 3.20)
 project(clamber_fuzz LANGUAGES CXX)
@@ -17,8 +17,8 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 set(CLAMBER_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
-find_package(CGAL REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
+find_package(embree 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -33,14 +33,15 @@ add_library(clamber_readers STATIC
   ${CLAMBER_ROOT}/geometry/InputFile.cpp
   ${CLAMBER_ROOT}/geometry/AtomicWrite.cpp
   ${CLAMBER_ROOT}/geometry/GraspTypes.cpp
-  ${CLAMBER_ROOT}/geometry/Slice.cpp
+  ${CLAMBER_ROOT}/geometry/PlaneFrame.cpp
+  ${CLAMBER_ROOT}/geometry/Collision.cpp
   ${CLAMBER_ROOT}/src/scene/Scene.cpp
   ${CLAMBER_ROOT}/src/motion/MotionIO.cpp
   ${CLAMBER_ROOT}/src/character/Skeleton.cpp
   ${CLAMBER_ROOT}/tools/CliUtil.cpp)
 target_include_directories(clamber_readers PUBLIC ${CLAMBER_ROOT})
 target_link_libraries(clamber_readers PUBLIC glm::glm nlohmann_json::nlohmann_json CLI11::CLI11
-  OpenMeshCore CGAL::CGAL)
+  OpenMeshCore embree)
 
 function(clamber_fuzzer name source)
   add_executable(${name} ${source})

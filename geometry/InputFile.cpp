@@ -100,7 +100,7 @@ nlohmann::ordered_json parseJsonDocument(const std::string& text, const std::str
   using Json = nlohmann::ordered_json;
   // The callback sees every value's depth before the parser recurses further.
   const Json::parser_callback_t depthGuard = [&](int depth, Json::parse_event_t event, Json&) {
-    if (depth > limits::kJsonDepth && (event == Json::parse_event_t::object_start ||
+    if (depth >= limits::kJsonDepth && (event == Json::parse_event_t::object_start ||
                                        event == Json::parse_event_t::array_start))
       throw InputError(path, "JSON nested deeper than " + std::to_string(limits::kJsonDepth) +
                                  " levels (limit kJsonDepth)");

@@ -520,7 +520,7 @@ TEST(LoadMeshErrors, TruncatedFiles) {
   const std::string plyA = plyAscii(box());
   expectInputError(writeBytes("cut_ascii.ply", plyA.substr(0, plyA.size() - 4)), "file ends inside face 11 of 12");
   const std::string plyB = plyBinary(box());
-  expectInputError(writeBytes("cut_binary.ply", plyB.substr(0, plyB.size() - 3)), "not a readable PLY file");
+  expectInputError(writeBytes("cut_binary.ply", plyB.substr(0, plyB.size() - 3)), "file ends inside face 11 of 12");
   expectInputError(writeBytes("cut_header.ply", plyB.substr(0, 60)), "no end_header");
   expectInputError(writeBytes("cut_body.ply", plyB.substr(0, plyB.find("end_header") + 20)), "shorter than its PLY header");
 
@@ -550,10 +550,11 @@ TEST(LoadMeshErrors, NonFiniteCoordinates) {
   expectInputError(writeMesh(bad, kFormats[3], "inf"), "vertex 5 has a non-finite coordinate");
   expectInputError(writeMesh(bad, kFormats[5], "inf"), "has a non-finite coordinate");
 
-  // Finite in the file, infinite once scaled to metres.
+  // Finite in the file, beyond float range and the coordinate limit once scaled to metres.
   WorldFrame frame;
-  frame.scale = 1e10;
-  expectInputError(writeBytes("big.obj", head + "v 0 1e30 1\n" + faces), "non-finite coordinate after scaling", frame);
+  frame.scale = 1e6;
+  expectInputError(writeBytes("big.obj", head + "v 0 1e30 1\n" + faces), "beyond the coordinate limit of 1e6 m after scaling",
+                   frame);
 }
 
 TEST(LoadMeshErrors, FaceIndicesOutOfRange) {
