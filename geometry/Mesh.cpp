@@ -149,11 +149,13 @@ std::string outOfRange(long long index, std::size_t vertexCount) {
                              std::to_string(limit) + " (" + limitName + ")");
 }
 
+// NUL, and the vertical tab and form feed: our scans and OpenMesh's readers disagree on
+// whether \v and \f separate words, and a header read two ways made the OFF and PLY readers
+// spin (found by fuzz_off, fuzz_ply_ascii). No text mesh writer emits them.
 void rejectBinary(const std::string& path, std::string_view text, const char* format) {
-  const void* nul = std::memchr(text.data(), '\0', text.size());
-  if (nul)
-    throw InputError(path, std::string("binary data in a text ") + format + " file (byte " +
-                               std::to_string(static_cast<const char*>(nul) - text.data()) + ")");
+  const std::size_t at = text.find_first_of(std::string_view("\0\v\f", 3));
+  if (at != std::string_view::npos)
+    throw InputError(path, std::string("binary data in a text ") + format + " file (byte " + std::to_string(at) + ")");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -227,6 +229,8 @@ ScanResult scanObj(const std::string& path, std::string_view text) {
 // Line-based: one vertex or face per line, as every OFF writer does (vertex lines may
 // carry colours or normals after x y z, so tokens alone cannot delimit them).
 ScanResult scanOff(const std::string& path, std::string_view text) {
+  // The header line (and, for text OFF, everything: below) must not hold \v or \f.
+  rejectBinary(path, text.substr(0, std::min(text.find('\n'), text.size())), "OFF header");
   LineReader lines(text);
   std::string_view line, token;
   auto nextContentLine = [&](std::string_view& rest) {
@@ -562,7 +566,7 @@ ScanResult scanStl(const std::string& path, std::string_view bytes) {
   if (!nextToken(start, token) || token != "solid")
     throw InputError(path, "not an STL file (neither ASCII 'solid ...' nor binary: its size does not "
                            "match its triangle count)");
-  if (std::memchr(bytes.data(), '\0', bytes.size()))
+  if (bytes.find_first_of(std::string_view("\0\v\f", 3)) != std::string_view::npos)
     throw InputError(path, "not a valid STL file: binary data, but its size does not match a binary "
                            "STL's triangle count (truncated file?)");
   LineReader lines(bytes);

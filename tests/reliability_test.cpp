@@ -82,6 +82,13 @@ TEST(ReliabilityMesh, PlyFormatLineWithoutVersion) {
   expectOneLine(runQuickly("info " + shellQuote(ply), 5), 2, "format TYPE 1.0");
 }
 
+TEST(ReliabilityMesh, VerticalTabInHeaderIsRefused) {
+  // Found by fuzz_off and fuzz_ply_ascii: a \v read as a separator by one parser and not by
+  // the other made the readers spin past the 5 s fuzz timeout.
+  expectOneLine(runQuickly("info " + shellQuote(kFindings + "vtab-header.off"), 5), 2, "binary data in a text OFF");
+  expectOneLine(runQuickly("info " + shellQuote(kFindings + "vtab-header.ply"), 5), 2, "binary data in a text PLY");
+}
+
 TEST(ReliabilityMesh, ObjMtllibIsNeverFollowed) {
   // mtllib /dev/zero read forever; now the line is ignored and the triangle loads.
   const CliResult r = runQuickly("info " + shellQuote(kFindings + "mtllib-devzero.obj"), 5);
