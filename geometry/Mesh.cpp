@@ -229,8 +229,6 @@ ScanResult scanObj(const std::string& path, std::string_view text) {
 // Line-based: one vertex or face per line, as every OFF writer does (vertex lines may
 // carry colours or normals after x y z, so tokens alone cannot delimit them).
 ScanResult scanOff(const std::string& path, std::string_view text) {
-  // The header line (and, for text OFF, everything: below) must not hold \v or \f.
-  rejectBinary(path, text.substr(0, std::min(text.find('\n'), text.size())), "OFF header");
   LineReader lines(text);
   std::string_view line, token;
   auto nextContentLine = [&](std::string_view& rest) {
@@ -245,6 +243,7 @@ ScanResult scanOff(const std::string& path, std::string_view text) {
   if (!nextContentLine(rest) || !nextToken(rest, token) || token.size() < 3 ||
       token.substr(token.size() - 3) != "OFF")
     throw InputError(path, "not an OFF file (no OFF header)");
+  rejectBinary(path, line, "OFF");  // the header line (a text OFF's body is checked below)
   const std::string_view header = token;
   std::string_view flag;
   std::string_view probe = rest;
