@@ -70,6 +70,9 @@ std::string readInputFile(const std::string& path, std::uint64_t maxBytes, const
   const fs::file_status status = fs::status(path, ec);
   if (!fs::exists(status)) throw InputError(path, "cannot open " + what + " (no such file)");
   if (fs::is_directory(status)) throw InputError(path, "is a folder, not a " + what);
+  // A device (/dev/zero, /dev/urandom) never ends: refused at once. Pipes are read up to the limit.
+  if (fs::is_character_file(status) || fs::is_block_file(status))
+    throw InputError(path, "is a device, not a regular file (" + what + ")");
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!file) throw InputError(path, "cannot open " + what + " (" + std::strerror(errno) + ")");
   std::string bytes;

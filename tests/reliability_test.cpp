@@ -132,8 +132,9 @@ TEST(ReliabilityMesh, OverCoordinateLimit) {
 // ---- Scene and motion files ---------------------------------------------------------------
 
 TEST(ReliabilityScene, DevZeroIsRefusedWithinItsLimit) {
-  expectOneLine(runQuickly("plan /dev/zero -o " + shellQuote(scratchFolder("devzero").string()), 10), 2,
-                "over the limit");
+  // /dev/zero was slurped without bound (1.8 GB after 20 s).
+  expectOneLine(runQuickly("plan /dev/zero -o " + shellQuote(scratchFolder("devzero").string()), 5), 2,
+                "/dev/zero: is a device, not a regular file");
 }
 
 TEST(ReliabilityScene, HugeNumberNamesFileAndLine) {
