@@ -12,6 +12,10 @@ namespace clamber {
 
 void writeFieldVdb(const std::string& path, const VoxelField& voxels, const DistanceMap& distance,
                    const glm::dvec3& goalWorld);
+// The same file's bytes, for an OutputSet that writes it with other files (`path` names it in
+// errors). Throws InputError when OpenVDB cannot serialise the grids.
+std::string fieldVdbBytes(const std::string& path, const VoxelField& voxels, const DistanceMap& distance,
+                          const glm::dvec3& goalWorld);
 
 // Reading back (tests, tools): the three grids as dense copies over the distance box.
 struct FieldReadback {

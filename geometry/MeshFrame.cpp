@@ -2,14 +2,15 @@
 #include <sstream>
 
 #include "geometry/Error.h"
+#include "geometry/Limits.h"
 #include "geometry/Mesh.h"
 
 namespace clamber {
 
 WorldFrame worldFrameFrom(double scale, const std::string& up) {
-  if (!(scale > 0.0) || !std::isfinite(scale)) {
+  if (!(scale >= limits::kScaleMin && scale <= limits::kScaleMax)) {
     std::ostringstream message;
-    message << "--scale must be a positive number, got " << scale;
+    message << "--scale must be in [1e-6, 1e6], got " << scale;
     throw InputError(message.str());
   }
   WorldFrame frame;

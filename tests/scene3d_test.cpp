@@ -54,7 +54,7 @@ TEST_P(Scene3dBadInput, PlanAndVerifyExitTwoWithOneLine) {
   std::ofstream(folder / "motion.json")
       << R"({"format": "clamber.motion/1", "fps": 30, "skeleton": {"joints": [{"name": "pelvis", "parent": -1}],
             "links": [], "effectors": {}}, "grasps": [],
-            "frames": [{"q": [], "mode": "free", "joints_world": [[1, 1, 1]], "contacts": []}]})";
+            "frames": [{"q": [0], "mode": "free", "joints_world": [[1, 1, 1]], "contacts": []}]})";
   const auto plan = runClamber("plan " + shellQuote(path) + " -o " + shellQuote((folder / "out").string()) + " --quiet");
   EXPECT_EQ(plan.exitCode, 2) << plan.err;
   EXPECT_EQ(std::count(plan.err.begin(), plan.err.end(), '\n'), 1) << plan.err;

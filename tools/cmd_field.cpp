@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "fields/GoalField.h"
 #include "fields/SliceImage.h"
@@ -57,8 +58,6 @@ int runField(const FieldOptions& options) {
   const Clock::time_point start = Clock::now();
   const std::string& mesh = options.meshPath;
 
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale))
-    throw InputError(mesh, "--scale must be a positive number, got " + std::to_string(options.scale));
   if (!(options.memoryCapGiB > 0.0) || !std::isfinite(options.memoryCapGiB))
     throw InputError(mesh, "--memory-cap-gb must be a positive number");
   glm::dvec3 goalGiven;
@@ -90,8 +89,10 @@ int runField(const FieldOptions& options) {
       throw InputError(mesh, e.what());
     }
   }
-  writeFieldVdb(options.outputPath, voxels, distance, field.goal);
-  if (slice) writeTextAtomically(options.pngPath, png);
+  OutputSet outputs;  // FIELD.vdb and the slice image together, or neither
+  outputs.addText(options.outputPath, fieldVdbBytes(options.outputPath, voxels, distance, field.goal));
+  if (slice) outputs.addText(options.pngPath, std::move(png));
+  outputs.commit();
 
   if (!options.quiet) {
     std::size_t occupied = 0;

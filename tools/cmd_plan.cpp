@@ -17,8 +17,8 @@ namespace {
 
 struct PlanOptions {
   std::string scene, outdir;
-  long long seed = -1;       // -1: the scene's planner.seed
-  double timeLimit = -1.0;   // <0: the scene's planner.time_limit_s
+  std::optional<std::string> seed;       // unset: the scene's planner.seed
+  std::optional<std::string> timeLimit;  // unset: the scene's planner.time_limit_s
   bool quiet = false;
   bool partial = false;      // on failure, draw the last attempt to OUTDIR/partial.svg
   bool noViewer = false;     // skip OUTDIR/viewer.html
@@ -27,18 +27,11 @@ struct PlanOptions {
 int runPlan(const PlanOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   Scene scene = loadScene(options.scene);
-  // The humanoid and its IK exist (src/character/Humanoid.h), but the planner does not yet
-  // find 3D walks (docs/planner.md, "3D"): refuse rather than search for a minute in vain.
-  if (scene.space == Space::Spatial)
-    throw InputError(scene.path, "3d planning is not available yet (the humanoid character is; the 3D locomotion rules are not)");
-  if (options.seed >= 0) scene.planner.seed = static_cast<unsigned long long>(options.seed);
-  if (options.timeLimit >= 0.0) {
-    if (!(options.timeLimit > 0.0) || !std::isfinite(options.timeLimit) || options.timeLimit > 1e6)
-      throw InputError("--time-limit must be a positive number of seconds, got " + std::to_string(options.timeLimit));
-    scene.planner.timeLimitSeconds = options.timeLimit;
-  }
+  if (options.seed) scene.planner.seed = parseSeed(*options.seed, "--seed");
+  if (options.timeLimit) scene.planner.timeLimitSeconds = parseTimeLimit(*options.timeLimit, "--time-limit");
   namespace fs = std::filesystem;
   std::error_code ec;
+  const bool folderExisted = fs::exists(options.outdir, ec);
   fs::create_directories(options.outdir, ec);
   if (ec || !fs::is_directory(options.outdir)) throw InputError(options.outdir, "cannot create output folder");
 
@@ -54,7 +47,14 @@ int runPlan(const PlanOptions& options) {
   ProgressSink progress;
   if (!options.quiet) progress = [&](const std::string& line) { say(line); };
 
-  const ScenePlan plan = planScene(scene, started, progress);
+  ScenePlan plan;
+  try {
+    plan = planScene(scene, started, progress);
+  } catch (const InputError&) {
+    // Bad input leaves nothing behind, not even the folder this run made (it is empty).
+    if (!folderExisted) fs::remove(options.outdir, ec);
+    throw;
+  }
   const PlanReport& report = plan.result.report;
   PlanOutputOptions outputs;
   outputs.drawPartial = options.partial;
@@ -77,8 +77,14 @@ void addPlanCommand(CLI::App& app, Run& run) {
   auto* sub = app.add_subcommand("plan", "plan a motion: writes OUTDIR/motion.json, motion.bvh, motion.glb, report.json, preview.svg, viewer.html");
   sub->add_option("scene", options->scene, "scene.json (clamber.scene/1)")->required();
   sub->add_option("-o,--output", options->outdir, "output folder")->required();
-  sub->add_option("--seed", options->seed, "random seed (default: the scene's planner.seed)");
-  sub->add_option("--time-limit", options->timeLimit, "time limit in seconds (default: the scene's planner.time_limit_s)");
+  // Kept as text and parsed by parseSeed/parseTimeLimit: CLI11's own conversion saturates
+  // 2^64 and lets nan through.
+  sub->add_option_function<std::string>(
+      "--seed", [options](const std::string& text) { options->seed = text; },
+      "random seed, an integer in [0, 2^64) (default: the scene's planner.seed)");
+  sub->add_option_function<std::string>(
+      "--time-limit", [options](const std::string& text) { options->timeLimit = text; },
+      "time limit in seconds, in (0, 1e6] (default: the scene's planner.time_limit_s)");
   sub->add_flag("--quiet", options->quiet, "no progress output");
   sub->add_flag("--no-viewer", options->noViewer, "do not write OUTDIR/viewer.html");
   sub->add_flag("--partial", options->partial, "on failure, draw the search's last attempt to OUTDIR/partial.svg");

@@ -160,8 +160,10 @@ int runSlice(const SliceOptions& options) {
   if (section.polylines.empty())
     throw InputError(options.meshPath, "the plane (origin " + options.originText + ", normal " +
                                            options.normalText + ") misses the mesh: the section is empty");
-  writeTextAtomically(options.outputPath, sliceJson(section, frame));
-  if (!options.svgPath.empty()) writeTextAtomically(options.svgPath, sliceSvg(section));
+  OutputSet outputs;  // the json and the svg together, or neither
+  outputs.addText(options.outputPath, sliceJson(section, frame));
+  if (!options.svgPath.empty()) outputs.addText(options.svgPath, sliceSvg(section));
+  outputs.commit();
   return 0;
 }
 

@@ -155,16 +155,18 @@ def test_field_distances_by_hand(cubes):
     # Goal (1.5, 0.5, 0.5) at 0.25 m voxels is cell (6,2,2), between the cubes.
     field = clamber.field(cubes, 0.25, (1.5, 0.5, 0.5))
     distance, occupied, transform = field["distance"], field["occupied"], field["transform"]
-    assert distance.shape == occupied.shape == (17, 9, 9)  # cells -2..14 x -2..6 x -2..6
+    # The grid is the mesh's bounds and 2.5 m (10 cells) around them, as the planner's:
+    # cells -10..22 x -10..14 x -10..14.
+    assert distance.shape == occupied.shape == (33, 25, 25)
     goal = np.array(field["goal_index"])
-    assert tuple(goal) == (8, 4, 4)
+    assert tuple(goal) == (16, 12, 12)
     np.testing.assert_allclose(transform @ np.append(goal, 1.0), [1.5, 0.5, 0.5, 1.0])
     assert distance[tuple(goal)] == 0.0
     assert distance[tuple(goal + (-1, 0, 0))] == 0.25
     assert distance[tuple(goal + (0, 0, 1))] == 0.25
-    # Cube cells are occupied and unreached; the far corners are 16 steps away.
-    assert occupied[2 + 2, 4, 4] and distance[2 + 2, 4, 4] == -1.0
-    assert distance[0, 0, 0] == distance[16, 8, 8] == 16 * 0.25
+    # Cube cells are occupied and unreached; the far corners are 16 + 12 + 12 = 40 steps away.
+    assert occupied[10 + 2, 12, 12] and distance[10 + 2, 12, 12] == -1.0
+    assert distance[0, 0, 0] == distance[32, 24, 24] == 40 * 0.25
     assert field["reached_cells"] == int((distance >= 0).sum())
 
     with pytest.raises(clamber.InputError) as caught:
