@@ -31,6 +31,11 @@ import sys
 import zipfile
 import zlib
 
+# The 2D corpus's readers: one Quake III BSP reader and one PNG reader for both corpora.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "corpus"))
+import pngread  # noqa: E402
+import q3bsp as q3bsp_reader  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 PELVIS = 0.95                 # standing pelvis above the floor [m]
 Q3_UNITS_PER_METRE = 32.0     # a Quake III player is 56 units tall: 1.75 m
@@ -75,37 +80,9 @@ def fetch(package, cache):
 def q3bsp(entry, root):
     with zipfile.ZipFile(os.path.join(root, entry["pk3"])) as pk3:
         data = pk3.read(entry["member"])
-    magic, version = struct.unpack_from("<4si", data, 0)
-    if magic != b"IBSP" or version not in (46, 47):
-        raise RuntimeError("%s: not a Quake III BSP (magic %r, version %d)" % (entry["member"], magic, version))
-    lumps = [struct.unpack_from("<ii", data, 8 + 8 * i) for i in range(17)]
-
-    def lump(index):
-        offset, length = lumps[index]
-        if offset < 0 or length < 0 or offset + length > len(data):
-            raise RuntimeError("lump %d out of range" % index)
-        return data[offset:offset + length]
-
-    entities = lump(0).decode("latin-1")
-    textures = lump(1)
-    shaders = [struct.unpack_from("<64sii", textures, 72 * i) for i in range(len(textures) // 72)]
-    vertex_data = lump(10)
-    vertices = [struct.unpack_from("<3f", vertex_data, 44 * i) for i in range(len(vertex_data) // 44)]
-    meshverts_data = lump(11)
-    meshverts = struct.unpack_from("<%di" % (len(meshverts_data) // 4), meshverts_data, 0)
-    first_face, face_count = struct.unpack_from("<6f2i", lump(7), 0)[6:8]  # the world model
-    faces = lump(13)
-    SURF_SKY, SURF_NODRAW, CONTENTS_SOLID = 0x4, 0x80, 0x1
-    triangles = []
-    for f in range(first_face, first_face + face_count):
-        texture, _, kind, vertex, _, meshvert, meshvert_count = struct.unpack_from("<7i", faces, 104 * f)
-        if kind not in (1, 3):  # 2: Bezier patch, 4: billboard
-            continue
-        _, flags, contents = shaders[texture]
-        if flags & (SURF_SKY | SURF_NODRAW) or not contents & CONTENTS_SOLID:
-            continue
-        for k in range(0, meshvert_count - 2, 3):
-            triangles.append(tuple(vertex + meshverts[meshvert + k + j] for j in range(3)))
+    vertices, triangles = q3bsp_reader.read_bsp(data)
+    entities_offset, entities_length = struct.unpack_from("<ii", data, 8)
+    entities = data[entities_offset:entities_offset + entities_length].decode("latin-1")
     spawns = []
     for block in entities.split("}"):
         fields = dict(part.split('" "', 1) for part in
@@ -134,49 +111,6 @@ def q3bsp(entry, root):
 
 # ---------------------------------------------------------------------------- ETR terrain
 
-def png_rows(path):
-    """8-bit grey, grey+alpha, RGB or RGBA PNG (non-interlaced) -> rows of first-channel values."""
-    with open(path, "rb") as handle:
-        data = handle.read()
-    if data[:8] != b"\x89PNG\r\n\x1a\n":
-        raise RuntimeError("%s: not a PNG" % path)
-    at, idat, header = 8, b"", None
-    while at < len(data):
-        length, kind = struct.unpack_from(">I4s", data, at)
-        body = data[at + 8:at + 8 + length]
-        if kind == b"IHDR":
-            header = struct.unpack(">IIBBBBB", body)
-        elif kind == b"IDAT":
-            idat += body
-        at += 12 + length
-    width, height, depth, colour, _, _, interlace = header
-    channels = {0: 1, 2: 3, 4: 2, 6: 4}.get(colour)
-    if depth != 8 or channels is None or interlace:
-        raise RuntimeError("%s: unsupported PNG (depth %d, colour type %d)" % (path, depth, colour))
-    raw = zlib.decompress(idat)
-    stride = width * channels
-    rows, previous = [], bytearray(stride)
-    for y in range(height):
-        kind = raw[y * (stride + 1)]
-        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            left = line[i - channels] if i >= channels else 0
-            up, corner = previous[i], previous[i - channels] if i >= channels else 0
-            if kind == 1:
-                line[i] = (line[i] + left) & 255
-            elif kind == 2:
-                line[i] = (line[i] + up) & 255
-            elif kind == 3:
-                line[i] = (line[i] + (left + up) // 2) & 255
-            elif kind == 4:
-                p = left + up - corner
-                pa, pb, pc = abs(p - left), abs(p - up), abs(p - corner)
-                line[i] = (line[i] + (left if pa <= pb and pa <= pc else up if pb <= pc else corner)) & 255
-        rows.append([line[x * channels] for x in range(width)])
-        previous = line
-    return rows
-
-
 def etr_elev(entry, root):
     folder = os.path.join(root, entry["course"])
     dim = open(os.path.join(folder, "course.dim"), encoding="latin-1").read()
@@ -187,7 +121,8 @@ def etr_elev(entry, root):
             values[key.strip()] = value.strip().split()[0] if value.strip() else ""
     width, length = float(values["width"]), float(values["length"])
     angle, scale = math.radians(float(values["angle"])), float(values["scale"])
-    rows = png_rows(os.path.join(folder, "elev.png"))
+    with open(os.path.join(folder, "elev.png"), "rb") as handle:
+        _, _, rows = pngread.read_grey(handle.read())
     nx, ny = len(rows[0]), len(rows)
     x0, y0, columns, count = entry["window"]
     dx, dy = width / (nx - 1), length / (ny - 1)
