@@ -331,6 +331,12 @@ ScanResult scanOff(const std::string& path, std::string_view text) {
       if (index < 0 || index >= counts[0])
         throw InputError(path, atLine(lines.lineNumber()) + outOfRange(index, vertexCount));
     }
+    // OpenMesh reads faces as a stream of numbers, not line by line: a value after the corners
+    // (a face colour) becomes the next face's corner count, and with more text after the last
+    // face its reader spins (fuzz finding). clamber needs no face colours: refuse them.
+    if (nextToken(rest, token))
+      throw InputError(path, atLine(lines.lineNumber()) + "face " + std::to_string(f) + " has " + quoted(token) +
+                                 " after its " + std::to_string(corners) + " corners (face colours are not supported)");
   }
   return {true, vertexCount};
 }
@@ -414,6 +420,11 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
       elements.back().properties.push_back(property);
     } else if (token == "end_header") {
       headerEnded = true;
+    } else if (token != "comment" && token != "obj_info") {
+      // Only the header we have checked reaches OpenMesh: its parser reads an unknown line
+      // ("element.8 ...") differently and can spin on it (fuzz finding).
+      throw InputError(path, atLine(lines.lineNumber()) + "unknown line in the PLY header (starts '" +
+                                 std::string(token.substr(0, 24)) + "')");
     }
   }
   if (!headerEnded) throw InputError(path, "PLY header has no end_header (truncated file?)");

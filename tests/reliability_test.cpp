@@ -67,6 +67,16 @@ TEST(ReliabilityMesh, FourDimensionalOffIsRefusedAtOnce) {
   expectOneLine(runQuickly("info " + shellQuote(kFindings + "noff.off"), 5), 2, "nOFF");
 }
 
+// Fuzz findings that spun OpenMesh's readers: a PLY header line our scan used to pass over
+// ("element.8 ..."), and an OFF face line with a value after its corners followed by more
+// text after the last face.
+TEST(ReliabilityMesh, HeaderAndFaceLinesOpenMeshWouldMisreadAreRefused) {
+  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-element-keyword.ply"), 5), 2,
+                "line 3: unknown line in the PLY header (starts 'element.8')");
+  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-face-colour.off"), 5), 2,
+                "line 203: face 48 has '28' after its 3 corners");
+}
+
 TEST(ReliabilityMesh, PlyElementWithoutPropertiesAndHugeCount) {
   expectOneLine(runQuickly("info " + shellQuote(kFindings + "junk-element.ply"), 5), 2, "kPlyElementRows");
   const fs::path folder = scratchFolder("ply_rows");
