@@ -126,6 +126,9 @@ Contacts Locomotion::apply(const Contacts& contacts, const Move& move, long orde
       if (move.releaseMask & (1u << e)) after.grasp[std::size_t(e)] = -1;
     return after;
   }
+  // Topping out has no single effector (effector -1): the mantle's own search changes the
+  // contacts step by step. Indexing with it wrote before the arrays (UBSan finding).
+  if (move.mantle) return after;
   after.grasp[std::size_t(move.effector)] = move.target;
   after.since[std::size_t(move.effector)] = order;
   return after;
