@@ -24,13 +24,15 @@ if(CLAMBER_BUILD_PYTHON)
   # The Python module (tests/python, pytest) and the batch command's end-to-end tests.
   add_test(NAME python_module
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python_module PROPERTIES TIMEOUT 600 ENVIRONMENT
+  # release-only: an ASan-built module cannot load into Debian's (uninstrumented) python3.
+  set_tests_properties(python_module PROPERTIES TIMEOUT 600 LABELS release-only ENVIRONMENT
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python;CLAMBER_BINARY=$<TARGET_FILE:clamber>;CLAMBER_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
 # find_package(clamber) from an outside project against a package installed to a temp prefix.
 add_test(NAME install_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-set_tests_properties(install_package PROPERTIES TIMEOUT 600)
+# release-only: the outside project links the installed libraries without -fsanitize.
+set_tests_properties(install_package PROPERTIES TIMEOUT 600 LABELS release-only)
 # A one-node Slurm cluster on this machine runs a 2-task array (needs root, slurm-wlm, munge).
 add_test(NAME slurm_array
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_array_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:clamber>)
