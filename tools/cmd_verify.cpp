@@ -9,8 +9,6 @@
 #include <string>
 
 #include "geometry/Error.h"
-#include "geometry/InputFile.h"
-#include "geometry/Limits.h"
 #include "src/scene/Environment.h"
 #include "src/motion/Motion.h"
 #include "src/scene/Scene.h"
