@@ -4,6 +4,8 @@
 # and are kept between campaigns; findings stay in build-fuzz/findings/. Prints each target's
 # executions and final coverage (libFuzzer's cov: edges, ft: features).
 #   bench/fuzz_campaign.sh [SECONDS] [JOBS]
+# FUZZ_RUNS=N stops each target after N executions (at most SECONDS still); the issue-8
+# campaign was FUZZ_RUNS=1000000 bench/fuzz_campaign.sh 3000 2.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-600} jobs=${2:-1}

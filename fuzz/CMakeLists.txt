@@ -34,6 +34,7 @@ add_library(clamber_readers STATIC
   ${CLAMBER_ROOT}/geometry/AtomicWrite.cpp
   ${CLAMBER_ROOT}/geometry/GraspTypes.cpp
   ${CLAMBER_ROOT}/geometry/PlaneFrame.cpp
+  ${CLAMBER_ROOT}/geometry/MeshFrame.cpp
   ${CLAMBER_ROOT}/geometry/Collision.cpp
   ${CLAMBER_ROOT}/src/scene/Scene.cpp
   ${CLAMBER_ROOT}/src/motion/MotionIO.cpp

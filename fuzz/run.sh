@@ -4,6 +4,7 @@
 # temporary folder). Exit 0 when libFuzzer found nothing; a crash, a sanitizer report, an
 # input taking more than 5 s or more than 2 GiB fails the run and keeps the input under
 # BUILD_DIR/findings/TARGET/. The last lines of libFuzzer's log (execs, cov, ft) are printed.
+# FUZZ_RUNS=N (environment) also stops the run after N executions, whichever comes first.
 set -euo pipefail
 build=$1 target=$2 seconds=$3 corpus=${4:-}
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -17,8 +18,10 @@ mkdir -p "$corpus" "$build/findings/$target"
 log="$build/findings/$target.log"
 export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=0:allocator_may_return_null=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+runs=()
+[ -n "${FUZZ_RUNS:-}" ] && runs=(-runs="$FUZZ_RUNS")
 status=0
-"$build/$target" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+"$build/$target" "${runs[@]}" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
   -print_final_stats=1 -artifact_prefix="$build/findings/$target/" "$corpus" "$seeds/$target" \
   >"$log" 2>&1 || status=$?
 stats=$(grep -E '^#[0-9]+.*(DONE|pulse|NEW|REDUCE|INITED)' "$log" | tail -1 || true)
