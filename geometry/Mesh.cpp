@@ -270,10 +270,13 @@ ScanResult scanOff(const std::string& path, std::string_view text) {
   rejectBinary(path, text, "OFF");
 
   long long counts[2] = {0, 0};
-  if (!nextToken(rest, token)) {  // counts usually on their own line
-    if (!nextContentLine(rest) || !nextToken(rest, token))
-      throw InputError(path, "file ends before the vertex and face counts (truncated file?)");
-  }
+  // OpenMesh's reader takes the header line whole and reads the counts from the next line:
+  // counts on the header line made it read a vertex line as counts and spin (fuzz finding).
+  if (nextToken(rest, token))
+    throw InputError(path, atLine(lines.lineNumber()) + quoted(token) +
+                               " after the OFF header: the vertex and face counts must be on a line of their own");
+  if (!nextContentLine(rest) || !nextToken(rest, token))
+    throw InputError(path, "file ends before the vertex and face counts (truncated file?)");
   for (int i = 0; i < 2; ++i) {
     if (i > 0 && !nextToken(rest, token))
       throw InputError(path, atLine(lines.lineNumber()) + "missing face count");

@@ -75,6 +75,8 @@ TEST(ReliabilityMesh, HeaderAndFaceLinesOpenMeshWouldMisreadAreRefused) {
                 "line 3: unknown line in the PLY header (starts 'element.8')");
   expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-face-colour.off"), 5), 2,
                 "line 203: face 48 has '28' after its 3 corners");
+  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-counts-on-header.off"), 5), 2,
+                "line 1: '0' after the OFF header: the vertex and face counts must be on a line of their own");
 }
 
 TEST(ReliabilityMesh, PlyElementWithoutPropertiesAndHugeCount) {
