@@ -372,11 +372,22 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
   std::string_view line, token;
   if (!lines.next(line) || !nextToken(line, token) || token != "ply")
     throw InputError(path, "not a PLY file (no 'ply' header)");
-  if (text.find("end_header") == std::string_view::npos)
+  const std::size_t headerEnd = text.find("end_header");
+  if (headerEnd == std::string_view::npos)
     throw InputError(path, "PLY header has no end_header (truncated file?)");
+  rejectBinary(path, text.substr(0, headerEnd), "PLY header");  // before its words are read
   std::string format;
   std::vector<PlyElement> elements;
   bool headerEnded = false;
+  // OpenMesh parses the header as a stream of words, not lines: a word after a line's own
+  // ("format binary_little_endian 1.0 element ...") starts another line to it, one this scan
+  // never checked, and it spun on one (fuzz finding). Each line holds exactly its words.
+  auto lineMustEnd = [&](std::string_view rest, const char* kind) {
+    std::string_view extra;
+    if (nextToken(rest, extra))
+      throw InputError(path, atLine(lines.lineNumber()) + quoted(extra.substr(0, 24)) + " after the " + kind +
+                                 " line's words in the PLY header");
+  };
   while (!headerEnded && lines.next(line)) {
     std::string_view rest = line;
     if (!nextToken(rest, token)) continue;
@@ -386,6 +397,7 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
       if (!nextToken(rest, token) || !nextToken(rest, version) || version != "1.0")
         throw InputError(path, atLine(lines.lineNumber()) + "PLY format line must read 'format TYPE 1.0'");
       format = std::string(token);
+      lineMustEnd(rest, "format");
     } else if (token == "element") {
       PlyElement element;
       std::string_view countText;
@@ -394,6 +406,7 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
           count < 0)
         throw InputError(path, atLine(lines.lineNumber()) + "bad element line in the PLY header");
       element.name = std::string(token);
+      lineMustEnd(rest, "element");
       element.count = static_cast<unsigned long long>(count);
       if (element.count > limits::kPlyElementRows)
         overLimit(path, atLine(lines.lineNumber()) + "element " + element.name + ": ", element.count, "rows",
@@ -420,8 +433,10 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
       if (property.valueBytes == 0 || (property.isList && property.countBytes == 0) || !nextToken(rest, token))
         throw InputError(path, atLine(lines.lineNumber()) + "unknown property type in the PLY header");
       property.name = std::string(token);
+      lineMustEnd(rest, "property");
       elements.back().properties.push_back(property);
     } else if (token == "end_header") {
+      lineMustEnd(rest, "end_header");
       headerEnded = true;
     } else if (token != "comment" && token != "obj_info") {
       // Only the header we have checked reaches OpenMesh: its parser reads an unknown line
@@ -443,7 +458,6 @@ ScanResult scanPly(const std::string& path, std::string_view text) {
       if ((p.name == "x" || p.name == "y" || p.name == "z") && (p.isList || p.valueBytes < 4 || !p.isReal))
         throw InputError(path, "PLY vertex property " + p.name + " must be float or double");
   }
-  rejectBinary(path, text.substr(0, text.size() - lines.rest().size()), "PLY header");
 
   const std::string_view body = lines.rest();
   const PlyElement* vertexElement = nullptr;

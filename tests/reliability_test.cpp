@@ -75,6 +75,8 @@ TEST(ReliabilityMesh, HeaderAndFaceLinesOpenMeshWouldMisreadAreRefused) {
                 "line 3: unknown line in the PLY header (starts 'element.8')");
   expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-face-colour.off"), 5), 2,
                 "line 203: face 48 has '28' after its 3 corners");
+  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-ply-words-after-format.ply"), 5), 2,
+                "line 2: 'element' after the format line's words in the PLY header");
   expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-counts-on-header.off"), 5), 2,
                 "line 1: '0' after the OFF header: the vertex and face counts must be on a line of their own");
 }
@@ -285,3 +287,10 @@ TEST(FailedWrites, SliceWritesBothFilesOrNeither) {
 }
 
 }  // namespace
+
+TEST(ReliabilityMotionFile, IntegerFarOutOfRangeIsNamedWithoutUndefinedBehaviour) {
+  // fuzz_motion: an effector index of 4.8e109 was cast to long long for the message (UBSan:
+  // outside the range of representable values); the ASan+UBSan suite runs this too.
+  expectOneLine(runQuickly("verify " + shellQuote(kHill) + " " + shellQuote(kFindings + "ub-parent-out-of-range.json"), 20), 2,
+                "skeleton.effectors.l_hand: expected an integer in [0, 10], got 4.7777777777777778e+109");
+}

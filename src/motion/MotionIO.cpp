@@ -2,6 +2,7 @@
 // read back into the internal one; reading is strict and names the element that is wrong.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -63,9 +64,12 @@ class Reader {
     if (!value.is_number()) fail(element, "expected an integer");
     const double x = value.get<double>();
     if (!std::isfinite(x) || x != std::floor(x)) fail(element, "expected an integer");
-    if (x < double(lower) || x > double(upper))
-      fail(element, "expected an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) +
-                        "], got " + std::to_string(static_cast<long long>(x)));
+    if (x < double(lower) || x > double(upper)) {
+      // %.17g, not a cast: a value beyond long long's range is undefined behaviour to cast (fuzz finding).
+      char got[32];
+      std::snprintf(got, sizeof got, "%.17g", x);
+      fail(element, "expected an integer in [" + std::to_string(lower) + ", " + std::to_string(upper) + "], got " + got);
+    }
     return static_cast<int>(x);
   }
   std::string text(const Json& value, const std::string& element) const {
