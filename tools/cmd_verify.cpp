@@ -42,7 +42,10 @@ int runVerify(const VerifyCommandOptions& options) {
   } else if (!options.quiet) {
     if (result.passed) {
       std::cout << "verify: ok: " << motion.frames.size() << " frames, max penetration " << figure(result.maxPenetration)
-                << ", max drift " << figure(result.maxContactDrift) << "\n";
+                << ", max drift " << figure(result.maxContactDrift)
+                << (result.configurationChecked ? ", q matches joints_world"
+                                                : ", q not checked (the skeleton is not the scene's character's)")
+                << "\n";
     } else {
       for (const std::string& line : result.failures) std::cout << "verify: " << line << "\n";
       std::string checks;

@@ -7,12 +7,15 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "geometry/Error.h"
+#include "src/character/SceneCharacter.h"
 #include "src/character/Skeleton.h"
 
 namespace clamber {
@@ -248,6 +251,42 @@ void checkLimits(const Motion& motion, Failures& failures) {
   }
 }
 
+// Checks 1 and 4 through q, for a motion of the scene's own character: forward kinematics of
+// frames[].q must reproduce joints_world, and q must lie within the character's coordinate
+// ranges (the table its planner and IK obey: for the humanoid's 3-DOF shoulders, hips,
+// spine and neck these are limits no hinge angle between link directions can express).
+void checkConfiguration(const CharacterModel& character, const Motion& motion, const VerifyOptions& options,
+                        Failures& failures, VerifyResult& result) {
+  constexpr double kAngleSlack = 1e-6;  // radians: q is written rounded to 1e-9
+  const int dof = character.dof();
+  const Skeleton& skeleton = motion.skeleton;
+  Pose pose;
+  Config q;
+  for (std::size_t f = 0; f < motion.frames.size(); ++f) {
+    const MotionFrame& frame = motion.frames[f];
+    if (int(frame.q.size()) != dof) {
+      failures.add(kStructure, long(f), "q has " + std::to_string(frame.q.size()) + " values, the character has " +
+                                            std::to_string(dof) + " coordinates");
+      return;  // q has one length in every frame (motion.json reading checks it)
+    }
+    q.size = dof;
+    for (int j = 0; j < dof; ++j) q[j] = frame.q[std::size_t(j)];
+    character.forwardKinematics(q, pose);
+    for (std::size_t j = 0; j < frame.jointsWorld.size() && int(j) < pose.size; ++j) {
+      const double error = glm::length(pose[int(j)] - frame.jointsWorld[j]);
+      result.maxConfigurationError = std::max(result.maxConfigurationError, error);
+      if (error > options.configurationTolerance)
+        failures.add(kKinematics, long(f), "q places joint " + skeleton.joints[j].name + " " + metres(error) +
+                                               " from joints_world");
+    }
+    for (int j = 0; j < dof; ++j) {
+      if (q[j] >= character.lower(j) - kAngleSlack && q[j] <= character.upper(j) + kAngleSlack) continue;
+      failures.add(kLimits, long(f), character.coordinateName(j) + " is at " + degrees(q[j]) + ", outside [" +
+                                         degrees(character.lower(j)) + ", " + degrees(character.upper(j)) + "]");
+    }
+  }
+}
+
 // Check 5: no joint jumps.
 void checkContinuity(const Motion& motion, const VerifyOptions& options, Failures& failures, VerifyResult& result) {
   for (std::size_t f = 1; f < motion.frames.size(); ++f) {
@@ -310,7 +349,21 @@ void checkPlane(const Scene& scene, const Motion& motion, const VerifyOptions& o
 VerifyResult verifyMotion(const Environment& environment, const Motion& motion, const VerifyOptions& options) {
   VerifyResult result;
   Failures failures(options.linesPerCheck);
-  if (checkStructure(motion, failures)) {
+  std::unique_ptr<CharacterModel> character;
+  try {
+    character = makeSceneCharacter(environment.scene);
+  } catch (const InputError&) {
+    // loadScene has refused such a scene already; a hand-built environment may name none.
+  }
+  if (character && sameJoints(character->skeleton(), motion.skeleton)) {
+    const std::string difference = linkDifference(character->skeleton(), motion.skeleton);
+    if (!difference.empty()) failures.add(kStructure, -1, difference);
+  }
+  if (checkStructure(motion, failures) && !failures.any(kStructure)) {
+    // q describes joints_world only for the scene's own character; a motion in a skeleton of
+    // its own (a hand-made rig) is checked from its joint positions alone.
+    result.configurationChecked = character && sameJoints(character->skeleton(), motion.skeleton);
+    if (result.configurationChecked) checkConfiguration(*character, motion, options, failures, result);
     checkKinematics(motion, options, failures, result);
     checkContacts(environment, motion, options, failures, result);
     checkCollision(environment, motion, options, failures, result);
@@ -336,6 +389,8 @@ std::string verifyResultToJson(const VerifyResult& result, std::size_t frameCoun
   out["max_contact_distance_m"] = result.maxContactDistance;
   out["max_joint_step_m"] = result.maxJointStep;
   out["max_link_length_error_m"] = result.maxLinkLengthError;
+  out["q_checked"] = result.configurationChecked;
+  out["max_q_error_m"] = result.maxConfigurationError;
   return out.dump(2);
 }
 

@@ -22,6 +22,7 @@ struct VerifyOptions {
   double planeTolerance = 0.001;      // 2D: distance of joints from the plane [m]
   double startTolerance = 0.01;       // first frame's root to the scene's start root [m]
   double graspSurfaceTolerance = 0.02;  // a used grasp point to the environment surface [m]
+  double configurationTolerance = 1e-4;  // joints_world to forward kinematics of q [m]
   std::size_t linesPerCheck = 5;      // failure lines kept per check (the rest are counted)
 };
 
@@ -38,10 +39,17 @@ struct VerifyResult {
   double maxContactDistance = 0.0;
   double maxJointStep = 0.0;
   double maxLinkLengthError = 0.0;
+  // Whether frames[].q was checked: true when the motion's skeleton is the scene's character's
+  // (same joints), so that forward kinematics of q must reproduce joints_world (a
+  // "kinematics" failure otherwise) and q must lie within the character's coordinate ranges
+  // (a "limits" failure). A motion in a skeleton of its own is checked from positions alone.
+  bool configurationChecked = false;
+  double maxConfigurationError = 0.0;  // [m], over every joint of every frame checked
 };
 
 // The result as `clamber verify --json` prints it (one JSON object, 2-space indent):
-// passed, frames, failed_checks, failure_count, failures and the max_* figures in metres.
+// passed, frames, failed_checks, failure_count, failures, the max_* figures in metres and
+// q_checked.
 std::string verifyResultToJson(const VerifyResult& result, std::size_t frameCount);
 
 VerifyResult verifyMotion(const Environment& environment, const Motion& motion,
