@@ -329,7 +329,8 @@ CollisionWorld::CollisionWorld(const TriangleMesh& mesh) : impl_(std::make_uniqu
   impl.scene = rtcNewScene(impl.device);
   rtcSetSceneBuildQuality(impl.scene, RTC_BUILD_QUALITY_HIGH);
   // Robust traversal: rays along box faces and edges (insideClosed) must not slip through.
-  rtcSetSceneFlags(impl.scene, RTC_SCENE_FLAG_ROBUST);
+  // Context filters: insideClosed collects every hit along its rays.
+  rtcSetSceneFlags(impl.scene, RTCSceneFlags(RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION));
 
   impl.triangles.reserve(mesh.triangles.size());
   impl.bounds.reserve(mesh.triangles.size());
@@ -477,39 +478,86 @@ bool CollisionWorld::anyCapsuleIntersects(const Capsule* capsules, std::size_t c
   return false;
 }
 
-bool CollisionWorld::insideClosed(const glm::vec3& p) const {
-  // Slightly off the +X axis so a ray from a grid-aligned point does not run exactly
-  // along the faces or through the edges of axis-aligned geometry.
-  const glm::vec3 direction = glm::normalize(glm::vec3(1.0f, 1.3e-4f, 2.1e-4f));
-  constexpr float kStep = 1e-5f;  // metres past each hit, so one crossing counts once
-  constexpr int kMaxCrossings = 1 << 20;
-  DenormalGuard denormals;
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  float tnear = 0.0f;
-  int crossings = 0;
-  while (crossings < kMaxCrossings) {
-    RTCRayHit hit;
-    hit.ray.org_x = p.x;
-    hit.ray.org_y = p.y;
-    hit.ray.org_z = p.z;
-    hit.ray.tnear = tnear;
-    hit.ray.dir_x = direction.x;
-    hit.ray.dir_y = direction.y;
-    hit.ray.dir_z = direction.z;
-    hit.ray.time = 0.0f;
-    hit.ray.tfar = std::numeric_limits<float>::infinity();
-    hit.ray.mask = 0xFFFFFFFFu;
-    hit.ray.id = 0;
-    hit.ray.flags = 0;
-    hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    hit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(impl_->scene, &context, &hit);
-    if (hit.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
-    ++crossings;
-    tnear = std::max(hit.ray.tfar + kStep, std::nextafter(hit.ray.tfar, 1e30f) * (1.0f + 1e-6f));
+namespace {
+
+// One ray's surface hits, all of them: the filter rejects every hit so Embree's traversal
+// goes on and hands over each triangle the ray meets (a triangle referenced from several
+// BVH leaves may come twice: deduplicated by primitive id afterwards).
+struct RayHit {
+  float t;
+  unsigned primitive;
+};
+struct CollectingContext {
+  RTCIntersectContext context;  // first member: Embree passes &context back
+  std::vector<RayHit>* hits;
+};
+
+void collectHit(const RTCFilterFunctionNArguments* args) {
+  auto* collecting = reinterpret_cast<CollectingContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    collecting->hits->push_back({RTCRayN_tfar(args->ray, args->N, i), RTCHitN_primID(args->hit, args->N, i)});
+    args->valid[i] = 0;
   }
-  return (crossings & 1) != 0;
+}
+
+}  // namespace
+
+bool CollisionWorld::insideClosed(const glm::vec3& p) const {
+  // Three directions near +X, +Y and +Z, slightly skewed so that a ray from a grid-aligned
+  // point does not run along the faces of axis-aligned geometry; the majority decides, so a
+  // ray that slips through a crack or grazes an edge badly is outvoted.
+  static const glm::vec3 kDirections[3] = {glm::normalize(glm::vec3(1.0f, 1.3e-4f, 2.1e-4f)),
+                                           glm::normalize(glm::vec3(1.7e-4f, 1.0f, -1.1e-4f)),
+                                           glm::normalize(glm::vec3(-1.9e-4f, 1.2e-4f, 1.0f))};
+  // Hits closer than this along a ray are one place on the surface [m].
+  constexpr float kSamePlace = 1e-5f;
+  DenormalGuard denormals;
+  std::vector<RayHit> hits;
+  CollectingContext collecting;
+  rtcInitIntersectContext(&collecting.context);
+  collecting.context.filter = collectHit;
+  collecting.hits = &hits;
+  int votes = 0;
+  for (const glm::vec3& direction : kDirections) {
+    hits.clear();
+    RTCRayHit ray;
+    ray.ray.org_x = p.x;
+    ray.ray.org_y = p.y;
+    ray.ray.org_z = p.z;
+    ray.ray.tnear = 0.0f;
+    ray.ray.dir_x = direction.x;
+    ray.ray.dir_y = direction.y;
+    ray.ray.dir_z = direction.z;
+    ray.ray.time = 0.0f;
+    ray.ray.tfar = std::numeric_limits<float>::infinity();
+    ray.ray.mask = 0xFFFFFFFFu;
+    ray.ray.id = 0;
+    ray.ray.flags = 0;
+    ray.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    ray.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(impl_->scene, &collecting.context, &ray);
+    std::sort(hits.begin(), hits.end(), [](const RayHit& a, const RayHit& b) {
+      return a.t < b.t || (a.t == b.t && a.primitive < b.primitive);
+    });
+    // Crossings, counted per place: the hits at one place are one sheet of surface per
+    // facing, so two triangles meeting at an edge the ray passes through count once, while
+    // two solids sharing a face (coincident triangles facing opposite ways) count twice, as
+    // do the two sides of a silhouette edge the ray grazes.
+    int crossings = 0;
+    for (std::size_t first = 0; first < hits.size();) {
+      bool facesAlong = false, facesAgainst = false;
+      std::size_t next = first;
+      for (; next < hits.size() && hits[next].t - hits[first].t <= kSamePlace; ++next) {
+        const float facing = glm::dot(impl_->triangles[hits[next].primitive].normal, direction);
+        (facing >= 0.0f ? facesAlong : facesAgainst) = true;
+      }
+      crossings += int(facesAlong) + int(facesAgainst);
+      first = next;
+    }
+    votes += crossings & 1;
+  }
+  return votes >= 2;
 }
 
 }  // namespace clamber

@@ -47,8 +47,14 @@ class CollisionWorld {
   // True when any capsule intersects (early exit over the batch).
   bool anyCapsuleIntersects(const Capsule* capsules, std::size_t count, float tolerance = 0.0f) const;
 
-  // Parity of surface crossings along +X from p: true inside a closed solid.
-  // Meaningful only for closed meshes (or closed polygons of a section).
+  // True inside a closed solid: the parity of surface crossings along a ray from p, by a
+  // majority of three rays (near +X, +Y, +Z). Hits at one place along a ray count once per
+  // facing, so a ray through an edge between two triangles crosses once, and a face two
+  // solids share (coincident triangles facing opposite ways) is crossed twice: a point in
+  // either of two boxes that touch across a face is inside. Orientation-independent (an
+  // inward-wound box's interior is inside too); where solids overlap, parity holds (a point
+  // in two solids at once is outside). Meaningful only for closed meshes (or closed polygons
+  // of a section).
   bool insideClosed(const glm::vec3& p) const;
 
   std::size_t triangleCount() const;

@@ -347,6 +347,60 @@ TEST(CollisionWorld, InsideClosedCube) {
   EXPECT_FALSE(room.insideClosed({2.8f, 1.5f, 2.35f}));  // inside the pillar: two solids deep
 }
 
+// Two solids that share a face: the face is there twice, facing opposite ways, and a ray
+// from either box crosses it twice (out of one, into the other). Counting the coincident
+// hits as one crossing flipped the answer for every point whose ray met the shared face.
+TEST(CollisionWorld, InsideTwoBoxesSharingAFace) {
+  for (int cells : {1, 3}) {
+    TriangleMesh mesh;
+    addBox(mesh, {0, 0, 0}, {1, 1, 1}, cells, false);
+    addBox(mesh, {1, 0, 0}, {2, 1, 1}, cells, false);   // shares x = 1 with the first
+    addBox(mesh, {0, 1, 0}, {1, 1.5f, 1}, cells, false);  // shares y = 1: the +Y ray's case
+    const CollisionWorld world(mesh);
+    EXPECT_TRUE(world.insideClosed({0.5f, 0.5f, 0.5f})) << cells;  // its rays meet both shared faces
+    EXPECT_TRUE(world.insideClosed({1.5f, 0.5f, 0.5f})) << cells;
+    EXPECT_TRUE(world.insideClosed({0.5f, 1.25f, 0.5f})) << cells;
+    EXPECT_FALSE(world.insideClosed({-0.5f, 0.5f, 0.5f})) << cells;  // in front of both boxes
+    EXPECT_FALSE(world.insideClosed({0.5f, -0.5f, 0.5f})) << cells;
+    EXPECT_FALSE(world.insideClosed({1.5f, 1.25f, 0.5f})) << cells;  // the empty corner
+    std::mt19937 random(11);
+    std::uniform_real_distribution<float> coordinate(-0.5f, 2.5f);
+    int inside = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const glm::vec3 p(coordinate(random), coordinate(random), coordinate(random));
+      const bool inZ = p.z > 0 && p.z < 1;
+      const bool expected = inZ && ((p.x > 0 && p.x < 2 && p.y > 0 && p.y < 1) ||
+                                    (p.x > 0 && p.x < 1 && p.y > 1 && p.y < 1.5f));
+      inside += expected;
+      ASSERT_EQ(world.insideClosed(p), expected) << cells << ": " << p.x << "," << p.y << "," << p.z;
+    }
+    EXPECT_GT(inside, 200);
+  }
+}
+
+// Merged vertices (as an STL reader makes them): the shared face's triangles use the same
+// vertex indices in both boxes, and the answer must not change.
+TEST(CollisionWorld, InsideTwoBoxesSharingAFaceWithMergedVertices) {
+  TriangleMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 1, 0},
+                   {0, 0, 1}, {1, 0, 1}, {2, 0, 1}, {0, 1, 1}, {1, 1, 1}, {2, 1, 1}};
+  // Each box as its 8 corner indices (x, y, z bits), faces outward.
+  auto box = [&](unsigned x0) {
+    const auto at = [&](int i) { return unsigned((i & 1) + x0 + ((i & 2) ? 3 : 0) + ((i & 4) ? 6 : 0)); };
+    const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                              {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    for (const auto& f : faces) mesh.triangles.push_back({at(f[0]), at(f[1]), at(f[2])});
+  };
+  box(0);
+  box(1);
+  const CollisionWorld world(mesh);
+  EXPECT_TRUE(world.insideClosed({0.5f, 0.5f, 0.5f}));
+  EXPECT_TRUE(world.insideClosed({0.25f, 0.75f, 0.3f}));
+  EXPECT_TRUE(world.insideClosed({1.5f, 0.5f, 0.5f}));
+  EXPECT_FALSE(world.insideClosed({-0.5f, 0.5f, 0.5f}));
+  EXPECT_FALSE(world.insideClosed({2.5f, 0.5f, 0.5f}));
+}
+
 TEST(CollisionWorld, EmptyMeshHitsNothing) {
   const CollisionWorld world(TriangleMesh{});
   EXPECT_EQ(world.triangleCount(), 0u);
