@@ -2,8 +2,12 @@
 #   blender -b --factory-startup --python tests/blender_check.py -- glb FILE.glb FPS FRAME...
 #     glTF importer: armature bone count and names, the action's frame range, and each
 #     bone's head in world space at the frames asked for, converted back to glTF's +Y up.
+#   blender -b --factory-startup --python tests/blender_check.py -- bvh FILE.bvh FRAME...
+#     BVH importer: armature bone count and names, the action's frame range, and each
+#     bone's head in world space at the frames asked for, converted back to the BVH's +Y up.
 #   blender -b --factory-startup --python tests/blender_check.py -- vdb FIELD.vdb
 #     volume import: the object's type and the names and kinds of its grids.
+import builtins
 import json
 import os
 import sys
@@ -38,6 +42,27 @@ if kind == "glb":
         for bone in armature.pose.bones:
             p = armature.matrix_world @ bone.head
             heads[bone.name] = [p.x, p.z, -p.y]  # Blender +Z up -> glTF +Y up
+        out["positions"][str(frame)] = heads
+elif kind == "bvh":
+    # Blender 3.4's BVH importer opens with mode 'rU', which Python 3.11 refuses.
+    plain_open = builtins.open
+    builtins.open = lambda file, mode="r", *a, **k: plain_open(file, mode.replace("U", ""), *a, **k)
+    frames = [int(f) for f in args[2:]]
+    scene = bpy.context.scene
+    bpy.ops.import_anim.bvh(filepath=path, global_scale=1.0, frame_start=1, use_fps_scale=False,
+                            update_scene_fps=True, update_scene_duration=True)
+    builtins.open = plain_open
+    armature = next(o for o in bpy.data.objects if o.type == "ARMATURE")
+    action = armature.animation_data.action
+    first, last = action.frame_range
+    out.update(bones=len(armature.data.bones), names=[b.name for b in armature.data.bones],
+               frame_start=first, frame_end=last, fps=scene.render.fps, positions={})
+    for frame in frames:
+        scene.frame_set(int(first) + frame)
+        heads = {}
+        for bone in armature.pose.bones:
+            p = armature.matrix_world @ bone.head
+            heads[bone.name] = [p.x, p.z, -p.y]  # Blender +Z up -> BVH +Y up
         out["positions"][str(frame)] = heads
 elif kind == "vdb":
     bpy.ops.object.volume_import(filepath=path, directory=os.path.dirname(path),

@@ -16,8 +16,11 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/Png.h"
+#include "src/character/Character.h"
 #include "src/motion/Gltf.h"
+#include "src/motion/Motion.h"
 #include "src/scene/Scene.h"
+#include "tests/support/HumanoidMotion.h"
 #include "tests/support/RunClamber.h"
 
 namespace {
@@ -258,6 +261,37 @@ TEST(Gltf, BlenderImporterSeesTheSkeletonAnimationAndJointPositions) {
       EXPECT_LT(distance(heads[names[j]], joints[f][j]), 1e-3) << "frame " << f << " joint " << names[j];
     }
   }
+}
+
+// A 3D motion.bvh (the humanoid turning its pelvis, tilting it and twisting its spine, made
+// from forward kinematics) through Blender's BVH importer: every frame there, and every
+// bone's head where the motion has the link's `from` joint.
+TEST(Bvh, BlenderImportsA3dMotionWithItsFramesAndJointPositions) {
+  const std::unique_ptr<clamber::CharacterModel> humanoid = clamber::makeCharacter("humanoid", nullptr);
+  HumanoidMotionOptions options;
+  options.movePelvis = true;
+  const clamber::Motion motion = humanoidMotion(*humanoid, options);
+  const fs::path folder = scratchFolder("bvh3d_blender");
+  const std::string bvh = (folder / "motion.bvh").string();
+  std::ofstream(bvh) << clamber::motionToBvh(motion, humanoid.get());
+  const std::vector<std::size_t> frames = {0, 13, 29, 45, 67, 89};
+  const json result = blenderCheck("bvh " + shellQuote(bvh) + frameArguments(frames));
+
+  const clamber::Skeleton& skeleton = motion.skeleton;
+  EXPECT_EQ(result["bones"].get<std::size_t>(), 1 + skeleton.links.size());
+  EXPECT_NEAR(result["frame_end"].get<double>() - result["frame_start"].get<double>(),
+              double(motion.frames.size() - 1), 1e-3);
+  for (std::size_t f : frames) {
+    const json& heads = result["positions"][std::to_string(f)];
+    const std::vector<glm::dvec3>& joints = motion.frames[f].jointsWorld;
+    ASSERT_TRUE(heads.contains("pelvis"));
+    EXPECT_LT(distance(heads["pelvis"], joints[0]), 1e-4) << "frame " << f;
+    for (const clamber::SkeletonLink& link : skeleton.links) {
+      ASSERT_TRUE(heads.contains(link.name)) << link.name;
+      EXPECT_LT(distance(heads[link.name], joints[std::size_t(link.from)]), 1e-4) << "frame " << f << " " << link.name;
+    }
+  }
+  fs::remove_all(folder);
 }
 
 TEST(Vdb, BlenderImportsTheFieldAsAVolumeWithItsThreeGrids) {

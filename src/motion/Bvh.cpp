@@ -5,9 +5,15 @@
 // skeleton link is one BVH joint placed at the link's `from` joint with 3 rotation channels
 // (Zrotation Xrotation Yrotation, so R = Rz * Rx * Ry); a link's children are the links that
 // start at its `to` joint; leaf links end with an End Site. The rest pose lays each link
-// along its restDirection. A frame's rotations are found from joint positions alone: each
-// link's world rotation is the shortest rotation taking its rest direction to its current
-// direction, and a BVH joint's channels hold parent^-1 * world.
+// along its restDirection. A frame's rotations, parent first:
+// - the ROOT turns with the pelvis' body frame where the character's forward kinematics of
+//   the frame's q gives one (the humanoid: yaw, pitch and roll), else not at all;
+// - a link takes its parent's rotation and swings it by the shortest rotation onto its own
+//   direction (so it inherits the twist of the pelvis and of the links above it); a link
+//   whose children leave it sideways (a chest carrying clavicles, a shin carrying a foot)
+//   then twists about its own axis until their rest directions best match where they go,
+//   which is how the spine's twist shows;
+// - a BVH joint's channels hold parent^-1 * world.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -17,6 +23,8 @@
 #include <glm/mat3x3.hpp>
 
 #include "geometry/Error.h"
+#include "src/character/Character.h"
+#include "src/character/SceneCharacter.h"
 #include "src/motion/Motion.h"
 
 namespace clamber {
@@ -67,6 +75,33 @@ glm::dmat3 shortestRotation(const glm::dvec3& from, const glm::dvec3& to) {
   return glm::dmat3(1.0) + k + k * k * ((1.0 - cosine) / (sine * sine));
 }
 
+// The rotation by `angle` about unit `axis` (Rodrigues).
+glm::dmat3 axisAngle(const glm::dvec3& axis, double angle) {
+  glm::dmat3 k(0.0);
+  k[1][0] = -axis.z; k[2][0] = axis.y;
+  k[0][1] = axis.z;  k[2][1] = -axis.x;
+  k[0][2] = -axis.y; k[1][2] = axis.x;
+  return glm::dmat3(1.0) + std::sin(angle) * k + (1.0 - std::cos(angle)) * (k * k);
+}
+
+// Pairs of where a rotation currently takes a direction and where it should go.
+struct TwistCue {
+  glm::dvec3 predicted, actual;
+};
+
+// The angle about unit `axis` that best turns the cues' predicted directions onto their
+// actual ones, both seen in the plane normal to the axis (least squares); 0 without cues.
+double bestTwist(const glm::dvec3& axis, const std::vector<TwistCue>& cues) {
+  double sine = 0.0, cosine = 0.0;
+  for (const TwistCue& cue : cues) {
+    const glm::dvec3 p = cue.predicted - glm::dot(cue.predicted, axis) * axis;
+    const glm::dvec3 a = cue.actual - glm::dot(cue.actual, axis) * axis;
+    sine += glm::dot(axis, glm::cross(p, a));
+    cosine += glm::dot(p, a);
+  }
+  return std::hypot(sine, cosine) > 1e-9 ? std::atan2(sine, cosine) : 0.0;
+}
+
 // Z, X, Y angles (radians) with R = Rz(z) * Rx(x) * Ry(y).
 glm::dvec3 eulerZXY(const glm::dmat3& m) {
   auto at = [&](int row, int column) { return m[column][row]; };
@@ -91,6 +126,9 @@ struct BvhTree {
   std::vector<std::vector<int>> childLinks;   // per link
   std::vector<int> rootChildren;
   std::vector<int> order;                     // links in hierarchy (channel) order
+  // Per link, its children whose rest direction is at least 30 degrees off its own: they
+  // show its twist (a child along the link's axis cannot).
+  std::vector<std::vector<int>> sideChildren;
 };
 
 BvhTree buildTree(const Skeleton& skeleton) {
@@ -125,6 +163,13 @@ BvhTree buildTree(const Skeleton& skeleton) {
   }
   if (tree.order.size() != count)
     throw InputError("motion.bvh", "the skeleton's links do not form one tree from the root joint");
+  tree.sideChildren.assign(count, {});
+  for (std::size_t i = 0; i < count; ++i)
+    for (int child : tree.childLinks[i]) {
+      const glm::dvec3 own = glm::normalize(skeleton.links[i].restDirection);
+      const glm::dvec3 theirs = glm::normalize(skeleton.links[std::size_t(child)].restDirection);
+      if (glm::length(glm::cross(own, theirs)) > 0.5) tree.sideChildren[i].push_back(child);
+    }
   return tree;
 }
 
@@ -146,9 +191,26 @@ void writeJoint(const Skeleton& skeleton, const BvhTree& tree, int link, const g
   out += indent + "}\n";
 }
 
+// The pelvis' rotation from its rest frame (facing +x, up +y) at one frame, from the
+// character's forward kinematics of q; identity when there is none to be had.
+glm::dmat3 rootRotation(const CharacterModel* character, const MotionFrame& frame) {
+  if (!character || int(frame.q.size()) != character->dof()) return glm::dmat3(1.0);
+  Config q;
+  q.size = character->dof();
+  for (int j = 0; j < q.size; ++j) q[j] = frame.q[std::size_t(j)];
+  Pose pose;
+  character->forwardKinematics(q, pose);
+  if (!(glm::length(pose.rootForward) > 0.5) || !(glm::length(pose.rootUp) > 0.5)) return glm::dmat3(1.0);
+  const glm::dvec3 forward = glm::normalize(pose.rootForward);
+  const glm::dvec3 up = glm::normalize(pose.rootUp - glm::dot(pose.rootUp, forward) * forward);
+  return glm::dmat3(forward, up, glm::cross(forward, up));
+}
+
 }  // namespace
 
-std::string motionToBvh(const Motion& motion) {
+std::string motionToBvh(const Motion& motion, const CharacterModel* character) {
+  // q describes this motion only when its skeleton is the character's.
+  if (character && !sameJoints(character->skeleton(), motion.skeleton)) character = nullptr;
   const Skeleton& skeleton = motion.skeleton;
   if (skeleton.joints.empty()) throw InputError("motion.bvh", "the skeleton has no joints");
   for (const SkeletonLink& link : skeleton.links)
@@ -176,24 +238,47 @@ std::string motionToBvh(const Motion& motion) {
   // channel within half a turn of its previous value, so curves in an editor do not jump
   // from +179 to -179 degrees (a planar arm swinging through straight up).
   std::vector<glm::dvec3> previousAngles(skeleton.links.size(), glm::dvec3(0.0));
+  glm::dvec3 previousRootAngles(0.0);
+  std::vector<TwistCue> twistCues;
   std::string line;
   for (std::size_t f = 0; f < motion.frames.size(); ++f) {
     const std::vector<glm::dvec3>& joints = motion.frames[f].jointsWorld;
     if (joints.size() != skeleton.joints.size())
       throw InputError("motion.bvh", "frame " + std::to_string(f) + " has " + std::to_string(joints.size()) +
                                          " joints, the skeleton " + std::to_string(skeleton.joints.size()));
-    // The root carries the pelvis position and no rotation of its own.
-    line = vectorText(joints[0]) + " 0.000000 0.000000 0.000000";
+    const glm::dmat3 root = rootRotation(character, motion.frames[f]);
+    glm::dvec3 rootAngles = eulerZXY(root) * kDegreesPerRadian;
+    for (int k = 0; k < 3; ++k) rootAngles[k] += 360.0 * std::round((previousRootAngles[k] - rootAngles[k]) / 360.0);
+    previousRootAngles = rootAngles;
+    line = vectorText(joints[0]) + " " + vectorText(rootAngles);
+    auto direction = [&](int link) {
+      const SkeletonLink& l = skeleton.links[std::size_t(link)];
+      return joints[std::size_t(l.to)] - joints[std::size_t(l.from)];
+    };
     for (int link : tree.order) {
       const SkeletonLink& l = skeleton.links[std::size_t(link)];
       const glm::dvec3 rest = glm::normalize(l.restDirection);
-      const glm::dvec3 axis = joints[std::size_t(l.to)] - joints[std::size_t(l.from)];
+      const glm::dvec3 axis = direction(link);
       const double length = glm::length(axis);
-      // A collapsed link keeps its parent's orientation (nothing to aim).
       const int parent = tree.parentLink[std::size_t(link)];
-      const glm::dmat3 parentWorld = parent < 0 ? glm::dmat3(1.0) : world[std::size_t(parent)];
-      world[std::size_t(link)] = length > 1e-12 ? shortestRotation(rest, axis / length) : parentWorld;
-      const glm::dmat3 local = glm::transpose(parentWorld) * world[std::size_t(link)];
+      const glm::dmat3 parentWorld = parent < 0 ? root : world[std::size_t(parent)];
+      // A collapsed link keeps its parent's orientation (nothing to aim).
+      glm::dmat3 linkWorld = parentWorld;
+      if (length > 1e-12) {
+        const glm::dvec3 along = axis / length;
+        linkWorld = shortestRotation(glm::normalize(parentWorld * rest), along) * parentWorld;
+        std::vector<TwistCue>& cues = twistCues;
+        cues.clear();
+        for (int child : tree.sideChildren[std::size_t(link)]) {
+          const glm::dvec3 goes = direction(child);
+          if (glm::length(goes) > 1e-12)
+            cues.push_back({linkWorld * glm::normalize(skeleton.links[std::size_t(child)].restDirection),
+                            glm::normalize(goes)});
+        }
+        linkWorld = axisAngle(along, bestTwist(along, cues)) * linkWorld;
+      }
+      world[std::size_t(link)] = linkWorld;
+      const glm::dmat3 local = glm::transpose(parentWorld) * linkWorld;
       glm::dvec3 angles = eulerZXY(local) * kDegreesPerRadian;
       for (int k = 0; k < 3; ++k)
         angles[k] += 360.0 * std::round((previousAngles[std::size_t(link)][k] - angles[k]) / 360.0);

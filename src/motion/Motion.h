@@ -16,6 +16,8 @@
 
 namespace clamber {
 
+class CharacterModel;
+
 constexpr int kMaxEffectors = 4;
 
 struct Contact {
@@ -71,9 +73,13 @@ Motion motionFromJson(const std::string& text, const std::string& path, const Wo
 // Reads and parses a motion.json file; throws InputError naming `path` when it is missing,
 // unreadable or malformed.
 Motion loadMotion(const std::string& path, const WorldFrame& sceneFrame);
-// BVH: one BVH joint per link (at the link's `from` joint), rest pose = frame 0's link
-// lengths along the skeleton's rest directions, metres, +Y up (internal frame).
-std::string motionToBvh(const Motion& motion);
+// BVH: one BVH joint per link (at the link's `from` joint), rest pose = the skeleton's link
+// lengths along its rest directions, metres, +Y up (internal frame). Given the motion's
+// character (its skeleton's joints), the ROOT turns with the pelvis' frame from forward
+// kinematics of each frame's q; links inherit their parent's twist and show their own where
+// sideways children define it (docs/motion-format.md). Throws InputError for a skeleton
+// that is not one tree from the root.
+std::string motionToBvh(const Motion& motion, const CharacterModel* character = nullptr);
 // report.json; segment roots are written in the scene's frame.
 std::string reportToJson(const PlanReport& report, const WorldFrame& sceneFrame = {});
 

@@ -20,7 +20,7 @@ void writePlanOutputs(const std::string& outdir, const Environment& environment,
       outputs.addText((out / "partial.svg").string(), previewSvg(environment, motion));
   } else {
     outputs.addText((out / "motion.json").string(), motionToJson(motion, scene.sceneFrame));
-    outputs.addText((out / "motion.bvh").string(), motionToBvh(motion));
+    outputs.addText((out / "motion.bvh").string(), motionToBvh(motion, options.character));
     GltfOptions gltf;
     if (options.character) gltf = gltfOptions(scene, *options.character, motion);
     else gltf.goal = scene.goalRoot;
