@@ -195,6 +195,15 @@ void segmentHits(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// Inside tests from the capsules' ends: every hit along three rays (insideClosed).
+void insideClosed(benchmark::State& state) {
+  const Scene& scene = sceneFor(state);
+  const std::vector<Capsule>& capsules = capsulesFor(state);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(scene.world->insideClosed(capsules[i++ & 8191].a));
+  state.SetItemsProcessed(state.iterations());
+}
+
 void build(benchmark::State& state) {
   const Scene& scene = sceneFor(state);
   for (auto _ : state) {
@@ -208,6 +217,7 @@ BENCHMARK(capsuleIntersects)->ArgNames({"room", "near"})->ArgsProduct({{0, 1}, {
 BENCHMARK(capsuleClearance)->ArgNames({"room", "near", "maxcm"})->ArgsProduct({{0, 1}, {0, 1}, {10, 50}});
 BENCHMARK(pointDistance)->ArgNames({"room", "near"})->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(segmentHits)->ArgNames({"room", "near"})->ArgsProduct({{0, 1}, {0, 1}});
+BENCHMARK(insideClosed)->ArgNames({"room", "near"})->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(build)->ArgName("room")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
