@@ -2,6 +2,8 @@
 #include "fields/VdbExport.h"
 
 #include <algorithm>
+#include <memory>
+#include <streambuf>
 #include <sstream>
 #include <vector>
 
@@ -19,35 +21,58 @@
 namespace clamber {
 namespace {
 
-// Builds a sparse grid from a dense block in parallel: each task fills its own tree over a
-// range of k layers, and the trees are merged (disjoint leaves, so merging is cheap).
+// Builds a sparse grid from a dense block, leaf by leaf: each 8^3 block of the index space
+// that holds a kept cell becomes one leaf, filled in place and attached to the tree, so no
+// voxel goes through a tree traversal (setValueOn through an accessor, per voxel, took 4 s of
+// the 20 x 8 x 20 m building's 66 M cells at 5 cm: docs/fields.md). Tasks take slabs of
+// leaf layers along k and build their own trees; the trees' leaves are disjoint, so merging
+// them moves leaves without touching voxels.
 template <class GridT, class T, class Keep, class Value>
 typename GridT::Ptr sparseFromDense(const DenseGrid<T>& dense, typename GridT::ValueType background,
                                     Keep keep, Value value) {
   using TreeT = typename GridT::TreeType;
+  using LeafT = typename TreeT::LeafNodeType;
+  constexpr int kLeaf = int(LeafT::DIM);  // 8
   const CellBox box = dense.box;
-  auto build = [&](const tbb::blocked_range<int>& ks, typename TreeT::Ptr tree) {
-    typename openvdb::tree::ValueAccessor<TreeT> accessor(*tree);
-    for (int k = ks.begin(); k != ks.end(); ++k)
-      for (int j = box.min.y; j <= box.max.y; ++j) {
-        const T* row = &dense.at({box.min.x, j, k});
-        for (int i = box.min.x; i <= box.max.x; ++i)
-          if (keep(row[i - box.min.x])) accessor.setValueOn(openvdb::Coord(i, j, k), value(row[i - box.min.x]));
-      }
+  const glm::ivec3 dims = box.dims();
+  auto floorToLeaf = [](int v) { return v >= 0 ? v - v % kLeaf : -((-v + kLeaf - 1) / kLeaf) * kLeaf; };
+  const glm::ivec3 first(floorToLeaf(box.min.x), floorToLeaf(box.min.y), floorToLeaf(box.min.z));
+  auto build = [&](const tbb::blocked_range<int>& layers, typename TreeT::Ptr tree) {
+    for (int layer = layers.begin(); layer != layers.end(); ++layer) {
+      const int z0 = first.z + layer * kLeaf;
+      for (int y0 = first.y; y0 <= box.max.y; y0 += kLeaf)
+        for (int x0 = first.x; x0 <= box.max.x; x0 += kLeaf) {
+          std::unique_ptr<LeafT> leaf;
+          for (int z = std::max(z0, box.min.z); z < std::min(z0 + kLeaf, box.max.z + 1); ++z)
+            for (int y = std::max(y0, box.min.y); y < std::min(y0 + kLeaf, box.max.y + 1); ++y) {
+              const int xFrom = std::max(x0, box.min.x), xTo = std::min(x0 + kLeaf, box.max.x + 1);
+              const T* row = dense.values.data() +
+                             ((std::size_t(z - box.min.z) * std::size_t(dims.y) + std::size_t(y - box.min.y)) *
+                              std::size_t(dims.x)) + std::size_t(xFrom - box.min.x);
+              for (int x = xFrom; x < xTo; ++x, ++row) {
+                if (!keep(*row)) continue;
+                if (!leaf) leaf = std::make_unique<LeafT>(openvdb::Coord(x0, y0, z0), background, false);
+                leaf->setValueOn(LeafT::coordToOffset(openvdb::Coord(x, y, z)), value(*row));
+              }
+            }
+          if (leaf) tree->addLeaf(leaf.release());
+        }
+    }
     return tree;
   };
   typename TreeT::Ptr tree;
-  if (box.cellCount() > 0) {
+  const int layerCount = box.cellCount() > 0 ? (box.max.z - first.z) / kLeaf + 1 : 0;
+  if (layerCount > 0) {
     // The identity is a null tree: each task makes its own before writing.
     tree = tbb::parallel_reduce(
-        tbb::blocked_range<int>(box.min.z, box.max.z + 1, 8), typename TreeT::Ptr(),
-        [&](const tbb::blocked_range<int>& ks, typename TreeT::Ptr partial) {
+        tbb::blocked_range<int>(0, layerCount, 1), typename TreeT::Ptr(),
+        [&](const tbb::blocked_range<int>& layers, typename TreeT::Ptr partial) {
           if (!partial) partial = std::make_shared<TreeT>(background);
-          return build(ks, partial);
+          return build(layers, partial);
         },
         [](typename TreeT::Ptr a, typename TreeT::Ptr b) {
           if (!a) return b;
-          if (b) a->merge(*b);  // active voxels are disjoint; shared leaves at task seams merge
+          if (b) a->merge(*b);  // disjoint leaves: moved, not copied
           return a;
         });
   }
@@ -55,6 +80,28 @@ typename GridT::Ptr sparseFromDense(const DenseGrid<T>& dense, typename GridT::V
   openvdb::tools::prune(*tree);
   return GridT::create(tree);
 }
+
+// An output stream buffer appending to a string reserved up front, so that serialising
+// a large field neither regrows (and copies) its buffer step by step nor copies it out at
+// the end, as std::ostringstream does (about 1 s and 100 MB for the building's field).
+class StringSink : public std::streambuf {
+ public:
+  explicit StringSink(std::size_t reserve) { text_.reserve(reserve); }
+  std::string take() { return std::move(text_); }
+
+ protected:
+  std::streamsize xsputn(const char* data, std::streamsize count) override {
+    text_.append(data, std::size_t(count));
+    return count;
+  }
+  int_type overflow(int_type c) override {
+    if (!traits_type::eq_int_type(c, traits_type::eof())) text_.push_back(traits_type::to_char_type(c));
+    return traits_type::not_eof(c);
+  }
+
+ private:
+  std::string text_;
+};
 
 void addFieldMetadata(openvdb::MetaMap& meta, const GridFrame& frame, const CellBox& box,
                       const glm::dvec3& goal) {
@@ -107,14 +154,18 @@ std::string fieldVdbBytes(const std::string& path, const VoxelField& voxels, con
 
   // Serialised in memory, then written by the checked writer: io::File ignores failed
   // writes (a full disk left a truncated .vdb and exit 0).
-  std::ostringstream bytes(std::ios_base::out | std::ios_base::binary);
+  // Reserved for the uncompressed values (an upper bound: leaves are compressed).
+  std::size_t reserve = 1 << 16;
+  for (const openvdb::GridBase::Ptr& grid : grids) reserve += grid->memUsage();
+  StringSink sink(reserve);
+  std::ostream bytes(&sink);
   try {
     openvdb::io::Stream(bytes).write(grids, fileMeta);
   } catch (const openvdb::Exception& e) {
     throw InputError(path, std::string("cannot write VDB: ") + e.what());
   }
   if (!bytes) throw InputError(path, "cannot write VDB: serialisation failed");
-  return bytes.str();
+  return sink.take();
 }
 
 void writeFieldVdb(const std::string& path, const VoxelField& voxels, const DistanceMap& distance,
