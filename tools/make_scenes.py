@@ -613,9 +613,12 @@ def standing_problems(end, root, inside_any):
 
 def ray_parity_problems(solids, inside_any, lo, hi):
     """3D: what `clamber verify` sees. Its inside test (CollisionWorld::insideClosed) counts the
-    faces a ray towards +x crosses and steps past each hit, so two coincident faces count once.
-    From free points on a grid, the count must be even; an odd one means touching solids
-    share a face a ray crosses (sink one into the other, as JUG_EMBED does)."""
+    crossings of rays from a point, each place along a ray once per facing: two triangles meeting
+    at an edge the ray passes through are one crossing, two coincident faces facing opposite
+    ways (solids sharing a face) are two. From free points on a grid, the count along +x must be
+    even; an odd one means a solid is open or wound inconsistently where the ray meets it.
+    (Before insideClosed counted per facing, coincident faces counted once: hence JUG_EMBED and
+    EMBED_3D in the older scenes, harmless now.)"""
     triangles = [tuple(vertices[i] for i in face) for _, vertices, faces in solids for face in faces]
     direction = (1.0, 1.3e-4, 2.1e-4)
     problems = []
@@ -638,9 +641,14 @@ def ray_parity_problems(solids, inside_any, lo, hi):
                 continue
             t = dot(e2, qvec) / det
             if t > 0.0:
-                hits.append(t)
+                hits.append((t, det > 0.0))  # det's sign: which way the face looks along the ray
         hits.sort()
-        return [t for k, t in enumerate(hits) if k == 0 or t - hits[k - 1] > 1e-5]
+        crossings, k = [], 0
+        while k < len(hits):  # one place: hits within 1e-5 m; one crossing per facing there
+            place = [h for h in hits[k:] if h[0] - hits[k][0] <= 1e-5]
+            crossings += [hits[k][0]] * len(set(facing for _, facing in place))
+            k += len(place)
+        return crossings
 
     # One ray per (y, z) line, cast from beyond the bounds; a free point on the line sees the
     # hits ahead of it. Lines every 0.1 m in height (thin slabs), 0.5 m across; points 0.25 m apart.
@@ -792,6 +800,116 @@ def ledgedown2d():
                       (0.6, 2.4), (4.0, 0.0))
 
 
+class Column:
+    """A convex polygon in the horizontal x-z plane, counter-clockwise seen from above (+y; with
+    x to the right, +z then points up the page: an angle measured from +x towards +z turns
+    clockwise), extruded over heights [y0, y1]: a solid whose plan is not a rectangle (a
+    wedge-shaped tread, an octagonal newel)."""
+
+    def __init__(self, name, polygon, y0, y1):
+        self.name = name
+        self.polygon = [(float(x), float(z)) for x, z in polygon]
+        self.y0, self.y1 = float(y0), float(y1)
+        if not self.y1 > self.y0:
+            raise ValueError("%s: empty height range" % name)
+        count = len(self.polygon)
+        for i in range(count):
+            ax, az = self.polygon[i]
+            bx, bz = self.polygon[(i + 1) % count]
+            cx, cz = self.polygon[(i + 2) % count]
+            # Counter-clockwise seen from +y: the turn (b - a) x (c - b) points along +y.
+            if (bz - az) * (cx - bx) - (bx - ax) * (cz - bz) <= 0.0:
+                raise ValueError("%s: polygon is not strictly convex and counter-clockwise" % name)
+
+    def triangles(self):
+        """Vertex list and outward-wound triangles (indices into that list)."""
+        count = len(self.polygon)
+        vertices = [(x, self.y0, z) for x, z in self.polygon] + [(x, self.y1, z) for x, z in self.polygon]
+        bottom = list(range(count))
+        top = [count + i for i in range(count)]
+        faces = []
+        for i in range(1, count - 1):           # top faces +y: counter-clockwise from above
+            faces.append((top[0], top[i], top[i + 1]))
+        for i in range(1, count - 1):           # bottom faces -y: reversed
+            faces.append((bottom[0], bottom[i + 1], bottom[i]))
+        for i in range(count):                  # sides
+            j = (i + 1) % count
+            faces.append((bottom[i], bottom[j], top[j]))
+            faces.append((bottom[i], top[j], top[i]))
+        return vertices, faces
+
+
+def spiral3d():
+    """A spiral staircase: 12 wedge treads of 0.18 m rise turning 270 degrees about a newel,
+    up to a quarter-circle landing 2.16 m up (issue 10, item 3)."""
+    centre_x, centre_z = 4.0, 4.0
+    newel, inner, outer = 0.15, 0.12, 1.4   # newel radius; treads from inside it to the outside
+    steps, rise, turn = 12, 0.18, 1.5 * math.pi
+    top = steps * rise                      # 2.16
+    start_angle = 1.5 * math.pi             # the first tread leaves the newel towards -z
+    tread = turn / steps                    # 22.5 degrees; 0.31 m deep on the 0.8 m walking line
+
+    def at(radius, angle):
+        return (centre_x + radius * math.cos(angle), centre_z + radius * math.sin(angle))
+
+    solids = [box3d("floor", 0.0, 8.0, -0.2, 0.0, 0.0, 8.0)]
+    # Plans run towards decreasing angle: counter-clockwise seen from above (Column).
+    solids.append(Column("newel", [at(newel, -2.0 * math.pi * k / 8) for k in range(8)], 0.0, top - 0.2))
+    # Each tread a slab one rise thick: tread i spans heights [rise (i-1), rise i] over its
+    # angle, so consecutive treads meet along one edge only and the stair is open below, as a
+    # spiral stair is. Its plan: the inner chord, then the outer arc in two chords.
+    for i in range(1, steps + 1):
+        a0 = start_angle + tread * (i - 1)
+        a1 = a0 + tread
+        plan = [at(inner, a1), at(outer, a1), at(outer, 0.5 * (a0 + a1)), at(outer, a0), at(inner, a0)]
+        solids.append(Column("tread_%02d" % i, plan, rise * (i - 1), rise * i))
+    # The landing: the quarter left by the 270 degree turn (x < 4, z < 4) and the floor beyond it,
+    # a slab whose top is the last tread's; its corner sits on the newel.
+    solids.append(box3d("landing", 0.5, centre_x, top - 0.2, top, 0.5, centre_z))
+    # Angles increase from +x towards +z: at 1.5 pi the first tread points to -z, so the walk
+    # up turns counter-clockwise seen from above with x right and z down the page.
+    return {
+        "dir": "spiral3d", "mesh": "spiral.obj", "space": "3d", "character": "humanoid",
+        "title": "spiral3d: a spiral staircase, 12 treads of 0.18 m over 270 degrees, to a landing",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [4.6, PELVIS_3D, 1.6], "mode": "walk"},
+        "goal": {"root": [1.5, top + PELVIS_3D, 1.5], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
+def risers3d():
+    """A game level's stairs in 3D: three 0.4 m risers with 0.5 m treads up to a 1.2 m landing
+    and three down again, 2 m wide, between two walls (issue 10, item 3)."""
+    rise, run, steps, width = 0.4, 0.5, 3, 2.0
+    z0, z1 = 1.0, 1.0 + width
+    up_x0 = 2.0                              # first nosing of the flight up
+    landing_x0 = up_x0 + run * steps         # 3.5
+    landing_x1 = landing_x0 + 1.5            # 5.0
+    top = rise * steps                       # 1.2
+    solids = [
+        box3d("floor", 0.0, 9.0, -0.2, 0.0, 0.0, 4.0),
+        box3d("wall_south", 0.0, 9.0, 0.0, 2.8, 0.0, z0),
+        box3d("wall_north", 0.0, 9.0, 0.0, 2.8, z1, 4.0),
+        box3d("landing", landing_x0, landing_x1, 0.0, top, z0, z1),
+    ]
+    solids += stair_slabs("up_step", up_x0, 0.0, rise, run, steps, "+x", z0, z1, EMBED_3D)
+    # The flight down mirrors stair_slabs: slab i (1 lowest) runs from inside the landing to
+    # its nosing, so again no two solids share a vertical face.
+    for i in range(1, steps + 1):
+        nosing = landing_x1 + run * (steps - i + 1)
+        solids.append(box3d("down_step_%02d" % i, landing_x1 - EMBED_3D, nosing, rise * (i - 1), rise * i, z0, z1))
+    middle = 0.5 * (z0 + z1)
+    return {
+        "dir": "risers3d", "mesh": "risers.obj", "space": "3d", "character": "humanoid",
+        "title": "risers3d: a game level's 0.4 m risers up to a landing and down again, between walls",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.8, PELVIS_3D, middle], "mode": "walk"},
+        "goal": {"root": [8.0, PELVIS_3D, middle], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -809,7 +927,7 @@ def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
-                  ledgedown2d()):
+                  ledgedown2d(), spiral3d(), risers3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
