@@ -37,8 +37,10 @@ JUG_HEIGHT = 0.05
 # used by `clamber verify`) counts one crossing instead of two.
 JUG_EMBED = 0.02
 # 3D scenes: the standing humanoid's pelvis above the floor (start and goal roots), and the
-# headroom a standing 1.75 m person needs above it (the check in verify_scene).
-PELVIS_3D = 0.95
+# headroom a standing 1.75 m person needs above it (the check in verify_scene). The humanoid's
+# legs reach 0.93 m below its pelvis when straight (thigh 0.43 + shin 0.42 + ankle 0.08, docs/
+# character.md): at 0.95 its feet could not touch the floor; 0.90 leaves the knees soft.
+PELVIS_3D = 0.90
 HEADROOM_3D = 0.85
 # 3D solids that abut across a face a near-horizontal ray can cross (a stair slab and its
 # landing, a mezzanine and a wall) run this far into each other, for JUG_EMBED's reason.

@@ -11,7 +11,9 @@ Nothing here is committed but this script: the meshes stay the packages' own.
 Converters:
   q3bsp      a Quake III map (.bsp inside a .pk3 zip): the world model's polygon and mesh faces
              (Bezier patches and sky/nodraw/non-solid surfaces left out); start and goal are the
-             two spawn points (info_player_*) nearest SPAWN_DISTANCE apart, the pelvis 0.95 m
+             two spawn points (info_player_*) nearest SPAWN_DISTANCE apart among those with a floor
+             in the converted mesh (Bezier patches are left out, so some spawns stand on
+             nothing), the pelvis 0.90 m
              above each spawn's floor; the map cut to the box around them (CROP_MARGIN).
   etr_elev   an Extreme Tux Racer course: its elevation PNG (elev.png) and course.dim, the
              game's height rule (grey level x scale, minus the course's downhill slope), a
@@ -37,7 +39,7 @@ import pngread  # noqa: E402
 import q3bsp as q3bsp_reader  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-PELVIS = 0.95                 # standing pelvis above the floor [m]
+PELVIS = 0.90                 # standing pelvis above the floor [m] (the humanoid's legs reach 0.93 m)
 Q3_UNITS_PER_METRE = 32.0     # a Quake III player is 56 units tall: 1.75 m
 Q3_SPAWN_ABOVE_FLOOR = 24.0   # a spawn origin sits 24 units above the floor (player bbox)
 SPAWN_DISTANCE = 15.0         # q3bsp: start and goal are the two spawns closest to this far apart [m]
@@ -48,9 +50,9 @@ CORPUS = [
     {"name": "oacmpdm1-interior", "kind": "building interior", "package": "openarena-oacmp1",
      "converter": "q3bsp", "pk3": "usr/share/games/openarena/baseoa/z_oacmp-volume1-v3.pk3",
      "member": "maps/oacmpdm1.bsp"},
-    {"name": "oacmpctf1-level", "kind": "game level", "package": "openarena-oacmp1",
+    {"name": "oacmpctf2-level", "kind": "game level", "package": "openarena-oacmp1",
      "converter": "q3bsp", "pk3": "usr/share/games/openarena/baseoa/z_oacmp-volume1-v3.pk3",
-     "member": "maps/oacmpctf1.bsp"},
+     "member": "maps/oacmpctf2.bsp"},
     {"name": "etr-twists-terrain", "kind": "terrain", "package": "extremetuxracer-data",
      "converter": "etr_elev", "course": "usr/share/games/etr/courses/extras/twists",
      "window": (80, 900, 40, 40)},   # first column, first row, columns, rows (1 px = 1 cell)
@@ -77,6 +79,28 @@ def fetch(package, cache):
 
 # ---------------------------------------------------------------------------- Quake III BSP
 
+FLOOR_TOLERANCE = 0.05       # q3bsp: a spawn's floor lies this close to its feet [m]
+
+
+def has_floor(vertices, triangles, x, y, z, tolerance):
+    """Whether a triangle that is not vertical (+z up) passes within `tolerance` of height z
+    straight under or over (x, y): the floor a spawn stands on (either winding: the map's
+    faces are not all wound one way)."""
+    for t in triangles:
+        (ax, ay, az), (bx, by, bz), (cx, cy, cz) = (vertices[i] for i in t)
+        area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)  # twice the signed area in plan
+        if abs(area) < 1e-9:
+            continue
+        u = ((bx - x) * (cy - y) - (by - y) * (cx - x)) / area
+        v = ((cx - x) * (ay - y) - (cy - y) * (ax - x)) / area
+        w = 1.0 - u - v
+        if min(u, v, w) < 0.0:
+            continue
+        if abs(u * az + v * bz + w * cz - z) <= tolerance:
+            return True
+    return False
+
+
 def q3bsp(entry, root):
     with zipfile.ZipFile(os.path.join(root, entry["pk3"])) as pk3:
         data = pk3.read(entry["member"])
@@ -95,7 +119,13 @@ def q3bsp(entry, root):
 
     def root_of(spawn):  # the pelvis above the spawn's floor: scene coordinates (metres, +z up)
         return [spawn[0] * scale, spawn[1] * scale, (spawn[2] - Q3_SPAWN_ABOVE_FLOOR) * scale + PELVIS]
-    roots = [root_of(spawn) for spawn in spawns]
+    # A spawn's floor must be in the converted mesh: an up-facing polygon or mesh face within
+    # FLOOR_TOLERANCE of where the player's feet are (patches, skipped, often hold the floor).
+    standable = [s for s in spawns if has_floor(vertices, triangles, s[0], s[1], s[2] - Q3_SPAWN_ABOVE_FLOOR,
+                                                FLOOR_TOLERANCE * Q3_UNITS_PER_METRE)]
+    if len(standable) < 2:
+        raise RuntimeError("fewer than two spawn points with a floor under them (%d of %d)" % (len(standable), len(spawns)))
+    roots = [root_of(spawn) for spawn in standable]
     start, goal = min(((a, b) for a in roots for b in roots if a is not b),
                       key=lambda pair: abs(math.dist(pair[0], pair[1]) - SPAWN_DISTANCE))
     # Keep the triangles with a vertex in the box around start and goal (+z up, metres).

@@ -1,0 +1,195 @@
+// The bundled 3D scenes as the planner will meet them: each loads, its mesh is closed, the
+// humanoid can stand at its start and its goal (the standing pose's soles on the floor, no
+// capsule in a solid, the feet put on the ground by the legs' IK), the goal's wavefront reaches the start, and the automatic grasps hold
+// the footholds the scene is about (every tread of spiral3d, every riser of risers3d).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "src/character/Character.h"
+#include "src/motion/Motion.h"
+#include "src/scene/Environment.h"
+#include "src/scene/Scene.h"
+
+namespace clamber {
+namespace {
+
+using glm::dvec3;
+
+std::string scenePath(const std::string& name) { return std::string(CLAMBER_SOURCE_DIR) + "/meshes/" + name + "/scene.json"; }
+
+// The surface point straight below `p` (within `depth` metres), by bisection on segment hits
+// to 1 mm; false when there is none.
+bool groundBelow(const CollisionWorld& world, const dvec3& p, double depth, dvec3& ground) {
+  const glm::vec3 top(p + dvec3(0, 0.3, 0));
+  double lo = 0.0, hi = depth + 0.3;  // hits within [0, hi] below `top`
+  if (!world.segmentHits(top, top - glm::vec3(0, float(hi), 0))) return false;
+  while (hi - lo > 1e-3) {
+    const double mid = 0.5 * (lo + hi);
+    (world.segmentHits(top, top - glm::vec3(0, float(mid), 0)) ? hi : lo) = mid;
+  }
+  ground = dvec3(top) - dvec3(0, hi, 0);
+  return true;
+}
+
+// Why the humanoid cannot stand with its pelvis at `root` facing `forward`, or "" when it can:
+// from its standing pose, each foot is put by the humanoid's own leg IK on the ground straight
+// below its sole (a slope or a step under one foot is taken by the legs), and then every
+// link's capsule (the feet trimmed where they rest, as in a planned frame) must be clear of
+// the surface by more than -1 cm.
+std::string standingProblem(const Environment& environment, const CharacterModel& humanoid, const dvec3& root,
+                            const dvec3& forward) {
+  Config q = humanoid.standingPose(root, forward);
+  Pose pose;
+  humanoid.forwardKinematics(q, pose);
+  const Skeleton& skeleton = humanoid.skeleton();
+  const CollisionWorld& world = *environment.collision;
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    const std::string& name = skeleton.effectors[std::size_t(foot)].name;
+    Hold hold;
+    if (!groundBelow(world, pose[skeleton.effectors[std::size_t(foot)].joint], 0.3, hold.point))
+      return name + " has no ground within 0.3 m below it";
+    hold.normal = dvec3(0, 1, 0);
+    if (!humanoid.reachHold(q, foot, hold, &world)) return name + " cannot reach the ground below it";
+  }
+  humanoid.forwardKinematics(q, pose);
+  const std::vector<glm::dvec3> joints(pose.joints.begin(), pose.joints.begin() + pose.size);
+  std::vector<Capsule> capsules;
+  frameCapsules(skeleton, joints, {{kLeftFoot, 0}, {kRightFoot, 0}}, capsules);
+  for (std::size_t l = 0; l < capsules.size(); ++l)
+    if (world.capsuleClearance(capsules[l], 0.05f) < -0.01f) return skeleton.links[l].name + " is in a solid";
+  return "";
+}
+
+struct Bundled {
+  std::unique_ptr<Environment> environment;
+  std::unique_ptr<CharacterModel> humanoid;
+};
+
+Bundled load(const std::string& name, bool withField) {
+  const Scene scene = loadScene(scenePath(name));
+  Bundled b;
+  b.environment = buildEnvironment(scene, withField);
+  b.humanoid = makeCharacter(scene.character, nullptr);
+  return b;
+}
+
+class BundledScene3d : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BundledScene3d, TheHumanoidStandsAtItsStartAndGoal) {
+  const Bundled b = load(GetParam(), false);
+  const Scene& scene = b.environment->scene;
+  EXPECT_EQ(scene.character, "humanoid");
+  EXPECT_TRUE(b.environment->solidsClosed);
+  // Facing along the way to the goal, and the other way round at the goal, as a walk ends.
+  dvec3 towards = scene.goalRoot - scene.startRoot;
+  towards.y = 0.0;
+  for (const dvec3& forward : {towards, -towards, dvec3(1, 0, 0), dvec3(0, 0, 1)}) {
+    EXPECT_EQ(standingProblem(*b.environment, *b.humanoid, scene.startRoot, forward), "") << GetParam() << " start";
+    EXPECT_EQ(standingProblem(*b.environment, *b.humanoid, scene.goalRoot, forward), "") << GetParam() << " goal";
+  }
+}
+
+// The check itself can fail: a pelvis 0.3 m too high leaves the ground beyond the legs'
+// reach, 2 m too high beyond the search; one in the dividing wall of rooms3d (x 5.0-5.2)
+// buries the body.
+TEST(StandingCheck, RefusesFloatingAndBuriedPoses) {
+  const Bundled b = load("rooms3d", false);
+  const dvec3 start = b.environment->scene.startRoot;
+  EXPECT_NE(standingProblem(*b.environment, *b.humanoid, start + dvec3(0, 0.3, 0), {1, 0, 0}).find("cannot reach"),
+            std::string::npos);
+  EXPECT_NE(standingProblem(*b.environment, *b.humanoid, start + dvec3(0, 2.0, 0), {1, 0, 0}).find("no ground"),
+            std::string::npos);
+  EXPECT_NE(standingProblem(*b.environment, *b.humanoid, dvec3(5.1, start.y, 2.0), {1, 0, 0}).find("is in a solid"),
+            std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(Meshes, BundledScene3d,
+                         ::testing::Values("rooms3d", "stairs3d", "crawl3d", "spiral3d", "risers3d"),
+                         [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
+
+// The same for scenes outside meshes/ (bench/corpus3d's real meshes, which are not in git):
+// CLAMBER_SCENES3D=PATH[:PATH...] names their scene.json files; the test is a by-hand check
+// (docs/corpus3d.md) and passes trivially when the variable is unset.
+TEST(ExtraScenes3d, TheHumanoidStandsAtTheirStartAndGoal) {
+  const char* list = std::getenv("CLAMBER_SCENES3D");
+  std::string paths = list ? list : "";
+  while (!paths.empty()) {
+    const std::size_t colon = paths.find(':');
+    const std::string path = paths.substr(0, colon);
+    paths = colon == std::string::npos ? "" : paths.substr(colon + 1);
+    const Scene scene = loadScene(path);
+    const std::unique_ptr<Environment> environment = buildEnvironment(scene, false);
+    const std::unique_ptr<CharacterModel> humanoid = makeCharacter(scene.character, nullptr);
+    dvec3 towards = scene.goalRoot - scene.startRoot;
+    towards.y = 0.0;
+    EXPECT_EQ(standingProblem(*environment, *humanoid, scene.startRoot, towards), "") << path << " start";
+    EXPECT_EQ(standingProblem(*environment, *humanoid, scene.goalRoot, -towards), "") << path << " goal";
+    std::printf("%s: %zu triangles, %zu grasps, start and goal checked\n", path.c_str(), environment->mesh.triangles.size(),
+                environment->grasps.size());
+  }
+}
+
+// The load grasps on horizontal tops at height y (within 1 cm) that satisfy `where`.
+template <class Where>
+std::size_t loadGraspsAt(const Environment& environment, double y, Where where) {
+  std::size_t count = 0;
+  for (const GraspPoint& g : environment.grasps)
+    if (g.type == GraspType::Load && std::fabs(g.p.y - y) < 0.01 && g.n.y > 0.99 && where(g.p)) ++count;
+  return count;
+}
+
+TEST(SpiralStaircase, EveryTreadHoldsFootholdsAndTheLandingIsReachable) {
+  const Bundled b = load("spiral3d", true);
+  const Environment& environment = *b.environment;
+  constexpr double kPi = 3.14159265358979323846;
+  const dvec3 centre(4.0, 0.0, 4.0);
+  for (int i = 1; i <= 12; ++i) {
+    // Tread i spans 22.5 degrees from 270 + 22.5 (i - 1), 0.12 to 1.4 m from the newel's axis.
+    const double a0 = 1.5 * kPi + (i - 1) * kPi / 8;
+    const std::size_t footholds = loadGraspsAt(environment, 0.18 * i, [&](const dvec3& p) {
+      const double radius = std::hypot(p.x - centre.x, p.z - centre.z);
+      double angle = std::atan2(p.z - centre.z, p.x - centre.x);
+      while (angle < a0 - 1e-9) angle += 2 * kPi;
+      return radius > 0.3 && radius < 1.35 && angle <= a0 + kPi / 8 + 1e-9;
+    });
+    EXPECT_GE(footholds, 3u) << "tread " << i;
+  }
+  // Up the stair is the only way to the landing: the wavefront from the goal reaches the start,
+  // along a path longer than the straight line.
+  const double start = (*environment.potential)(environment.scene.startRoot);
+  ASSERT_TRUE(std::isfinite(start));
+  EXPECT_GT(start, glm::length(environment.scene.goalRoot - environment.scene.startRoot) + 1.0);
+}
+
+TEST(GameLevelRisers, EachRiserTopHoldsFootholdsAcrossTheFlight) {
+  const Bundled b = load("risers3d", true);
+  const Environment& environment = *b.environment;
+  for (int i = 1; i <= 3; ++i) {
+    const double y = 0.4 * i;
+    // Up: tread i over x 2.0 + 0.5 (i - 1) .. 2.5 + 0.5 (i - 1); down: its mirror past the landing.
+    const double upX0 = 2.0 + 0.5 * (i - 1), downX0 = 5.0 + 0.5 * (3 - i);
+    auto across = [](const dvec3& p) { return p.z > 1.05 && p.z < 2.95; };
+    EXPECT_GE(loadGraspsAt(environment, y, [&](const dvec3& p) { return across(p) && p.x > upX0 && p.x < upX0 + 0.5; }), 3u)
+        << "up riser " << i;
+    if (i < 3) {
+      EXPECT_GE(loadGraspsAt(environment, y,
+                             [&](const dvec3& p) { return across(p) && p.x > downX0 && p.x < downX0 + 0.5; }),
+                3u)
+          << "down riser " << i;
+    }
+  }
+  const double start = (*environment.potential)(environment.scene.startRoot);
+  ASSERT_TRUE(std::isfinite(start));
+  EXPECT_GT(start, glm::length(environment.scene.goalRoot - environment.scene.startRoot));
+}
+
+}  // namespace
+}  // namespace clamber
