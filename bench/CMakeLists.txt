@@ -6,3 +6,7 @@ foreach(source ${bench_sources})
   target_link_libraries(${name} PRIVATE clamber_core clamber_fields clamber_geometry
     benchmark::benchmark TBB::tbb)
 endforeach()
+
+# Not a benchmark: whether the humanoid can stand at scenes' ends (docs/corpus3d.md).
+add_executable(standing_check standing_check.cpp)
+target_link_libraries(standing_check PRIVATE clamber_core clamber_fields clamber_geometry)

@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,56 +15,15 @@
 #include "src/motion/Motion.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
+#include "tests/support/Standing.h"
 
 namespace clamber {
 namespace {
 
 using glm::dvec3;
+using testing::standingProblem;
 
 std::string scenePath(const std::string& name) { return std::string(CLAMBER_SOURCE_DIR) + "/meshes/" + name + "/scene.json"; }
-
-// The surface point straight below `p` (within `depth` metres), by bisection on segment hits
-// to 1 mm; false when there is none.
-bool groundBelow(const CollisionWorld& world, const dvec3& p, double depth, dvec3& ground) {
-  const glm::vec3 top(p + dvec3(0, 0.3, 0));
-  double lo = 0.0, hi = depth + 0.3;  // hits within [0, hi] below `top`
-  if (!world.segmentHits(top, top - glm::vec3(0, float(hi), 0))) return false;
-  while (hi - lo > 1e-3) {
-    const double mid = 0.5 * (lo + hi);
-    (world.segmentHits(top, top - glm::vec3(0, float(mid), 0)) ? hi : lo) = mid;
-  }
-  ground = dvec3(top) - dvec3(0, hi, 0);
-  return true;
-}
-
-// Why the humanoid cannot stand with its pelvis at `root` facing `forward`, or "" when it can:
-// from its standing pose, each foot is put by the humanoid's own leg IK on the ground straight
-// below its sole (a slope or a step under one foot is taken by the legs), and then every
-// link's capsule (the feet trimmed where they rest, as in a planned frame) must be clear of
-// the surface by more than -1 cm.
-std::string standingProblem(const Environment& environment, const CharacterModel& humanoid, const dvec3& root,
-                            const dvec3& forward) {
-  Config q = humanoid.standingPose(root, forward);
-  Pose pose;
-  humanoid.forwardKinematics(q, pose);
-  const Skeleton& skeleton = humanoid.skeleton();
-  const CollisionWorld& world = *environment.collision;
-  for (int foot : {kLeftFoot, kRightFoot}) {
-    const std::string& name = skeleton.effectors[std::size_t(foot)].name;
-    Hold hold;
-    if (!groundBelow(world, pose[skeleton.effectors[std::size_t(foot)].joint], 0.3, hold.point))
-      return name + " has no ground within 0.3 m below it";
-    hold.normal = dvec3(0, 1, 0);
-    if (!humanoid.reachHold(q, foot, hold, &world)) return name + " cannot reach the ground below it";
-  }
-  humanoid.forwardKinematics(q, pose);
-  const std::vector<glm::dvec3> joints(pose.joints.begin(), pose.joints.begin() + pose.size);
-  std::vector<Capsule> capsules;
-  frameCapsules(skeleton, joints, {{kLeftFoot, 0}, {kRightFoot, 0}}, capsules);
-  for (std::size_t l = 0; l < capsules.size(); ++l)
-    if (world.capsuleClearance(capsules[l], 0.05f) < -0.01f) return skeleton.links[l].name + " is in a solid";
-  return "";
-}
 
 struct Bundled {
   std::unique_ptr<Environment> environment;
@@ -114,28 +71,6 @@ TEST(StandingCheck, RefusesFloatingAndBuriedPoses) {
 INSTANTIATE_TEST_SUITE_P(Meshes, BundledScene3d,
                          ::testing::Values("rooms3d", "stairs3d", "crawl3d", "spiral3d", "risers3d"),
                          [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
-
-// The same for scenes outside meshes/ (bench/corpus3d's real meshes, which are not in git):
-// CLAMBER_SCENES3D=PATH[:PATH...] names their scene.json files; the test is a by-hand check
-// (docs/corpus3d.md) and passes trivially when the variable is unset.
-TEST(ExtraScenes3d, TheHumanoidStandsAtTheirStartAndGoal) {
-  const char* list = std::getenv("CLAMBER_SCENES3D");
-  std::string paths = list ? list : "";
-  while (!paths.empty()) {
-    const std::size_t colon = paths.find(':');
-    const std::string path = paths.substr(0, colon);
-    paths = colon == std::string::npos ? "" : paths.substr(colon + 1);
-    const Scene scene = loadScene(path);
-    const std::unique_ptr<Environment> environment = buildEnvironment(scene, false);
-    const std::unique_ptr<CharacterModel> humanoid = makeCharacter(scene.character, nullptr);
-    dvec3 towards = scene.goalRoot - scene.startRoot;
-    towards.y = 0.0;
-    EXPECT_EQ(standingProblem(*environment, *humanoid, scene.startRoot, towards), "") << path << " start";
-    EXPECT_EQ(standingProblem(*environment, *humanoid, scene.goalRoot, -towards), "") << path << " goal";
-    std::printf("%s: %zu triangles, %zu grasps, start and goal checked\n", path.c_str(), environment->mesh.triangles.size(),
-                environment->grasps.size());
-  }
-}
 
 // The load grasps on horizontal tops at height y (within 1 cm) that satisfy `where`.
 template <class Where>
