@@ -2,14 +2,20 @@
 // HumanoidMotion.h) that turns its pelvis, tilts it and twists its spine. The file's own
 // forward kinematics reproduces every joint; the ROOT's rotation is the pelvis' body frame;
 // the upper spine carries the thoracic twist; without the character the file still
-// reproduces the joints, with a root that does not turn.
+// reproduces the joints, with a root that does not turn; three.js's BVHLoader reads it too.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <string>
 
 #include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
 
 #include "src/character/Character.h"
 #include "src/motion/Motion.h"
@@ -124,6 +130,42 @@ TEST_F(Bvh3d, WithoutTheCharacterTheRootStaysUnturnedAndJointsStillMatch) {
   EXPECT_LT(worstJointError(file, motion_), 1e-5);
   for (const std::vector<double>& values : file.frames)
     for (int c = 3; c < 6; ++c) EXPECT_EQ(values[std::size_t(c)], 0.0);
+}
+
+// three.js's BVHLoader (tests/bvh_check.mjs) reads the 3D file with every frame and every
+// bone where the motion has its joint.
+TEST_F(Bvh3d, ThreeJsLoaderReadsEveryFrameAndJoint) {
+  ASSERT_EQ(std::system("node --version > /dev/null 2>&1"), 0) << "node is not installed: run tools/setup";
+  const std::string three = testing::findThree();
+  ASSERT_FALSE(three.empty()) << "the npm package three is not installed in viewer/node_modules: run tools/setup";
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("clamber-bvh3d-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  const std::string bvhPath = (folder / "motion.bvh").string(), outPath = (folder / "out.json").string();
+  std::ofstream(bvhPath) << motionToBvh(motion_, character_.get());
+  const std::string command = "node '" + std::string(CLAMBER_SOURCE_DIR) + "/tests/bvh_check.mjs' '" + bvhPath +
+                              "' '" + three + "' 0 22 45 67 89 > '" + outPath + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  std::ifstream in(outPath);
+  const nlohmann::json result = nlohmann::json::parse(in);
+  std::filesystem::remove_all(folder);
+
+  EXPECT_EQ(result["frames"].get<std::size_t>(), motion_.frames.size());
+  std::map<std::string, const SkeletonLink*> linkByName;
+  for (const SkeletonLink& link : motion_.skeleton.links) linkByName[link.name] = &link;
+  for (const char* frameKey : {"0", "22", "45", "67", "89"}) {
+    const std::vector<dvec3>& joints = motion_.frames[std::size_t(std::stoi(frameKey))].jointsWorld;
+    const nlohmann::json& positions = result["positions"][frameKey];
+    ASSERT_EQ(positions.size(), result["names"].size());
+    for (std::size_t b = 0; b < positions.size(); ++b) {
+      const std::string name = result["names"][b];
+      int joint = 0;
+      if (name == "ENDSITE") joint = linkByName.at(result["parents"][b].get<std::string>())->to;
+      else if (name != "pelvis") joint = linkByName.at(name)->from;
+      const dvec3 p(positions[b][0].get<double>(), positions[b][1].get<double>(), positions[b][2].get<double>());
+      EXPECT_LT(glm::length(p - joints[std::size_t(joint)]), 1e-4) << "frame " << frameKey << " bone " << name;
+    }
+  }
 }
 
 }  // namespace

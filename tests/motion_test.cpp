@@ -37,6 +37,7 @@ using testing::BvhFile;
 using testing::BvhNode;
 using testing::bvhPositions;
 using testing::parseBvh;
+using testing::findThree;
 
 // ---------------------------------------------------------------- fixtures
 
@@ -580,17 +581,6 @@ TEST(Bvh, RejectsASkeletonThatIsNotOneTree) {
   motion.skeleton.links[2].to = 2;    // r_thigh ends at l_foot; r_shin starts at r_knee, unreachable
   motion.skeleton.links[1].from = 1;
   EXPECT_THROW(motionToBvh(motion), InputError);
-}
-
-// three.js's BVHLoader (what a web viewer would use), from the three package tools/setup
-// installs in viewer/node_modules (or CLAMBER_THREE_DIR, holding node_modules/three).
-std::string findThree() {
-  std::vector<std::string> candidates;
-  if (const char* dir = std::getenv("CLAMBER_THREE_DIR")) candidates.push_back(dir);
-  candidates.push_back(std::string(CLAMBER_SOURCE_DIR) + "/viewer");
-  for (const std::string& dir : candidates)
-    if (std::filesystem::exists(dir + "/node_modules/three/examples/jsm/loaders/BVHLoader.js")) return dir;
-  return "";
 }
 
 TEST(Bvh, ThreeJsLoaderReadsTheSameSkeletonAndPositions) {

@@ -4,6 +4,8 @@
 // from src/motion/Bvh.cpp so that a test compares two independent readings.
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -137,6 +139,17 @@ inline void bvhPositions(const BvhFile& file, std::size_t frame, std::vector<dve
     if (node.hasEndSite) ends[n] = positions[n] + world[n] * node.endOffset;
   }
   if (worlds) *worlds = world;
+}
+
+// three.js's BVHLoader (what a web viewer would use), from the three package tools/setup
+// installs in viewer/node_modules (or CLAMBER_THREE_DIR, holding node_modules/three).
+inline std::string findThree() {
+  std::vector<std::string> candidates;
+  if (const char* dir = std::getenv("CLAMBER_THREE_DIR")) candidates.push_back(dir);
+  candidates.push_back(std::string(CLAMBER_SOURCE_DIR) + "/viewer");
+  for (const std::string& dir : candidates)
+    if (std::filesystem::exists(dir + "/node_modules/three/examples/jsm/loaders/BVHLoader.js")) return dir;
+  return "";
 }
 
 }  // namespace clamber::testing
