@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Generate clamber's bundled scenes: meshes/{course2d,hill2d,wall2d,climbwall2d,
-rooms3d,stairs3d,crawl3d} and the locomotion scenes of issue 9 (steps2d, stairs2d, rise2d,
-mantle2d, scramble2d, ledgedown2d).
+rooms3d,stairs3d,crawl3d}, the locomotion scenes of issue 9 (steps2d, stairs2d, rise2d,
+mantle2d, scramble2d, ledgedown2d) and the 3D stairs of issue 10 (spiral3d, risers3d).
 
 Every solid is a closed, outward-wound, triangulated convex prism: a convex polygon in the x-y
-plane extruded along z. 2D scenes extrude from z = -1.5 to +1.5, so the slice plane z = 0 cuts
+plane extruded along z (Prism), or in the x-z plane extruded along y (Column). 2D scenes extrude from z = -1.5 to +1.5, so the slice plane z = 0 cuts
 each solid into its polygon. Units are metres, +Y up. Output is deterministic (same bytes every
 run), and the script re-reads what it wrote and checks it before reporting success:
   - each solid is closed: every edge is used exactly twice, once in each direction;
