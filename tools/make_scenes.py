@@ -38,7 +38,7 @@ JUG_HEIGHT = 0.05
 JUG_EMBED = 0.02
 # 3D scenes: the standing humanoid's pelvis above the floor (start and goal roots), and the
 # headroom a standing 1.75 m person needs above it (the check in verify_scene).
-PELVIS_3D = 0.95
+PELVIS_3D = 0.90
 HEADROOM_3D = 0.85
 # 3D solids that abut across a face a near-horizontal ray can cross (a stair slab and its
 # landing, a mezzanine and a wall) run this far into each other, for JUG_EMBED's reason.

@@ -53,6 +53,10 @@ struct Landmarks {
   std::array<int, 2> shoulders{}, elbows{}, hands{}, hips{}, knees{}, feet{};
 };
 
+// How the planner searches for this character (docs/planner.md): the paper's single-phase
+// core over the whole posture, or a root guide path first and contacts placed along it.
+enum class PlanningStrategy { WholeBody, GuideThenContacts };
+
 class CharacterModel {
  public:
   virtual ~CharacterModel() = default;
@@ -60,6 +64,7 @@ class CharacterModel {
   virtual const Skeleton& skeleton() const = 0;
   virtual const Landmarks& landmarks() const = 0;
   virtual int dof() const = 0;
+  virtual PlanningStrategy planningStrategy() const { return PlanningStrategy::WholeBody; }
   virtual std::string coordinateName(int j) const = 0;
   // Bounds of coordinate j (root translation unbounded).
   virtual double lower(int j) const = 0;
@@ -85,6 +90,13 @@ class CharacterModel {
   virtual bool reachHold(Config& q, int effector, const Hold& hold, const CollisionWorld* world) const {
     (void)world;
     return reach(q, effector, hold.point);
+  }
+  // The same, choosing among the valid elbow/knee positions the one nearest to `near`'s
+  // (a limb moving through the air keeps its swivel continuous). By default reachHold.
+  virtual bool reachHoldNear(Config& q, int effector, const Hold& hold, const CollisionWorld* world,
+                             const Config& near) const {
+    (void)near;
+    return reachHold(q, effector, hold, world);
   }
   // Re-rooting at a hold: by default anchorAt; a spatial character also lays a foot flat.
   virtual void anchorAtHold(Config& q, int effector, const Hold& hold) const { anchorAt(q, effector, hold.point); }

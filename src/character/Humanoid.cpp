@@ -49,7 +49,7 @@ constexpr Range kLegRanges[kLegStride] = {
     {-30 * kDeg, 45 * kDeg},   // abduction: 30 adduction .. 45
     {-45 * kDeg, 45 * kDeg},   // rotation: 45 external .. 45 internal
     {0.0, 135 * kDeg},         // knee flexion
-    {-50 * kDeg, 30 * kDeg},   // ankle: 50 plantarflexion .. 30 dorsiflexion (bearing weight, knee bent)
+    {-50 * kDeg, 38 * kDeg},   // ankle: 50 plantarflexion .. 38 dorsiflexion (bearing weight, knee bent)
     {-15 * kDeg, 35 * kDeg},   // 15 eversion .. 35 inversion
 };
 constexpr Range kTrunkRanges[kArms] = {
@@ -125,6 +125,8 @@ class Humanoid final : public CharacterModel {
   const Skeleton& skeleton() const override { return skeleton_; }
   const Landmarks& landmarks() const override { return landmarks_; }
   int dof() const override { return kDof; }
+  // 31 coordinates: the single-phase core did not walk it (docs/planner.md, "3D").
+  PlanningStrategy planningStrategy() const override { return PlanningStrategy::GuideThenContacts; }
   double lower(int j) const override { return rangeOf(j).lo; }
   double upper(int j) const override { return rangeOf(j).hi; }
   bool isRootTranslation(int j) const override { return j <= kZ; }
@@ -225,11 +227,28 @@ class Humanoid final : public CharacterModel {
   }
 
   bool reachHold(Config& q, int effector, const Hold& hold, const CollisionWorld* world) const override {
+    return reachWithSwivel(q, effector, hold, world, nullptr);
+  }
+  bool reachHoldNear(Config& q, int effector, const Hold& hold, const CollisionWorld* world,
+                     const Config& near) const override {
+    return reachWithSwivel(q, effector, hold, world, &near);
+  }
+
+  // reachHold's search over swivel angles: the first valid one in preference order, or,
+  // given `near`, the valid one whose elbow/knee and hand/toe lie nearest to near's.
+  bool reachWithSwivel(Config& q, int effector, const Hold& hold, const CollisionWorld* world,
+                       const Config* near) const {
     const bool hand = isHand(effector);
     const bool onSurface = glm::length(hold.normal) > 0.5;
     const glm::dvec3 normal = onSurface ? glm::normalize(hold.normal) : glm::dvec3(0, 1, 0);
-    Config firstWithinLimits;
+    Config firstWithinLimits, nearest;
     bool haveFallback = false;
+    double nearestDistance = 1e30;
+    Pose nearPose;
+    const int middleJoint = hand ? landmarks_.elbows[effector == kLeftHand ? 0 : 1]
+                                 : landmarks_.knees[effector == kLeftFoot ? 0 : 1];
+    const int endJoint = hand ? effectorJoint(effector) : effectorJoint(effector) + 1;  // hand, or toe
+    if (near) forwardKinematics(*near, nearPose);
     for (double swivel : kSwivels) {
       Config candidate = q;
       bool solved = false;
@@ -268,7 +287,21 @@ class Humanoid final : public CharacterModel {
         if (glm::dot(forearm, normal) < 0.0) continue;
       }
       if (world && !limbFree(candidate, effector, *world)) continue;
-      q = candidate;
+      if (!near) {
+        q = candidate;
+        return true;
+      }
+      Pose pose;
+      forwardKinematics(candidate, pose);
+      const double distance = glm::length(pose[std::size_t(middleJoint)] - nearPose[std::size_t(middleJoint)]) +
+                              glm::length(pose[std::size_t(endJoint)] - nearPose[std::size_t(endJoint)]);
+      if (distance < nearestDistance) {
+        nearestDistance = distance;
+        nearest = candidate;
+      }
+    }
+    if (nearestDistance < 1e29) {
+      q = nearest;
       return true;
     }
     if (!haveFallback) return false;

@@ -20,11 +20,6 @@ ScenePlan planScene(const Scene& scene, std::chrono::steady_clock::time_point st
   std::shared_ptr<Environment> environment = buildEnvironment(scene, true);
   plan.environment = environment;
   // The scene's own checks (a root inside a solid) come first, in buildEnvironment.
-  // The humanoid and its IK exist (src/character/Humanoid.h), but the planner does not yet
-  // find 3D walks (docs/planner.md, "3D"): refuse rather than search for a minute in vain.
-  if (scene.space == Space::Spatial)
-    throw InputError(scene.path, "3d planning is not available yet (the humanoid character is; the 3D locomotion rules are not)");
-
   if (progress)
     progress("field: " + std::to_string(environment->fieldVoxels) + " cells in " +
              std::to_string(environment->fieldBuildSeconds) + " s, " + std::to_string(environment->grasps.size()) +

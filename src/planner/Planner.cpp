@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
+#include "src/planner/GuidePlanner.h"
 #include "src/planner/Path.h"
 #include "src/planner/PostureMoves.h"
 #include "src/planner/StartCheck.h"
@@ -968,6 +969,8 @@ void summarise(const Path& frames, PlanReport& report) {
 PlanResult planMotion(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
                       unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                       const ProgressSink& progress) {
+  if (character.planningStrategy() == PlanningStrategy::GuideThenContacts)
+    return planAlongGuide(environment, character, params, seed, searchEnd, finishEnd, progress);
   const auto started = Clock::now();
   PlanResult result;
   Search search(environment, character, params, seed, searchEnd, progress);

@@ -20,6 +20,20 @@
 
 namespace clamber {
 
+// The two-phase walker (GuidePlanner.h): guide path, then footsteps.
+struct GuideParams {
+  double lattice = 0.1;          // guide lattice spacing [m] (0.02, 0.5]
+  double torsoRadius = 0.28;     // standing torso + hanging arms, as one capsule [m]
+  double legRadius = 0.14;       // both legs, as one capsule from the pelvis down [m]
+  double maxStepRise = 0.22;     // largest rise or drop of the ground between lattice cells [m]
+  double maxGap = 0.6;           // widest stretch without ground that a step crosses [m]
+  double walkPelvisHeight = 0.88;// pelvis above the (smoothed) ground while walking [m]
+  double stepLength = 0.34;      // mean distance between consecutive footholds along the way [m]
+  double stepLengthJitter = 0.04;// seeded variation of each step [m]
+  double stepWidth = 0.10;       // foothold offset from the guide, each side [m]
+  double swingClearance = 0.06;  // lowest bump of a swing arc above the straight line [m]
+};
+
 // Every tunable, with its unit, range and default (docs/planner.md explains each).
 struct PlannerParams {
   // Gradient descent (3.2)
@@ -55,6 +69,7 @@ struct PlannerParams {
   double fps = 30.0;                  // frames per second [1, 240]
   double playbackSpeed = 0.9;         // speed of the fastest joint in playback [m/s]
   SmoothingParams smoothing;
+  GuideParams guide;      // characters planned in two phases (CharacterModel::planningStrategy)
   LocomotionParams locomotion;
 };
 

@@ -1,0 +1,915 @@
+#include "src/planner/GuidePlanner.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <queue>
+#include <random>
+#include <sstream>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+
+#include "geometry/Error.h"
+#include "src/planner/Contacts.h"
+#include "src/planner/Path.h"
+
+namespace clamber {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+const glm::dvec3 kUp(0.0, 1.0, 0.0);
+
+glm::dvec3 horizontal(const glm::dvec3& v) { return {v.x, 0.0, v.z}; }
+glm::dvec3 leftOf(const glm::dvec3& forward) { return glm::cross(kUp, forward); }  // +y up: up x forward = left
+
+std::string point(const glm::dvec3& p) {
+  std::ostringstream s;
+  s.precision(3);
+  s << "(" << p.x << ", " << p.y << ", " << p.z << ")";
+  return s.str();
+}
+
+// Where the character can stand and walk: ground probes and the standing body's capsules.
+class Walkable {
+ public:
+  Walkable(const CollisionWorld& world, const GuideParams& p) : world_(world), p_(p) {}
+
+  // Height of the first surface met going down from (x, top, z) over `depth`; nothing when
+  // there is none, or when `top` is itself inside the surface (a wall, not a floor).
+  std::optional<double> groundBelow(double x, double z, double top, double depth) const {
+    const glm::vec3 a(static_cast<float>(x), static_cast<float>(top), static_cast<float>(z));
+    if (!world_.segmentHits(a, glm::vec3(float(x), float(top - depth), float(z)))) return std::nullopt;
+    double free = 0.0, hit = depth;  // [top, top-free] is clear, [top, top-hit] hits
+    for (int i = 0; i < 20; ++i) {
+      const double mid = 0.5 * (free + hit);
+      if (world_.segmentHits(a, glm::vec3(float(x), float(top - mid), float(z)))) hit = mid;
+      else free = mid;
+    }
+    if (hit < 1e-3) return std::nullopt;
+    return top - hit;
+  }
+  // The ground of a step from a place whose ground is at `from`: within maxStepRise up or down.
+  std::optional<double> stepGround(double x, double z, double from) const {
+    return groundBelow(x, z, from + p_.maxStepRise, 2.0 * p_.maxStepRise);
+  }
+  // The standing body at pelvis xz over ground y is free: torso and arms, then the legs
+  // down to a step's height above the ground.
+  bool bodyFree(double x, double z, double ground) const {
+    const double pelvis = ground + p_.walkPelvisHeight;
+    const Capsule torso{glm::vec3(float(x), float(pelvis + 0.15), float(z)),
+                        glm::vec3(float(x), float(pelvis + 0.78), float(z)), float(p_.torsoRadius)};
+    const Capsule legs{glm::vec3(float(x), float(pelvis), float(z)),
+                       glm::vec3(float(x), float(ground + p_.maxStepRise + p_.legRadius + 0.02), float(z)),
+                       float(p_.legRadius)};
+    return !world_.capsuleIntersects(torso) && !world_.capsuleIntersects(legs);
+  }
+  // Ground on every side within a foot's offset (0.15 m): away from stair sides and edges.
+  bool supportedAround(double x, double z, double ground) const {
+    constexpr double r = 0.15;
+    const double dx[4] = {r, -r, 0, 0}, dz[4] = {0, 0, r, -r};
+    for (int i = 0; i < 4; ++i)
+      if (!stepGround(x + dx[i], z + dz[i], ground)) return false;
+    return true;
+  }
+  // Surface normal at a ground point (from probes around it); up where they disagree.
+  glm::dvec3 normalAt(double x, double y, double z) const {
+    constexpr double h = 0.04;
+    const auto px = groundBelow(x + h, z, y + 0.05, 0.1), mx = groundBelow(x - h, z, y + 0.05, 0.1);
+    const auto pz = groundBelow(x, z + h, y + 0.05, 0.1), mz = groundBelow(x, z - h, y + 0.05, 0.1);
+    if (!px || !mx || !pz || !mz) return kUp;
+    const glm::dvec3 n = glm::cross(glm::dvec3(0, *pz - *mz, 2 * h), glm::dvec3(2 * h, *px - *mx, 0));
+    return glm::normalize(n);
+  }
+  const CollisionWorld& world() const { return world_; }
+
+ private:
+  const CollisionWorld& world_;
+  const GuideParams& p_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Phase 1: the guide.
+
+struct LatticeNode {
+  int i = 0, k = 0;
+  double ground = 0.0;
+  double distance = kInfinity;  // walking wavefront: metres to the goal
+};
+
+class GuideSearch {
+ public:
+  GuideSearch(const Walkable& walkable, const GuideParams& p, const glm::dvec3& origin)
+      : walk_(walkable), p_(p), origin_(origin) {}
+
+  glm::dvec3 at(const LatticeNode& n) const {
+    return {origin_.x + n.i * p_.lattice, n.ground, origin_.z + n.k * p_.lattice};
+  }
+
+  // Dijkstra from the goal's cell over valid root cells (the walking wavefront).
+  void spread(double goalGround, const glm::dvec3& goal, std::size_t nodeLimit, const std::function<bool()>& outOfTime) {
+    const int gi = int(std::lround((goal.x - origin_.x) / p_.lattice)), gk = int(std::lround((goal.z - origin_.z) / p_.lattice));
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    const int g = node(gi, gk, goalGround);
+    nodes_[std::size_t(g)].distance = 0.0;
+    open.push({0.0, g});
+    static const int di[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dk[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+    const int gapCells = int(std::floor(p_.maxGap / p_.lattice + 1e-9)) + 1;
+    while (!open.empty() && nodes_.size() < nodeLimit && !outOfTime()) {
+      const auto [d, n] = open.top();
+      open.pop();
+      if (d > nodes_[std::size_t(n)].distance) continue;
+      const LatticeNode here = nodes_[std::size_t(n)];
+      for (int dir = 0; dir < 8; ++dir) {
+        // A neighbour cell; along the axes, a gap of up to maxGap is stepped over.
+        for (int reach = 1; reach <= (dir < 4 ? gapCells : 1); ++reach) {
+          const int i = here.i + reach * di[dir], k = here.k + reach * dk[dir];
+          const double x = origin_.x + i * p_.lattice, z = origin_.z + k * p_.lattice;
+          const std::optional<double> ground = walk_.stepGround(x, z, here.ground);
+          if (!ground) {
+            // Over a hole: the body must still be free there, the way continues beyond.
+            if (!walk_.bodyFree(x, z, here.ground)) break;
+            continue;
+          }
+          if (!walk_.bodyFree(x, z, *ground)) break;
+          // Edges cost extra, so the way keeps the feet off stair sides (a gap's edges are
+          // crossed once).
+          const double cost = reach * p_.lattice * (dir < 4 ? 1.0 : std::sqrt(2.0)) + (reach > 1 ? 0.3 : 0.0) +
+                              (walk_.supportedAround(x, z, *ground) ? 0.0 : 0.3);
+          const int m = node(i, k, *ground);
+          if (d + cost < nodes_[std::size_t(m)].distance) {
+            nodes_[std::size_t(m)].distance = d + cost;
+            next_[std::size_t(m)] = n;
+            open.push({d + cost, m});
+          }
+          break;
+        }
+      }
+    }
+  }
+
+  // The cell of a point, when the wavefront reached it.
+  std::optional<int> find(const glm::dvec3& p, double ground) const {
+    const int i = int(std::lround((p.x - origin_.x) / p_.lattice)), k = int(std::lround((p.z - origin_.z) / p_.lattice));
+    auto it = index_.find(key(i, k, ground));
+    if (it == index_.end() || !std::isfinite(nodes_[std::size_t(it->second)].distance)) return std::nullopt;
+    return it->second;
+  }
+
+  // Gradient descent on the wavefront from a cell: each step to the neighbour of lowest
+  // distance (the Dijkstra successor is that neighbour).
+  std::vector<glm::dvec3> descend(int from) const {
+    std::vector<glm::dvec3> out;
+    for (int n = from; n >= 0; n = next_[std::size_t(n)]) out.push_back(at(nodes_[std::size_t(n)]));
+    return out;
+  }
+  std::size_t size() const { return nodes_.size(); }
+
+ private:
+  static long long key(int i, int k, double ground) {
+    const long long level = std::lround(ground / 0.05);
+    return ((long long)(i + (1 << 20)) << 42) ^ ((long long)(k + (1 << 20)) << 21) ^ (level + (1 << 20));
+  }
+  int node(int i, int k, double ground) {
+    const long long id = key(i, k, ground);
+    auto it = index_.find(id);
+    if (it != index_.end()) return it->second;
+    nodes_.push_back({i, k, ground, kInfinity});
+    next_.push_back(-1);
+    index_.emplace(id, int(nodes_.size() - 1));
+    return int(nodes_.size() - 1);
+  }
+
+  const Walkable& walk_;
+  const GuideParams& p_;
+  glm::dvec3 origin_;
+  std::vector<LatticeNode> nodes_;
+  std::vector<int> next_;
+  std::unordered_map<long long, int> index_;
+};
+
+// A straight walk from a to b (ground points) keeps the body free and the ground within
+// steps, and lands on b's ground.
+bool straightWalkable(const Walkable& walk, const GuideParams& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const double length = glm::length(horizontal(b - a));
+  const int samples = std::max(1, int(std::ceil(length / 0.05)));
+  double ground = a.y, gap = 0.0;
+  for (int s = 1; s <= samples; ++s) {
+    const glm::dvec3 q = a + (b - a) * (double(s) / samples);
+    const std::optional<double> g = walk.stepGround(q.x, q.z, ground);
+    // Both feet have ground beside the way, or neither (a gap across it).
+    const glm::dvec3 side = (p.stepWidth + 0.06) * leftOf(horizontal(b - a) / std::max(length, 1e-9));
+    const bool left = walk.stepGround(q.x + side.x, q.z + side.z, ground).has_value();
+    const bool right = walk.stepGround(q.x - side.x, q.z - side.z, ground).has_value();
+    if (left != right) return false;
+    if (g && left) {
+      ground = *g;
+      gap = 0.0;
+    } else if ((gap += length / samples) > p.maxGap) {
+      return false;
+    }
+    if (!walk.bodyFree(q.x, q.z, ground)) return false;
+  }
+  return std::fabs(ground - b.y) < 0.03;
+}
+
+// The descended lattice path pulled straight (farthest valid shortcut from each point),
+// then its corners cut (Chaikin) where the cut stays walkable.
+std::vector<glm::dvec3> pullStraight(const Walkable& walk, const GuideParams& p, const std::vector<glm::dvec3>& path) {
+  std::vector<glm::dvec3> out{path.front()};
+  std::size_t i = 0;
+  while (i + 1 < path.size()) {
+    std::size_t j = i + 1;
+    while (j + 1 < path.size() && straightWalkable(walk, p, path[i], path[j + 1])) ++j;
+    out.push_back(path[j]);
+    i = j;
+  }
+  for (int round = 0; round < 3; ++round) {
+    std::vector<glm::dvec3> cut{out.front()};
+    for (std::size_t k = 1; k + 1 < out.size(); ++k) {
+      const glm::dvec3 before = out[k] + 0.3 * (out[k - 1] - out[k]), after = out[k] + 0.3 * (out[k + 1] - out[k]);
+      const std::optional<double> gb = walk.stepGround(before.x, before.z, out[k].y);
+      const std::optional<double> ga = walk.stepGround(after.x, after.z, out[k].y);
+      glm::dvec3 b2 = before, a2 = after;
+      if (gb) b2.y = *gb;
+      if (ga) a2.y = *ga;
+      if (gb && ga && straightWalkable(walk, p, cut.back(), b2) && straightWalkable(walk, p, b2, a2) &&
+          straightWalkable(walk, p, a2, out[k + 1])) {
+        cut.push_back(b2);
+        cut.push_back(a2);
+      } else {
+        cut.push_back(out[k]);
+      }
+    }
+    cut.push_back(out.back());
+    out = cut;
+  }
+  return out;
+}
+
+// The guide as a curve of arc length s: ground points, the ground's smoothed height and
+// the travel direction.
+class Guide {
+ public:
+  Guide(const Walkable& walk, const std::vector<glm::dvec3>& corners) {
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      if (i > 0) {
+        const double length = glm::length(horizontal(corners[i] - corners[i - 1]));
+        if (length < 1e-6) continue;
+        s_.push_back(s_.back() + length);
+      } else {
+        s_.push_back(0.0);
+      }
+      points_.push_back(corners[i]);
+    }
+    // Ground height every 5 cm along the way (holes take the last ground), smoothed over
+    // ±0.3 m so the pelvis climbs a stair as a ramp.
+    const int n = std::max(2, int(std::ceil(length() / kSample)) + 1);
+    std::vector<double> raw(static_cast<std::size_t>(n));
+    double last = points_.front().y;
+    for (int i = 0; i < n; ++i) {
+      const glm::dvec3 q = flat(i * kSample);
+      const std::optional<double> g = walk.stepGround(q.x, q.z, last);
+      raw[std::size_t(i)] = last = g ? *g : last;
+    }
+    const int window = int(std::lround(0.3 / kSample));
+    for (int i = 0; i < n; ++i) {
+      double sum = 0.0;
+      int count = 0;
+      for (int j = std::max(0, i - window); j <= std::min(n - 1, i + window); ++j, ++count) sum += raw[std::size_t(j)];
+      ground_.push_back(sum / count);
+    }
+  }
+  double length() const { return s_.back(); }
+  // The guide point at s, at its corner heights (linear between corners).
+  glm::dvec3 flat(double s) const {
+    s = std::clamp(s, 0.0, length());
+    const std::size_t i = std::size_t(std::upper_bound(s_.begin(), s_.end(), s) - s_.begin());
+    if (i >= s_.size()) return points_.back();
+    if (i == 0) return points_.front();
+    const double t = (s - s_[i - 1]) / (s_[i] - s_[i - 1]);
+    return points_[i - 1] + t * (points_[i] - points_[i - 1]);
+  }
+  double ground(double s) const {
+    const double u = std::clamp(s, 0.0, length()) / kSample;
+    const std::size_t i = std::min(ground_.size() - 2, std::size_t(u));
+    const double t = std::clamp(u - double(i), 0.0, 1.0);
+    return (1 - t) * ground_[i] + t * ground_[i + 1];
+  }
+  // Horizontal unit travel direction at s, averaged over ±0.35 m (turns spread over a step).
+  glm::dvec3 direction(double s) const {
+    glm::dvec3 d = horizontal(flat(s + 0.35) - flat(s - 0.35));
+    if (glm::length(d) < 1e-6) d = horizontal(points_.back() - points_.front());
+    if (glm::length(d) < 1e-6) d = glm::dvec3(1, 0, 0);
+    return glm::normalize(d);
+  }
+
+ private:
+  static constexpr double kSample = 0.05;
+  std::vector<double> s_;
+  std::vector<glm::dvec3> points_;
+  std::vector<double> ground_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Phase 2: footsteps and postures.
+
+struct Foothold {
+  int grasp = -1;  // index into the motion's grasps
+  double s = 0.0;  // along the guide
+  Hold hold;
+};
+
+class StepPlanner {
+ public:
+  StepPlanner(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+              const Walkable& walk, const Guide& guide, std::mt19937_64& random, Clock::time_point end)
+      : env_(env), character_(character), params_(params), p_(params.guide), walk_(walk), guide_(guide),
+        kin_(character, env), random_(random), end_(end) {
+    grasps_ = env.grasps;
+  }
+
+  // Plans the whole walk; false with `failure` set when a step finds no valid posture.
+  bool run(const glm::dvec3& startRoot, std::string& failure) {
+    const double startGround = guide_.ground(0.0);
+    startLift_ = startRoot.y - (startGround + p_.walkPelvisHeight);
+    // The start stance: both feet beside the pelvis, across the way.
+    std::array<Foothold, 2> feet;
+    for (int side = 0; side < 2; ++side) {
+      std::optional<Foothold> f = foothold(0.0, side, -1.0);
+      if (!f) {
+        failure = "start: no flat ground for the " + std::string(side == 0 ? "left" : "right") + " foot at " +
+                  point(guide_.flat(0.0));
+        return false;
+      }
+      f->grasp = int(grasps_.size());
+      commit(*f);
+      feet[std::size_t(side)] = *f;
+    }
+    Contacts both;
+    for (int side = 0; side < 2; ++side) {
+      both.grasp[std::size_t(side)] = feet[std::size_t(side)].grasp;
+      both.since[std::size_t(side)] = side;
+    }
+    PathNode first;
+    if (!posture(startRoot, guide_.direction(0.0), 0.0, feet, both, -1, glm::dvec3(0.0), first)) {
+      failure = "start.root: the humanoid cannot stand there with both feet on the ground";
+      return false;
+    }
+    dense_.push_back(first);
+    double pelvisS = 0.0;
+    int swing = 1;  // the right foot steps first
+    const double total = guide_.length();
+    std::uniform_real_distribution<double> jitter(-p_.stepLengthJitter, p_.stepLengthJitter);
+    for (int step = 0; step < 10000; ++step) {
+      if (Clock::now() > end_) {
+        failure = "no path found within the time limit";
+        return false;
+      }
+      const Foothold& stance = feet[std::size_t(1 - swing)];
+      const Foothold& old = feet[std::size_t(swing)];
+      if (old.s >= total - 1e-6 && stance.s >= total - 1e-6) break;
+      bool done = false;
+      const double wanted = stance.s + p_.stepLength + jitter(random_);
+      // Shorter steps first fall back, then the last step closes the feet at the end.
+      for (double shrink : {1.0, 0.75, 0.5, 0.3}) {
+        const double target = std::min(total, std::max(stance.s, stance.s + shrink * (wanted - stance.s)));
+        const double lastLeg = total - target < 0.15 ? total : target;
+        for (const Foothold& next : footholds(lastLeg, swing, stance.s, 3)) {
+          // One stair at a time: a step rises or drops at most kMaxFootRise from the stance foot.
+          if (std::fabs(next.hold.point.y - stance.hold.point.y) > kMaxFootRise) {
+            ++stats_.noFoothold;
+            continue;
+          }
+          if (takeStep(feet, swing, next, pelvisS)) {
+            done = true;
+            break;
+          }
+        }
+        if (done) break;
+      }
+      if (!done) {
+        failure = "no valid step from " + point(stance.hold.point) + " (step " + std::to_string(step) + "; " + statsLine() + ")";
+        return false;
+      }
+      swing = 1 - swing;
+    }
+    return true;
+  }
+
+  const Path& dense() const { return dense_; }
+  const std::vector<GraspPoint>& grasps() const { return grasps_; }
+  const ContactKinematics& kinematics() const { return kin_; }
+  std::size_t footholds() const { return grasps_.size() - env_.grasps.size(); }
+
+ private:
+  // Adds a foothold's grasp (a load point on the surface under the heel) to the motion's.
+  void commit(const Foothold& f) {
+    GraspPoint g;
+    g.p = f.hold.point;
+    g.n = f.hold.normal;
+    g.type = GraspType::Load;
+    grasps_.push_back(g);
+  }
+
+  // A foothold for `side` near the guide at s: the heel on ground, the foot flat and clear.
+  // Searched along the way (back first, so a toe stays clear of a riser ahead).
+  std::optional<Foothold> foothold(double s, int side, double notBefore) {
+    const std::vector<Foothold> all = footholds(s, side, notBefore, 1);
+    if (all.empty()) return std::nullopt;
+    return all.front();
+  }
+  // Up to `count` of them, nearest to s first.
+  std::vector<Foothold> footholds(double s, int side, double notBefore, std::size_t count) {
+    std::vector<Foothold> out;
+    const glm::dvec3 forward = guide_.direction(s);
+    const glm::dvec3 across = leftOf(forward) * (side == 0 ? 1.0 : -1.0);
+    // Shifts along the way, nearest first, back before forward (a toe stays off a riser).
+    static const std::vector<double> shifts = [] {
+      std::vector<double> out{0.0};
+      for (int k = 1; k <= 10; ++k) {
+        out.push_back(-0.02 * k);
+        if (k <= 6) out.push_back(0.02 * k);
+      }
+      return out;
+    }();
+    for (double shift : shifts) {
+      const double at = s + shift;
+      if (notBefore >= 0.0 && at < notBefore + 0.05 && at < guide_.length() - 1e-6) continue;
+      const glm::dvec3 c = guide_.flat(at) + p_.stepWidth * across;
+      const std::optional<double> ground = walk_.groundBelow(c.x, c.z, guide_.ground(at) + p_.maxStepRise + 0.05,
+                                                             2 * p_.maxStepRise + 0.1);
+      if (!ground) {
+        ++stats_.footNoGround;
+        continue;
+      }
+      const glm::dvec3 sole(c.x, *ground, c.z);
+      const glm::dvec3 normal = walk_.normalAt(sole.x, sole.y, sole.z);
+      if (glm::dot(normal, kUp) < std::cos(35.0 * 3.14159265358979 / 180.0)) {
+        ++stats_.footSteep;
+        continue;
+      }
+      // The foot posed flat: ankle above the sole, toe ahead; clear of the world.
+      const glm::dvec3 ankle = sole + 0.08 * normal;
+      // The foot's yaw follows the pelvis, which stands about half a step behind when the
+      // foot lands: the toe must be clear in that direction and in the way's.
+      bool clear = true;
+      for (const glm::dvec3& way : {forward, guide_.direction(at - 0.5 * p_.stepLength)}) {
+        const glm::dvec3 toe = ankle + 0.17 * glm::normalize(way - glm::dot(way, normal) * normal);
+        const Capsule foot{glm::vec3(ankle), glm::vec3(toe), 0.065f};  // the toe link's 3 cm and 3.5 cm to spare
+        clear = clear && !walk_.world().capsuleIntersects(foot);
+      }
+      if (!clear) {
+        ++stats_.footToe;
+        continue;
+      }
+      // Its grasp id is given when a step takes it (commit).
+      out.push_back(Foothold{int(grasps_.size()), std::max(at, 0.0), Hold{sole, normal}});
+      if (out.size() >= count) break;
+    }
+    return out;
+  }
+
+  double pelvisHeight(double s) const {
+    // From the start's height, the pelvis settles to the walking height over the first 0.5 m.
+    const double blend = std::clamp(s / 0.5, 0.0, 1.0);
+    return guide_.ground(s) + p_.walkPelvisHeight + (1.0 - blend) * startLift_;
+  }
+  // The pelvis on the guide at s: the walking height over the smoothed ground, lowered where
+  // a foot would be out of reach — of the stance foot's hold and of the swinging foot's
+  // reference (its old hold blending into its new one over the step), so the height is
+  // continuous across contact changes.
+  glm::dvec3 pelvisAt(double s) const {
+    const glm::dvec3 g = guide_.flat(s);
+    glm::dvec3 pelvis(g.x, pelvisHeight(s), g.z);
+    if (!step_.active) return pelvis;
+    const double t = std::clamp((s - step_.swingStart) / std::max(1e-9, step_.swingEnd - step_.swingStart), 0.0, 1.0);
+    const double ease = 0.5 - 0.5 * std::cos(3.14159265358979 * t);
+    const glm::dvec3 left = leftOf(guide_.direction(s));
+    const glm::dvec3 swingRef = step_.swingFrom + ease * (step_.swingTo - step_.swingFrom);
+    // Up a stair the pelvis stands over the higher foot (its knee bends, the lower leg
+    // straightens under the reach caps below), as a person climbs.
+    pelvis.y = std::max(pelvis.y, std::max(step_.stance.y, swingRef.y) + p_.walkPelvisHeight);
+    for (int side = 0; side < 2; ++side) {
+      const glm::dvec3 sole = side == step_.swing ? swingRef : step_.stance;
+      const glm::dvec3 hip = pelvis + (side == 0 ? 0.09 : -0.09) * left;
+      const double across = glm::length(horizontal(hip - sole));
+      const double cap = sole.y + std::sqrt(std::max(0.0, kReach * kReach - across * across));
+      pelvis.y = std::min(pelvis.y, cap);
+    }
+    return pelvis;
+  }
+  static constexpr double kReach = 0.91;
+  static constexpr double kMaxFootRise = 0.24;  // [m] between consecutive footholds  // hip to sole, a little short of the straight leg's 0.93 m
+  struct StepContext {
+    bool active = false;
+    int swing = 0;
+    glm::dvec3 stance{0.0}, swingFrom{0.0}, swingTo{0.0};
+    double swingStart = 0.0, swingEnd = 0.0;
+  } step_;
+
+  // The posture with the pelvis at `root` facing `forward`: held feet on their holds by IK,
+  // the swinging foot (if any) at `swingPoint`, arms swinging against the legs.
+  bool posture(const glm::dvec3& root, const glm::dvec3& forward, double armSwing, const std::array<Foothold, 2>& feet,
+               const Contacts& contacts, int swingFoot, const glm::dvec3& swingPoint, PathNode& out,
+               const Config* previous = nullptr) const {
+    return atPelvisHeight(root, previous, [&](const glm::dvec3& pelvis) {
+      Config q = character_.standingPose(pelvis, forward);
+      if (swingFoot >= 0) {
+        const Hold air{swingPoint, glm::dvec3(0.0)};
+        const CollisionWorld* world = env_.collision.get();
+        if (!(previous ? character_.reachHoldNear(q, swingFoot, air, world, *previous)
+                       : character_.reachHold(q, swingFoot, air, world)))
+          return ++stats_.swingIk, false;
+      }
+      return finishPosture(q, armSwing, feet, contacts, swingFoot, out, previous);
+    });
+  }
+
+  // Tries `build` with the pelvis at root's height, moved at most kPelvisRate from the
+  // previous posture's (continuity), then a little above or below that where the legs
+  // cannot reach or bend that far (a stair, a long step): the pelvis height follows the
+  // feet's needs, not only the guide's.
+  template <class Build>
+  bool atPelvisHeight(const glm::dvec3& root, const Config* previous, Build build) const {
+    if (!previous) return build(root);
+    Pose before;
+    character_.forwardKinematics(*previous, before);
+    const double from = before[0].y;
+    const double target = std::clamp(root.y, from - kPelvisRate, from + kPelvisRate);
+    for (double offset : {0.0, 0.01, -0.01, 0.02, -0.02}) {
+      if (build(glm::dvec3(root.x, target + offset, root.z))) return true;
+    }
+    return false;
+  }
+  static constexpr double kPelvisRate = 0.012;  // [m] per dense posture (about 1 cm of travel)
+
+  // The rest of a posture whose swinging leg (if any) is set: arms, held feet by IK, checks.
+  bool finishPosture(Config& q, double armSwing, const std::array<Foothold, 2>& feet, const Contacts& contacts,
+                     int swingFoot, PathNode& out, const Config* previous = nullptr) const {
+    // Arms: the shoulders' flexion (limbCoordinates' first entry per arm) swings them.
+    const std::vector<int> leftArm = character_.limbCoordinates(kLeftHand), rightArm = character_.limbCoordinates(kRightHand);
+    q[leftArm[0]] = std::clamp(armSwing, character_.lower(leftArm[0]), character_.upper(leftArm[0]));
+    q[rightArm[0]] = std::clamp(-armSwing, character_.lower(rightArm[0]), character_.upper(rightArm[0]));
+    const CollisionWorld* world = env_.collision.get();
+    for (int side = 0; side < 2; ++side) {
+      if (side == swingFoot) continue;
+      const Hold& hold = feet[std::size_t(side)].hold;
+      if (!(previous ? character_.reachHoldNear(q, side, hold, world, *previous) : character_.reachHold(q, side, hold, world))) {
+        if (std::getenv("CLAMBER_TRACE")) {
+          Pose pose;
+          character_.forwardKinematics(q, pose);
+          const glm::dvec3 hip = pose[character_.limbRootJoint(side)];
+          const glm::dvec3 local = hold.point - hip;
+          std::fprintf(stderr, "stance ik side %d hip-sole %.3f (dy %.3f, horizontal %.3f) swing %d\n", side,
+                       glm::length(local), local.y, glm::length(horizontal(local)), swingFoot);
+        }
+        return ++stats_.stanceIk, false;
+      }
+    }
+    if (!character_.withinLimits(q)) return ++stats_.limits, false;
+    out.q = q;
+    character_.forwardKinematics(q, out.pose);
+    out.contacts = contacts;
+    out.mode = Mode::Walk;
+    // Exact contact: a held foot's sole on its hold (reachHold's fallback may miss).
+    for (int side = 0; side < 2; ++side)
+      if (contacts.holds(side) && glm::length(kin_.effectorPosition(out.pose, side) - feet[std::size_t(side)].hold.point) > 1e-6)
+        return ++stats_.drift, false;
+    if (!kin_.collisionFree(out.pose, contacts, 0.0)) {
+      if (std::getenv("CLAMBER_TRACE")) {
+        const Skeleton& sk = character_.skeleton();
+        for (const SkeletonLink& link : sk.links) {
+          const Capsule c = linkCapsule(link, out.pose[link.from], out.pose[link.to], false, false);
+          const float clear = env_.collision->capsuleClearance(c, 0.5f);
+          if (clear < 0.0f)
+            std::fprintf(stderr, "collide swing %d holds %d %d %s %.3f from (%.3f %.3f %.3f) to (%.3f %.3f %.3f)\n", swingFoot, contacts.grasp[0], contacts.grasp[1], link.name.c_str(), clear,
+                         out.pose[link.from].x, out.pose[link.from].y, out.pose[link.from].z, out.pose[link.to].x,
+                         out.pose[link.to].y, out.pose[link.to].z);
+        }
+      }
+      return ++stats_.collision, false;
+    }
+    return true;
+  }
+
+  // The same with the swinging leg's coordinates given (in joint space) instead of by IK.
+  bool swingPosture(const glm::dvec3& root, const glm::dvec3& forward, double armSwing, const std::array<Foothold, 2>& feet,
+                    const Contacts& contacts, int swingFoot, const std::array<double, 6>& legCoordinates, PathNode& out,
+                    const Config* previous) const {
+    return atPelvisHeight(root, previous, [&](const glm::dvec3& pelvis) {
+      Config q = character_.standingPose(pelvis, forward);
+      const std::vector<int> leg = character_.limbCoordinates(swingFoot);
+      for (std::size_t k = 0; k < leg.size(); ++k) q[leg[k]] = legCoordinates[k];
+      return finishPosture(q, armSwing, feet, contacts, swingFoot, out, previous);
+    });
+  }
+
+  // Appends node when it follows into.back() closely (at most `limit` of any joint's
+  // travel: lift-off and touchdown are one short move) and no joint's path tunnels.
+  bool append(std::vector<PathNode>& into, const PathNode& node, double limit = 0.06) const {
+    const PathNode& previous = into.back();
+    if (maxJointDisplacement(previous.pose, node.pose) > limit) {
+      if (std::getenv("CLAMBER_TRACE"))
+        for (int j = 0; j < node.pose.size; ++j)
+          if (glm::length(node.pose[j] - previous.pose[j]) > 0.06)
+            std::fprintf(stderr, "jump %s %.3f at node %zu contacts %d %d -> %d %d\n", character_.skeleton().joints[std::size_t(j)].name.c_str(),
+                         glm::length(node.pose[j] - previous.pose[j]), into.size(), previous.contacts.grasp[0],
+                         previous.contacts.grasp[1], node.contacts.grasp[0], node.contacts.grasp[1]);
+      return ++stats_.jump, false;
+    }
+    if (!kin_.pathClear(previous.pose, previous.contacts, node.pose, node.contacts)) {
+      if (std::getenv("CLAMBER_TRACE"))
+        for (int j = 0; j < node.pose.size; ++j)
+          if (jointPathCrosses(*env_.collision, previous.pose[j], node.pose[j], false, false, 0.01))
+            std::fprintf(stderr, "tunnel %s at node %zu from (%.3f %.3f %.3f) to (%.3f %.3f %.3f)\n",
+                         character_.skeleton().joints[std::size_t(j)].name.c_str(), into.size(), previous.pose[j].x,
+                         previous.pose[j].y, previous.pose[j].z, node.pose[j].x, node.pose[j].y, node.pose[j].z);
+      return ++stats_.tunnel, false;
+    }
+    into.push_back(node);
+    return true;
+  }
+
+  // One step: weight shift with both feet down, lift-off, swing, touchdown. The pelvis
+  // moves from the middle of the old stance to the middle of the new one.
+  bool takeStep(std::array<Foothold, 2>& feet, int swing, const Foothold& next, double& pelvisS) {
+    const Foothold stance = feet[std::size_t(1 - swing)], old = feet[std::size_t(swing)];
+    // The pelvis ends the step between the feet; stepping up it stays nearer the lower foot,
+    // so the leading knee can stand over its foot instead of far ahead of the ankle.
+    const double rise = std::clamp((next.hold.point.y - stance.hold.point.y) / 0.17, 0.0, 1.0);
+    const double endS = std::min(guide_.length(), stance.s + (0.5 - 0.2 * rise) * (next.s - stance.s));
+    const double startS = pelvisS;
+    const double shiftEnd = startS + 0.15 * (endS - startS);
+    step_ = StepContext{true, swing, stance.hold.point, old.hold.point, next.hold.point, shiftEnd, endS};
+    Contacts both = dense_.back().contacts, single = both;
+    single.grasp[std::size_t(swing)] = -1;
+    Contacts after = single;
+    after.grasp[std::size_t(swing)] = next.grasp;
+    after.since[std::size_t(swing)] = ++order_;
+    std::array<Foothold, 2> landed = feet;
+    landed[std::size_t(swing)] = next;
+    const double armFrom = armSwingOf(feet), armTo = armSwingOf(landed);
+    auto headingAt = [&](double s) { return guide_.direction(s); };
+
+    std::vector<PathNode> stepNodes{dense_.back()};
+    // Weight shift.
+    const int shiftSamples = std::max(1, int(std::ceil((shiftEnd - startS) / 0.01)));
+    for (int i = 1; i <= shiftSamples; ++i) {
+      const double s = startS + (shiftEnd - startS) * i / shiftSamples;
+      PathNode node;
+      if (!posture(pelvisAt(s), headingAt(s), armFrom, feet, both, -1, glm::dvec3(0.0), node, &stepNodes.back().q))
+        return false;
+      if (!append(stepNodes, node)) return false;
+    }
+    // Swing: the foot lifts along the old hold's normal by the heel's radius + 1.5 cm (IK),
+    // the leg swings through in joint space with hip and knee flexed by a bump (as a person's
+    // swing leg does: no IK in mid-air, so the knee never flips), then the foot comes down
+    // along the new hold's normal (IK). The bump grows until the leg is clear.
+    constexpr double kLift = 0.035;
+    const int kEndSamples = 1;  // one short move: in between the heel would touch the floor unheld
+    const std::vector<int> leg = character_.limbCoordinates(swing);
+    const double sLift = shiftEnd + 0.12 * (endS - shiftEnd), sDown = endS - 0.12 * (endS - shiftEnd);
+    const glm::dvec3 a = old.hold.point, b = next.hold.point;
+    const glm::dvec3 na = old.hold.normal, nb = next.hold.normal;
+    auto armAt = [&](double s) {
+      const double t = std::clamp((s - shiftEnd) / std::max(1e-9, endS - shiftEnd), 0.0, 1.0);
+      return armFrom + (armTo - armFrom) * (0.5 - 0.5 * std::cos(3.14159265358979 * t));
+    };
+    std::array<Foothold, 2> holdsAfter = feet;
+    holdsAfter[std::size_t(swing)] = next;
+    // The posture just above the new hold, where the swing in joint space ends.
+    // Touchdown first (the foot flat on its hold, the preferred knee), then the posture just
+    // above it with the knee nearest to that.
+    PathNode landing, above;
+    if (!posture(pelvisAt(endS), headingAt(endS), armAt(endS), holdsAfter, after, -1, glm::dvec3(0.0), landing) ||
+        !posture(pelvisAt(sDown), headingAt(sDown), armAt(sDown), feet, single, swing, b + kLift * nb, above, &landing.q))
+      return false;
+    const double hipRange = character_.upper(leg[0]), kneeRange = character_.upper(leg[3]);
+    for (double bump : {0.5, 0.8, 1.1, 1.4, 1.8}) {
+      std::vector<PathNode> swingNodes = stepNodes;
+      bool ok = true;
+      // Lift-off: the heel rises as the foot pitches toe-down about its toe (heel-off), far
+      // enough that the heel clears the floor; the trailing ankle then needs less
+      // dorsiflexion than with the foot kept level.
+      {
+        PathNode node;
+        const double s0 = shiftEnd;
+        ok = posture(pelvisAt(s0), headingAt(s0), armAt(s0), feet, both, -1, glm::dvec3(0.0), node, &swingNodes.back().q) &&
+             append(swingNodes, node);
+        const glm::dvec3 toeward = glm::normalize(horizontal(headingAt(s0)));
+        bool lifted = false;
+        for (double pitch : {0.15, 0.2, 0.25, 0.35}) {
+          if (!ok) break;
+          // The sole point turns about the toe joint (0.17 ahead, at the ankle's height).
+          const glm::dvec3 toe = a + 0.17 * toeward + 0.08 * na;
+          const glm::dvec3 heel = toe + std::cos(pitch) * (-0.17 * toeward - 0.08 * na) +
+                                  std::sin(pitch) * (0.17 * na - 0.08 * toeward) ;
+          const glm::dvec3 tilted = std::cos(pitch) * na + std::sin(pitch) * toeward;
+          PathNode up;
+          const Config& last = swingNodes.back().q;
+          const bool posed = atPelvisHeight(pelvisAt(s0), &last, [&](const glm::dvec3& pelvis) {
+            Config q = character_.standingPose(pelvis, headingAt(s0));
+            if (!character_.reachHoldNear(q, swing, Hold{heel, tilted}, env_.collision.get(), last))
+              return ++stats_.swingIk, false;
+            return finishPosture(q, armAt(s0), feet, single, swing, up, &last);
+          });
+          if (posed && append(swingNodes, up, 0.09)) {
+            lifted = true;
+            break;
+          }
+        }
+        ok = ok && lifted;
+      }
+      if (!ok) continue;
+      // Through the air in joint space.
+      const Config liftQ = swingNodes.back().q;
+      const int samples = std::max(8, int(std::ceil((sDown - sLift) / 0.01)) + int(std::ceil(glm::length(b - a) / 0.012)));
+      for (int i = 1; i <= samples && ok; ++i) {
+        const double u = double(i) / samples;
+        const double s = sLift + (sDown - sLift) * u;
+        // The knee folds first (the foot rises and leaves the riser ahead), the hip follows.
+        const double ease = 0.5 - 0.5 * std::cos(3.14159265358979 * u);
+        const double kneeLift = std::sin(3.14159265358979 * std::pow(u, 0.7)), hipLift = std::sin(3.14159265358979 * u);
+        const double lift = kneeLift;
+        std::array<double, 6> coordinates{};
+        for (std::size_t k = 0; k < leg.size(); ++k)
+          coordinates[k] = (1 - ease) * liftQ[leg[k]] + ease * above.q[leg[k]];
+        coordinates[0] = std::min(hipRange, coordinates[0] + 0.35 * bump * hipLift);   // hip flexion
+        coordinates[3] = std::min(kneeRange, coordinates[3] + 0.8 * bump * lift);   // knee
+        // The ankle lifts the toe against the knee's bend, so the toe clears a nosing.
+        coordinates[4] = std::clamp(coordinates[4] + 0.6 * bump * lift, character_.lower(leg[4]), character_.upper(leg[4]));
+        PathNode node;
+        ok = swingPosture(pelvisAt(s), headingAt(s), armAt(s), feet, single, swing, coordinates, node, &swingNodes.back().q) &&
+             append(swingNodes, node);
+      }
+      if (!ok) continue;
+      // Touchdown.
+      for (int i = 1; i <= kEndSamples && ok; ++i) {
+        const double s = sDown + (endS - sDown) * i / kEndSamples;
+        PathNode node;
+        if (i == kEndSamples)
+          ok = posture(pelvisAt(s), headingAt(s), armAt(s), holdsAfter, after, -1, glm::dvec3(0.0), node, &landing.q);
+        else
+          ok = posture(pelvisAt(s), headingAt(s), armAt(s), feet, single, swing, b + (kLift * (kEndSamples - i) / kEndSamples) * nb,
+                       node, &swingNodes.back().q);
+        ok = ok && append(swingNodes, node, 0.09);
+      }
+      if (!ok) continue;  // the nodes were collected apart: nothing to undo
+      dense_.insert(dense_.end(), swingNodes.begin() + 1, swingNodes.end());  // [0] is dense_.back()
+      commit(next);
+      feet[std::size_t(swing)] = next;
+      pelvisS = endS;
+      return true;
+    }
+    return false;
+  }
+
+  // The arms swing against the legs: the left arm forward while the right foot leads.
+  double armSwingOf(const std::array<Foothold, 2>& feet) const {
+    return 0.25 * std::clamp((feet[1].s - feet[0].s) / std::max(0.1, p_.stepLength), -1.0, 1.0);
+  }
+
+  const Environment& env_;
+  const CharacterModel& character_;
+  const PlannerParams& params_;
+  const GuideParams& p_;
+  const Walkable& walk_;
+  const Guide& guide_;
+  ContactKinematics kin_;
+  std::mt19937_64& random_;
+  Clock::time_point end_;
+  std::vector<GraspPoint> grasps_;
+  Path dense_;
+  struct Stats {
+    long stanceIk = 0, swingIk = 0, limits = 0, drift = 0, collision = 0, jump = 0, tunnel = 0, noFoothold = 0;
+    long footNoGround = 0, footSteep = 0, footToe = 0;
+  };
+  mutable Stats stats_;
+
+ public:
+  std::string statsLine() const {
+    std::ostringstream s;
+    s << "stance ik " << stats_.stanceIk << ", swing ik " << stats_.swingIk << ", limits " << stats_.limits << ", drift "
+      << stats_.drift << ", collision " << stats_.collision << ", jump " << stats_.jump << ", tunnel " << stats_.tunnel
+      << ", rise " << stats_.noFoothold << "; footholds: no ground " << stats_.footNoGround << ", steep " << stats_.footSteep
+      << ", toe " << stats_.footToe;
+    return s.str();
+  }
+
+ private:
+  double startLift_ = 0.0;
+  long order_ = 2;
+};
+
+// Frames at `frameStep` of fastest-joint travel apart, picked from the dense postures
+// (each exact: no interpolation, so contacts hold exactly); contact changes are kept.
+Path evenFrames(const Path& dense, double frameStep) {
+  Path frames{dense.front()};
+  for (std::size_t i = 1; i < dense.size(); ++i) {
+    const bool change = dense[i].contacts != dense[i - 1].contacts;
+    const bool nextChanges = i + 1 < dense.size() && dense[i + 1].contacts != dense[i].contacts;
+    if (change || nextChanges || i + 1 == dense.size() ||
+        maxJointDisplacement(frames.back().pose, dense[i + 1].pose) > frameStep)
+      frames.push_back(dense[i]);
+  }
+  return frames;
+}
+
+}  // namespace
+
+PlanResult planAlongGuide(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+                          unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
+                          const ProgressSink& progress) {
+  const auto started = Clock::now();
+  const GuideParams& p = params.guide;
+  const Scene& scene = env.scene;
+  Walkable walk(*env.collision, p);
+  std::mt19937_64 random(seed);
+
+  // The start: ground within a standing leg's reach under the pelvis.
+  const double highest = p.walkPelvisHeight + 0.08, lowest = p.walkPelvisHeight - 0.25;
+  const std::optional<double> startGround = walk.groundBelow(scene.startRoot.x, scene.startRoot.z, scene.startRoot.y, 3.0);
+  if (!startGround || scene.startRoot.y - *startGround > highest || scene.startRoot.y - *startGround < lowest) {
+    std::ostringstream line;
+    line.precision(3);
+    if (!startGround) line << "start.root: unsupported: no ground within 3 m below the pelvis";
+    else
+      line << "start.root: unsupported: the pelvis is " << scene.startRoot.y - *startGround << " m above the ground at "
+           << point(glm::dvec3(scene.startRoot.x, *startGround, scene.startRoot.z)) << "; " << scene.character
+           << " stands with its pelvis " << lowest << "-" << highest << " m above it";
+    throw InputError(scene.path, line.str());
+  }
+  if (!walk.bodyFree(scene.startRoot.x, scene.startRoot.z, *startGround))
+    throw InputError(scene.path, "start.root: the standing " + scene.character + " collides with the environment there");
+  const std::optional<double> goalGround = walk.groundBelow(scene.goalRoot.x, scene.goalRoot.z, scene.goalRoot.y, 3.0);
+  if (!goalGround) throw PlanningFailure("goal: no ground within 3 m below goal.root to walk to");
+
+  // Phase 1: the walking wavefront from the goal, then descent from the start.
+  GuideSearch search(walk, p, scene.startRoot);
+  auto outOfTime = [&] { return Clock::now() > searchEnd; };
+  search.spread(*goalGround, scene.goalRoot, 4000000, outOfTime);
+  const std::optional<int> startCell = search.find(scene.startRoot, *startGround);
+  if (!startCell) {
+    if (outOfTime()) {
+      PlanResult result;
+      result.report.seed = seed;
+      result.report.failureReason = "no path found within the time limit (guide)";
+      return result;
+    }
+    throw PlanningFailure("the goal cannot be reached walking from the start (no walkable route: " +
+                          std::to_string(search.size()) + " standing places explored from the goal)");
+  }
+  std::vector<glm::dvec3> lattice = search.descend(*startCell);
+  lattice.front() = glm::dvec3(scene.startRoot.x, *startGround, scene.startRoot.z);
+  const std::vector<glm::dvec3> corners = pullStraight(walk, p, lattice);
+  const Guide guide(walk, corners);
+  if (std::getenv("CLAMBER_TRACE"))
+    for (const glm::dvec3& c : corners) std::fprintf(stderr, "guide corner %s\n", point(c).c_str());
+  if (progress)
+    progress("guide: " + std::to_string(search.size()) + " standing places, " + std::to_string(lattice.size()) +
+             " cells descended, " + std::to_string(corners.size()) + " corners, " + std::to_string(guide.length()) + " m");
+
+  // Phase 2: footsteps and postures.
+  StepPlanner steps(env, character, params, walk, guide, random, searchEnd);
+  std::string failure;
+  PlanResult result;
+  PlanReport& report = result.report;
+  report.seed = seed;
+  const bool solved = steps.run(scene.startRoot, failure);
+  const Path frames = steps.dense().empty() ? Path{} : evenFrames(steps.dense(), params.playbackSpeed / params.fps);
+  (void)finishEnd;
+  Motion& motion = result.motion;
+  motion.fps = params.fps;
+  motion.skeleton = character.skeleton();
+  motion.grasps = steps.grasps();
+  for (const PathNode& node : frames) {
+    MotionFrame frame;
+    frame.q.assign(node.q.values.begin(), node.q.values.begin() + character.dof());
+    frame.mode = node.mode;
+    frame.jointsWorld.assign(node.pose.joints.begin(), node.pose.joints.begin() + node.pose.size);
+    frame.contacts = node.contacts.list();
+    motion.frames.push_back(std::move(frame));
+  }
+  report.frames = frames.size();
+  report.modesUsed = {modeName(Mode::Walk)};
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    report.pathLengthMetres += glm::length(frames[i].pose[0] - frames[i - 1].pose[0]);
+    for (int e = 0; e < kEffectorCount; ++e)
+      if (frames[i].contacts.holds(e) && frames[i].contacts.grasp[std::size_t(e)] != frames[i - 1].contacts.grasp[std::size_t(e)])
+        ++report.graspChanges;
+  }
+  const bool arrived = solved && !frames.empty() &&
+                       glm::length(frames.back().pose[0] - scene.goalRoot) <= scene.goalTolerance;
+  report.solved = arrived;
+  if (!arrived) report.failureReason = solved ? "the walk ended outside the goal tolerance" : failure;
+  report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+}  // namespace clamber
