@@ -595,6 +595,16 @@ class StepPlanner {
       }
       return ++stats_.collision, false;
     }
+    // verify's inside-a-solid test on the capsules' ends, the same rule as verify's (its ray
+    // parity can misjudge a point a hair below a face two solids share; such a posture is
+    // refused and the pelvis height search moves on by a centimetre).
+    if (env_.solidsClosed) {
+      std::vector<glm::dvec3> joints(out.pose.joints.begin(), out.pose.joints.begin() + out.pose.size);
+      std::vector<Capsule> capsules;
+      frameCapsules(character_.skeleton(), joints, contacts.list(), capsules);
+      for (const Capsule& c : capsules)
+        if (env_.collision->insideClosed(c.a) || env_.collision->insideClosed(c.b)) return ++stats_.inside, false;
+    }
     return true;
   }
 
@@ -788,14 +798,14 @@ class StepPlanner {
   Path dense_;
   struct Stats {
     long stanceIk = 0, swingIk = 0, limits = 0, drift = 0, collision = 0, jump = 0, tunnel = 0, noFoothold = 0;
-    long footNoGround = 0, footSteep = 0, footToe = 0;
+    long footNoGround = 0, footSteep = 0, footToe = 0, inside = 0;
   };
   mutable Stats stats_;
 
  public:
   std::string statsLine() const {
     std::ostringstream s;
-    s << "stance ik " << stats_.stanceIk << ", swing ik " << stats_.swingIk << ", limits " << stats_.limits << ", drift "
+    s << "inside " << stats_.inside << ", stance ik " << stats_.stanceIk << ", swing ik " << stats_.swingIk << ", limits " << stats_.limits << ", drift "
       << stats_.drift << ", collision " << stats_.collision << ", jump " << stats_.jump << ", tunnel " << stats_.tunnel
       << ", rise " << stats_.noFoothold << "; footholds: no ground " << stats_.footNoGround << ", steep " << stats_.footSteep
       << ", toe " << stats_.footToe;
@@ -851,7 +861,10 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
   if (!goalGround) throw PlanningFailure("goal: no ground within 3 m below goal.root to walk to");
 
   // Phase 1: the walking wavefront from the goal, then descent from the start.
-  GuideSearch search(walk, p, scene.startRoot);
+  // The lattice is offset from the start by a few millimetres, so that guide corners do not
+  // fall on round coordinates level with a mesh's faces and edges (where a ray-parity inside
+  // test, as verify's, is unreliable).
+  GuideSearch search(walk, p, scene.startRoot + glm::dvec3(0.0037, 0.0, 0.0061));
   auto outOfTime = [&] { return Clock::now() > searchEnd; };
   search.spread(*goalGround, scene.goalRoot, 4000000, outOfTime);
   const std::optional<int> startCell = search.find(scene.startRoot, *startGround);
