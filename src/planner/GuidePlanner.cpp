@@ -374,10 +374,15 @@ class StepPlanner {
       const Foothold& stance = feet[std::size_t(1 - swing)];
       const Foothold& old = feet[std::size_t(swing)];
       if (old.s >= total - 1e-6 && stance.s >= total - 1e-6) break;
+      // Arrived: both feet down with the pelvis well within the goal's tolerance.
+      if (glm::length(dense_.back().pose[0] - env_.scene.goalRoot) < 0.5 * env_.scene.goalTolerance &&
+          dense_.back().contacts.footCount() == 2)
+        break;
       bool done = false;
       const double wanted = stance.s + p_.stepLength + jitter(random_);
-      // Shorter steps first fall back, then the last step closes the feet at the end.
-      for (double shrink : {1.0, 0.75, 0.5, 0.3}) {
+      // Shorter steps first fall back, then longer ones (over a gap); the last step closes
+      // the feet at the end.
+      for (double shrink : {1.0, 0.75, 0.5, 0.3, 1.3, 1.55, 1.8}) {
         const double target = std::min(total, std::max(stance.s, stance.s + shrink * (wanted - stance.s)));
         const double lastLeg = total - target < 0.15 ? total : target;
         for (const Foothold& next : footholds(lastLeg, swing, stance.s, 3)) {
