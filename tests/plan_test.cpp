@@ -317,16 +317,4 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"bad_format", [](json& s) { s["format"] = "clamber.scene/9"; }, 2, "format"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
 
-// 3D planning is refused with one line until it works (docs/planner.md, "3D"): no output
-// folder is written and the exit code is 2.
-TEST(Plan, ThreeDimensionalSceneIsRefusedWithOneLine) {
-  const fs::path out = scratchFolder("plan_3d") / "out";
-  const auto result = runClamber("plan " + shellQuote(std::string(CLAMBER_SOURCE_DIR) + "/meshes/rooms3d/scene.json") +
-                                 " -o " + shellQuote(out.string()));
-  EXPECT_EQ(result.exitCode, 2);
-  EXPECT_NE(result.err.find("3d planning is not available yet"), std::string::npos) << result.err;
-  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
-  EXPECT_FALSE(fs::exists(out));
-}
-
 }  // namespace

@@ -689,7 +689,8 @@ class StepPlanner {
     constexpr double kLift = 0.035;
     const int kEndSamples = 1;  // one short move: in between the heel would touch the floor unheld
     const std::vector<int> leg = character_.limbCoordinates(swing);
-    const double sLift = shiftEnd + 0.12 * (endS - shiftEnd), sDown = endS - 0.12 * (endS - shiftEnd);
+    // Lift-off and touchdown move the foot alone (the pelvis travels during the swing).
+    const double sLift = shiftEnd, sDown = endS;
     const glm::dvec3 a = old.hold.point, b = next.hold.point;
     const glm::dvec3 na = old.hold.normal, nb = next.hold.normal;
     auto armAt = [&](double s) {

@@ -1,0 +1,197 @@
+// `clamber plan` end to end in 3D (issue 10): the humanoid walks the bundled rooms3d and
+// stairs3d, the motions pass `clamber verify`, face their way and are the same for the same
+// seed; and the 3D bad-input cases give their exit code and one line.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/RunClamber.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using clamber::testing::runClamber;
+using clamber::testing::scratchFolder;
+using clamber::testing::shellQuote;
+using clamber::testing::slurpFile;
+using nlohmann::json;
+
+std::string bundled(const std::string& scene) { return std::string(CLAMBER_SOURCE_DIR) + "/meshes/" + scene + "/scene.json"; }
+
+json readJson(const fs::path& path) {
+  std::ifstream in(path);
+  return json::parse(in);
+}
+
+// Plans a scene with a seed into `out`; expects exit 0 and a motion `clamber verify` accepts.
+json planAndVerify(const std::string& scene, int seed, const fs::path& out) {
+  const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out.string()) + " --seed " +
+                               std::to_string(seed) + " --quiet");
+  EXPECT_EQ(plan.exitCode, 0) << plan.err;
+  const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote((out / "motion.json").string()));
+  EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
+  return readJson(out / "motion.json");
+}
+
+int jointIndex(const json& motion, const std::string& name) {
+  const json& joints = motion["skeleton"]["joints"];
+  for (std::size_t i = 0; i < joints.size(); ++i)
+    if (joints[i]["name"] == name) return int(i);
+  ADD_FAILURE() << "no joint " << name;
+  return 0;
+}
+
+// The share of moving stretches (pelvis travelling over 10 frames) in which the body faces
+// within 45 degrees of where it goes: its forward is up x (left hip - right hip).
+double shareFacingTheWay(const json& motion) {
+  const int pelvis = jointIndex(motion, "pelvis"), leftHip = jointIndex(motion, "l_hip"),
+            rightHip = jointIndex(motion, "r_hip");
+  const json& frames = motion["frames"];
+  int moving = 0, facing = 0;
+  for (std::size_t f = 0; f + 10 < frames.size(); f += 5) {
+    const json& a = frames[f]["joints_world"];
+    const json& b = frames[f + 10]["joints_world"];
+    const double vx = double(b[pelvis][0]) - double(a[pelvis][0]), vz = double(b[pelvis][2]) - double(a[pelvis][2]);
+    const double speed = std::hypot(vx, vz);
+    if (speed < 0.05) continue;
+    // left = l_hip - r_hip; forward = up x left = (left.z, 0, -left.x) with +y up.
+    const double lx = double(a[leftHip][0]) - double(a[rightHip][0]), lz = double(a[leftHip][2]) - double(a[rightHip][2]);
+    const double fx = -lz, fz = lx, fl = std::hypot(fx, fz);
+    ++moving;
+    if ((fx * vx + fz * vz) / (fl * speed) > std::cos(0.785)) ++facing;
+  }
+  EXPECT_GT(moving, 20);
+  return moving ? double(facing) / moving : 0.0;
+}
+
+TEST(Plan3d, RoomsWalkThroughTheDoorwayUpTheStairsAndOverTheGap) {
+  const fs::path out = scratchFolder("plan3d_rooms") / "out";
+  const json motion = planAndVerify(bundled("rooms3d"), 1, out);
+  const json report = readJson(out / "report.json");
+  EXPECT_EQ(report["solved"], true);
+  EXPECT_EQ(report["modes_used"], json::array({"walk"}));
+  EXPECT_GT(report["grasp_changes"].get<int>(), 20);
+  // It ends on the mezzanine (1.8 m up), beyond the gap (x 10-10.5).
+  const json& last = motion["frames"].back()["joints_world"][0];
+  EXPECT_GT(double(last[0]), 10.5);
+  EXPECT_GT(double(last[1]), 2.4);
+  EXPECT_GT(shareFacingTheWay(motion), 0.9);  // no sideways or backwards walking
+  EXPECT_GE(report["segments"].size(), 1u);
+}
+
+TEST(Plan3d, StairsClimbBothFlightsFacingTheWay) {
+  const fs::path out = scratchFolder("plan3d_stairs") / "out";
+  const json motion = planAndVerify(bundled("stairs3d"), 1, out);
+  const json& last = motion["frames"].back()["joints_world"][0];
+  EXPECT_GT(double(last[1]), 2.72 + 0.6);  // standing on the upper floor
+  EXPECT_GT(shareFacingTheWay(motion), 0.9);
+  // Feet alternate: consecutive new contacts are made by different feet.
+  int previousFoot = -1, alternations = 0, repeats = 0;
+  std::vector<int> held(4, -1);
+  for (const json& frame : motion["frames"]) {
+    for (const json& c : frame["contacts"]) {
+      const int e = c["effector"], g = c["grasp"];
+      if (held[std::size_t(e)] == g) continue;
+      held[std::size_t(e)] = g;
+      if (previousFoot >= 0) (e == previousFoot ? repeats : alternations)++;
+      previousFoot = e;
+    }
+    for (int e = 0; e < 4; ++e) {
+      bool holds = false;
+      for (const json& c : frame["contacts"]) holds = holds || c["effector"] == e;
+      if (!holds) held[std::size_t(e)] = -1;
+    }
+  }
+  EXPECT_GT(alternations, 15);
+  EXPECT_LE(repeats, 2);  // the start stance and the closing step may repeat a foot
+}
+
+TEST(Plan3d, SameSeedSameMotion) {
+  const fs::path folder = scratchFolder("plan3d_seed");
+  planAndVerify(bundled("stairs3d"), 4, folder / "a");
+  planAndVerify(bundled("stairs3d"), 4, folder / "b");
+  planAndVerify(bundled("stairs3d"), 5, folder / "c");
+  const std::string a = slurpFile((folder / "a" / "motion.json").string());
+  EXPECT_EQ(a, slurpFile((folder / "b" / "motion.json").string()));
+  EXPECT_NE(a, slurpFile((folder / "c" / "motion.json").string()));  // the seed varies the steps
+}
+
+// A floor (top y = 0, x -1..8, z -2..2) and a 1.5 m block on it (x 4..6): a small 3D scene.
+json blockScene(const fs::path& folder) {
+  auto box = [](double x0, double y0, double z0, double x1, double y1, double z1, int base) {
+    std::string text;
+    for (int n = 0; n < 8; ++n)
+      text += "v " + std::to_string(n & 1 ? x1 : x0) + " " + std::to_string(n & 2 ? y1 : y0) + " " +
+              std::to_string(n & 4 ? z1 : z0) + "\n";
+    const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    for (const auto& q : quads)
+      text += "f " + std::to_string(base + q[0] + 1) + " " + std::to_string(base + q[1] + 1) + " " +
+              std::to_string(base + q[2] + 1) + " " + std::to_string(base + q[3] + 1) + "\n";
+    return text;
+  };
+  std::ofstream(folder / "block.obj") << box(-1, -0.2, -2, 8, 0, 2, 0) + box(4, 0, -2, 6, 1.5, 2, 8);
+  return {{"format", "clamber.scene/1"},
+          {"space", "3d"},
+          {"environment", {{"mesh", "block.obj"}, {"up", "+y"}, {"scale", 1.0}}},
+          {"character", "humanoid"},
+          {"start", {{"root", {0.5, 0.9, 0.0}}, {"mode", "walk"}}},
+          {"goal", {{"root", {3.0, 0.9, 0.5}}, {"tolerance", 0.3}}},
+          {"grasps", "auto"},
+          {"planner", {{"seed", 1}, {"time_limit_s", 30}, {"voxel", 0.1}}}};
+}
+
+TEST(Plan3d, SmallSceneWalksToItsGoal) {
+  const fs::path folder = scratchFolder("plan3d_block");
+  std::ofstream(folder / "scene.json") << blockScene(folder).dump(2);
+  planAndVerify((folder / "scene.json").string(), 1, folder / "out");
+}
+
+struct BadScene3d {
+  const char* name;
+  std::function<void(json&)> change;
+  int exitCode;
+  const char* message;
+};
+class Plan3dBadInput : public ::testing::TestWithParam<BadScene3d> {};
+
+TEST_P(Plan3dBadInput, GivesItsExitCodeAndOneLine) {
+  const BadScene3d& bad = GetParam();
+  const fs::path folder = scratchFolder(std::string("plan3d_bad_") + bad.name);
+  json scene = blockScene(folder);
+  bad.change(scene);
+  std::ofstream(folder / "scene.json") << scene.dump(2);
+  const fs::path out = folder / "out";
+  const auto result = runClamber("plan " + shellQuote((folder / "scene.json").string()) + " -o " + shellQuote(out.string()));
+  EXPECT_EQ(result.exitCode, bad.exitCode) << result.err;
+  EXPECT_NE(result.err.find(bad.message), std::string::npos) << result.err;
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  if (bad.exitCode == 2) EXPECT_FALSE(fs::exists(out / "motion.json"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, Plan3dBadInput,
+    ::testing::Values(
+        BadScene3d{"planar_character", [](json& s) { s["character"] = "planar10"; }, 2, "planar10"},
+        BadScene3d{"plane_in_3d", [](json& s) { s["plane"] = {{"origin", {0, 0, 0}}, {"normal", {0, 0, 1}}}; }, 2, "plane"},
+        BadScene3d{"humanoid_in_2d",
+                   [](json& s) {
+                     s["space"] = "2d";
+                     s["plane"] = {{"origin", {0, 0, 0}}, {"normal", {0, 0, 1}}};
+                   },
+                   2, "humanoid"},
+        BadScene3d{"start_too_high", [](json& s) { s["start"]["root"] = {0.5, 1.6, 0.0}; }, 2,
+                   "start.root: unsupported: the pelvis is 1.6 m above the ground"},
+        BadScene3d{"start_over_nothing", [](json& s) { s["start"]["root"] = {9.5, 0.9, 0.0}; }, 2,
+                   "start.root: unsupported: no ground"},
+        BadScene3d{"goal_in_block", [](json& s) { s["goal"]["root"] = {5.0, 0.9, 0.0}; }, 2, "goal.root: inside a solid"},
+        BadScene3d{"goal_on_the_block", [](json& s) { s["goal"]["root"] = {5.0, 2.4, 0.0}; }, 1,
+                   "cannot be reached walking"}),
+    [](const ::testing::TestParamInfo<BadScene3d>& info) { return std::string(info.param.name); });
+
+}  // namespace
