@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -92,21 +93,20 @@ TEST(Plan3d, StairsClimbBothFlightsFacingTheWay) {
   EXPECT_GT(double(last[1]), 2.72 + 0.6);  // standing on the upper floor
   EXPECT_GT(shareFacingTheWay(motion), 0.9);
   // Feet alternate: consecutive new contacts are made by different feet.
-  int previousFoot = -1, alternations = 0, repeats = 0;
-  std::vector<int> held(4, -1);
+  std::string previousFoot;
+  int alternations = 0, repeats = 0;
+  std::map<std::string, int> held;  // effector name -> grasp held in the previous frame
   for (const json& frame : motion["frames"]) {
+    std::map<std::string, int> now;
     for (const json& c : frame["contacts"]) {
-      const int e = c["effector"], g = c["grasp"];
-      if (held[std::size_t(e)] == g) continue;
-      held[std::size_t(e)] = g;
-      if (previousFoot >= 0) (e == previousFoot ? repeats : alternations)++;
+      const std::string e = c["effector"];
+      const int g = c["grasp"];
+      now[e] = g;
+      if (held.count(e) && held[e] == g) continue;
+      if (!previousFoot.empty()) (e == previousFoot ? repeats : alternations)++;
       previousFoot = e;
     }
-    for (int e = 0; e < 4; ++e) {
-      bool holds = false;
-      for (const json& c : frame["contacts"]) holds = holds || c["effector"] == e;
-      if (!holds) held[std::size_t(e)] = -1;
-    }
+    held = now;
   }
   EXPECT_GT(alternations, 15);
   EXPECT_LE(repeats, 2);  // the start stance and the closing step may repeat a foot
@@ -167,7 +167,8 @@ TEST_P(Plan3dBadInput, GivesItsExitCodeAndOneLine) {
   bad.change(scene);
   std::ofstream(folder / "scene.json") << scene.dump(2);
   const fs::path out = folder / "out";
-  const auto result = runClamber("plan " + shellQuote((folder / "scene.json").string()) + " -o " + shellQuote(out.string()));
+  const auto result =
+      runClamber("plan " + shellQuote((folder / "scene.json").string()) + " -o " + shellQuote(out.string()) + " --quiet");
   EXPECT_EQ(result.exitCode, bad.exitCode) << result.err;
   EXPECT_NE(result.err.find(bad.message), std::string::npos) << result.err;
   EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;

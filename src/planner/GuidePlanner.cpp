@@ -890,9 +890,12 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
   const Guide guide(walk, corners);
   if (std::getenv("CLAMBER_TRACE"))
     for (const glm::dvec3& c : corners) std::fprintf(stderr, "guide corner %s\n", point(c).c_str());
+  auto secondsSince = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   if (progress)
     progress("guide: " + std::to_string(search.size()) + " standing places, " + std::to_string(lattice.size()) +
-             " cells descended, " + std::to_string(corners.size()) + " corners, " + std::to_string(guide.length()) + " m");
+             " cells descended, " + std::to_string(corners.size()) + " corners, " + std::to_string(guide.length()) +
+             " m, in " + std::to_string(secondsSince(started)) + " s");
+  const auto stepsStarted = Clock::now();
 
   // Phase 2: footsteps and postures.
   StepPlanner steps(env, character, params, walk, guide, random, searchEnd);
@@ -901,6 +904,9 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
   PlanReport& report = result.report;
   report.seed = seed;
   const bool solved = steps.run(scene.startRoot, failure);
+  if (progress)
+    progress("footsteps: " + std::to_string(steps.footholds()) + " footholds, " + std::to_string(steps.dense().size()) +
+             " postures, in " + std::to_string(secondsSince(stepsStarted)) + " s");
   const Path frames = steps.dense().empty() ? Path{} : evenFrames(steps.dense(), params.playbackSpeed / params.fps);
   (void)finishEnd;
   Motion& motion = result.motion;
