@@ -230,6 +230,30 @@ TEST(Humanoid, SwivelTurnsTheKneeAwayFromAnObstacle) {
   }
 }
 
+// reachHoldNear keeps the knee of the posture it is given (a leg moving a centimetre at a time
+// must not flip between swivels), where reachHold takes the first valid swivel in preference.
+TEST(Humanoid, ReachHoldNearKeepsTheGivenPosturesKnee) {
+  auto c = humanoid();
+  Config q = c->standingPose({0, 0.92, 0}, {1, 0, 0});
+  const glm::dvec3 hip = poseOf(*c, q)[c->limbRootJoint(kLeftFoot)];
+  const Hold step{hip + glm::dvec3(0.35, -0.55, 0.0), {0, 1, 0}};
+  Config preferred = q;
+  ASSERT_TRUE(c->reachHold(preferred, kLeftFoot, step, nullptr));
+  const glm::vec3 k(poseOf(*c, preferred)[joint(*c, "l_knee")]);
+  CollisionWorld world(testing::makeBox(k - glm::vec3(0.03f), k + glm::vec3(0.03f)));
+  Config aside = q;
+  ASSERT_TRUE(c->reachHold(aside, kLeftFoot, step, &world));  // another swivel, round the post
+  const glm::dvec3 asideKnee = poseOf(*c, aside)[joint(*c, "l_knee")];
+  ASSERT_GT(glm::length(asideKnee - glm::dvec3(k)), 0.09);
+  // Without the post the preferred swivel is valid again, but the nearest to `aside` is kept.
+  Config near = q;
+  ASSERT_TRUE(c->reachHoldNear(near, kLeftFoot, step, nullptr, aside));
+  const Pose pose = poseOf(*c, near);
+  EXPECT_LT(glm::length(pose[effectorJoint(*c, kLeftFoot)] - step.point), 1e-6);
+  EXPECT_LT(glm::length(pose[joint(*c, "l_knee")] - asideKnee), 1e-6);
+  EXPECT_TRUE(c->withinLimits(near));
+}
+
 // Hands oriented to their hold: the forearm comes from the hold's free side.
 TEST(Humanoid, HandForearmComesFromTheFreeSideOfItsHold) {
   auto c = humanoid();

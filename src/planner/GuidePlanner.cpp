@@ -329,7 +329,7 @@ class StepPlanner {
  public:
   StepPlanner(const Environment& env, const CharacterModel& character, const PlannerParams& params,
               const Walkable& walk, const Guide& guide, std::mt19937_64& random, Clock::time_point end)
-      : env_(env), character_(character), params_(params), p_(params.guide), walk_(walk), guide_(guide),
+      : env_(env), character_(character), p_(params.guide), walk_(walk), guide_(guide),
         kin_(character, env), random_(random), end_(end) {
     grasps_ = env.grasps;
   }
@@ -342,11 +342,10 @@ class StepPlanner {
     std::array<Foothold, 2> feet;
     for (int side = 0; side < 2; ++side) {
       std::optional<Foothold> f = foothold(0.0, side, -1.0);
-      if (!f) {
-        failure = "start: no flat ground for the " + std::string(side == 0 ? "left" : "right") + " foot at " +
-                  point(guide_.flat(0.0));
-        return false;
-      }
+      if (!f)
+        throw InputError(env_.scene.path, "start.root: unsupported: no flat ground for the " +
+                                              std::string(side == 0 ? "left" : "right") + " foot beside " +
+                                              point(guide_.flat(0.0)));
       f->grasp = int(grasps_.size());
       commit(*f);
       feet[std::size_t(side)] = *f;
@@ -357,10 +356,9 @@ class StepPlanner {
       both.since[std::size_t(side)] = side;
     }
     PathNode first;
-    if (!posture(startRoot, guide_.direction(0.0), 0.0, feet, both, -1, glm::dvec3(0.0), first)) {
-      failure = "start.root: the humanoid cannot stand there with both feet on the ground";
-      return false;
-    }
+    if (!posture(startRoot, guide_.direction(0.0), 0.0, feet, both, -1, glm::dvec3(0.0), first))
+      throw InputError(env_.scene.path, "start.root: unsupported: the " + env_.scene.character +
+                                            " cannot stand there with both feet on the ground");
     dense_.push_back(first);
     double pelvisS = 0.0;
     int swing = 1;  // the right foot steps first
@@ -793,7 +791,6 @@ class StepPlanner {
 
   const Environment& env_;
   const CharacterModel& character_;
-  const PlannerParams& params_;
   const GuideParams& p_;
   const Walkable& walk_;
   const Guide& guide_;
@@ -908,7 +905,7 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
     progress("footsteps: " + std::to_string(steps.footholds()) + " footholds, " + std::to_string(steps.dense().size()) +
              " postures, in " + std::to_string(secondsSince(stepsStarted)) + " s");
   const Path frames = steps.dense().empty() ? Path{} : evenFrames(steps.dense(), params.playbackSpeed / params.fps);
-  (void)finishEnd;
+  (void)finishEnd;  // nothing to smooth: every posture is exact and frames are picked, not blended
   Motion& motion = result.motion;
   motion.fps = params.fps;
   motion.skeleton = character.skeleton();
