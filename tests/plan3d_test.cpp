@@ -175,22 +175,15 @@ TEST_P(Plan3dBadInput, GivesItsExitCodeAndOneLine) {
   if (bad.exitCode == 2) EXPECT_FALSE(fs::exists(out / "motion.json"));
 }
 
+// The character/space mismatches and a root inside a solid are scene3d_test's
+// (Scene3dBadInput); these are the walker's own.
 INSTANTIATE_TEST_SUITE_P(
     Cases, Plan3dBadInput,
     ::testing::Values(
-        BadScene3d{"planar_character", [](json& s) { s["character"] = "planar10"; }, 2, "planar10"},
-        BadScene3d{"plane_in_3d", [](json& s) { s["plane"] = {{"origin", {0, 0, 0}}, {"normal", {0, 0, 1}}}; }, 2, "plane"},
-        BadScene3d{"humanoid_in_2d",
-                   [](json& s) {
-                     s["space"] = "2d";
-                     s["plane"] = {{"origin", {0, 0, 0}}, {"normal", {0, 0, 1}}};
-                   },
-                   2, "humanoid"},
         BadScene3d{"start_too_high", [](json& s) { s["start"]["root"] = {0.5, 1.6, 0.0}; }, 2,
                    "start.root: unsupported: the pelvis is 1.6 m above the ground"},
         BadScene3d{"start_over_nothing", [](json& s) { s["start"]["root"] = {9.5, 0.9, 0.0}; }, 2,
                    "start.root: unsupported: no ground"},
-        BadScene3d{"goal_in_block", [](json& s) { s["goal"]["root"] = {5.0, 0.9, 0.0}; }, 2, "goal.root: inside a solid"},
         BadScene3d{"goal_on_the_block", [](json& s) { s["goal"]["root"] = {5.0, 2.4, 0.0}; }, 1,
                    "cannot be reached walking"}),
     [](const ::testing::TestParamInfo<BadScene3d>& info) { return std::string(info.param.name); });

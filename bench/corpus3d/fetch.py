@@ -11,7 +11,7 @@ Nothing here is committed but this script: the meshes stay the packages' own.
 Converters:
   q3bsp      a Quake III map (.bsp inside a .pk3 zip): the world model's polygon and mesh faces
              (Bezier patches and sky/nodraw/non-solid surfaces left out); start and goal are the
-             two spawn points (info_player_*) nearest SPAWN_DISTANCE apart, the pelvis 0.95 m
+             two spawn points (info_player_*) nearest SPAWN_DISTANCE apart, the pelvis 0.90 m
              above each spawn's floor; the map cut to the box around them (CROP_MARGIN).
   etr_elev   an Extreme Tux Racer course: its elevation PNG (elev.png) and course.dim, the
              game's height rule (grey level x scale, minus the course's downhill slope), a
@@ -37,7 +37,7 @@ import pngread  # noqa: E402
 import q3bsp as q3bsp_reader  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-PELVIS = 0.95                 # standing pelvis above the floor [m]
+PELVIS = 0.90                 # standing pelvis above the floor [m] (the humanoid's leg reaches 0.93 m)
 Q3_UNITS_PER_METRE = 32.0     # a Quake III player is 56 units tall: 1.75 m
 Q3_SPAWN_ABOVE_FLOOR = 24.0   # a spawn origin sits 24 units above the floor (player bbox)
 SPAWN_DISTANCE = 15.0         # q3bsp: start and goal are the two spawns closest to this far apart [m]

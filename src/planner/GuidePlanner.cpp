@@ -846,7 +846,8 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
   std::mt19937_64 random(seed);
 
   // The start: ground within a standing leg's reach under the pelvis.
-  const double highest = p.walkPelvisHeight + 0.08, lowest = p.walkPelvisHeight - 0.25;
+  // The highest: the leg straight under the hip, less a centimetre (the knee cannot lock).
+  const double highest = character.limbLength(kLeftFoot) - 0.01, lowest = p.walkPelvisHeight - 0.25;
   const std::optional<double> startGround = walk.groundBelow(scene.startRoot.x, scene.startRoot.z, scene.startRoot.y, 3.0);
   if (!startGround || scene.startRoot.y - *startGround > highest || scene.startRoot.y - *startGround < lowest) {
     std::ostringstream line;
