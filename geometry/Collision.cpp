@@ -477,13 +477,12 @@ bool CollisionWorld::anyCapsuleIntersects(const Capsule* capsules, std::size_t c
   return false;
 }
 
-bool CollisionWorld::insideClosed(const glm::vec3& p) const {
-  // Slightly off the +X axis so a ray from a grid-aligned point does not run exactly
-  // along the faces or through the edges of axis-aligned geometry.
-  const glm::vec3 direction = glm::normalize(glm::vec3(1.0f, 1.3e-4f, 2.1e-4f));
+namespace {
+
+// Surface crossings of the ray from p along `direction`, each counted once.
+int rayCrossings(RTCScene scene, const glm::vec3& p, const glm::vec3& direction) {
   constexpr float kStep = 1e-5f;  // metres past each hit, so one crossing counts once
   constexpr int kMaxCrossings = 1 << 20;
-  DenormalGuard denormals;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   float tnear = 0.0f;
@@ -504,12 +503,30 @@ bool CollisionWorld::insideClosed(const glm::vec3& p) const {
     hit.ray.flags = 0;
     hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     hit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(impl_->scene, &context, &hit);
+    rtcIntersect1(scene, &context, &hit);
     if (hit.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
     ++crossings;
     tnear = std::max(hit.ray.tfar + kStep, std::nextafter(hit.ray.tfar, 1e30f) * (1.0f + 1e-6f));
   }
-  return (crossings & 1) != 0;
+  return crossings;
+}
+
+}  // namespace
+
+bool CollisionWorld::insideClosed(const glm::vec3& p) const {
+  // Parity of crossings along three rays, by majority. Each runs slightly off an axis, so a
+  // ray from a grid-aligned point does not run exactly along the faces or through the edges
+  // of axis-aligned geometry. One ray is not enough: where two solids touch face to face
+  // (a block on the ground, stacked courses of a stair) a ray that meets the shared face
+  // crosses two coincident faces at one distance and counts them once, flipping its parity;
+  // a second ray meeting such a face as well is far less likely.
+  static const glm::vec3 kDirections[] = {glm::normalize(glm::vec3(1.0f, 1.3e-4f, 2.1e-4f)),
+                                          glm::normalize(glm::vec3(-1.7e-4f, 1.0f, 1.1e-4f)),
+                                          glm::normalize(glm::vec3(1.9e-4f, -1.2e-4f, 1.0f))};
+  DenormalGuard denormals;
+  int inside = 0;
+  for (const glm::vec3& direction : kDirections) inside += rayCrossings(impl_->scene, p, direction) & 1;
+  return inside >= 2;
 }
 
 }  // namespace clamber

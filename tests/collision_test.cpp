@@ -347,6 +347,25 @@ TEST(CollisionWorld, InsideClosedCube) {
   EXPECT_FALSE(room.insideClosed({2.8f, 1.5f, 2.35f}));  // inside the pillar: two solids deep
 }
 
+// Two boxes touching face to face (stacked courses of a stair, a block on the ground): a ray
+// that meets the shared face crosses two coincident faces at one distance. The knee of the
+// stairs2d motion stood 0.4 mm below such a face and a single ray called it inside.
+TEST(CollisionWorld, InsideClosedBoxesTouchingFaceToFace) {
+  TriangleMesh mesh;
+  addBox(mesh, {0, 0, 0}, {4, 0.4f, 1}, 1, false);    // the lower course
+  addBox(mesh, {1, 0.4f, 0}, {3, 0.8f, 1}, 1, false);  // the upper one, on top of it
+  const CollisionWorld world(mesh);
+  // Outside, left of both, 0.4 mm below the shared face: the +X ray enters the lower course
+  // and leaves it through the shared face into the upper one.
+  EXPECT_FALSE(world.insideClosed({-0.5f, 0.3996f, 0.5f}));
+  EXPECT_FALSE(world.insideClosed({-0.5f, 0.4004f, 0.5f}));
+  EXPECT_FALSE(world.insideClosed({0.5f, 0.6f, 0.5f}));  // above the lower course's open tread
+  EXPECT_TRUE(world.insideClosed({0.5f, 0.3996f, 0.5f}));
+  EXPECT_TRUE(world.insideClosed({2.0f, 0.3996f, 0.5f}));
+  EXPECT_TRUE(world.insideClosed({2.0f, 0.4004f, 0.5f}));
+  EXPECT_TRUE(world.insideClosed({2.0f, 0.6f, 0.5f}));
+}
+
 TEST(CollisionWorld, EmptyMeshHitsNothing) {
   const CollisionWorld world(TriangleMesh{});
   EXPECT_EQ(world.triangleCount(), 0u);

@@ -753,12 +753,13 @@ def steps2d():
 
 def stairs2d():
     """A game level's stairs: three 0.4 m risers with 0.5 m treads up to a landing, three down."""
-    solids = [box2d("ground", -1.0, 10.0, -0.5, 0.0)]
-    for i, (x0, top) in enumerate([(2.0, 0.4), (2.5, 0.8), (3.0, 1.2)]):
-        solids.append(box2d("up_%d" % (i + 1), x0, x0 + 0.5, 0.0, top))
-    solids.append(box2d("landing", 3.5, 5.0, 0.0, 1.2))
-    for i, (x0, top) in enumerate([(5.0, 0.8), (5.5, 0.4)]):
-        solids.append(box2d("down_%d" % (i + 1), x0, x0 + 0.5, 0.0, top))
+    # Built as layers, each 0.4 m course a tread narrower than the one below: side by side,
+    # blocks would touch face to face, and a ray through two coincident faces (verify's
+    # inside test) counts one crossing instead of two.
+    solids = [box2d("ground", -1.0, 10.0, -0.5, 0.0),
+              box2d("course_1", 2.0, 6.0, 0.0, 0.4),
+              box2d("course_2", 2.5, 5.5, 0.4, 0.8),
+              box2d("landing", 3.0, 5.0, 0.8, 1.2)]
     return walk_scene("stairs2d", "stairs.obj", "stairs2d: 0.4 m risers up to a landing and down again",
                       solids, (0.3, 0.0), (8.0, 0.0))
 

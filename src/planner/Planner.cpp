@@ -104,6 +104,15 @@ class Search {
     std::vector<std::array<int, kEffectorCount>> tried;  // contact sets already reached or failed
     int budget = 60;               // posture shifts left
   };
+  // The posture after `from` in which the limbs that `during` lets go of have lifted just off
+  // their holds (offHold); false when a limb cannot reach its lift-off point.
+  bool liftOff(const PathNode& from, const Contacts& during, PathNode& lifted) const;
+  // Whether `lifted` is a valid next frame after `from` (IK, collision, no tunnelling, step).
+  bool validLift(const PathNode& from, PathNode& lifted) const;
+  // The rear foot under a riser (issue 9): when its lift is blocked, the body moves with every
+  // hold kept to a posture nearby from which it lifts cleanly. Appends that way to `nodes`,
+  // sets `lifted`; false when no such posture was found.
+  bool makeLiftRoom(const PathNode& from, const Contacts& during, std::vector<PathNode>& nodes, PathNode& lifted);
   bool mantle(State& s, const Move& move);
   bool mantleStep(State& s, MantleSearch& m, int depth);
   void randomWalk();
@@ -358,6 +367,57 @@ bool Search::transfer(State& s, int effector, int target, const Contacts& during
   return false;
 }
 
+bool Search::liftOff(const PathNode& from, const Contacts& during, PathNode& lifted) const {
+  lifted = from;
+  lifted.contacts = during;
+  lifted.fromRandomWalk = false;
+  for (int e = 0; e < kEffectorCount; ++e) {
+    if (!from.contacts.holds(e) || during.holds(e)) continue;
+    const GraspPoint& held = kin_.grasp(from.contacts.grasp[std::size_t(e)]);
+    if (!character_.reach(lifted.q, e, offHold(e, held.p, held.n, lifted.q, from.pose, &during))) return false;
+  }
+  character_.forwardKinematics(lifted.q, lifted.pose);
+  return true;
+}
+
+bool Search::validLift(const PathNode& from, PathNode& lifted) const {
+  return kin_.satisfy(lifted.q, lifted.contacts, lifted.pose) && kin_.collisionFree(lifted.pose, lifted.contacts) &&
+         kin_.pathClear(from.pose, from.contacts, lifted.pose, lifted.contacts) &&
+         maxJointDisplacement(from.pose, lifted.pose) <= kMaxFrameMotion;
+}
+
+bool Search::makeLiftRoom(const PathNode& from, const Contacts& during, std::vector<PathNode>& nodes,
+                          PathNode& lifted) {
+  constexpr int kTries = 24;
+  // Back towards the lifting feet, horizontally: away from the face the leg is against.
+  const glm::dvec3 up = kin_.up();
+  glm::dvec3 back(0.0);
+  for (int e = kLeftFoot; e <= kRightFoot; ++e)
+    if (from.contacts.holds(e) && !during.holds(e)) back += kin_.grasp(from.contacts.grasp[std::size_t(e)]).p - from.pose[0];
+  back -= glm::dot(back, up) * up;
+  back = glm::length(back) > 1e-9 ? glm::normalize(back) : glm::dvec3(0.0);
+  const std::size_t mark = nodes.size();
+  for (int i = 0; i < kTries && !outOfTime(); ++i) {
+    const glm::dvec3 hint = from.pose[0] + (0.1 + 0.2 * double(i % 3)) * back;
+    PathNode room = from;
+    if (!moves_.sample(from.q, from.contacts, hint, 0.15, 0.3, room.q, room.pose)) continue;
+    PathNode candidate;
+    if (!liftOff(room, during, candidate) || !validLift(room, candidate)) continue;
+    if (!moves_.connect(from, room.q, from.contacts, nodes)) {
+      nodes.resize(mark);
+      continue;
+    }
+    if (nodes.size() == mark) nodes.push_back(room);
+    if (!validLift(nodes.back(), candidate)) {
+      nodes.resize(mark);
+      continue;
+    }
+    lifted = candidate;
+    return true;
+  }
+  return false;
+}
+
 // A large change of posture into a new mode (kneeling down to crawl, reaching up onto a
 // wall or a bar, standing up, pressing up over a wall's top): sample postures that hold the
 // new contact set — half around the mode templates by joint noise, half in task space around
@@ -425,24 +485,19 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     }
     std::vector<PathNode> nodes;
     PathNode previous{s.q, s.pose, s.contacts, s.mode, false};
-    // Limbs that let go first lift just off their holds (offHold).
-    PathNode lifted = previous;
-    lifted.contacts = during;
-    bool ok = true;
-    for (int e = 0; e < kEffectorCount && ok; ++e) {
-      if (!s.contacts.holds(e) || during.holds(e)) continue;
-      const GraspPoint& held = kin_.grasp(s.contacts.grasp[std::size_t(e)]);
-      ok = character_.reach(lifted.q, e, offHold(e, held.p, held.n, lifted.q, s.pose, &during));
-    }
-    if (!ok) {
+    PathNode lifted;
+    if (!liftOff(previous, during, lifted)) {
       if (trace) std::fprintf(stderr, "    option %zu: no lift-off\n", o);
       continue;
     }
     if (lifted.contacts != previous.contacts) {
-      character_.forwardKinematics(lifted.q, lifted.pose);
-      const bool liftValid = kin_.satisfy(lifted.q, during, lifted.pose) && kin_.collisionFree(lifted.pose, during) &&
-                             kin_.pathClear(previous.pose, previous.contacts, lifted.pose, during) &&
-                             maxJointDisplacement(previous.pose, lifted.pose) <= kMaxFrameMotion;
+      bool liftValid = validLift(previous, lifted);
+      // A foot that cannot lift (the knee against the riser it stands below, the pelvis over
+      // the edge) first backs the body away with every hold kept.
+      if (!liftValid && target >= 0 && !isHand(effector) && makeLiftRoom(previous, during, nodes, lifted)) {
+        previous = nodes.back();
+        liftValid = true;
+      }
       if (liftValid) {
         nodes.push_back(lifted);
         previous = lifted;
