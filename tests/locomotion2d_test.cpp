@@ -106,4 +106,25 @@ TEST(Locomotion2d, MantlesOntoAChestHighTopWithoutWallHolds) {
   });
 }
 
+// Three 0.4 m risers up to a 1.2 m landing and two down (a game level's stairs): walked, hands
+// free, standing on the landing, and at some frame the feet a whole riser apart (one foot on the
+// tread above the other) both going up and coming down.
+TEST(Locomotion2d, WalksUpAndDownStairsWithFourTenthRisers) {
+  planEachSeed("stairs2d", [](const json& motion, int seed) {
+    bool handUsed = false, riserApartUp = false, riserApartDown = false, onLanding = false;
+    for (const json& f : motion["frames"]) {
+      EXPECT_EQ(f["mode"], "walk") << "seed " << seed;
+      const Holds h = holdsOf(motion, f);
+      handUsed |= !h.hands.empty();
+      onLanding |= allAt(h.feet, 1.2);
+      if (h.feet.size() == 2 && std::abs(h.feet[0] - h.feet[1]) > 0.38) (onLanding ? riserApartDown : riserApartUp) = true;
+    }
+    EXPECT_FALSE(handUsed) << "seed " << seed;
+    EXPECT_TRUE(onLanding) << "seed " << seed << ": never stood on the landing";
+    EXPECT_TRUE(riserApartUp) << "seed " << seed << ": no step up a riser with the other foot below";
+    EXPECT_TRUE(riserApartDown) << "seed " << seed << ": no step down a riser with the other foot above";
+    EXPECT_TRUE(allAt(holdsOf(motion, motion["frames"].back()).feet, 0.0)) << "seed " << seed;
+  });
+}
+
 }  // namespace
