@@ -1,6 +1,7 @@
 #include "src/planner/PostureMoves.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -68,31 +69,40 @@ bool PostureMoves::sample(const Config& base, const Contacts& after, const glm::
     // The root coordinates move the whole body linearly (rootAxes_): a point of the box is
     // projected onto what they can reach (a planar body stays in its plane) without FK.
     const std::vector<glm::dvec3>& axes = rootAxes();
+    // Per held limb, what the tries below test (no Config copy nor virtual call per try: this
+    // loop was the planner's hottest spot).
+    struct Held {
+      glm::dvec3 hold, root;
+      double longest, shortest;
+    };
+    Held held[kEffectorCount];
+    int heldCount = 0;
+    for (int e = 0; e < kEffectorCount; ++e) {
+      if (!after.holds(e)) continue;
+      const double length = character_.limbLength(e);
+      held[heldCount++] = {kin_.grasp(after.grasp[std::size_t(e)]).p, shaped[character_.limbRootJoint(e)],
+                           0.99 * length, 0.2 * length};
+    }
+    std::array<double, 3> amounts{};  // along each root axis (at most three)
     bool placed = false;
-    glm::dvec3 shift(0.0);
-    Config moved = q;
     for (int tries = 0; tries < 20 && !placed; ++tries) {
       const glm::dvec3 wanted = lo + (hi - lo) * glm::dvec3(unit(random_), unit(random_), unit(random_)) - shaped[0];
-      moved = q;
-      shift = glm::dvec3(0.0);
+      glm::dvec3 shift(0.0);
       for (std::size_t k = 0; k < axes.size(); ++k) {
-        const double amount = glm::dot(wanted, axes[k]) / glm::dot(axes[k], axes[k]);
-        moved[rootCoordinates_[k]] += amount;
-        shift += amount * axes[k];
+        amounts[k] = glm::dot(wanted, axes[k]) / glm::dot(axes[k], axes[k]);
+        shift += amounts[k] * axes[k];
       }
       placed = true;
-      for (int e = 0; e < kEffectorCount && placed; ++e) {
-        if (!after.holds(e)) continue;
-        const double d =
-            glm::length(kin_.grasp(after.grasp[std::size_t(e)]).p - (shaped[character_.limbRootJoint(e)] + shift));
-        placed = d < 0.99 * character_.limbLength(e) && d > 0.2 * character_.limbLength(e);
+      for (int h = 0; h < heldCount && placed; ++h) {
+        const double d = glm::length(held[h].hold - (held[h].root + shift));
+        placed = d < held[h].longest && d > held[h].shortest;
       }
     }
     if (!placed) {
       ++stats_.unplaced;
       continue;
     }
-    q = moved;
+    for (std::size_t k = 0; k < axes.size(); ++k) q[rootCoordinates_[k]] += amounts[k];
     bool reached = true;
     for (int e = 0; e < kEffectorCount && reached; ++e)
       reached = !after.holds(e) || character_.reach(q, e, kin_.grasp(after.grasp[std::size_t(e)]).p);
