@@ -285,7 +285,13 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
       move.resultMode = classify(after, grasps);
       // A change of mode may need a large change of posture first (kneeling down to crawl).
       // So may the next bar: a hanging body swings forward before it reaches.
-      const bool bigChange = move.resultMode != mode || mode == Mode::Swing;
+      // So may a walker's high step down (or up): the body crouches over the stance foot before
+      // the leg reaches a foothold half a metre lower (a walker standing tall cannot).
+      bool highStep = false;
+      for (int f = kLeftFoot; f <= kRightFoot && mode == Mode::Walk && !isHand(e); ++f)
+        highStep = highStep || (contacts.holds(f) && std::abs(glm::dot(grasps[g].p - grasps[std::size_t(contacts.grasp[std::size_t(f)])].p,
+                                                                        kinematics_.up())) > 0.3);
+      const bool bigChange = move.resultMode != mode || mode == Mode::Swing || highStep;
       if (distance > reach + (bigChange ? params_.transitionReachSlack : params_.reachSlack)) continue;
       if (!canUse(move.resultMode, e, grasps[g], params_)) continue;
       if (move.resultMode == Mode::Walk && !headroom_[g]) continue;  // no walking where one cannot stand
