@@ -290,7 +290,7 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
       bool highStep = false;
       for (int f = kLeftFoot; f <= kRightFoot && mode == Mode::Walk && !isHand(e); ++f)
         highStep = highStep || (contacts.holds(f) && std::abs(glm::dot(grasps[g].p - grasps[std::size_t(contacts.grasp[std::size_t(f)])].p,
-                                                                        kinematics_.up())) > 0.3);
+                                                                        kinematics_.up())) > params_.highStep);
       const bool bigChange = move.resultMode != mode || mode == Mode::Swing || highStep;
       if (distance > reach + (bigChange ? params_.transitionReachSlack : params_.reachSlack)) continue;
       if (!canUse(move.resultMode, e, grasps[g], params_)) continue;

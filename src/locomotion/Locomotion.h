@@ -31,6 +31,10 @@ struct LocomotionParams {
   double transitionBonus = 0.5;    // score of a mode change whose precondition holds [m of progress]
   double stepLength = 0.8;         // a walking foot lands at most this far from the other foot [m]
   double stepRise = 0.5;           // highest rise a walker steps up without the hands [m]
+  // A walking step rising or dropping more than this from a held foot is a high step: its
+  // candidates may lie beyond the leg's reach (the body crouches first) and, when its swing
+  // arc fails, posture synthesis makes it. Lower steps (a kerb, a hill) keep the arc [m]
+  double highStep = 0.3;
 };
 
 // Whether `effector` may hold grasp g in mode m.

@@ -91,7 +91,7 @@ class Search {
   bool correctPosture(State& s, Mode mode, const Contacts& evaluateWith, int steps, double targetDiscomfort,
                       double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget, bool recordSteps);
   bool tryMove(const Move& move);
-  // A walking step onto a hold more than kHighStep above or below a foot's hold.
+  // A walking step onto a hold more than LocomotionParams::highStep above or below a foot's hold.
   bool highStep(const Contacts& contacts, const Move& move) const;
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
   bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
@@ -665,12 +665,12 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
 }
 
 bool Search::highStep(const Contacts& contacts, const Move& move) const {
-  constexpr double kHighStep = 0.3;  // [m]: lower steps (a kerb, a hill) are made by the swing arc alone
+  const double limit = params_.locomotion.highStep;
   if (move.target < 0 || isHand(move.effector)) return false;
   const glm::dvec3 up = kin_.up();
   for (int e = kLeftFoot; e <= kRightFoot; ++e)  // from the stance foot or from the swinging foot's old hold
     if (contacts.holds(e) &&
-        std::abs(glm::dot(kin_.grasp(move.target).p - kin_.grasp(contacts.grasp[std::size_t(e)]).p, up)) > kHighStep)
+        std::abs(glm::dot(kin_.grasp(move.target).p - kin_.grasp(contacts.grasp[std::size_t(e)]).p, up)) > limit)
       return true;
   return false;
 }
