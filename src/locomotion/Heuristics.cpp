@@ -151,20 +151,10 @@ double walkingPelvis(const PostureInput& in, const HeuristicWeights& w) {
   return value;
 }
 
-double standingTall(const PostureInput& in, const HeuristicWeights& w) {
+double armsHanging(const PostureInput& in, const HeuristicWeights& w) {
   const Pose& p = *in.pose;
   const Landmarks& l = *in.landmarks;
-  // Standing on both feet only: on one foot (a swing phase, a weight shift before a step up)
-  // the stance knee bends as it must.
-  double straightest = -1.0;
-  const bool bothFeet = in.inContact[kLeftFoot] && in.inContact[kRightFoot];
-  for (int side = 0; side < 2 && bothFeet; ++side) {
-    const glm::dvec3 thigh = p[l.knees[std::size_t(side)]] - p[l.hips[std::size_t(side)]];
-    const glm::dvec3 shin = p[l.feet[std::size_t(side)]] - p[l.knees[std::size_t(side)]];
-    const double flex = angleBetween(thigh, shin);
-    straightest = straightest < 0.0 ? flex : std::min(straightest, flex);
-  }
-  double value = straightest < 0.0 ? 1.0 : cost(straightest - w.stanceKneeFree, w.stanceKneeScale);
+  double value = 1.0;
   for (int side = 0; side < 2; ++side) {
     if (in.inContact[std::size_t(kLeftHand + side)]) continue;
     glm::dvec3 offset = p[l.hands[std::size_t(side)]] - p[l.shoulders[std::size_t(side)]];
@@ -178,7 +168,7 @@ double discomfort(Mode mode, const PostureInput& in, const HeuristicWeights& w) 
   switch (mode) {
     case Mode::Walk:
       return balance(in, w) * uprightSpine(in, w) * headUp(in, w) * handDown(in, w) * walkingPelvis(in, w) *
-             standingTall(in, w);
+             armsHanging(in, w);
     case Mode::Crawl:
       return balance(in, w) * headUp(in, w) * handDown(in, w) * kneesDown(in, w);
     case Mode::Climb:

@@ -44,8 +44,6 @@ struct HeuristicWeights {
   double pelvisTiltScale = 0.15;   // tilt beyond that giving value 2 [rad]
   double facingFree = 0.25;        // pelvis yaw off the travel direction that costs nothing [rad]
   double facingScale = 0.25;       // yaw beyond that giving value 2 [rad]
-  double stanceKneeFree = 0.5;     // flexion of the straighter stance knee that costs nothing (walking) [rad]
-  double stanceKneeScale = 0.8;    // flexion beyond that giving value 2 [rad]
   double armSwingFree = 0.15;      // a free hand this far ahead of or behind its shoulder costs nothing [m]
   double armSwingScale = 0.25;     // [m]
 };
@@ -66,10 +64,9 @@ double wallClearance(const PostureInput& in, const HeuristicWeights& w);
 // (Pose::rootUp zero) and, for the facing, where the travel direction is unknown.
 double walkingPelvis(const PostureInput& in, const HeuristicWeights& w);
 
-// Not in Table 1: a walker stands tall — on both feet, the straighter knee near straight (a
-// step up bends the other), free arms hanging beside the body, not held out in front. With
-// upright spine alone, descent on the potential let walkers crouch with their arms forward.
-double standingTall(const PostureInput& in, const HeuristicWeights& w);
+// Not in Table 1: a walker's free arms hang beside the body, not held out in front (hand down
+// alone allows an arm 45 degrees forward). docs/heuristics.md.
+double armsHanging(const PostureInput& in, const HeuristicWeights& w);
 
 // The product of the heuristics Table 1 assigns to `mode`.
 double discomfort(Mode mode, const PostureInput& in, const HeuristicWeights& w = {});
