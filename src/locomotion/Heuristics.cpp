@@ -151,10 +151,24 @@ double walkingPelvis(const PostureInput& in, const HeuristicWeights& w) {
   return value;
 }
 
+double armsHanging(const PostureInput& in, const HeuristicWeights& w) {
+  const Pose& p = *in.pose;
+  const Landmarks& l = *in.landmarks;
+  double value = 1.0;
+  for (int side = 0; side < 2; ++side) {
+    if (in.inContact[std::size_t(kLeftHand + side)]) continue;
+    glm::dvec3 offset = p[l.hands[std::size_t(side)]] - p[l.shoulders[std::size_t(side)]];
+    offset -= glm::dot(offset, in.up) * in.up;
+    value *= cost(glm::length(offset) - w.armSwingFree, w.armSwingScale);
+  }
+  return value;
+}
+
 double discomfort(Mode mode, const PostureInput& in, const HeuristicWeights& w) {
   switch (mode) {
     case Mode::Walk:
-      return balance(in, w) * uprightSpine(in, w) * headUp(in, w) * handDown(in, w) * walkingPelvis(in, w);
+      return balance(in, w) * uprightSpine(in, w) * headUp(in, w) * handDown(in, w) * walkingPelvis(in, w) *
+             armsHanging(in, w);
     case Mode::Crawl:
       return balance(in, w) * headUp(in, w) * handDown(in, w) * kneesDown(in, w);
     case Mode::Climb:
