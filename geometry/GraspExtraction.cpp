@@ -998,7 +998,8 @@ bool segmentsCross(const glm::dvec2& p, const glm::dvec2& q, const Segment2& s) 
 class SectionExtractor {
  public:
   SectionExtractor(const Section& section, const GraspParams& params)
-      : section_(section), params_(params), cosSlope_(std::cos(params.slopeLimitDeg * kDegree)) {
+      : section_(section), params_(params), cosSlope_(std::cos(params.slopeLimitDeg * kDegree)),
+        sides_(orientSectionByFreeSpace(section)) {
     for (const Polyline2& line : section.polylines) {
       const std::size_t n = line.points.size();
       const std::size_t count = line.closed ? (n >= 3 ? n : 0) : (n >= 2 ? n - 1 : 0);
@@ -1222,22 +1223,15 @@ class SectionExtractor {
     const std::size_t n = pts.size();
     const std::size_t segmentCount = line.closed ? (n >= 3 ? n : 0) : (n >= 2 ? n - 1 : 0);
     if (segmentCount == 0) return;
-    // Outward side: right of the direction for a counter-clockwise loop; for an open
-    // polyline, the side whose normals point up on the whole.
-    double side = 1.0;
-    if (line.closed) {
-      double area2 = 0.0;
-      for (std::size_t i = 0; i < n; ++i) area2 += cross2(pts[i], pts[(i + 1) % n]);
-      side = area2 >= 0.0 ? 1.0 : -1.0;
-    } else {
-      side = (pts.front().x - pts.back().x) >= 0.0 ? 1.0 : -1.0;  // sum of right-normal b = -(dx)
-    }
+    // Outward side of each segment: a closed loop's outside; on an open polyline, where
+    // the free space is, segment by segment (geometry/Orientation.h).
+    const std::vector<signed char>& sides = sides_.side[static_cast<std::size_t>(index)];
     std::vector<glm::dvec2> normals(segmentCount);
     std::vector<char> walkable(segmentCount);
     for (std::size_t i = 0; i < segmentCount; ++i) {
       const glm::dvec2 d = pts[(i + 1) % n] - pts[i];
       const double length = glm::length(d);
-      normals[i] = length > 0 ? side * glm::dvec2(d.y, -d.x) / length : glm::dvec2(0.0);
+      normals[i] = length > 0 ? double(sides[i]) * glm::dvec2(d.y, -d.x) / length : glm::dvec2(0.0);
       walkable[i] = length > 0 && normals[i].y >= cosSlope_;
     }
 
@@ -1369,6 +1363,7 @@ class SectionExtractor {
   const Section& section_;
   const GraspParams& params_;
   const double cosSlope_;
+  const SectionSides sides_;
   std::vector<Segment2> all_, closed_;
 };
 

@@ -51,4 +51,88 @@ std::size_t orientByFreeSpace(TriangleMesh& mesh) {
   return faces.size();
 }
 
+namespace {
+
+constexpr double kSideWindow = 1.0;  // m of arc either side of a segment whose verdicts it follows
+
+// The old whole-polyline rule: the side whose normals point up on the whole. The sum of the
+// right normals' y is -(total dx), so it is the sign of front.x - back.x.
+signed char wholePolylineSide(const Polyline2& line) {
+  return line.points.front().x - line.points.back().x >= 0.0 ? 1 : -1;
+}
+
+}  // namespace
+
+SectionSides orientSectionByFreeSpace(const Section& section) {
+  struct Open {
+    glm::dvec2 a, b;
+  };
+  std::vector<Open> open;
+  for (const Polyline2& line : section.polylines)
+    if (!line.closed)
+      for (std::size_t i = 0; i + 1 < line.points.size(); ++i) open.push_back({line.points[i], line.points[i + 1]});
+  // Open segments crossed by the vertical line x below height y (half-open in x, so a line
+  // through a shared vertex counts it once), leaving out segment `self`.
+  auto crossingsBelow = [&](double x, double y, std::size_t self) {
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < open.size(); ++k) {
+      if (k == self) continue;
+      const Open& s = open[k];
+      if ((s.a.x > x) == (s.b.x > x)) continue;
+      const double t = (x - s.a.x) / (s.b.x - s.a.x);
+      if (s.a.y + t * (s.b.y - s.a.y) < y) ++count;
+    }
+    return count;
+  };
+
+  SectionSides result;
+  std::size_t openIndex = 0;
+  for (const Polyline2& line : section.polylines) {
+    const std::size_t n = line.points.size();
+    std::vector<signed char>& sides = result.side.emplace_back();
+    if (line.closed) {
+      double area2 = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const glm::dvec2 &p = line.points[i], &q = line.points[(i + 1) % n];
+        area2 += p.x * q.y - p.y * q.x;
+      }
+      sides.assign(n >= 3 ? n : 0, area2 >= 0.0 ? 1 : -1);
+      continue;
+    }
+    const std::size_t count = n >= 2 ? n - 1 : 0;
+    // Weighted verdicts (+w: right side outward) and where each segment begins and ends
+    // along the arc.
+    std::vector<double> verdict(count, 0.0), begin(count, 0.0), end(count, 0.0);
+    double arc = 0.0;
+    for (std::size_t i = 0; i < count; ++i, ++openIndex) {
+      const glm::dvec2 a = line.points[i], b = line.points[i + 1];
+      const double length = glm::length(b - a);
+      begin[i] = arc;
+      arc += length;
+      end[i] = arc;
+      const double dx = b.x - a.x;
+      if (std::abs(dx) < 1e-9 || !(length > 0.0)) continue;
+      const glm::dvec2 m = 0.5 * (a + b);
+      const bool freeAbove = crossingsBelow(m.x, m.y, openIndex) % 2 == 0;
+      const bool rightIsUp = dx < 0.0;  // right normal (d.y, -d.x) / length has y = -dx / length
+      verdict[i] = (freeAbove == rightIsUp ? 1.0 : -1.0) * std::abs(dx);
+    }
+    // Prefix sums over segments, then the segments that reach within kSideWindow of arc of
+    // this one (begin and end increase along the polyline).
+    std::vector<double> prefix(count + 1, 0.0);
+    for (std::size_t i = 0; i < count; ++i) prefix[i + 1] = prefix[i] + verdict[i];
+    const signed char fallback = count == 0 ? 1 : (prefix[count] > 0.0 ? 1 : prefix[count] < 0.0 ? -1 : wholePolylineSide(line));
+    sides.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t lo = std::lower_bound(end.begin(), end.end(), begin[i] - kSideWindow) - end.begin();
+      const std::size_t hi = std::upper_bound(begin.begin(), begin.end(), end[i] + kSideWindow) - begin.begin();
+      const double sum = prefix[hi] - prefix[lo];
+      sides[i] = sum > 0.0 ? 1 : sum < 0.0 ? -1 : fallback;
+      ++result.openSegments;
+      if (sides[i] != wholePolylineSide(line)) ++result.reorientedSegments;
+    }
+  }
+  return result;
+}
+
 }  // namespace clamber

@@ -562,6 +562,47 @@ TEST(SectionGrasps, WindingAndDirectionDoNotMatter) {
   }
 }
 
+// Open polylines are oriented segment by segment by where the free space is
+// (geometry/Orientation.h). A room cut as one open chain (floor to the right, up a wall,
+// ceiling back to the left) has no side "up on the whole" (floor and ceiling cancel: the old
+// rule put the floor's normal down); a terrain beside it runs right to left, an upper floor
+// over the room left to right. Every segment's outward normal is known.
+TEST(SectionGrasps, OpenPolylinesOrientedPerSegmentByFreeSpace) {
+  Section section;
+  section.plane = PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1});
+  section.polylines.push_back({false, {{0, 0}, {2, 0}, {4, 0}, {4, 2.5}, {2, 2.5}, {0, 2.5}}});
+  section.polylines.push_back({false, {{9, 0.5}, {7.5, 0.2}, {6, 0}}});
+  section.polylines.push_back({false, {{0, 2.7}, {4, 2.7}}});  // the roof's top over the ceiling
+  const SectionSides sides = orientSectionByFreeSpace(section);
+  ASSERT_EQ(sides.side.size(), 3u);
+  // Outward normals: floor up, wall into the room (-a), ceiling down; terrain up; roof top up.
+  auto normal = [&](std::size_t line, std::size_t i) {
+    const glm::dvec2 d = section.polylines[line].points[i + 1] - section.polylines[line].points[i];
+    return double(sides.side[line][i]) * glm::dvec2(d.y, -d.x) / glm::length(d);
+  };
+  const std::vector<glm::dvec2> room = {{0, 1}, {0, 1}, {-1, 0}, {0, -1}, {0, -1}};
+  for (std::size_t i = 0; i < room.size(); ++i) {
+    EXPECT_NEAR(normal(0, i).x, room[i].x, 1e-9) << i;
+    EXPECT_NEAR(normal(0, i).y, room[i].y, 1e-9) << i;
+  }
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_GT(normal(1, i).y, 0.9) << i;
+  EXPECT_NEAR(normal(2, 0).y, 1.0, 1e-9);
+  // Segments whose side differs from the whole-polyline rule: the room's floor, wall and
+  // ceiling (that rule puts the outside on the right for a chain whose ends are level).
+  EXPECT_EQ(sides.openSegments, 8u);
+  EXPECT_EQ(sides.reorientedSegments, 5u);
+  // So the room's floor carries footholds (a = 0.1 .. 3.9 less the ends: 0.3 .. 3.7, and not
+  // under the wall), normals up; the roof's top too; the ceiling none.
+  std::size_t roomFloor = 0;
+  for (const GraspPoint& g : extractSectionGrasps(section)) {
+    if (g.type != GraspType::Load) continue;
+    EXPECT_GT(g.n.y, 0.9);
+    EXPECT_TRUE(near(g.p.y, 0.0) || near(g.p.y, 2.7) || g.p.x > 5.9) << g.p.x << " " << g.p.y;
+    if (g.polyline == 0) ++roomFloor;
+  }
+  EXPECT_EQ(roomFloor, 18u);
+}
+
 // The bundled course cut at z = 0 reproduces every hand-placed handhold of its scene.json,
 // type and normal: the jugs' outer top corners up the climbing wall (hybrid by the toe
 // rule), the wall's top corner, the bars and the landing's edge. So its scene-auto.json

@@ -18,6 +18,7 @@
 #include "geometry/AtomicWrite.h"
 #include "geometry/Error.h"
 #include "geometry/Mesh.h"
+#include "geometry/Orientation.h"
 #include "geometry/Slice.h"
 #include "tools/Commands.h"
 
@@ -164,6 +165,17 @@ int runSlice(const SliceOptions& options) {
   outputs.addText(options.outputPath, sliceJson(section, frame));
   if (!options.svgPath.empty()) outputs.addText(options.svgPath, sliceSvg(section));
   outputs.commit();
+  // Open polylines carry no face normals: grasp extraction orients them segment by segment by
+  // where the free space is (geometry/Orientation.h); say how far that departs from the
+  // polylines' overall direction.
+  const SectionSides sides = orientSectionByFreeSpace(section);
+  std::size_t open = 0;
+  for (const Polyline2& line : section.polylines) open += line.closed ? 0 : 1;
+  std::cout << "section: " << section.polylines.size() << " polylines (" << open << " open)";
+  if (sides.openSegments > 0)
+    std::cout << "; open segments oriented by free space: " << sides.reorientedSegments << " of "
+              << sides.openSegments << " face the other way from their polyline's overall up";
+  std::cout << "\n";
   return 0;
 }
 

@@ -188,7 +188,8 @@ SOURCES = {"openarena": openarena_level, "etr": etr_elevation, "cgal": cgal_rock
 # --- the corpus -----------------------------------------------------------------------------
 # plane: the slice is x = offset ("x") or y = offset ("y") in the mesh's metres (+Z up); a is
 # then the remaining horizontal coordinate (y or x). start/goal: [a, highest floor height to
-# accept] (None: the highest floor there).
+# accept] (None: the highest floor there). Keep them 0.5 m or more from a wall: a start 0.09 m
+# from one has no foothold under it (a foot does not fit), a goal 0.09 m from one is refused.
 SCENES = [
     # OpenArena levels (windows found by find_windows.py): stairs, rises, ledges, drops, low
     # ceilings, a gap; all inside buildings.
@@ -207,11 +208,11 @@ SCENES = [
     {"name": "oa-ledge-0.8", "covers": "ledge 0.81 m to climb onto",
      "source": ("openarena", "czest1dm"), "plane": ("x", -1.5), "start": (18.12, -2.4), "goal": (12.12, -1.6)},
     {"name": "oa-ledge-1.3", "covers": "ledge 1.33 m to climb onto (chest height)",
-     "source": ("openarena", "oa_shouse"), "plane": ("x", -15.5), "start": (28.48, 6.8), "goal": (22.48, 8.2)},
+     "source": ("openarena", "oa_shouse"), "plane": ("x", -15.5), "start": (28.98, 6.8), "goal": (22.98, 8.2)},
     {"name": "oa-drop-1.6", "covers": "drop 1.63 m, interior",
      "source": ("openarena", "czest1dm"), "plane": ("x", -27.5), "start": (21.12, 0.05), "goal": (27.12, -1.6)},
     {"name": "oa-drop-1.85", "covers": "drop 1.85 m",
-     "source": ("openarena", "oa_shouse"), "plane": ("x", -17.5), "start": (20.48, 8.2), "goal": (26.48, 6.3)},
+     "source": ("openarena", "oa_shouse"), "plane": ("x", -17.5), "start": (20.98, 8.2), "goal": (26.98, 6.3)},
     {"name": "oa-low-ceiling", "covers": "low ceiling, 1.42 m headroom, interior",
      "source": ("openarena", "czest1dm"), "plane": ("y", 35.5), "start": (-9.81, -2.4), "goal": (-3.81, -2.4)},
     {"name": "oa-gap", "covers": "gap of 0.8 m in the floor a stride crosses, interior",
