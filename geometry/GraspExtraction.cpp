@@ -43,6 +43,7 @@ void checkParams(const GraspParams& p) {
     if (!ok) throw InputError(std::string("grasp parameters: ") + what);
   };
   require(p.slopeLimitDeg > 0 && p.slopeLimitDeg < 90, "slopeLimitDeg must be in (0, 90)");
+  require(p.frictionConeDeg >= p.slopeLimitDeg && p.frictionConeDeg < 90, "frictionConeDeg must be in [slopeLimitDeg, 90)");
   require(p.spacing > 0 && std::isfinite(p.spacing), "spacing must be > 0");
   require(p.footLength > 0 && p.footWidth > 0 && std::isfinite(p.footLength) && std::isfinite(p.footWidth),
           "footLength and footWidth must be > 0");
@@ -999,6 +1000,7 @@ class SectionExtractor {
  public:
   SectionExtractor(const Section& section, const GraspParams& params)
       : section_(section), params_(params), cosSlope_(std::cos(params.slopeLimitDeg * kDegree)),
+        cosFriction_(std::cos(params.frictionConeDeg * kDegree)),
         sides_(orientSectionByFreeSpace(section)) {
     for (const Polyline2& line : section.polylines) {
       const std::size_t n = line.points.size();
@@ -1227,19 +1229,22 @@ class SectionExtractor {
     // the free space is, segment by segment (geometry/Orientation.h).
     const std::vector<signed char>& sides = sides_.side[static_cast<std::size_t>(index)];
     std::vector<glm::dvec2> normals(segmentCount);
-    std::vector<char> walkable(segmentCount);
+    // walkable: within the slope limit; bearing: within the friction cone (friction holds).
+    std::vector<char> walkable(segmentCount), bearing(segmentCount);
     for (std::size_t i = 0; i < segmentCount; ++i) {
       const glm::dvec2 d = pts[(i + 1) % n] - pts[i];
       const double length = glm::length(d);
       normals[i] = length > 0 ? double(sides[i]) * glm::dvec2(d.y, -d.x) / length : glm::dvec2(0.0);
       walkable[i] = length > 0 && normals[i].y >= cosSlope_;
+      bearing[i] = length > 0 && normals[i].y >= cosFriction_;
     }
 
-    // Runs of walkable segments; a closed loop starts after a non-walkable segment.
+    // Runs of load-bearing segments (within the friction cone); a closed loop starts after
+    // one that is not.
     std::size_t start = 0;
     if (line.closed) {
       for (std::size_t i = 0; i < segmentCount; ++i)
-        if (!walkable[i]) {
+        if (!bearing[i]) {
           start = (i + 1) % segmentCount;
           break;
         }
@@ -1249,9 +1254,9 @@ class SectionExtractor {
     std::vector<std::vector<std::size_t>> runSegments;
     for (std::size_t step = 0; step < segmentCount; ++step) {
       const std::size_t i = (start + step) % segmentCount;
-      if (!walkable[i]) continue;
+      if (!bearing[i]) continue;
       const std::size_t previous = (i + segmentCount - 1) % segmentCount;
-      const bool continues = step > 0 && walkable[previous] && (line.closed || i > 0) &&
+      const bool continues = step > 0 && bearing[previous] && (line.closed || i > 0) &&
                              runOfSegment[previous] == static_cast<int>(runs.size()) - 1 && !runs.empty();
       if (!continues) {
         runs.emplace_back();
@@ -1362,7 +1367,7 @@ class SectionExtractor {
 
   const Section& section_;
   const GraspParams& params_;
-  const double cosSlope_;
+  const double cosSlope_, cosFriction_;
   const SectionSides sides_;
   std::vector<Segment2> all_, closed_;
 };

@@ -39,6 +39,12 @@ struct GraspPoint {
 struct GraspParams {
   // Load-bearing surface: outward normal within this angle of up.   [deg] (0, 90)
   double slopeLimitDeg = 35;
+  // 2D sections: friction holds. Surfaces steeper than slopeLimitDeg whose normal is still
+  // within this angle of up (a friction cone about the push against gravity, mu = tan 60 =
+  // 1.7: rock, rough ground) get load points too, for hands and feet pressing on a slope
+  // (scrambling: docs/locomotion.md); no one stands on them with the feet alone. Equal to
+  // slopeLimitDeg: none.  [deg] [slopeLimitDeg, 90)
+  double frictionConeDeg = 60;
   // Sample spacing on surfaces (a world-aligned lattice) and along edges.  [m] > 0
   double spacing = 0.2;
   // Flat room a foot needs: a footLength x footWidth rectangle, centred on the point, in

@@ -562,6 +562,44 @@ TEST(SectionGrasps, WindingAndDirectionDoNotMatter) {
   }
 }
 
+// Friction holds: a 45 degree flank gets load points (normal 45 deg from up) within the
+// friction cone (60 deg), a 70 degree one none; with the cone at the slope limit, neither.
+TEST(SectionGrasps, FrictionHoldsOnSlopesWithinTheCone) {
+  Section section;
+  section.plane = PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1});
+  // Ground, a 45 deg flank up to 1.2 m, a 1 m top, a 70 deg flank down: one closed solid.
+  const double drop = 1.2 / std::tan(70 * M_PI / 180);
+  section.polylines.push_back({true, {{-1, -0.5}, {8, -0.5}, {8, 0}, {4.2 + drop, 0}, {4.2, 1.2}, {3.2, 1.2}, {2, 0}, {-1, 0}}});
+  auto onFlanks = [](const std::vector<GraspPoint>& grasps, double& flank45, double& flank70) {
+    flank45 = flank70 = 0;
+    for (const GraspPoint& g : grasps) {
+      if (g.type != GraspType::Load || g.p.y < 0.05 || g.p.y > 1.15) continue;
+      if (g.p.x < 3.2) {
+        ++flank45;
+        EXPECT_NEAR(g.n.y, std::sqrt(0.5), 1e-9);
+        EXPECT_NEAR(g.n.x, -std::sqrt(0.5), 1e-9);
+      } else {
+        ++flank70;
+      }
+    }
+  };
+  double flank45 = 0, flank70 = 0;
+  onFlanks(extractSectionGrasps(section), flank45, flank70);
+  // The 45 deg flank spans a = 2 .. 3.2; lattice 2.1 .. 3.1 less the ends where a centred
+  // foot (0.25 m along the slope, 0.088 m across a) would leave it: 2.1 .. 3.1 all fit.
+  EXPECT_EQ(flank45, 6);
+  EXPECT_EQ(flank70, 0);
+  GraspParams none;
+  none.frictionConeDeg = none.slopeLimitDeg;
+  onFlanks(extractSectionGrasps(section, none), flank45, flank70);
+  EXPECT_EQ(flank45, 0);
+  GraspParams bad;
+  bad.frictionConeDeg = 30;  // below slopeLimitDeg
+  EXPECT_THROW(extractSectionGrasps(section, bad), InputError);
+  bad.frictionConeDeg = 90;
+  EXPECT_THROW(extractSectionGrasps(section, bad), InputError);
+}
+
 // Open polylines are oriented segment by segment by where the free space is
 // (geometry/Orientation.h). A room cut as one open chain (floor to the right, up a wall,
 // ceiling back to the left) has no side "up on the whole" (floor and ceiling cancel: the old

@@ -1,4 +1,5 @@
 // Posture heuristics (paper Table 1) on hand-made planar10 poses.
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -193,6 +194,35 @@ TEST(Locomotion, GraspUseByMode) {
   EXPECT_FALSE(canUse(Mode::Climb, kLeftFoot, bar, p));
   EXPECT_TRUE(canUse(Mode::Swing, kRightHand, bar, p));
   EXPECT_FALSE(canUse(Mode::Swing, kRightFoot, floor, p));
+}
+
+// Friction holds (load points steeper than 35 deg, up to 60): no foot stands on one alone,
+// a crawler (scrambler) presses on it with hands and feet; steeper than 60 deg, nothing.
+TEST(Locomotion, FrictionHoldsAreForHandsAndFeetTogether) {
+  const LocomotionParams p;
+  auto slope = [](double degrees) {
+    GraspPoint g;
+    g.type = GraspType::Load;
+    g.n = {std::sin(degrees * M_PI / 180), std::cos(degrees * M_PI / 180), 0};
+    return g;
+  };
+  const GraspPoint gentle = slope(30), steep = slope(45), steeper = slope(58), cliff = slope(65);
+  EXPECT_FALSE(frictionHold(gentle, p));
+  EXPECT_TRUE(standable(gentle, p));
+  for (const GraspPoint* g : {&steep, &steeper}) {
+    EXPECT_TRUE(frictionHold(*g, p));
+    EXPECT_FALSE(standable(*g, p));
+    EXPECT_FALSE(canUse(Mode::Walk, kLeftFoot, *g, p));
+    EXPECT_TRUE(canUse(Mode::Crawl, kLeftHand, *g, p));
+    EXPECT_TRUE(canUse(Mode::Crawl, kRightFoot, *g, p));
+  }
+  EXPECT_FALSE(canUse(Mode::Crawl, kLeftHand, cliff, p));
+  // A hybrid rim (bisector normal n.y 0.71) stays a foothold: only load points are friction holds.
+  GraspPoint rim;
+  rim.type = GraspType::Hybrid;
+  rim.n = glm::normalize(glm::dvec3(-1, 1, 0));
+  EXPECT_FALSE(frictionHold(rim, p));
+  EXPECT_TRUE(canUse(Mode::Walk, kLeftFoot, rim, p));
 }
 
 }  // namespace

@@ -24,13 +24,22 @@ double upness(const GraspPoint& g) { return g.n.y; }  // internal frame: +Y up
 
 }  // namespace
 
+bool standable(const GraspPoint& g, const LocomotionParams& p) {
+  return g.type != GraspType::Pendent && upness(g) > p.walkableCosine && !frictionHold(g, p);
+}
+
+bool frictionHold(const GraspPoint& g, const LocomotionParams& p) {
+  return g.type == GraspType::Load && upness(g) < p.standCosine;
+}
+
 bool canUse(Mode mode, int effector, const GraspPoint& g, const LocomotionParams& p) {
   const bool hand = isHand(effector);
   switch (mode) {
-    case Mode::Walk:  // feet on walkable footholds only
-      return !hand && g.type != GraspType::Pendent && upness(g) > p.walkableCosine;
-    case Mode::Crawl:  // hands and feet on the floor
-      return g.type != GraspType::Pendent && upness(g) > p.walkableCosine;
+    case Mode::Walk:  // feet on footholds one stands on alone
+      return !hand && standable(g, p);
+    case Mode::Crawl:  // hands and feet on the floor, or pressing on a slope (friction holds)
+      return g.type != GraspType::Pendent &&
+             (upness(g) > p.walkableCosine || (frictionHold(g, p) && upness(g) >= p.frictionCosine));
     case Mode::Climb:  // hands on anything, feet on footholds and hybrid holds
       return hand || g.type != GraspType::Pendent;
     case Mode::Swing:  // hands on handholds
@@ -77,7 +86,7 @@ Locomotion::Locomotion(const ContactKinematics& kinematics, const LocomotionPara
     bool step = false;
     for (std::size_t f = 0; f < env.grasps.size() && !step && env.grasps[g].type != GraspType::Load; ++f) {
       const GraspPoint& foot = env.grasps[f];
-      if (f == g || foot.type == GraspType::Pendent || upness(foot) <= params_.walkableCosine || !headroom_[f]) continue;
+      if (f == g || !standable(foot, params_) || !headroom_[f]) continue;
       glm::dvec3 d = foot.p - env.grasps[g].p;
       const double rise = glm::dot(d, up);
       d -= rise * up;
@@ -154,16 +163,19 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
   if (mode == to) return true;
   if (mode == Mode::Walk && to == Mode::Crawl) {
     // Go down on all fours only where a ceiling stops standing: at the new hand hold or
-    // within a body length beyond it (one kneels down before a tunnel, not in it).
+    // within a body length beyond it (one kneels down before a tunnel, not in it); or where
+    // the new hold is on a slope too steep to stand on (scrambling up or down it).
     for (int e = kLeftHand; e <= kRightHand; ++e)
-      if (after.holds(e) && !before.holds(e) && ceilingAhead(held(after, e).p, heading(before, after))) return true;
+      if (after.holds(e) && !before.holds(e) &&
+          (frictionHold(held(after, e), params_) || ceilingAhead(held(after, e).p, heading(before, after))))
+        return true;
     return false;
   }
   if ((mode == Mode::Crawl || mode == Mode::Climb) && to == Mode::Walk) {
     // Stand up only on walkable ground with room above both feet; from a climb only once
     // the handholds are below the shoulders (topping out, paper Figure 10).
     for (int e = kLeftFoot; e <= kRightFoot; ++e)
-      if (!after.holds(e) || upness(held(after, e)) <= params_.walkableCosine || !headroom_[std::size_t(after.grasp[std::size_t(e)])])
+      if (!after.holds(e) || !standable(held(after, e), params_) || !headroom_[std::size_t(after.grasp[std::size_t(e)])])
         return false;
     // Out of a crawl only once no ceiling lies ahead either (no standing up between two roofs).
     if (mode == Mode::Crawl)
@@ -357,7 +369,7 @@ std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& cont
   std::vector<std::pair<double, int>> found;
   for (std::size_t g = 0; g < grasps.size(); ++g) {
     const GraspPoint& hold = grasps[g];
-    if (hold.type == GraspType::Pendent || upness(hold) <= params_.walkableCosine || !headroom_[g]) continue;
+    if (!standable(hold, params_) || !headroom_[g]) continue;
     if (!std::isfinite(graspPotential_[g])) continue;
     // Level with the edge (or the top itself), up to a body length beyond it (where the hands
     // go when the body has rolled over onto all fours).

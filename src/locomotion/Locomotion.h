@@ -20,6 +20,11 @@ struct LocomotionParams {
   double standingReach = 2.2;      // highest hold above the feet a standing body holds [m]
   double steepCosine = 0.75;       // a hold is on a steep face when n.up < this
   double walkableCosine = 0.6;     // a foothold for walking when n.up > this
+  // A load point steeper than this (n.up below cos 35 deg, the grasps' slopeLimitDeg) is a
+  // friction hold: no foot stands on it alone, hands and feet press on it together (crawling
+  // up or down a slope: scrambling). Down to frictionCosine (cos 60 deg, frictionConeDeg).
+  double standCosine = 0.819;
+  double frictionCosine = 0.5;
   double reachFraction = 0.97;     // targets farther than this times limb length are out of reach
   double reachSlack = 0.10;        // candidates up to this far beyond reach (the body may adjust) [m]
   double transitionReachSlack = 1.3;  // the same for a move that changes the mode [m]
@@ -33,6 +38,11 @@ struct LocomotionParams {
   double stepRise = 0.5;           // highest rise a walker steps up without the hands [m]
 };
 
+// A foot alone may stand on g: a foothold or hybrid that faces up enough, and no friction
+// hold (a load point steeper than standCosine).
+bool standable(const GraspPoint& g, const LocomotionParams& p);
+// g is a friction hold: a load point on a slope too steep to stand on (scrambling holds).
+bool frictionHold(const GraspPoint& g, const LocomotionParams& p);
 // Whether `effector` may hold grasp g in mode m.
 bool canUse(Mode mode, int effector, const GraspPoint& g, const LocomotionParams& p);
 // The mode of a contact set (Free when nothing is held).
