@@ -1,11 +1,15 @@
 // The FSM's rules for real rises (docs/locomotion.md, "Real rises") on the bundled scenes
 // steps2d and rise2d with automatic grasps: a low step's edge is stepped onto, not grabbed; a
 // higher rise's edge is a hand hold; a rise is no tunnel roof; a step has a length.
+#include <cmath>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "src/character/Planar10.h"
 #include "src/locomotion/Locomotion.h"
@@ -86,6 +90,37 @@ TEST(LocomotionRises, AWalkingStepHasALength) {
   leap.grasp[kLeftFoot] = steps.hold(1.5, 0.25);    // 1.0 m beyond it
   EXPECT_TRUE(steps.fsm.precondition(Mode::Walk, standing, stride, Mode::Walk));
   EXPECT_FALSE(steps.fsm.precondition(Mode::Walk, standing, leap, Mode::Walk));
+}
+
+// Scrambling (docs/locomotion.md, "Slopes too steep to walk"): scramble2d's 45 degree flanks
+// carry friction holds; standing on the ground, a hand on one opens walk -> crawl, a hand on
+// the flat ground does not; no foot walks onto one. A scene's grasp_params.friction_cone_deg
+// at the slope limit (35) leaves the flanks without holds.
+TEST(LocomotionRises, SteepFlanksGiveFrictionHoldsAndOpenTheCrawl) {
+  SceneFsm ridge("scramble2d");
+  const int flank = ridge.hold(2.5, 0.5), ground = ridge.hold(1.7, 0.0);
+  const GraspPoint& hold = ridge.environment->grasps[std::size_t(flank)];
+  EXPECT_EQ(hold.type, GraspType::Load);
+  EXPECT_NEAR(hold.n.y, std::sqrt(0.5), 1e-6);
+  EXPECT_TRUE(frictionHold(hold, ridge.fsm.params()));
+  const Contacts standing = feetOn(ridge.hold(1.1, 0.0), ridge.hold(1.3, 0.0));
+  EXPECT_TRUE(ridge.fsm.precondition(Mode::Walk, standing, withLeftHand(standing, flank), Mode::Crawl));
+  EXPECT_FALSE(ridge.fsm.precondition(Mode::Walk, standing, withLeftHand(standing, ground), Mode::Crawl));
+  EXPECT_FALSE(canUse(Mode::Walk, kLeftFoot, hold, ridge.fsm.params()));
+
+  std::string text;
+  {
+    std::ifstream in(ridge.scene.path);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  nlohmann::json json = nlohmann::json::parse(text);
+  json["grasp_params"] = {{"friction_cone_deg", 35}};
+  const Scene narrow = sceneFromJson(json.dump(), ridge.scene.path);
+  EXPECT_EQ(narrow.graspParams.frictionConeDeg, 35);
+  const std::unique_ptr<Environment> bare = buildEnvironment(narrow, false);
+  for (const GraspPoint& g : bare->grasps)  // the ground's end corners stay hybrid rims
+    if (g.type == GraspType::Load) EXPECT_GT(g.n.y, 0.81) << g.p.x << " " << g.p.y;
+  EXPECT_LT(bare->grasps.size(), ridge.environment->grasps.size());
 }
 
 }  // namespace

@@ -314,7 +314,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"goal_unreachable", [](json& s) { s["goal"]["root"] = {6.0, 1.5, 0.0}; }, 1, "cannot be reached"},
         BadScene{"grasp_in_wall", [](json& s) { s["grasps"][3]["p"] = {6.0, 0.6, 0.0}; }, 2, "grasps[3]"},
         BadScene{"grasp_in_air", [](json& s) { s["grasps"][3]["p"] = {2.0, 1.0, 0.0}; }, 2, "not on a surface"},
-        BadScene{"bad_format", [](json& s) { s["format"] = "clamber.scene/9"; }, 2, "format"}),
+        BadScene{"bad_format", [](json& s) { s["format"] = "clamber.scene/9"; }, 2, "format"},
+        BadScene{"rim_width_zero", [](json& s) { s["grasp_params"]["rim_width"] = 0; }, 2,
+                 "grasp_params.rim_width: must be in (0, 0.5] m, got 0"},
+        BadScene{"rim_width_wide", [](json& s) { s["grasp_params"]["rim_width"] = 0.6; }, 2,
+                 "grasp_params.rim_width: must be in (0, 0.5] m, got 0.6"},
+        BadScene{"friction_cone_low", [](json& s) { s["grasp_params"]["friction_cone_deg"] = 20; }, 2,
+                 "grasp_params.friction_cone_deg: must be in [35, 90) deg, got 20"},
+        BadScene{"friction_cone_90", [](json& s) { s["grasp_params"]["friction_cone_deg"] = 90; }, 2,
+                 "grasp_params.friction_cone_deg: must be in [35, 90) deg, got 90"},
+        BadScene{"grasp_param_unknown", [](json& s) { s["grasp_params"]["spacing"] = 0.1; }, 2,
+                 "grasp_params.spacing: unknown parameter (rim_width, friction_cone_deg)"}),
     [](const ::testing::TestParamInfo<BadScene>& info) { return std::string(info.param.name); });
 
 // 3D planning is refused with one line until it works (docs/planner.md, "3D"): no output

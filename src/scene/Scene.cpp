@@ -185,6 +185,26 @@ Scene sceneFromJson(const std::string& text, const std::string& path) {
     r.fail("grasps", "expected \"auto\" or a list of grasp points");
   }
 
+  if (root.contains("grasp_params")) {
+    // Automatic grasps' tunables a scene may set (others keep GraspParams' defaults).
+    const json& params = root["grasp_params"];
+    if (!params.is_object()) r.fail("grasp_params", "expected an object");
+    for (const auto& item : params.items())
+      if (item.key() != "rim_width" && item.key() != "friction_cone_deg")
+        r.fail("grasp_params." + item.key(), "unknown parameter (rim_width, friction_cone_deg)");
+    if (params.contains("rim_width")) {
+      scene.graspParams.rimWidth = r.number(params["rim_width"], "grasp_params.rim_width", 0.0, 0.5, "(0, 0.5] m");
+      if (!(scene.graspParams.rimWidth > 0.0)) r.fail("grasp_params.rim_width", "must be in (0, 0.5] m, got 0");
+    }
+    if (params.contains("friction_cone_deg")) {
+      const double limit = scene.graspParams.slopeLimitDeg;
+      scene.graspParams.frictionConeDeg = r.number(params["friction_cone_deg"], "grasp_params.friction_cone_deg",
+                                                   limit, 90.0, "[35, 90) deg");
+      if (!(scene.graspParams.frictionConeDeg < 90.0))
+        r.fail("grasp_params.friction_cone_deg", "must be in [35, 90) deg, got 90");
+    }
+  }
+
   if (root.contains("planner")) {
     const json& planner = root["planner"];
     if (!planner.is_object()) r.fail("planner", "expected an object");

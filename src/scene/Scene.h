@@ -43,6 +43,10 @@ struct Scene {
   double goalTolerance = 0.3;    // [m]
   bool autoGrasps = false;
   std::vector<GraspPoint> grasps;  // hand-placed, internal frame (empty when auto)
+  // Automatic grasp extraction's tunables; the scene's optional "grasp_params" sets
+  // rim_width [m, (0, 0.5], default 0.10] and friction_cone_deg [deg, [35, 90), default 60]
+  // (docs/grasps.md).
+  GraspParams graspParams;
   PlannerSettings planner;
 };
 
