@@ -106,4 +106,32 @@ TEST(Locomotion2d, MantlesOntoAChestHighTopWithoutWallHolds) {
   });
 }
 
+// A 45 degree bank up to a 1 m plateau (scrambleup2d): too steep to stand on, so the body
+// scrambles up it on all fours, a hand pressing on the slope (a friction hold steeper than
+// 35 degrees, docs/locomotion.md) while both feet hold too, and ends standing on the plateau.
+TEST(Locomotion2d, ScramblesUpA45DegreeBankOnHandsAndFeet) {
+  planEachSeed("scrambleup2d", [](const json& motion, int seed) {
+    const double stand = std::cos(35.0 * M_PI / 180.0);
+    bool handOnSlope = false;
+    for (const json& f : motion["frames"]) {
+      std::size_t feet = 0;
+      bool hand = false;
+      for (const json& c : f["contacts"]) {
+        const double ny = motion["grasps"][c["grasp"].get<std::size_t>()]["n"][1].get<double>();
+        const std::string effector = c["effector"];
+        if (effector.find("foot") != std::string::npos) ++feet;
+        else if (ny < stand && ny > 0.5) hand = true;
+      }
+      if (hand && feet == 2) {
+        handOnSlope = true;
+        EXPECT_EQ(f["mode"], "crawl") << "seed " << seed;
+      }
+    }
+    EXPECT_TRUE(handOnSlope) << "seed " << seed << ": no hand on the 45 degree slope";
+    const json& last = motion["frames"].back();
+    EXPECT_EQ(last["mode"], "walk") << "seed " << seed;
+    EXPECT_TRUE(allAt(holdsOf(motion, last).feet, 1.0)) << "seed " << seed << ": not standing on the plateau";
+  });
+}
+
 }  // namespace

@@ -792,6 +792,14 @@ def ledgedown2d():
                       (0.6, 2.4), (4.0, 0.0))
 
 
+def scrambleup2d():
+    """A 45 deg bank up to a 1 m plateau, too steep to walk: scramble up it on hands and feet."""
+    return walk_scene("scrambleup2d", "scrambleup.obj", "scrambleup2d: a 45 degree bank up to a plateau",
+                      [box2d("ground", -1.0, 8.0, -0.5, 0.0),
+                       Prism("plateau", [(2.0, 0.0), (8.0, 0.0), (8.0, 1.0), (3.0, 1.0)])],
+                      (0.3, 0.0), (5.5, 1.0))
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -809,7 +817,7 @@ def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
-                  ledgedown2d()):
+                  ledgedown2d(), scrambleup2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -332,7 +332,12 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     moves.push_back(release);
   }
   // Topping out (climb -> walk through a mantle): a hand at a top edge, the top within reach.
-  if (mode == Mode::Climb) {
+  // So does a scrambler whose hands reached the top of its slope with a foot still on the
+  // slope's friction holds (crawl -> walk): the same press-up onto the top.
+  bool scrambling = false;
+  for (int e = kLeftFoot; e <= kRightFoot; ++e)
+    scrambling |= mode == Mode::Crawl && contacts.holds(e) && frictionHold(grasps[std::size_t(contacts.grasp[std::size_t(e)])], params_);
+  if (mode == Mode::Climb || scrambling) {
     Move mantle;
     mantle.mantle = true;
     mantle.resultMode = Mode::Walk;
