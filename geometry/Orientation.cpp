@@ -54,6 +54,8 @@ std::size_t orientByFreeSpace(TriangleMesh& mesh) {
 namespace {
 
 constexpr double kSideWindow = 1.0;  // m of arc either side of a segment whose verdicts it follows
+constexpr double kVerdictSpacing = 0.25;  // m between a segment's verdict points
+constexpr double kThinGap = 0.3;     // m: less room than this between two surfaces is no free space
 
 // The old whole-polyline rule: the side whose normals point up on the whole. The sum of the
 // right normals' y is -(total dx), so it is the sign of front.x - back.x.
@@ -72,17 +74,28 @@ SectionSides orientSectionByFreeSpace(const Section& section) {
     if (!line.closed)
       for (std::size_t i = 0; i + 1 < line.points.size(); ++i) open.push_back({line.points[i], line.points[i + 1]});
   // Open segments crossed by the vertical line x below height y (half-open in x, so a line
-  // through a shared vertex counts it once), leaving out segment `self`.
-  auto crossingsBelow = [&](double x, double y, std::size_t self) {
-    std::size_t count = 0;
+  // through a shared vertex counts it once), leaving out segment `self`; and the gaps to the
+  // nearest crossing below and above (infinite when there is none).
+  struct Vertical {
+    std::size_t below = 0;
+    double gapBelow = HUGE_VAL, gapAbove = HUGE_VAL;
+  };
+  auto vertical = [&](double x, double y, std::size_t self) {
+    Vertical v;
     for (std::size_t k = 0; k < open.size(); ++k) {
       if (k == self) continue;
       const Open& s = open[k];
       if ((s.a.x > x) == (s.b.x > x)) continue;
       const double t = (x - s.a.x) / (s.b.x - s.a.x);
-      if (s.a.y + t * (s.b.y - s.a.y) < y) ++count;
+      const double h = s.a.y + t * (s.b.y - s.a.y);
+      if (h < y) {
+        ++v.below;
+        v.gapBelow = std::min(v.gapBelow, y - h);
+      } else {
+        v.gapAbove = std::min(v.gapAbove, h - y);
+      }
     }
-    return count;
+    return v;
   };
 
   SectionSides result;
@@ -112,10 +125,21 @@ SectionSides orientSectionByFreeSpace(const Section& section) {
       end[i] = arc;
       const double dx = b.x - a.x;
       if (std::abs(dx) < 1e-9 || !(length > 0.0)) continue;
-      const glm::dvec2 m = 0.5 * (a + b);
-      const bool freeAbove = crossingsBelow(m.x, m.y, openIndex) % 2 == 0;
+      // Verdicts at points every kVerdictSpacing along it (a long floor may run on under a
+      // block for part of its length), each weighted by its share of the horizontal extent.
+      const int samples = std::max(1, static_cast<int>(std::ceil(std::abs(dx) / kVerdictSpacing)));
       const bool rightIsUp = dx < 0.0;  // right normal (d.y, -d.x) / length has y = -dx / length
-      verdict[i] = (freeAbove == rightIsUp ? 1.0 : -1.0) * std::abs(dx);
+      for (int k = 0; k < samples; ++k) {
+        const glm::dvec2 m = a + ((k + 0.5) / samples) * (b - a);
+        const Vertical v = vertical(m.x, m.y, openIndex);
+        // Parity, unless one side is too thin for a body (kThinGap) and the other is not: a
+        // block standing on a floor that runs on under it (game data) has the floor 0.2 m
+        // below its top, one crossing that parity would read as free space under the top.
+        bool freeAbove = v.below % 2 == 0;
+        if (v.gapBelow < kThinGap && v.gapAbove >= kThinGap) freeAbove = true;
+        if (v.gapAbove < kThinGap && v.gapBelow >= kThinGap) freeAbove = false;
+        verdict[i] += (freeAbove == rightIsUp ? 1.0 : -1.0) * std::abs(dx) / samples;
+      }
     }
     // Prefix sums over segments, then the segments that reach within kSideWindow of arc of
     // this one (begin and end increase along the polyline).

@@ -28,19 +28,21 @@ std::size_t orientByFreeSpace(TriangleMesh& mesh);
 // slicer chains segments in no particular direction, so for an open polyline (a terrain, a
 // game level's faces left after CSG: floor, wall and ceiling in one piece) the side is judged
 // by where the free space is, segment by segment:
-//   - evidence: a segment that is not vertical gets a verdict from the vertical line through
-//     its middle. Below all of a level or terrain is no free space, and each open segment
+//   - evidence: a segment that is not vertical gets verdicts from vertical lines through
+//     points 0.25 m apart along it. Below all of a level or terrain is no free space, and each open segment
 //     crossed going up is a boundary between free space and solid (or the void outside a
 //     level), so an even number of open segments below it means free space above it (the
 //     first surface above the ground is a floor; with a roof over it the 3D rule "open sky
-//     above" would not tell). Weight: the segment's horizontal extent.
+//     above" would not tell). Weight: the segment's horizontal extent. Except where one
+//     side is thinner than 0.3 m to the next surface and the other is not: the thin side is
+//     solid (a block on a floor that runs on under it, a slab), whatever the parity.
 //   - a segment takes the weighted majority of the verdicts of its own polyline within
 //     1 m of arc of its ends (so walls, which get no verdict,
 //     follow the floor and ceiling they join, and a stray crossing does not flip one tread);
 //     with no verdict there, the polyline's majority; with none at all, the old rule (the
 //     side whose normals point up on the whole).
 // Closed polylines keep their winding's outside (right of the direction when counter-clockwise)
-// and take no part in the parity. Deterministic; O(segments^2) (sections are small).
+// and take no part in the parity. Deterministic; O(segments x verdict points) (sections are small).
 struct SectionSides {
   // side[polyline][segment]: +1 the outward normal is right of the direction (d.y, -d.x),
   // -1 left of it.

@@ -611,8 +611,12 @@ TEST(SectionGrasps, OpenPolylinesOrientedPerSegmentByFreeSpace) {
   section.polylines.push_back({false, {{0, 0}, {2, 0}, {4, 0}, {4, 2.5}, {2, 2.5}, {0, 2.5}}});
   section.polylines.push_back({false, {{9, 0.5}, {7.5, 0.2}, {6, 0}}});
   section.polylines.push_back({false, {{0, 2.7}, {4, 2.7}}});  // the roof's top over the ceiling
+  // A 0.2 m block on a floor that runs on under it (game data): one crossing below its top,
+  // which parity alone would read as free space under it; the 0.2 m gap is too thin for that.
+  section.polylines.push_back({false, {{8, 0}, {14, 0}}});
+  section.polylines.push_back({false, {{10, 0}, {10, 0.2}, {12, 0.2}, {12, 0}}});
   const SectionSides sides = orientSectionByFreeSpace(section);
-  ASSERT_EQ(sides.side.size(), 3u);
+  ASSERT_EQ(sides.side.size(), 5u);
   // Outward normals: floor up, wall into the room (-a), ceiling down; terrain up; roof top up.
   auto normal = [&](std::size_t line, std::size_t i) {
     const glm::dvec2 d = section.polylines[line].points[i + 1] - section.polylines[line].points[i];
@@ -625,9 +629,13 @@ TEST(SectionGrasps, OpenPolylinesOrientedPerSegmentByFreeSpace) {
   }
   for (std::size_t i = 0; i < 2; ++i) EXPECT_GT(normal(1, i).y, 0.9) << i;
   EXPECT_NEAR(normal(2, 0).y, 1.0, 1e-9);
+  EXPECT_NEAR(normal(3, 0).y, 1.0, 1e-9);
+  EXPECT_NEAR(normal(4, 1).y, 1.0, 1e-9);  // the block's top
+  EXPECT_NEAR(normal(4, 0).x, -1.0, 1e-9);  // its sides face out
+  EXPECT_NEAR(normal(4, 2).x, 1.0, 1e-9);
   // Segments whose side differs from the whole-polyline rule: the room's floor, wall and
   // ceiling (that rule puts the outside on the right for a chain whose ends are level).
-  EXPECT_EQ(sides.openSegments, 8u);
+  EXPECT_EQ(sides.openSegments, 12u);
   EXPECT_EQ(sides.reorientedSegments, 5u);
   // So the room's floor carries footholds (a = 0.1 .. 3.9 less the ends: 0.3 .. 3.7, and not
   // under the wall), normals up; the roof's top too; the ceiling none.
@@ -635,7 +643,7 @@ TEST(SectionGrasps, OpenPolylinesOrientedPerSegmentByFreeSpace) {
   for (const GraspPoint& g : extractSectionGrasps(section)) {
     if (g.type != GraspType::Load) continue;
     EXPECT_GT(g.n.y, 0.9);
-    EXPECT_TRUE(near(g.p.y, 0.0) || near(g.p.y, 2.7) || g.p.x > 5.9) << g.p.x << " " << g.p.y;
+    EXPECT_TRUE(near(g.p.y, 0.0) || near(g.p.y, 2.7) || near(g.p.y, 0.2) || g.p.x > 5.9) << g.p.x << " " << g.p.y;
     if (g.polyline == 0) ++roomFloor;
   }
   EXPECT_EQ(roomFloor, 18u);
