@@ -68,14 +68,19 @@ signed char wholePolylineSide(const Polyline2& line) {
 SectionSides orientSectionByFreeSpace(const Section& section) {
   struct Open {
     glm::dvec2 a, b;
+    std::size_t line;
   };
   std::vector<Open> open;
-  for (const Polyline2& line : section.polylines)
+  for (std::size_t l = 0; l < section.polylines.size(); ++l) {
+    const Polyline2& line = section.polylines[l];
     if (!line.closed)
-      for (std::size_t i = 0; i + 1 < line.points.size(); ++i) open.push_back({line.points[i], line.points[i + 1]});
-  // Open segments crossed by the vertical line x below height y (half-open in x, so a line
-  // through a shared vertex counts it once), leaving out segment `self`; and the gaps to the
-  // nearest crossing below and above (infinite when there is none).
+      for (std::size_t i = 0; i + 1 < line.points.size(); ++i) open.push_back({line.points[i], line.points[i + 1], l});
+  }
+  // Segments of the same polyline as `self` crossed by the vertical line x below height y
+  // (half-open in x, so a line through a shared vertex counts it once), leaving out `self`;
+  // and the gaps to the nearest crossing below and above (infinite when there is none). Only
+  // the segment's own chain counts: game levels are built of overlapping brushes, and a floor
+  // cut as its own polyline runs on under a ledge or a block standing on it.
   struct Vertical {
     std::size_t below = 0;
     double gapBelow = HUGE_VAL, gapAbove = HUGE_VAL;
@@ -83,7 +88,7 @@ SectionSides orientSectionByFreeSpace(const Section& section) {
   auto vertical = [&](double x, double y, std::size_t self) {
     Vertical v;
     for (std::size_t k = 0; k < open.size(); ++k) {
-      if (k == self) continue;
+      if (k == self || open[k].line != open[self].line) continue;
       const Open& s = open[k];
       if ((s.a.x > x) == (s.b.x > x)) continue;
       const double t = (x - s.a.x) / (s.b.x - s.a.x);
@@ -132,9 +137,8 @@ SectionSides orientSectionByFreeSpace(const Section& section) {
       for (int k = 0; k < samples; ++k) {
         const glm::dvec2 m = a + ((k + 0.5) / samples) * (b - a);
         const Vertical v = vertical(m.x, m.y, openIndex);
-        // Parity, unless one side is too thin for a body (kThinGap) and the other is not: a
-        // block standing on a floor that runs on under it (game data) has the floor 0.2 m
-        // below its top, one crossing that parity would read as free space under the top.
+        // Parity, unless one side is too thin for a body (kThinGap) and the other is not (a
+        // slab whose top and underside are one chain).
         bool freeAbove = v.below % 2 == 0;
         if (v.gapBelow < kThinGap && v.gapAbove >= kThinGap) freeAbove = true;
         if (v.gapAbove < kThinGap && v.gapBelow >= kThinGap) freeAbove = false;

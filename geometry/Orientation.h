@@ -29,13 +29,15 @@ std::size_t orientByFreeSpace(TriangleMesh& mesh);
 // game level's faces left after CSG: floor, wall and ceiling in one piece) the side is judged
 // by where the free space is, segment by segment:
 //   - evidence: a segment that is not vertical gets verdicts from vertical lines through
-//     points 0.25 m apart along it. Below all of a level or terrain is no free space, and each open segment
-//     crossed going up is a boundary between free space and solid (or the void outside a
-//     level), so an even number of open segments below it means free space above it (the
-//     first surface above the ground is a floor; with a roof over it the 3D rule "open sky
-//     above" would not tell). Weight: the segment's horizontal extent. Except where one
-//     side is thinner than 0.3 m to the next surface and the other is not: the thin side is
-//     solid (a block on a floor that runs on under it, a slab), whatever the parity.
+//     points 0.25 m apart along it. A polyline is a boundary between free space and solid
+//     (or the void outside a level), and below it all there is no free space, so a point
+//     with an even number of its own polyline's segments below it has free space above it
+//     (a room cut as one chain: the floor has none below, the ceiling has the floor; with a
+//     roof over a floor the 3D rule "open sky above" would not tell). Only the own polyline
+//     counts: levels are built of overlapping brushes, and a floor cut as a polyline of its
+//     own runs on under a ledge or block standing on it. Except where one side is thinner
+//     than 0.3 m to the next surface and the other is not: that side is solid (a slab).
+//     Weight: each point's share of the segment's horizontal extent.
 //   - a segment takes the weighted majority of the verdicts of its own polyline within
 //     1 m of arc of its ends (so walls, which get no verdict,
 //     follow the floor and ceiling they join, and a stray crossing does not flip one tread);

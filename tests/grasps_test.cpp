@@ -611,8 +611,8 @@ TEST(SectionGrasps, OpenPolylinesOrientedPerSegmentByFreeSpace) {
   section.polylines.push_back({false, {{0, 0}, {2, 0}, {4, 0}, {4, 2.5}, {2, 2.5}, {0, 2.5}}});
   section.polylines.push_back({false, {{9, 0.5}, {7.5, 0.2}, {6, 0}}});
   section.polylines.push_back({false, {{0, 2.7}, {4, 2.7}}});  // the roof's top over the ceiling
-  // A 0.2 m block on a floor that runs on under it (game data): one crossing below its top,
-  // which parity alone would read as free space under it; the 0.2 m gap is too thin for that.
+  // A 0.2 m block on a floor that runs on under it (game data, the floor its own polyline):
+  // the floor below the block's top is another polyline's, so it does not count.
   section.polylines.push_back({false, {{8, 0}, {14, 0}}});
   section.polylines.push_back({false, {{10, 0}, {10, 0.2}, {12, 0.2}, {12, 0}}});
   const SectionSides sides = orientSectionByFreeSpace(section);
