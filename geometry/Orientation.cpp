@@ -51,4 +51,116 @@ std::size_t orientByFreeSpace(TriangleMesh& mesh) {
   return faces.size();
 }
 
+namespace {
+
+constexpr double kSideWindow = 1.0;  // m of arc either side of a segment whose verdicts it follows
+constexpr double kVerdictSpacing = 0.25;  // m between a segment's verdict points
+constexpr double kThinGap = 0.3;     // m: less room than this between two surfaces is no free space
+
+// The old whole-polyline rule: the side whose normals point up on the whole. The sum of the
+// right normals' y is -(total dx), so it is the sign of front.x - back.x.
+signed char wholePolylineSide(const Polyline2& line) {
+  return line.points.front().x - line.points.back().x >= 0.0 ? 1 : -1;
+}
+
+}  // namespace
+
+SectionSides orientSectionByFreeSpace(const Section& section) {
+  struct Open {
+    glm::dvec2 a, b;
+    std::size_t line;
+  };
+  std::vector<Open> open;
+  for (std::size_t l = 0; l < section.polylines.size(); ++l) {
+    const Polyline2& line = section.polylines[l];
+    if (!line.closed)
+      for (std::size_t i = 0; i + 1 < line.points.size(); ++i) open.push_back({line.points[i], line.points[i + 1], l});
+  }
+  // Segments of the same polyline as `self` crossed by the vertical line x below height y
+  // (half-open in x, so a line through a shared vertex counts it once), leaving out `self`;
+  // and the gaps to the nearest crossing below and above (infinite when there is none). Only
+  // the segment's own chain counts: game levels are built of overlapping brushes, and a floor
+  // cut as its own polyline runs on under a ledge or a block standing on it.
+  struct Vertical {
+    std::size_t below = 0;
+    double gapBelow = HUGE_VAL, gapAbove = HUGE_VAL;
+  };
+  auto vertical = [&](double x, double y, std::size_t self) {
+    Vertical v;
+    for (std::size_t k = 0; k < open.size(); ++k) {
+      if (k == self || open[k].line != open[self].line) continue;
+      const Open& s = open[k];
+      if ((s.a.x > x) == (s.b.x > x)) continue;
+      const double t = (x - s.a.x) / (s.b.x - s.a.x);
+      const double h = s.a.y + t * (s.b.y - s.a.y);
+      if (h < y) {
+        ++v.below;
+        v.gapBelow = std::min(v.gapBelow, y - h);
+      } else {
+        v.gapAbove = std::min(v.gapAbove, h - y);
+      }
+    }
+    return v;
+  };
+
+  SectionSides result;
+  std::size_t openIndex = 0;
+  for (const Polyline2& line : section.polylines) {
+    const std::size_t n = line.points.size();
+    std::vector<signed char>& sides = result.side.emplace_back();
+    if (line.closed) {
+      double area2 = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const glm::dvec2 &p = line.points[i], &q = line.points[(i + 1) % n];
+        area2 += p.x * q.y - p.y * q.x;
+      }
+      sides.assign(n >= 3 ? n : 0, area2 >= 0.0 ? 1 : -1);
+      continue;
+    }
+    const std::size_t count = n >= 2 ? n - 1 : 0;
+    // Weighted verdicts (+w: right side outward) and where each segment begins and ends
+    // along the arc.
+    std::vector<double> verdict(count, 0.0), begin(count, 0.0), end(count, 0.0);
+    double arc = 0.0;
+    for (std::size_t i = 0; i < count; ++i, ++openIndex) {
+      const glm::dvec2 a = line.points[i], b = line.points[i + 1];
+      const double length = glm::length(b - a);
+      begin[i] = arc;
+      arc += length;
+      end[i] = arc;
+      const double dx = b.x - a.x;
+      if (std::abs(dx) < 1e-9 || !(length > 0.0)) continue;
+      // Verdicts at points every kVerdictSpacing along it (a long floor may run on under a
+      // block for part of its length), each weighted by its share of the horizontal extent.
+      const int samples = std::max(1, static_cast<int>(std::ceil(std::abs(dx) / kVerdictSpacing)));
+      const bool rightIsUp = dx < 0.0;  // right normal (d.y, -d.x) / length has y = -dx / length
+      for (int k = 0; k < samples; ++k) {
+        const glm::dvec2 m = a + ((k + 0.5) / samples) * (b - a);
+        const Vertical v = vertical(m.x, m.y, openIndex);
+        // Parity, unless one side is too thin for a body (kThinGap) and the other is not (a
+        // slab whose top and underside are one chain).
+        bool freeAbove = v.below % 2 == 0;
+        if (v.gapBelow < kThinGap && v.gapAbove >= kThinGap) freeAbove = true;
+        if (v.gapAbove < kThinGap && v.gapBelow >= kThinGap) freeAbove = false;
+        verdict[i] += (freeAbove == rightIsUp ? 1.0 : -1.0) * std::abs(dx) / samples;
+      }
+    }
+    // Prefix sums over segments, then the segments that reach within kSideWindow of arc of
+    // this one (begin and end increase along the polyline).
+    std::vector<double> prefix(count + 1, 0.0);
+    for (std::size_t i = 0; i < count; ++i) prefix[i + 1] = prefix[i] + verdict[i];
+    const signed char fallback = count == 0 ? 1 : (prefix[count] > 0.0 ? 1 : prefix[count] < 0.0 ? -1 : wholePolylineSide(line));
+    sides.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t lo = std::lower_bound(end.begin(), end.end(), begin[i] - kSideWindow) - end.begin();
+      const std::size_t hi = std::upper_bound(begin.begin(), begin.end(), end[i] + kSideWindow) - begin.begin();
+      const double sum = prefix[hi] - prefix[lo];
+      sides[i] = sum > 0.0 ? 1 : sum < 0.0 ? -1 : fallback;
+      ++result.openSegments;
+      if (sides[i] != wholePolylineSide(line)) ++result.reorientedSegments;
+    }
+  }
+  return result;
+}
+
 }  // namespace clamber

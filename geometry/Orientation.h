@@ -9,7 +9,10 @@
 
 #include <cstddef>
 
+#include <vector>
+
 #include "geometry/Mesh.h"
+#include "geometry/Slice.h"
 
 namespace clamber {
 
@@ -20,5 +23,36 @@ std::size_t countDownFacingUnderOpenSky(const TriangleMesh& mesh);
 
 // Flips those faces in place (swaps two indices); returns how many.
 std::size_t orientByFreeSpace(TriangleMesh& mesh);
+
+// 2D sections: the outward side of every segment. A section keeps no face normals, and the
+// slicer chains segments in no particular direction, so for an open polyline (a terrain, a
+// game level's faces left after CSG: floor, wall and ceiling in one piece) the side is judged
+// by where the free space is, segment by segment:
+//   - evidence: a segment that is not vertical gets verdicts from vertical lines through
+//     points 0.25 m apart along it. A polyline is a boundary between free space and solid
+//     (or the void outside a level), and below it all there is no free space, so a point
+//     with an even number of its own polyline's segments below it has free space above it
+//     (a room cut as one chain: the floor has none below, the ceiling has the floor; with a
+//     roof over a floor the 3D rule "open sky above" would not tell). Only the own polyline
+//     counts: levels are built of overlapping brushes, and a floor cut as a polyline of its
+//     own runs on under a ledge or block standing on it. Except where one side is thinner
+//     than 0.3 m to the next surface and the other is not: that side is solid (a slab).
+//     Weight: each point's share of the segment's horizontal extent.
+//   - a segment takes the weighted majority of the verdicts of its own polyline within
+//     1 m of arc of its ends (so walls, which get no verdict,
+//     follow the floor and ceiling they join, and a stray crossing does not flip one tread);
+//     with no verdict there, the polyline's majority; with none at all, the old rule (the
+//     side whose normals point up on the whole).
+// Closed polylines keep their winding's outside (right of the direction when counter-clockwise)
+// and take no part in the parity. Deterministic; O(segments x verdict points) (sections are small).
+struct SectionSides {
+  // side[polyline][segment]: +1 the outward normal is right of the direction (d.y, -d.x),
+  // -1 left of it.
+  std::vector<std::vector<signed char>> side;
+  // Open-polyline segments whose side differs from the whole-polyline rule's (for reports).
+  std::size_t reorientedSegments = 0;
+  std::size_t openSegments = 0;
+};
+SectionSides orientSectionByFreeSpace(const Section& section);
 
 }  // namespace clamber

@@ -562,6 +562,93 @@ TEST(SectionGrasps, WindingAndDirectionDoNotMatter) {
   }
 }
 
+// Friction holds: a 45 degree flank gets load points (normal 45 deg from up) within the
+// friction cone (60 deg), a 70 degree one none; with the cone at the slope limit, neither.
+TEST(SectionGrasps, FrictionHoldsOnSlopesWithinTheCone) {
+  Section section;
+  section.plane = PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1});
+  // Ground, a 45 deg flank up to 1.2 m, a 1 m top, a 70 deg flank down: one closed solid.
+  const double drop = 1.2 / std::tan(70 * M_PI / 180);
+  section.polylines.push_back({true, {{-1, -0.5}, {8, -0.5}, {8, 0}, {4.2 + drop, 0}, {4.2, 1.2}, {3.2, 1.2}, {2, 0}, {-1, 0}}});
+  auto onFlanks = [](const std::vector<GraspPoint>& grasps, double& flank45, double& flank70) {
+    flank45 = flank70 = 0;
+    for (const GraspPoint& g : grasps) {
+      if (g.type != GraspType::Load || g.p.y < 0.05 || g.p.y > 1.15) continue;
+      if (g.p.x < 3.2) {
+        ++flank45;
+        EXPECT_NEAR(g.n.y, std::sqrt(0.5), 1e-9);
+        EXPECT_NEAR(g.n.x, -std::sqrt(0.5), 1e-9);
+      } else {
+        ++flank70;
+      }
+    }
+  };
+  double flank45 = 0, flank70 = 0;
+  onFlanks(extractSectionGrasps(section), flank45, flank70);
+  // The 45 deg flank spans a = 2 .. 3.2; lattice 2.1 .. 3.1 less the ends where a centred
+  // foot (0.25 m along the slope, 0.088 m across a) would leave it: 2.1 .. 3.1 all fit.
+  EXPECT_EQ(flank45, 6);
+  EXPECT_EQ(flank70, 0);
+  GraspParams none;
+  none.frictionConeDeg = none.slopeLimitDeg;
+  onFlanks(extractSectionGrasps(section, none), flank45, flank70);
+  EXPECT_EQ(flank45, 0);
+  GraspParams bad;
+  bad.frictionConeDeg = 30;  // below slopeLimitDeg
+  EXPECT_THROW(extractSectionGrasps(section, bad), InputError);
+  bad.frictionConeDeg = 90;
+  EXPECT_THROW(extractSectionGrasps(section, bad), InputError);
+}
+
+// Open polylines are oriented segment by segment by where the free space is
+// (geometry/Orientation.h). A room cut as one open chain (floor to the right, up a wall,
+// ceiling back to the left) has no side "up on the whole" (floor and ceiling cancel: the old
+// rule put the floor's normal down); a terrain beside it runs right to left, an upper floor
+// over the room left to right. Every segment's outward normal is known.
+TEST(SectionGrasps, OpenPolylinesOrientedPerSegmentByFreeSpace) {
+  Section section;
+  section.plane = PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1});
+  section.polylines.push_back({false, {{0, 0}, {2, 0}, {4, 0}, {4, 2.5}, {2, 2.5}, {0, 2.5}}});
+  section.polylines.push_back({false, {{9, 0.5}, {7.5, 0.2}, {6, 0}}});
+  section.polylines.push_back({false, {{0, 2.7}, {4, 2.7}}});  // the roof's top over the ceiling
+  // A 0.2 m block on a floor that runs on under it (game data, the floor its own polyline):
+  // the floor below the block's top is another polyline's, so it does not count.
+  section.polylines.push_back({false, {{8, 0}, {14, 0}}});
+  section.polylines.push_back({false, {{10, 0}, {10, 0.2}, {12, 0.2}, {12, 0}}});
+  const SectionSides sides = orientSectionByFreeSpace(section);
+  ASSERT_EQ(sides.side.size(), 5u);
+  // Outward normals: floor up, wall into the room (-a), ceiling down; terrain up; roof top up.
+  auto normal = [&](std::size_t line, std::size_t i) {
+    const glm::dvec2 d = section.polylines[line].points[i + 1] - section.polylines[line].points[i];
+    return double(sides.side[line][i]) * glm::dvec2(d.y, -d.x) / glm::length(d);
+  };
+  const std::vector<glm::dvec2> room = {{0, 1}, {0, 1}, {-1, 0}, {0, -1}, {0, -1}};
+  for (std::size_t i = 0; i < room.size(); ++i) {
+    EXPECT_NEAR(normal(0, i).x, room[i].x, 1e-9) << i;
+    EXPECT_NEAR(normal(0, i).y, room[i].y, 1e-9) << i;
+  }
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_GT(normal(1, i).y, 0.9) << i;
+  EXPECT_NEAR(normal(2, 0).y, 1.0, 1e-9);
+  EXPECT_NEAR(normal(3, 0).y, 1.0, 1e-9);
+  EXPECT_NEAR(normal(4, 1).y, 1.0, 1e-9);  // the block's top
+  EXPECT_NEAR(normal(4, 0).x, -1.0, 1e-9);  // its sides face out
+  EXPECT_NEAR(normal(4, 2).x, 1.0, 1e-9);
+  // Segments whose side differs from the whole-polyline rule: the room's floor, wall and
+  // ceiling (that rule puts the outside on the right for a chain whose ends are level).
+  EXPECT_EQ(sides.openSegments, 12u);
+  EXPECT_EQ(sides.reorientedSegments, 5u);
+  // So the room's floor carries footholds (a = 0.1 .. 3.9 less the ends: 0.3 .. 3.7, and not
+  // under the wall), normals up; the roof's top too; the ceiling none.
+  std::size_t roomFloor = 0;
+  for (const GraspPoint& g : extractSectionGrasps(section)) {
+    if (g.type != GraspType::Load) continue;
+    EXPECT_GT(g.n.y, 0.9);
+    EXPECT_TRUE(near(g.p.y, 0.0) || near(g.p.y, 2.7) || near(g.p.y, 0.2) || g.p.x > 5.9) << g.p.x << " " << g.p.y;
+    if (g.polyline == 0) ++roomFloor;
+  }
+  EXPECT_EQ(roomFloor, 18u);
+}
+
 // The bundled course cut at z = 0 reproduces every hand-placed handhold of its scene.json,
 // type and normal: the jugs' outer top corners up the climbing wall (hybrid by the toe
 // rule), the wall's top corner, the bars and the landing's edge. So its scene-auto.json
