@@ -124,6 +124,9 @@ TEST(Locomotion2d, WalksUpAndDownStairsWithFourTenthRisers) {
     EXPECT_TRUE(riserApartUp) << "seed " << seed << ": no step up a riser with the other foot below";
     EXPECT_TRUE(riserApartDown) << "seed " << seed << ": no step down a riser with the other foot above";
     EXPECT_TRUE(allAt(holdsOf(motion, motion["frames"].back()).feet, 0.0)) << "seed " << seed;
+  });
+}
+
 // A 45 degree bank up to a 1 m plateau (scrambleup2d): too steep to stand on, so the body
 // scrambles up it on all fours, a hand pressing on the slope (a friction hold steeper than
 // 35 degrees, docs/locomotion.md) while both feet hold too, and ends standing on the plateau.
