@@ -32,6 +32,9 @@ namespace fs = std::filesystem;
 const std::string kSource = CLAMBER_SOURCE_DIR;
 const std::string kViewerPackages = kSource + "/viewer";
 const std::string kHillScene = kSource + "/meshes/hill2d/scene.json";
+// The 3D case: the humanoid walking rooms3d (seed 1, the scene's own), planned once by the one
+// test that runs every check on it, so the suite plans it once.
+const std::string kRoomsScene = kSource + "/meshes/rooms3d/scene.json";
 
 struct Shell {
   int exitCode = -1;
@@ -49,14 +52,17 @@ Shell runShell(const std::string& command, const fs::path& folder) {
   return result;
 }
 
+// A bundled scene planned into a fresh scratch folder (with its viewer.html).
+fs::path planBundled(const std::string& scenePath, const std::string& name) {
+  const fs::path out = scratchFolder(name);
+  const CliResult plan = runClamber("plan " + shellQuote(scenePath) + " -o " + shellQuote(out.string()) + " --quiet");
+  if (plan.exitCode != 0) throw std::runtime_error("clamber plan " + scenePath + " failed: " + plan.err);
+  return out;
+}
+
 // hill2d planned once per test process (each test runs in its own process under CTest).
 const fs::path& plannedHill() {
-  static const fs::path folder = [] {
-    const fs::path out = scratchFolder("hill_plan");
-    const CliResult plan = runClamber("plan " + shellQuote(kHillScene) + " -o " + shellQuote(out.string()) + " --quiet");
-    if (plan.exitCode != 0) throw std::runtime_error("clamber plan hill2d failed: " + plan.err);
-    return out;
-  }();
+  static const fs::path folder = planBundled(kHillScene, "hill_plan");
   return folder;
 }
 
@@ -101,15 +107,16 @@ json gltfCheck(const fs::path& glb, const std::vector<std::size_t>& frames) {
   return json::parse(node.out);
 }
 
-TEST(Gltf, KhronosValidatorReportsNoErrorsAndNoWarnings) {
-  const json result = gltfCheck(plannedHill() / "motion.glb", {});
+void expectNoValidatorIssues(const json& result) {
   EXPECT_EQ(result["validator"]["errors"], 0) << result["validator"]["messages"].dump(1);
   EXPECT_EQ(result["validator"]["warnings"], 0) << result["validator"]["messages"].dump(1);
 }
 
-TEST(Gltf, ThreeJsLoaderSeesTheSkeletonAnimationAndJointPositions) {
-  const fs::path& folder = plannedHill();
-  const auto joints = jointsInGltfFrame(folder, kHillScene);
+// three.js's GLTFLoader on a planned folder's motion.glb: joint names, key count, duration,
+// modes, the named nodes, and every joint within 1 mm of motion.json at frames 0, N/2, N-1.
+// Returns the check's report (it holds the validator's counts too).
+json expectThreeJsSeesThePlan(const fs::path& folder, const std::string& scenePath) {
+  const auto joints = jointsInGltfFrame(folder, scenePath);
   const json motion = json::parse(slurpFile((folder / "motion.json").string()));
   const double fps = motion["fps"];
   const std::vector<std::size_t> frames = sampledFrames(joints.size());
@@ -123,11 +130,16 @@ TEST(Gltf, ThreeJsLoaderSeesTheSkeletonAnimationAndJointPositions) {
     EXPECT_NE(std::find(result["nodes"].begin(), result["nodes"].end(), node), result["nodes"].end()) << node;
   for (std::size_t f : frames) {
     const json& positions = result["positions"][std::to_string(f)];
-    ASSERT_EQ(positions.size(), joints[f].size()) << "frame " << f;
-    for (std::size_t j = 0; j < positions.size(); ++j)
+    EXPECT_EQ(positions.size(), joints[f].size()) << "frame " << f;
+    for (std::size_t j = 0; j < std::min(positions.size(), joints[f].size()); ++j)
       EXPECT_LT(distance(positions[j], joints[f][j]), 1e-3) << "frame " << f << " joint " << j;
   }
+  return result;
 }
+
+TEST(Gltf, KhronosValidatorReportsNoErrorsAndNoWarnings) { expectNoValidatorIssues(gltfCheck(plannedHill() / "motion.glb", {})); }
+
+TEST(Gltf, ThreeJsLoaderSeesTheSkeletonAnimationAndJointPositions) { expectThreeJsSeesThePlan(plannedHill(), kHillScene); }
 
 // Blender: `blender -b --factory-startup --python tests/blender_check.py -- ARGS`.
 json blenderCheck(const std::string& arguments) {
@@ -243,9 +255,10 @@ TEST(Gltf, AnySpatialSkeletonValidatesAndReproducesEveryJointInThreeJs) {
           << "frame " << f << " joint " << j;
 }
 
-TEST(Gltf, BlenderImporterSeesTheSkeletonAnimationAndJointPositions) {
-  const fs::path& folder = plannedHill();
-  const auto joints = jointsInGltfFrame(folder, kHillScene);
+// Blender's glTF importer on a planned folder's motion.glb: bone count and names, the frame
+// range, and every bone's head within 1 mm of motion.json at frames 0, N/2, N-1.
+void expectBlenderSeesThePlan(const fs::path& folder, const std::string& scenePath) {
+  const auto joints = jointsInGltfFrame(folder, scenePath);
   const json motion = json::parse(slurpFile((folder / "motion.json").string()));
   const std::vector<std::size_t> frames = sampledFrames(joints.size());
   const json result = blenderCheck("glb " + shellQuote((folder / "motion.glb").string()) + " " +
@@ -262,6 +275,8 @@ TEST(Gltf, BlenderImporterSeesTheSkeletonAnimationAndJointPositions) {
     }
   }
 }
+
+TEST(Gltf, BlenderImporterSeesTheSkeletonAnimationAndJointPositions) { expectBlenderSeesThePlan(plannedHill(), kHillScene); }
 
 // A 3D motion.bvh (the humanoid turning its pelvis, tilting it and twisting its spine, made
 // from forward kinematics) through Blender's BVH importer: every frame there, and every
@@ -359,14 +374,23 @@ PixelStats pixelStats(const clamber::RgbImage& image) {
   return stats;
 }
 
-TEST(Viewer, ChromiumPlaysThePageFromFileAndTheCharacterMoves) {
-  const fs::path page = plannedHill() / "viewer.html";
-  ASSERT_TRUE(fs::exists(page)) << "clamber plan wrote no viewer.html (run tools/setup, then rebuild)";
-  const std::vector<std::size_t> frames = sampledFrames(jointsInGltfFrame(plannedHill(), kHillScene).size());
+// A planned folder's viewer.html in headless Chromium: drawn, no console errors, the canvas
+// not blank and the character's pixels moving between frames 0, N/2 and N-1. Returns the run.
+BrowserRun expectChromiumPlaysThePlan(const fs::path& folder, const std::string& scenePath) {
+  const fs::path page = folder / "viewer.html";
+  if (!fs::exists(page)) {
+    ADD_FAILURE() << "clamber plan wrote no viewer.html (run tools/setup, then rebuild)";
+    return {};
+  }
+  const std::vector<std::size_t> frames = sampledFrames(jointsInGltfFrame(folder, scenePath).size());
   const BrowserRun run = openInChromium(page, frames);
-  ASSERT_TRUE(run.result["ready"].is_string()) << "the page never drew a frame: " << run.result.dump(1);
+  if (!run.result["ready"].is_string()) {
+    ADD_FAILURE() << "the page never drew a frame: " << run.result.dump(1);
+    return run;
+  }
   EXPECT_EQ(run.result["errors"], json::array()) << run.result.dump(1);
-  ASSERT_EQ(run.screenshots.size(), frames.size());
+  EXPECT_EQ(run.screenshots.size(), frames.size());
+  if (run.screenshots.size() != frames.size()) return run;
   std::vector<PixelStats> stats;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     stats.push_back(pixelStats(run.screenshots[i]));
@@ -376,6 +400,27 @@ TEST(Viewer, ChromiumPlaysThePageFromFileAndTheCharacterMoves) {
   for (std::size_t i = 1; i < stats.size(); ++i)
     EXPECT_GT(std::hypot(stats[i].bodyX - stats[i - 1].bodyX, stats[i].bodyY - stats[i - 1].bodyY), 5.0)
         << "the character did not move between frames " << frames[i - 1] << " and " << frames[i];
+  return run;
+}
+
+TEST(Viewer, ChromiumPlaysThePageFromFileAndTheCharacterMoves) { expectChromiumPlaysThePlan(plannedHill(), kHillScene); }
+
+// The 3D case, every check on one plan of rooms3d (the humanoid's 20 joints walking up a
+// flight of stairs to the upper storey): the validator, three.js, Blender and Chromium, as for hill2d.
+TEST(Outputs3d, Rooms3dPlanPassesTheValidatorThreeJsBlenderAndChromium) {
+  const fs::path folder = planBundled(kRoomsScene, "rooms_plan");
+  {
+    SCOPED_TRACE("three.js and the validator");
+    expectNoValidatorIssues(expectThreeJsSeesThePlan(folder, kRoomsScene));
+  }
+  {
+    SCOPED_TRACE("Blender");
+    expectBlenderSeesThePlan(folder, kRoomsScene);
+  }
+  {
+    SCOPED_TRACE("Chromium");
+    expectChromiumPlaysThePlan(folder, kRoomsScene);
+  }
 }
 
 TEST(Viewer, NoViewerFlagSkipsThePage) {

@@ -245,7 +245,7 @@ void checkMotion(const Motion& motion) {
 }
 
 // Joint nodes in a hierarchy that mirrors the skeleton, the skin, and the animation.
-void addSkeletonAndAnimation(GlbBuilder& builder, tinygltf::Model& model, const Motion& motion,
+void addSkeletonAndAnimation(GlbBuilder& builder, tinygltf::Model& model, const Motion& motion, Space space,
                              std::vector<int>& jointNodes) {
   const Skeleton& skeleton = motion.skeleton;
   const std::size_t jointCount = skeleton.joints.size();
@@ -318,6 +318,7 @@ void addSkeletonAndAnimation(GlbBuilder& builder, tinygltf::Model& model, const 
   extras["fps"] = tinygltf::Value(motion.fps);
   extras["frame_count"] = tinygltf::Value(int(frameCount));
   extras["modes"] = stringArray(modes);
+  extras["space"] = tinygltf::Value(std::string(space == Space::Spatial ? "3d" : "2d"));
   animation.extras = tinygltf::Value(std::move(extras));
   model.animations.push_back(animation);
 }
@@ -377,6 +378,7 @@ int addGrasps(GlbBuilder& builder, tinygltf::Model& model, const std::vector<Gra
 GltfOptions gltfOptions(const Scene& scene, const CharacterModel& character, const Motion& motion) {
   GltfOptions options;
   options.goal = scene.goalRoot;
+  options.space = scene.space;
   for (const MotionFrame& frame : motion.frames) {
     Pose pose;
     pose.size = int(std::min(frame.jointsWorld.size(), pose.joints.size()));
@@ -400,7 +402,7 @@ std::string motionToGlb(const Motion& motion, const TriangleMesh& environment, c
     scene.nodes.push_back(builder.node("environment", builder.mesh("environment", flatMesh(environment), material)));
   }
   std::vector<int> jointNodes;
-  addSkeletonAndAnimation(builder, model, motion, jointNodes);
+  addSkeletonAndAnimation(builder, model, motion, options.space, jointNodes);
   for (std::size_t j = 0; j < jointNodes.size(); ++j)
     if (motion.skeleton.joints[j].parent < 0) scene.nodes.push_back(jointNodes[j]);
   // Skinned mesh nodes sit at the scene root: glTF ignores their own transform.

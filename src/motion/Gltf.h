@@ -9,7 +9,7 @@
 //   frame 0; one capsule mesh per link (node "body_<link>"), rigidly skinned to the joint the
 //   link ends at;
 // - animation "motion": a translation and a rotation channel per joint, one key per frame at
-//   the motion's fps; extras {fps, frame_count, modes: [mode of each frame]};
+//   the motion's fps; extras {fps, frame_count, modes: [mode of each frame], space: "2d" | "3d"};
 // - node "grasps" (hide it to hide them all) with one child per grasp type, small markers
 //   coloured load green, pendent blue, hybrid purple; node "goal" (red) and node
 //   "centre_of_mass_path" (a line strip) when the options give them.
@@ -26,12 +26,14 @@
 #include "geometry/Mesh.h"
 #include "src/character/Character.h"
 #include "src/motion/Motion.h"
+#include "src/scene/Scene.h"
 
 namespace clamber {
 
 struct GltfOptions {
   std::optional<glm::dvec3> goal;             // pelvis goal, internal frame
   std::vector<glm::dvec3> centreOfMassPath;   // one point per frame, internal frame; may be empty
+  Space space = Space::Planar;                // the scene's; a viewer frames a 3D scene differently
 };
 
 // The options for a planned motion: the scene's goal and the character's centre of mass per frame.

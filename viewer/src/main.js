@@ -32,20 +32,36 @@ function makeRenderer(container) {
   return renderer;
 }
 
-// A camera that looks at the whole scene from the front (+Z, the 2D scenes' plane normal),
-// slightly from above, as close as lets the scene's width and height fit.
-function frameCamera(camera, controls, box) {
+// The camera starts fitted to the scene. A 2D scene is seen from the front (+Z, its plane's
+// normal), slightly from above, as close as lets its width and height fit. A 3D scene is seen
+// from above a front corner (its floor plan and walls both readable), far enough that the
+// scene's bounding sphere fits the view.
+function frameCamera(camera, controls, box, space) {
   const centre = box.getCenter(new THREE.Vector3());
   const size = box.getSize(new THREE.Vector3());
   const halfHeight = Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
-  const fit = Math.max(size.x / (2 * halfHeight * camera.aspect), size.y / (2 * halfHeight), 1);
-  const distance = 1.25 * fit + size.z / 2;
-  camera.position.copy(centre).add(new THREE.Vector3(0.08, 0.22, 1).normalize().multiplyScalar(distance));
+  let direction, distance;
+  if (space === '3d') {
+    const radius = Math.max(size.length() / 2, 1);
+    direction = new THREE.Vector3(0.55, 0.9, 1);
+    distance = 0.7 * radius / Math.sin(Math.atan(halfHeight * Math.min(camera.aspect, 1)));
+  } else {
+    const fit = Math.max(size.x / (2 * halfHeight * camera.aspect), size.y / (2 * halfHeight), 1);
+    direction = new THREE.Vector3(0.08, 0.22, 1);
+    distance = 1.25 * fit + size.z / 2;
+  }
+  camera.position.copy(centre).add(direction.normalize().multiplyScalar(distance));
   camera.near = distance / 100;
   camera.far = distance * 10;
   camera.updateProjectionMatrix();
   controls.target.copy(centre);
   controls.update();
+}
+
+const kCutawayMargin = 0.25;  // m above the highest joint (the head's top is ~0.1 m above it)
+
+function extras3d(gltf) {
+  return ((gltf.parser.json.animations[0] || {}).extras || {}).space === '3d';
 }
 
 function start(gltf) {
@@ -59,9 +75,6 @@ function start(gltf) {
   scene.add(sun);
   scene.add(gltf.scene);
 
-  const camera = new THREE.PerspectiveCamera(40, container.clientWidth / container.clientHeight, 0.01, 1000);
-  const controls = new OrbitControls(camera, renderer.domElement);
-  frameCamera(camera, controls, new THREE.Box3().setFromObject(gltf.scene));
 
   // The body moves far from its bind pose: its bind-pose bounds would cull it.
   gltf.scene.traverse((object) => { if (object.isSkinnedMesh) object.frustumCulled = false; });
@@ -78,11 +91,35 @@ function start(gltf) {
     });
   }
 
+  // A 3D scene's floors and roofs hide the character seen from above: everything higher than
+  // a little over the character's highest joint is cut away (three.js local clipping), and the
+  // cut follows the character as it climbs. The body itself is never cut.
+  let bones = [];
+  gltf.scene.traverse((object) => { if (object.isSkinnedMesh && bones.length === 0) bones = object.skeleton.bones; });
+  const cutaway = extras3d(gltf) ? new THREE.Plane(new THREE.Vector3(0, -1, 0), Infinity) : null;
+  if (cutaway) {
+    renderer.localClippingEnabled = true;
+    for (const name of ['environment', 'grasps']) {
+      gltf.scene.getObjectByName(name)?.traverse((object) => { if (object.material) object.material.clippingPlanes = [cutaway]; });
+    }
+  }
+  const scratch = new THREE.Vector3();
+  function moveCutaway() {
+    if (!cutaway || bones.length === 0) return;
+    gltf.scene.updateMatrixWorld(true);
+    let top = -Infinity;
+    for (const bone of bones) top = Math.max(top, bone.getWorldPosition(scratch).y);
+    cutaway.constant = top + kCutawayMargin;
+  }
+
   const clip = gltf.animations[0];
   const extras = (gltf.parser.json.animations[0] || {}).extras || {};
   const fps = extras.fps || 30;
   const modes = extras.modes || [];
   const frameCount = extras.frame_count || Math.round(clip.duration * fps) + 1;
+  const camera = new THREE.PerspectiveCamera(40, container.clientWidth / container.clientHeight, 0.01, 1000);
+  const controls = new OrbitControls(camera, renderer.domElement);
+  frameCamera(camera, controls, new THREE.Box3().setFromObject(gltf.scene), extras.space);
   const mixer = new THREE.AnimationMixer(gltf.scene);
   // Played once and clamped: a repeating action would show frame 0 at the clip's last key.
   const action = mixer.clipAction(clip).setLoop(THREE.LoopOnce, 1);
@@ -105,6 +142,7 @@ function start(gltf) {
     const frame = Math.min(frameCount - 1, Math.round(time * fps));
     action.time = Math.min(time, duration);  // exact pose at that time (see poseAt in tests/gltf_check.mjs)
     mixer.update(0);
+    moveCutaway();
     ui.timeline.value = String(frame);
     ui.frame.textContent = `frame ${frame} / ${frameCount - 1} · ${modes[frame] || ''}`;
     renderer.render(scene, camera);
