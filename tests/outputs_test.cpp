@@ -126,6 +126,8 @@ json expectThreeJsSeesThePlan(const fs::path& folder, const std::string& scenePa
   EXPECT_EQ(result["frames"].get<std::size_t>(), joints.size());
   EXPECT_NEAR(result["duration"].get<double>(), double(joints.size() - 1) / fps, 1e-4);
   EXPECT_EQ(result["extras"]["modes"].get<std::size_t>(), joints.size());
+  const bool spatial = clamber::loadScene(scenePath).space == clamber::Space::Spatial;
+  EXPECT_EQ(result["extras"]["space"], spatial ? "3d" : "2d");  // the viewer frames the scene by it
   for (const char* node : {"environment", "grasps", "grasps_load", "goal", "centre_of_mass_path"})
     EXPECT_NE(std::find(result["nodes"].begin(), result["nodes"].end(), node), result["nodes"].end()) << node;
   for (std::size_t f : frames) {
