@@ -284,6 +284,17 @@ ScanResult scanOff(const std::string& path, std::string_view text) {
       throw InputError(path, atLine(lines.lineNumber()) + "bad " + (i == 0 ? "vertex" : "face") +
                                  " count " + quoted(token));
   }
+  // OpenMesh reads "V F [E]" as a number stream: a fourth value on the line became the first
+  // vertex's x (a silently wrong mesh), and text there made it spin (fuzz finding).
+  {
+    std::string_view edges, extra;
+    long long edgeCount = 0;
+    if (nextToken(rest, edges) && (!parseInteger(edges, edgeCount) || edgeCount < 0))
+      throw InputError(path, atLine(lines.lineNumber()) + "bad edge count " + quoted(edges));
+    if (nextToken(rest, extra))
+      throw InputError(path, atLine(lines.lineNumber()) + quoted(extra) +
+                                 " after the counts: the counts line holds vertices, faces and edges only");
+  }
   if (std::uint64_t(counts[0]) > limits::kMeshVertices)
     overLimit(path, atLine(lines.lineNumber()), counts[0], "vertices", limits::kMeshVertices, "kMeshVertices");
   if (std::uint64_t(counts[1]) > limits::kMeshTriangles)
