@@ -1,5 +1,5 @@
-// `clamber plan` end to end in 3D (issue 10): the humanoid walks the bundled rooms3d and
-// stairs3d, the motions pass `clamber verify`, face their way and are the same for the same
+// `clamber plan` end to end in 3D (issue 10): the humanoid walks the bundled rooms3d,
+// stairs3d and spiral3d, the motions pass `clamber verify`, face their way and are the same for the same
 // seed; and the 3D bad-input cases give their exit code and one line.
 #include <algorithm>
 #include <cmath>
@@ -110,6 +110,29 @@ TEST(Plan3d, StairsClimbBothFlightsFacingTheWay) {
   }
   EXPECT_GT(alternations, 15);
   EXPECT_LE(repeats, 2);  // the start stance and the closing step may repeat a foot
+}
+
+// spiral3d: 12 wedge treads about a newel at (4, 4). The walk keeps to the walking line
+// (wedges near the newel are too shallow for a foot), faces its way round the turn and ends
+// on the landing (2.16 m up, goal (1.5, 1.5)).
+TEST(Plan3d, SpiralStairClimbedOnTheWalkingLine) {
+  const fs::path folder = scratchFolder("plan3d_spiral");
+  for (const int seed : {1, 2}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const json motion = planAndVerify(bundled("spiral3d"), seed, folder / std::to_string(seed));
+    const int pelvis = jointIndex(motion, "pelvis");
+    double nearestNewel = 1e9;
+    for (const json& frame : motion["frames"]) {
+      const json& p = frame["joints_world"][pelvis];
+      if (double(p[1]) > 1.0 && double(p[1]) < 2.9)  // on the treads
+        nearestNewel = std::min(nearestNewel, std::hypot(double(p[0]) - 4.0, double(p[2]) - 4.0));
+    }
+    EXPECT_GT(nearestNewel, 0.6);
+    const json& last = motion["frames"].back()["joints_world"][pelvis];
+    EXPECT_GT(double(last[1]), 2.16 + 0.6);
+    EXPECT_LT(std::hypot(double(last[0]) - 1.5, double(last[2]) - 1.5), 0.3);
+    EXPECT_GT(shareFacingTheWay(motion), 0.9);
+  }
 }
 
 TEST(Plan3d, SameSeedSameMotion) {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -23,6 +22,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 const glm::dvec3 kUp(0.0, 1.0, 0.0);
+// A change of ground between lattice neighbours above this is a stair's riser, not a slope
+// (0.1 m apart: a 27 degree slope changes 0.05 m).
+constexpr double kStairStep = 0.05;
 
 glm::dvec3 horizontal(const glm::dvec3& v) { return {v.x, 0.0, v.z}; }
 glm::dvec3 leftOf(const glm::dvec3& forward) { return glm::cross(kUp, forward); }  // +y up: up x forward = left
@@ -74,6 +76,43 @@ class Walkable {
     const double dx[4] = {r, -r, 0, 0}, dz[4] = {0, 0, r, -r};
     for (int i = 0; i < 4; ++i)
       if (!stepGround(x + dx[i], z + dz[i], ground)) return false;
+    return true;
+  }
+  // The ground at (x, z) is level with `ground` (within 3 cm) and free above it.
+  bool levelWith(double x, double z, double ground) const {
+    const auto at = [&](double y) { return glm::vec3(float(x), float(y), float(z)); };
+    return !world_.segmentHits(at(ground + 0.2), at(ground + 0.03)) && world_.segmentHits(at(ground + 0.03), at(ground - 0.03));
+  }
+  // Level ground from (x, z) along horizontal unit `along` (sense +1) or against it (-1),
+  // sampled every 2 cm up to `limit` [m].
+  double levelReach(double x, double z, double ground, const glm::dvec3& along, double sense, double limit) const {
+    constexpr double kSample = 0.02;
+    double reach = 0.0;
+    for (double t = kSample; t <= limit + 1e-9; t += kSample) {
+      if (!levelWith(x + sense * along.x * t, z + sense * along.z * t, ground)) break;
+      reach = t;
+    }
+    return reach;
+  }
+  // A step onto (or off) the place at (x, z) along horizontal unit `along` has a tread that
+  // holds the feet: along the way through the place, and along each foot's line (stepWidth to
+  // either side), the ground stays level for kTreadDepth. With `bothFeet` both foot lines
+  // must lie on this tread (the lattice: people take a stair square to it); without, a foot
+  // line beside the tread is let be (the straightened way may cross a tread's corner).
+  // Wedge treads of a spiral stair are too shallow near the newel, and a way that cuts
+  // across them meets them askew; this keeps the way on the walking line.
+  bool treadHoldsFeet(double x, double z, double ground, const glm::dvec3& along, bool bothFeet) const {
+    constexpr double kTreadDepth = 0.24;
+    const glm::dvec3 side = leftOf(along);
+    for (const double lateral : {0.0, p_.stepWidth, -p_.stepWidth}) {
+      const double lx = x + side.x * lateral, lz = z + side.z * lateral;
+      if (!levelWith(lx, lz, ground)) {
+        if (lateral == 0.0 || bothFeet) return false;
+        continue;  // that foot is beside this tread (its side, or another tread)
+      }
+      const double back = levelReach(lx, lz, ground, along, -1.0, kTreadDepth);
+      if (back + levelReach(lx, lz, ground, along, 1.0, kTreadDepth - back) < kTreadDepth - 1e-9) return false;
+    }
     return true;
   }
   // Surface normal at a ground point (from probes around it); up where they disagree.
@@ -137,6 +176,12 @@ class GuideSearch {
             continue;
           }
           if (!walk_.bodyFree(x, z, *ground)) break;
+          // A stair step (not a slope's change of ground): both treads hold both feet.
+          if (std::abs(*ground - here.ground) > kStairStep) {
+            const glm::dvec3 along = glm::normalize(glm::dvec3(di[dir], 0.0, dk[dir]));
+            if (!walk_.treadHoldsFeet(x, z, *ground, along, true) || !walk_.treadHoldsFeet(at(here).x, at(here).z, here.ground, along, true))
+              break;
+          }
           // Edges cost extra, so the way keeps the feet off stair sides (a gap's edges are
           // crossed once).
           const double cost = reach * p_.lattice * (dir < 4 ? 1.0 : std::sqrt(2.0)) + (reach > 1 ? 0.3 : 0.0) +
@@ -198,12 +243,20 @@ class GuideSearch {
 bool straightWalkable(const Walkable& walk, const GuideParams& p, const glm::dvec3& a, const glm::dvec3& b) {
   const double length = glm::length(horizontal(b - a));
   const int samples = std::max(1, int(std::ceil(length / 0.05)));
+  const glm::dvec3 along = horizontal(b - a) / std::max(length, 1e-9);
   double ground = a.y, gap = 0.0;
+  glm::dvec3 previous = a;
   for (int s = 1; s <= samples; ++s) {
     const glm::dvec3 q = a + (b - a) * (double(s) / samples);
     const std::optional<double> g = walk.stepGround(q.x, q.z, ground);
+    // A stair step on the way: both treads hold the feet (measured on rooms3d, seeds 1-10:
+    // requiring both feet here too made 5 of 10 walks fail at the stair's open side).
+    if (g && std::abs(*g - ground) > kStairStep &&
+        (!walk.treadHoldsFeet(q.x, q.z, *g, along, false) || !walk.treadHoldsFeet(previous.x, previous.z, ground, along, false)))
+      return false;
+    previous = q;
     // Both feet have ground beside the way, or neither (a gap across it).
-    const glm::dvec3 side = (p.stepWidth + 0.06) * leftOf(horizontal(b - a) / std::max(length, 1e-9));
+    const glm::dvec3 side = (p.stepWidth + 0.06) * leftOf(along);
     const bool left = walk.stepGround(q.x + side.x, q.z + side.z, ground).has_value();
     const bool right = walk.stepGround(q.x - side.x, q.z - side.z, ground).has_value();
     if (left != right) return false;
