@@ -4,7 +4,8 @@
 # temporary folder). Exit 0 when libFuzzer found nothing; a crash, a sanitizer report, an
 # input taking more than 5 s or more than 2 GiB fails the run and keeps the input under
 # BUILD_DIR/findings/TARGET/. The last lines of libFuzzer's log (execs, cov, ft) are printed.
-# FUZZ_RUNS=N (environment) also stops the run after N executions, whichever comes first.
+# FUZZ_RUNS=N (environment) also stops the run after N executions, whichever comes first;
+# FUZZ_SEED=S fixes libFuzzer's random seed (with FUZZ_RUNS: the same inputs every run).
 set -euo pipefail
 build=$1 target=$2 seconds=$3 corpus=${4:-}
 root="$(cd "$(dirname "$0")/.." && pwd)"
@@ -20,6 +21,7 @@ export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=0:allocator_ma
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 runs=()
 [ -n "${FUZZ_RUNS:-}" ] && runs=(-runs="$FUZZ_RUNS")
+[ -n "${FUZZ_SEED:-}" ] && runs+=(-seed="$FUZZ_SEED")
 status=0
 "$build/$target" "${runs[@]}" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -malloc_limit_mb=2048 \
   -print_final_stats=1 -artifact_prefix="$build/findings/$target/" "$corpus" "$seeds/$target" \

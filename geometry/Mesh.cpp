@@ -251,6 +251,19 @@ ScanResult scanOff(const std::string& path, std::string_view text) {
   // them and spins on a huge count. clamber's worlds are 3D.
   if (header.find('4') != std::string_view::npos || header.find('n') != std::string_view::npos)
     throw InputError(path, "'" + std::string(header) + "' (an OFF of other than 3D points) is not supported");
+  // Only the prefixes OFF defines, in their order: [ST][C][N]OFF. OpenMesh's header check
+  // spun on "888...OFF" (fuzz finding).
+  {
+    std::string_view prefix = header.substr(0, header.size() - 3);
+    auto take = [&](std::string_view p) {
+      if (prefix.substr(0, p.size()) == p) prefix.remove_prefix(p.size());
+    };
+    take("ST");
+    take("C");
+    take("N");
+    if (!prefix.empty())
+      throw InputError(path, quoted(header.substr(0, 24)) + " is not an OFF header ([ST][C][N]OFF)");
+  }
   if (nextToken(probe, flag) && flag == "BINARY") {
     // Big-endian int32 counts after the header line; each vertex needs 12 bytes at least
     // and each face 4 per corner: refuse counts the file is too short to hold.
