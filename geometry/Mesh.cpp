@@ -365,6 +365,10 @@ ScanResult scanOff(const std::string& path, std::string_view text) {
       throw InputError(path, atLine(lines.lineNumber()) + "face " + std::to_string(f) + " has " + quoted(token) +
                                  " after its " + std::to_string(corners) + " corners (face colours are not supported)");
   }
+  // After the faces OpenMesh reads on as if for more and spun on a long number (fuzz finding).
+  if (nextContentLine(rest))
+    throw InputError(path, atLine(lines.lineNumber()) + "text after the last of " + std::to_string(faceCount) +
+                               " faces");
   return {true, vertexCount};
 }
 

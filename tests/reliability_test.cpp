@@ -79,6 +79,8 @@ TEST(ReliabilityMesh, HeaderAndFaceLinesOpenMeshWouldMisreadAreRefused) {
                 "line 2: 'element' after the format line's words in the PLY header");
   expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-counts-line-extra.off"), 5), 2,
                 "line 2: '80' after the counts: the counts line holds vertices, faces and edges only");
+  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-text-after-faces.off"), 5), 2,
+                "line 9: text after the last of 1 faces");
   expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-header-prefix.off"), 5), 2,
                 "is not an OFF header ([ST][C][N]OFF)");
   expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-counts-on-header.off"), 5), 2,
