@@ -10,6 +10,7 @@
 #include <cstring>
 #include <vector>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -67,24 +68,22 @@ TEST(ReliabilityMesh, FourDimensionalOffIsRefusedAtOnce) {
   expectOneLine(runQuickly("info " + shellQuote(kFindings + "noff.off"), 5), 2, "nOFF");
 }
 
-// Fuzz findings that spun OpenMesh's readers: a PLY header line our scan used to pass over
-// ("element.8 ..."), and an OFF face line with a value after its corners followed by more
-// text after the last face.
+// Fuzz findings that spun OpenMesh's readers (or, for the OFF counts line, misread it): each
+// reproducer is refused with one line naming what our scan found.
 TEST(ReliabilityMesh, HeaderAndFaceLinesOpenMeshWouldMisreadAreRefused) {
-  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-element-keyword.ply"), 5), 2,
-                "line 3: unknown line in the PLY header (starts 'element.8')");
-  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-face-colour.off"), 5), 2,
-                "line 203: face 48 has '28' after its 3 corners");
-  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-ply-words-after-format.ply"), 5), 2,
-                "line 2: 'element' after the format line's words in the PLY header");
-  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-counts-line-extra.off"), 5), 2,
-                "line 2: '80' after the counts: the counts line holds vertices, faces and edges only");
-  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-text-after-faces.off"), 5), 2,
-                "line 9: text after the last of 1 faces");
-  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-header-prefix.off"), 5), 2,
-                "is not an OFF header ([ST][C][N]OFF)");
-  expectOneLine(runQuickly("info " + shellQuote(kFindings + "hang-off-counts-on-header.off"), 5), 2,
-                "line 1: '0' after the OFF header: the vertex and face counts must be on a line of their own");
+  const std::pair<const char*, const char*> findings[] = {
+      {"hang-element-keyword.ply", "line 3: unknown line in the PLY header (starts 'element.8')"},
+      {"hang-off-face-colour.off", "line 203: face 48 has '28' after its 3 corners"},
+      {"hang-ply-words-after-format.ply", "line 2: 'element' after the format line's words in the PLY header"},
+      {"hang-off-counts-line-extra.off",
+       "line 2: '80' after the counts: the counts line holds vertices, faces and edges only"},
+      {"hang-off-text-after-faces.off", "line 9: text after the last of 1 faces"},
+      {"hang-off-header-prefix.off", "is not an OFF header ([ST][C][N]OFF)"},
+      {"hang-off-counts-on-header.off",
+       "line 1: '0' after the OFF header: the vertex and face counts must be on a line of their own"},
+  };
+  for (const auto& [file, message] : findings)
+    expectOneLine(runQuickly("info " + shellQuote(kFindings + file), 5), 2, message);
 }
 
 TEST(ReliabilityMesh, PlyElementWithoutPropertiesAndHugeCount) {
