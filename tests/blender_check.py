@@ -25,15 +25,13 @@ kind, path = args[0], args[1]
 for thing in list(bpy.data.objects):
     bpy.data.objects.remove(thing)
 out = {}
-if kind == "glb":
-    fps = int(args[2])
-    frames = [int(f) for f in args[3:]]
-    scene = bpy.context.scene
-    scene.render.fps = fps  # the importer turns key times into frames at the scene's rate
-    bpy.ops.import_scene.gltf(filepath=path)
+
+
+def sample_armature(scene, frames):
+    """The imported armature's bone and frame counts, and its bone heads at the given frames
+    (counted from the action's first), in +Y-up coordinates as glTF and BVH use."""
     armature = next(o for o in bpy.data.objects if o.type == "ARMATURE")
-    action = armature.animation_data.action
-    first, last = action.frame_range
+    first, last = armature.animation_data.action.frame_range
     out.update(bones=len(armature.data.bones), names=[b.name for b in armature.data.bones],
                frame_start=first, frame_end=last, fps=scene.render.fps, positions={})
     for frame in frames:
@@ -41,8 +39,17 @@ if kind == "glb":
         heads = {}
         for bone in armature.pose.bones:
             p = armature.matrix_world @ bone.head
-            heads[bone.name] = [p.x, p.z, -p.y]  # Blender +Z up -> glTF +Y up
+            heads[bone.name] = [p.x, p.z, -p.y]  # Blender +Z up -> +Y up
         out["positions"][str(frame)] = heads
+
+
+if kind == "glb":
+    fps = int(args[2])
+    frames = [int(f) for f in args[3:]]
+    scene = bpy.context.scene
+    scene.render.fps = fps  # the importer turns key times into frames at the scene's rate
+    bpy.ops.import_scene.gltf(filepath=path)
+    sample_armature(scene, frames)
 elif kind == "bvh":
     # Blender 3.4's BVH importer opens with mode 'rU', which Python 3.11 refuses.
     plain_open = builtins.open
@@ -52,18 +59,7 @@ elif kind == "bvh":
     bpy.ops.import_anim.bvh(filepath=path, global_scale=1.0, frame_start=1, use_fps_scale=False,
                             update_scene_fps=True, update_scene_duration=True)
     builtins.open = plain_open
-    armature = next(o for o in bpy.data.objects if o.type == "ARMATURE")
-    action = armature.animation_data.action
-    first, last = action.frame_range
-    out.update(bones=len(armature.data.bones), names=[b.name for b in armature.data.bones],
-               frame_start=first, frame_end=last, fps=scene.render.fps, positions={})
-    for frame in frames:
-        scene.frame_set(int(first) + frame)
-        heads = {}
-        for bone in armature.pose.bones:
-            p = armature.matrix_world @ bone.head
-            heads[bone.name] = [p.x, p.z, -p.y]  # Blender +Z up -> BVH +Y up
-        out["positions"][str(frame)] = heads
+    sample_armature(scene, frames)
 elif kind == "vdb":
     bpy.ops.object.volume_import(filepath=path, directory=os.path.dirname(path),
                                  files=[{"name": os.path.basename(path)}])
