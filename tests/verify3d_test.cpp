@@ -15,6 +15,7 @@
 #include "src/motion/Verify.h"
 #include "tests/support/RunClamber.h"
 #include "tests/support/Walker3d.h"
+#include "tests/support/VerifyLines.h"
 
 namespace clamber {
 namespace {
@@ -45,26 +46,9 @@ std::unique_ptr<Environment> floorWorld(const std::vector<std::pair<dvec3, dvec3
   return environment;
 }
 
-VerifyResult verifyWithEnds(Environment& environment, const Motion& motion) {
-  environment.scene.startRoot = motion.frames.front().jointsWorld[0];
-  environment.scene.goalRoot = motion.frames.back().jointsWorld[0];
-  environment.scene.goalTolerance = 0.3;
-  VerifyOptions options;
-  options.linesPerCheck = 100000;  // every failure line, so a test can look for any of them
-  return verifyMotion(environment, motion, options);
-}
-
-std::string describe(const VerifyResult& result) {
-  std::string text;
-  for (const std::string& line : result.failures) text += "  " + line + "\n";
-  return text;
-}
-
-bool hasLine(const VerifyResult& result, const std::string& part) {
-  for (const std::string& line : result.failures)
-    if (line.find(part) != std::string::npos) return true;
-  return false;
-}
+using testing::describe;
+using testing::hasLine;
+using testing::verifyWithEnds;
 
 TEST(Verify3d, HandMadeWalkPasses) {
   auto world = floorWorld();

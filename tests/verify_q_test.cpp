@@ -20,6 +20,7 @@
 #include "tests/support/HumanoidMotion.h"
 #include "tests/support/Meshes.h"
 #include "tests/support/RunClamber.h"
+#include "tests/support/VerifyLines.h"
 
 namespace clamber {
 namespace {
@@ -42,26 +43,9 @@ std::unique_ptr<Environment> floorWorld(double top, const std::string& character
   return environment;
 }
 
-VerifyResult verifyWithEnds(Environment& environment, const Motion& motion) {
-  environment.scene.startRoot = motion.frames.front().jointsWorld[0];
-  environment.scene.goalRoot = motion.frames.back().jointsWorld[0];
-  environment.scene.goalTolerance = 0.3;
-  VerifyOptions options;
-  options.linesPerCheck = 100000;
-  return verifyMotion(environment, motion, options);
-}
-
-std::string describe(const VerifyResult& result) {
-  std::string text;
-  for (const std::string& line : result.failures) text += "  " + line + "\n";
-  return text;
-}
-
-bool hasLine(const VerifyResult& result, const std::string& part) {
-  for (const std::string& line : result.failures)
-    if (line.find(part) != std::string::npos) return true;
-  return false;
-}
+using testing::describe;
+using testing::hasLine;
+using testing::verifyWithEnds;
 
 class VerifyHumanoid : public ::testing::Test {
  protected:
