@@ -79,7 +79,8 @@ std::string readInputFile(const std::string& path, std::uint64_t maxBytes, const
   if (fs::is_regular_file(status)) {
     const std::uintmax_t size = fs::file_size(path, ec);
     if (!ec && size > maxBytes)
-      throw InputError(path, what + " is " + mebibytes(size) + ", over the limit of " + mebibytes(maxBytes));
+      throw InputError(path, what + " is " + std::to_string(size) + " bytes, over the limit of " +
+                                 std::to_string(maxBytes) + " (" + mebibytes(maxBytes) + ")");
     if (!ec) bytes.reserve(std::size_t(size));
   }
   // Chunked, whatever the reported size: devices and pipes report 0 and never end.
@@ -88,7 +89,8 @@ std::string readInputFile(const std::string& path, std::uint64_t maxBytes, const
     const std::size_t got = std::fread(chunk, 1, sizeof chunk, file.get());
     if (got > 0) {
       if (bytes.size() + got > maxBytes)
-        throw InputError(path, what + " is over the limit of " + mebibytes(maxBytes));
+        throw InputError(path, what + " is over the limit of " + std::to_string(maxBytes) +
+                                   " bytes (" + mebibytes(maxBytes) + ")");
       bytes.append(chunk, got);
     }
     if (got < sizeof chunk) {
@@ -99,18 +101,39 @@ std::string readInputFile(const std::string& path, std::uint64_t maxBytes, const
   return bytes;
 }
 
+namespace {
+
+// The deepest nesting of arrays and objects in `text`, outside strings. A linear pre-scan:
+// nlohmann's parser callback would do it too, but its DOM builder then rescans the parent
+// container at every closing brace (quadratic: a 10^5-frame motion took 20 s to refuse).
+int jsonNestingDepth(const std::string& text) {
+  int depth = 0, deepest = 0;
+  bool inString = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\') ++i;
+      else if (c == '"') inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+}  // namespace
+
 nlohmann::ordered_json parseJsonDocument(const std::string& text, const std::string& path) {
   using Json = nlohmann::ordered_json;
-  // The callback sees every value's depth before the parser recurses further.
-  const Json::parser_callback_t depthGuard = [&](int depth, Json::parse_event_t event, Json&) {
-    if (depth >= limits::kJsonDepth && (event == Json::parse_event_t::object_start ||
-                                       event == Json::parse_event_t::array_start))
-      throw InputError(path, "JSON nested deeper than " + std::to_string(limits::kJsonDepth) +
-                                 " levels (limit kJsonDepth)");
-    return true;
-  };
+  if (jsonNestingDepth(text) > limits::kJsonDepth)
+    throw InputError(path, "JSON nested deeper than " + std::to_string(limits::kJsonDepth) +
+                               " levels (limit kJsonDepth)");
   try {
-    return Json::parse(text, depthGuard);
+    return Json::parse(text);
   } catch (const Json::parse_error& e) {
     throw InputError(path, "line " + std::to_string(lineOf(text, e.byte)) + ": malformed JSON");
   } catch (const Json::out_of_range& e) {

@@ -15,8 +15,10 @@ namespace clamber::limits {
 // ---- Files -------------------------------------------------------------------------------
 // A mesh file [bytes]: 1 GiB. The largest mesh we measured (223k triangles) is 15 MB as OBJ.
 constexpr std::uint64_t kMeshFileBytes = std::uint64_t(1) << 30;
-// A JSON file (scene, motion, grasp list) [bytes]: 256 MiB. A 5,000-frame motion is ~3 MB.
-constexpr std::uint64_t kJsonFileBytes = std::uint64_t(256) << 20;
+// A JSON file (scene, motion, grasp list) [bytes]: 64 MiB. A humanoid frame is ~1.2 KB, so this
+// holds ~50,000 frames (28 min at 30 fps; a solved course is ~5,000). nlohmann's DOM of the
+// densest file at the limit (an array of zeros) peaks near 1 GiB (bench/limit_edges.py).
+constexpr std::uint64_t kJsonFileBytes = std::uint64_t(64) << 20;
 // Nesting depth of JSON arrays and objects: clamber's formats need 5; nlohmann's parser
 // recurses per level, so a deep file would otherwise exhaust the stack.
 constexpr int kJsonDepth = 64;

@@ -239,6 +239,27 @@ TEST_F(ReliabilityMotion, ConfigurationIsValidated) {
   expectOneLine(verifyWith("/frames/1/q", nlohmann::json::array()), 2, "frames[1].q: expected 1 to");
 }
 
+TEST_F(ReliabilityMotion, FrameLimitIsReachedInLinearTime) {
+  // 10^6 + 1 empty frames (3 MB): refused by kMotionFrames. Parsed with nlohmann's depth
+  // callback this took over 600 s (its DOM builder rescans the frames array at every '}');
+  // now the depth is a linear pre-scan and it takes seconds.
+  nlohmann::json changed = motion_;
+  changed["frames"] = nlohmann::json::array();
+  for (int i = 0; i <= 1000000; ++i) changed["frames"].push_back(nlohmann::json::object());
+  const std::string path = writeText(folder_ / "many_frames.json", changed.dump());
+  expectOneLine(runQuickly("verify " + shellQuote(kHill) + " " + shellQuote(path), 120), 2,
+                "frames: 1000001 entries, over the limit of 1000000 (kMotionFrames)");
+}
+
+TEST_F(ReliabilityMotion, BracketsInsideStringsAreNotNesting) {
+  // The depth pre-scan skips strings: 100 '[' in a name is not a 100-level document.
+  nlohmann::json changed = motion_;
+  changed["skeleton"]["joints"][0]["name"] = std::string(100, '[') + "\\\"" + std::string(100, '{');
+  const std::string path = writeText(folder_ / "brackets.json", changed.dump());
+  const CliResult r = runQuickly("verify " + shellQuote(kHill) + " " + shellQuote(path), 20);
+  EXPECT_EQ(r.err.find("kJsonDepth"), std::string::npos) << r.err;
+}
+
 // ---- Writes that fail ---------------------------------------------------------------------
 
 // A 16 KiB tmpfs: too small for a planned motion or a field. CI runs as root, as this needs.

@@ -35,6 +35,8 @@
 
 #include "geometry/AtomicWrite.h"
 #include "geometry/Error.h"
+#include "geometry/InputFile.h"
+#include "geometry/Limits.h"
 #include "src/scene/Scene.h"
 #include "tools/Commands.h"
 
@@ -129,10 +131,8 @@ std::string parseJobLine(const std::string& text, int line, const fs::path& jobs
 }
 
 JobList readJobs(const std::string& path) {
-  std::error_code error;
-  if (!fs::is_regular_file(path, error)) throw InputError(path, "cannot open jobs file (no such file)");
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open jobs file");
+  // The same bounded reader as every input: a device or a file over kJsonFileBytes is refused.
+  std::istringstream in(readInputFile(path, limits::kJsonFileBytes, "jobs file"));
   const fs::path folder = fs::absolute(path).parent_path();
   JobList jobs;
   std::set<std::string> seen;

@@ -236,7 +236,9 @@ std::string motionToJson(const Motion& motion, const WorldFrame& sceneFrame) {
 }
 
 Motion motionFromJson(const std::string& text, const std::string& path, const WorldFrame& sceneFrame) {
-  if (text.size() > limits::kJsonFileBytes) throw InputError(path, "motion file over the limit (kJsonFileBytes)");
+  if (text.size() > limits::kJsonFileBytes)
+    throw InputError(path, "motion is " + std::to_string(text.size()) + " bytes, over the limit of " +
+                               std::to_string(limits::kJsonFileBytes) + " (kJsonFileBytes)");
   const Json root = parseJsonDocument(text, path);
   const Reader r(path);
   if (!root.is_object()) r.fail("(top level)", "expected a JSON object");
