@@ -477,11 +477,13 @@ VoxelField voxelize(const TriangleMesh& mesh, const VoxelizeOptions& options) {
   field.planar = options.planar;
   field.signedDistance = isClosed(mesh);
 
-  const Clock::time_point sdfStart = Clock::now();
-  auto sdf = std::make_shared<SdfVolume>();
-  sdf->grid = computeSdf(mesh, points, options, field.signedDistance);
-  field.sdf = sdf;
-  field.sdfSeconds = secondsSince(sdfStart);
+  if (options.withSdf) {
+    const Clock::time_point sdfStart = Clock::now();
+    auto sdf = std::make_shared<SdfVolume>();
+    sdf->grid = computeSdf(mesh, points, options, field.signedDistance);
+    field.sdf = sdf;
+    field.sdfSeconds = secondsSince(sdfStart);
+  }
 
   const Clock::time_point occupancyStart = Clock::now();
   field.occupancy = DenseGrid<std::uint8_t>(plan.box, 0);

@@ -28,6 +28,9 @@ struct VoxelizeOptions {
                                             // 2 is the widest OpenVDB fills without its band
                                             // expansion pass (bench: band 3 costs ~40 % more)
   std::size_t memoryCapBytes = std::size_t(4) << 30;  // refuse grids needing more [bytes]
+  bool withSdf = true;                      // false: occupancy only, `sdf` left empty (the
+                                            // planner uses none; OpenVDB's meshToVolume was
+                                            // most of a plan's field time on real levels)
 };
 
 // Opaque handle on the OpenVDB distance grid (defined in the .cpp: no OpenVDB in headers).
@@ -38,7 +41,7 @@ struct VoxelField {
   bool planar = false;
   bool signedDistance = false;              // true when the mesh was closed
   DenseGrid<std::uint8_t> occupancy;        // 1 occupied, 0 free
-  std::shared_ptr<const SdfVolume> sdf;
+  std::shared_ptr<const SdfVolume> sdf;     // null when built withSdf = false
   double buildSeconds = 0.0;
   double sdfSeconds = 0.0;        // part of buildSeconds spent in OpenVDB's meshToVolume
   double occupancySeconds = 0.0;  // part spent on surface overlap and interior fill

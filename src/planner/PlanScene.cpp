@@ -1,5 +1,7 @@
 #include "src/planner/PlanScene.h"
 
+#include <cstdio>
+
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
@@ -50,7 +52,9 @@ ScenePlan planScene(const Scene& scene, std::chrono::steady_clock::time_point st
   report.fieldBuildSeconds = environment->fieldBuildSeconds;
   report.planSeconds = secondsSinceStart();
   if (!report.solved) {
-    plan.failureMessage = report.failureReason + " (" + std::to_string(limit) + " s, seed " +
+    char limitText[32];
+    std::snprintf(limitText, sizeof limitText, "%g", limit);
+    plan.failureMessage = report.failureReason + " (" + limitText + " s, seed " +
                           std::to_string(scene.planner.seed) + ")";
     return plan;
   }

@@ -129,6 +129,7 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
     }
     // Room above the highest surface for a standing character.
     options.paddingCells = int(std::ceil(kStandingRoomMetres / scene.planner.voxelSize));
+    options.withSdf = false;  // the potential is the wavefront over occupancy
     VoxelField voxels;
     try {
       voxels = voxelize(env->mesh, options);
