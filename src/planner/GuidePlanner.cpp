@@ -14,6 +14,7 @@
 
 #include "geometry/Error.h"
 #include "src/planner/Contacts.h"
+#include "src/planner/CrawlGait.h"
 #include "src/planner/Path.h"
 
 namespace clamber {
@@ -39,7 +40,8 @@ std::string point(const glm::dvec3& p) {
 // Where the character can stand and walk: ground probes and the standing body's capsules.
 class Walkable {
  public:
-  Walkable(const CollisionWorld& world, const GuideParams& p) : world_(world), p_(p) {}
+  Walkable(const CollisionWorld& world, const GuideParams& p, const CrawlShape& crawl)
+      : world_(world), p_(p), crawl_(crawl) {}
 
   // Height of the first surface met going down from (x, top, z) over `depth`; nothing when
   // there is none, or when `top` is itself inside the surface (a wall, not a floor).
@@ -69,6 +71,15 @@ class Walkable {
                        glm::vec3(float(x), float(ground + p_.maxStepRise + p_.legRadius + 0.02), float(z)),
                        float(p_.legRadius)};
     return !world_.capsuleIntersects(torso) && !world_.capsuleIntersects(legs);
+  }
+  // A crawling body fits at pelvis xz over ground y: a column as wide as the crawling body
+  // and as high as its back (the character's crawl posture, CrawlGait.h), its foot a few
+  // centimetres above the ground (the knees' floor is the ground itself).
+  bool crawlFree(double x, double z, double ground) const {
+    const double radius = crawl_.halfWidth;
+    const double bottom = ground + radius + 0.03, top = std::max(bottom, ground + crawl_.headroom - radius);
+    const Capsule body{glm::vec3(float(x), float(bottom), float(z)), glm::vec3(float(x), float(top), float(z)), float(radius)};
+    return !world_.capsuleIntersects(body);
   }
   // Ground on every side within a foot's offset (0.15 m): away from stair sides and edges.
   bool supportedAround(double x, double z, double ground) const {
@@ -129,6 +140,7 @@ class Walkable {
  private:
   const CollisionWorld& world_;
   const GuideParams& p_;
+  CrawlShape crawl_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -138,7 +150,12 @@ struct LatticeNode {
   int i = 0, k = 0;
   double ground = 0.0;
   double distance = kInfinity;  // walking wavefront: metres to the goal
+  bool crawl = false;           // no standing room here, but crawling room
 };
+
+// Crawling costs twice its length (a person crawls at about half the walking pace), and
+// each change between standing and crawling a metre more: the way stands where it can.
+constexpr double kCrawlCost = 2.0, kPostureChangeCost = 1.0;
 
 class GuideSearch {
  public:
@@ -172,21 +189,25 @@ class GuideSearch {
           const std::optional<double> ground = walk_.stepGround(x, z, here.ground);
           if (!ground) {
             // Over a hole: the body must still be free there, the way continues beyond.
-            if (!walk_.bodyFree(x, z, here.ground)) break;
+            if (here.crawl || !walk_.bodyFree(x, z, here.ground)) break;
             continue;
           }
-          if (!walk_.bodyFree(x, z, *ground)) break;
+          // Standing room, or else (not over a gap) crawling room.
+          const bool crawls = !walk_.bodyFree(x, z, *ground);
+          if (crawls && (reach > 1 || !walk_.crawlFree(x, z, *ground))) break;
           // A stair step (not a slope's change of ground): both treads hold both feet.
           if (std::abs(*ground - here.ground) > kStairStep) {
+            if (crawls || here.crawl) break;  // crawling on level ground only
             const glm::dvec3 along = glm::normalize(glm::dvec3(di[dir], 0.0, dk[dir]));
             if (!walk_.treadHoldsFeet(x, z, *ground, along, true) || !walk_.treadHoldsFeet(at(here).x, at(here).z, here.ground, along, true))
               break;
           }
           // Edges cost extra, so the way keeps the feet off stair sides (a gap's edges are
           // crossed once).
-          const double cost = reach * p_.lattice * (dir < 4 ? 1.0 : std::sqrt(2.0)) + (reach > 1 ? 0.3 : 0.0) +
+          const double walkCost = reach * p_.lattice * (dir < 4 ? 1.0 : std::sqrt(2.0)) + (reach > 1 ? 0.3 : 0.0) +
                               (walk_.supportedAround(x, z, *ground) ? 0.0 : 0.3);
-          const int m = node(i, k, *ground);
+          const double cost = (crawls ? kCrawlCost : 1.0) * walkCost + (crawls != here.crawl ? kPostureChangeCost : 0.0);
+          const int m = node(i, k, *ground, crawls);
           if (d + cost < nodes_[std::size_t(m)].distance) {
             nodes_[std::size_t(m)].distance = d + cost;
             next_[std::size_t(m)] = n;
@@ -208,9 +229,13 @@ class GuideSearch {
 
   // Gradient descent on the wavefront from a cell: each step to the neighbour of lowest
   // distance (the Dijkstra successor is that neighbour).
-  std::vector<glm::dvec3> descend(int from) const {
+  // `crawl`, when given, gets which of the cells are crawling places.
+  std::vector<glm::dvec3> descend(int from, std::vector<bool>* crawl = nullptr) const {
     std::vector<glm::dvec3> out;
-    for (int n = from; n >= 0; n = next_[std::size_t(n)]) out.push_back(at(nodes_[std::size_t(n)]));
+    for (int n = from; n >= 0; n = next_[std::size_t(n)]) {
+      out.push_back(at(nodes_[std::size_t(n)]));
+      if (crawl) crawl->push_back(nodes_[std::size_t(n)].crawl);
+    }
     return out;
   }
   std::size_t size() const { return nodes_.size(); }
@@ -220,11 +245,11 @@ class GuideSearch {
     const long long level = std::lround(ground / 0.05);
     return ((long long)(i + (1 << 20)) << 42) ^ ((long long)(k + (1 << 20)) << 21) ^ (level + (1 << 20));
   }
-  int node(int i, int k, double ground) {
+  int node(int i, int k, double ground, bool crawl = false) {
     const long long id = key(i, k, ground);
     auto it = index_.find(id);
     if (it != index_.end()) return it->second;
-    nodes_.push_back({i, k, ground, kInfinity});
+    nodes_.push_back({i, k, ground, kInfinity, crawl});
     next_.push_back(-1);
     index_.emplace(id, int(nodes_.size() - 1));
     return int(nodes_.size() - 1);
@@ -271,14 +296,28 @@ bool straightWalkable(const Walkable& walk, const GuideParams& p, const glm::dve
   return std::fabs(ground - b.y) < 0.03;
 }
 
-// The descended lattice path pulled straight (farthest valid shortcut from each point),
-// then its corners cut (Chaikin) where the cut stays walkable.
-std::vector<glm::dvec3> pullStraight(const Walkable& walk, const GuideParams& p, const std::vector<glm::dvec3>& path) {
+// A straight crawl from a to b (ground points) over level ground with crawling room.
+bool straightCrawlable(const Walkable& walk, const glm::dvec3& a, const glm::dvec3& b) {
+  const int samples = std::max(1, int(std::ceil(glm::length(horizontal(b - a)) / 0.05)));
+  double ground = a.y;
+  for (int s = 1; s <= samples; ++s) {
+    const glm::dvec3 q = a + (b - a) * (double(s) / samples);
+    const std::optional<double> g = walk.stepGround(q.x, q.z, ground);
+    if (!g || std::abs(*g - a.y) > kStairStep || !walk.crawlFree(q.x, q.z, *g)) return false;
+    ground = *g;
+  }
+  return std::fabs(ground - b.y) < 0.03;
+}
+
+// The descended lattice path pulled straight (farthest shortcut from each point that
+// `straight(a, b)` accepts), then its corners cut (Chaikin) where the cut stays accepted.
+template <class Straight>
+std::vector<glm::dvec3> pullStraight(const Walkable& walk, const std::vector<glm::dvec3>& path, Straight straight) {
   std::vector<glm::dvec3> out{path.front()};
   std::size_t i = 0;
   while (i + 1 < path.size()) {
     std::size_t j = i + 1;
-    while (j + 1 < path.size() && straightWalkable(walk, p, path[i], path[j + 1])) ++j;
+    while (j + 1 < path.size() && straight(path[i], path[j + 1])) ++j;
     out.push_back(path[j]);
     i = j;
   }
@@ -291,8 +330,8 @@ std::vector<glm::dvec3> pullStraight(const Walkable& walk, const GuideParams& p,
       glm::dvec3 b2 = before, a2 = after;
       if (gb) b2.y = *gb;
       if (ga) a2.y = *ga;
-      if (gb && ga && straightWalkable(walk, p, cut.back(), b2) && straightWalkable(walk, p, b2, a2) &&
-          straightWalkable(walk, p, a2, out[k + 1])) {
+      if (gb && ga && straight(cut.back(), b2) && straight(b2, a2) &&
+          straight(a2, out[k + 1])) {
         cut.push_back(b2);
         cut.push_back(a2);
       } else {
@@ -303,6 +342,43 @@ std::vector<glm::dvec3> pullStraight(const Walkable& walk, const GuideParams& p,
     out = cut;
   }
   return out;
+}
+
+// The guide's corners: the lattice path cut into runs of standing and of crawling places
+// (a standing stretch shorter than kShortestStand between two crawls is crawled through:
+// standing up for it is not worth two changes of posture), each run pulled straight on its
+// own terms. `crawlRanges` gets, per crawling run, the arc length of the last standing
+// corner before it and of the first one after it.
+constexpr double kShortestStand = 1.0;
+std::vector<glm::dvec3> guideCorners(const Walkable& walk, const GuideParams& p, const std::vector<glm::dvec3>& lattice,
+                                     std::vector<bool> crawl, std::vector<std::pair<double, double>>& crawlRanges) {
+  for (std::size_t i = 0; i < lattice.size();) {
+    std::size_t j = i;
+    while (j < lattice.size() && crawl[j] == crawl[i]) ++j;
+    double length = 0.0;
+    for (std::size_t k = i + 1; k < j; ++k) length += glm::length(horizontal(lattice[k] - lattice[k - 1]));
+    if (!crawl[i] && i > 0 && j < lattice.size() && length < kShortestStand)
+      for (std::size_t k = i; k < j; ++k) crawl[k] = true;
+    i = j;
+  }
+  std::vector<glm::dvec3> corners;
+  std::vector<std::pair<std::size_t, std::size_t>> crawlCorners;  // first and last corner of each crawl run
+  for (std::size_t i = 0; i < lattice.size();) {
+    std::size_t j = i;
+    while (j < lattice.size() && crawl[j] == crawl[i]) ++j;
+    const std::vector<glm::dvec3> run(lattice.begin() + long(i), lattice.begin() + long(j));
+    const std::vector<glm::dvec3> pulled =
+        crawl[i] ? pullStraight(walk, run, [&](const glm::dvec3& a, const glm::dvec3& b) { return straightCrawlable(walk, a, b); })
+                 : pullStraight(walk, run, [&](const glm::dvec3& a, const glm::dvec3& b) { return straightWalkable(walk, p, a, b); });
+    if (crawl[i]) crawlCorners.push_back({corners.size(), corners.size() + pulled.size() - 1});
+    corners.insert(corners.end(), pulled.begin(), pulled.end());
+    i = j;
+  }
+  std::vector<double> s{0.0};
+  for (std::size_t k = 1; k < corners.size(); ++k) s.push_back(s.back() + glm::length(horizontal(corners[k] - corners[k - 1])));
+  for (const auto& [first, last] : crawlCorners)
+    crawlRanges.push_back({s[first > 0 ? first - 1 : first], s[std::min(last + 1, corners.size() - 1)]});
+  return corners;
 }
 
 // The guide as a curve of arc length s: ground points, the ground's smoothed height and
@@ -415,7 +491,12 @@ class StepPlanner {
     dense_.push_back(first);
     double pelvisS = 0.0;
     int swing = 1;  // the right foot steps first
-    const double total = guide_.length();
+    // Walking sections end where the guide's next crawl begins (the feet closed there).
+    std::size_t nextCrawl = 0;
+    auto sectionEnd = [&] {
+      return nextCrawl < crawlRanges_.size() ? std::max(pelvisS, crawlRanges_[nextCrawl].first - kKneelLead) : guide_.length();
+    };
+    double total = sectionEnd_ = sectionEnd();
     std::uniform_real_distribution<double> jitter(-p_.stepLengthJitter, p_.stepLengthJitter);
     for (int step = 0; step < 10000; ++step) {
       if (Clock::now() > end_) {
@@ -424,9 +505,16 @@ class StepPlanner {
       }
       const Foothold& stance = feet[std::size_t(1 - swing)];
       const Foothold& old = feet[std::size_t(swing)];
+      if (nextCrawl < crawlRanges_.size() && old.s >= total - 0.1 && stance.s >= total - 0.1) {
+        if (!crawlThrough(feet, pelvisS, crawlRanges_[nextCrawl].second + kStandUpMargin, failure)) return false;
+        ++nextCrawl;
+        total = sectionEnd_ = sectionEnd();
+        swing = 1;
+        continue;
+      }
       if (old.s >= total - 1e-6 && stance.s >= total - 1e-6) break;
       // Arrived: both feet down with the pelvis well within the goal's tolerance.
-      if (glm::length(dense_.back().pose[0] - env_.scene.goalRoot) < 0.5 * env_.scene.goalTolerance &&
+      if (nextCrawl == crawlRanges_.size() && glm::length(dense_.back().pose[0] - env_.scene.goalRoot) < 0.5 * env_.scene.goalTolerance &&
           dense_.back().contacts.footCount() == 2)
         break;
       bool done = false;
@@ -458,12 +546,42 @@ class StepPlanner {
     return true;
   }
 
+  // Where the guide crawls: [last standing place, first standing place again] by arc length.
+  void setCrawlRanges(std::vector<std::pair<double, double>> ranges) { crawlRanges_ = std::move(ranges); }
   const Path& dense() const { return dense_; }
   const std::vector<GraspPoint>& grasps() const { return grasps_; }
   const ContactKinematics& kinematics() const { return kin_; }
   std::size_t footholds() const { return grasps_.size() - env_.grasps.size(); }
 
  private:
+  // The walk stops kKneelLead before the last standing place (a squat with the hands down
+  // reaches 0.6-0.7 m ahead of the pelvis, under the low roof); the crawl goes on until the
+  // pelvis is kStandUpMargin past the first standing place again.
+  static constexpr double kKneelLead = 0.6, kStandUpMargin = 0.1;
+  std::vector<std::pair<double, double>> crawlRanges_;
+  double sectionEnd_ = 0.0;
+
+  // Kneels from the closed stance, crawls until the pelvis is at sTo, stands up (CrawlGait.h).
+  bool crawlThrough(std::array<Foothold, 2>& feet, double& pelvisS, double sTo, std::string& failure) {
+    const CrawlWay way{[this](double s) {
+                         glm::dvec3 g = guide_.flat(s);
+                         g.y = guide_.ground(s);
+                         return g;
+                       },
+                       [this](double s) { return guide_.direction(s); },
+                       [this](double x, double z, double top) { return walk_.groundBelow(x, z, top, 1.0); },
+                       guide_.length(), p_.walkPelvisHeight};
+    CrawlPlanner crawler(env_, character_, way, grasps_, order_, random_, end_);
+    std::array<HeldFoot, 2> held{HeldFoot{feet[0].grasp, feet[0].hold}, HeldFoot{feet[1].grasp, feet[1].hold}};
+    double endS = pelvisS;
+    step_.active = false;
+    if (!crawler.crawl(dense_, held, pelvisS, std::min(sTo, guide_.length()), endS, failure)) return false;
+    for (int side = 0; side < 2; ++side)
+      feet[std::size_t(side)] = Foothold{held[std::size_t(side)].grasp, endS, held[std::size_t(side)].hold};
+    pelvisS = endS;
+    return true;
+  }
+
   // Adds a foothold's grasp (a load point on the surface under the heel) to the motion's.
   void commit(const Foothold& f) {
     GraspPoint g;
@@ -496,7 +614,7 @@ class StepPlanner {
     }();
     for (double shift : shifts) {
       const double at = s + shift;
-      if (notBefore >= 0.0 && at < notBefore + 0.05 && at < guide_.length() - 1e-6) continue;
+      if (notBefore >= 0.0 && at < notBefore + 0.05 && at < sectionEnd_ - 1e-6) continue;
       const glm::dvec3 c = guide_.flat(at) + p_.stepWidth * across;
       const std::optional<double> ground = walk_.groundBelow(c.x, c.z, guide_.ground(at) + p_.maxStepRise + 0.05,
                                                              2 * p_.maxStepRise + 0.1);
@@ -895,7 +1013,7 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
   const auto started = Clock::now();
   const GuideParams& p = params.guide;
   const Scene& scene = env.scene;
-  Walkable walk(*env.collision, p);
+  Walkable walk(*env.collision, p, crawlShape(character));
   std::mt19937_64 random(seed);
 
   // The start: ground within a standing leg's reach under the pelvis.
@@ -935,9 +1053,11 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
     throw PlanningFailure("the goal cannot be reached walking from the start (no walkable route: " +
                           std::to_string(search.size()) + " standing places explored from the goal)");
   }
-  std::vector<glm::dvec3> lattice = search.descend(*startCell);
+  std::vector<bool> crawlCells;
+  std::vector<glm::dvec3> lattice = search.descend(*startCell, &crawlCells);
   lattice.front() = glm::dvec3(scene.startRoot.x, *startGround, scene.startRoot.z);
-  const std::vector<glm::dvec3> corners = pullStraight(walk, p, lattice);
+  std::vector<std::pair<double, double>> crawlRanges;
+  const std::vector<glm::dvec3> corners = guideCorners(walk, p, lattice, crawlCells, crawlRanges);
   const Guide guide(walk, corners);
   if (std::getenv("CLAMBER_TRACE"))
     for (const glm::dvec3& c : corners) std::fprintf(stderr, "guide corner %s\n", point(c).c_str());
@@ -950,6 +1070,7 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
 
   // Phase 2: footsteps and postures.
   StepPlanner steps(env, character, params, walk, guide, random, searchEnd);
+  steps.setCrawlRanges(crawlRanges);
   std::string failure;
   PlanResult result;
   PlanReport& report = result.report;
@@ -975,6 +1096,11 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
   report.frames = frames.size();
   report.modesUsed = {modeName(Mode::Walk)};
   for (std::size_t i = 1; i < frames.size(); ++i) {
+    if (frames[i].mode != frames[i - 1].mode) {
+      ++report.modeChanges;
+      if (std::find(report.modesUsed.begin(), report.modesUsed.end(), modeName(frames[i].mode)) == report.modesUsed.end())
+        report.modesUsed.push_back(modeName(frames[i].mode));
+    }
     report.pathLengthMetres += glm::length(frames[i].pose[0] - frames[i - 1].pose[0]);
     for (int e = 0; e < kEffectorCount; ++e)
       if (frames[i].contacts.holds(e) && frames[i].contacts.grasp[std::size_t(e)] != frames[i - 1].contacts.grasp[std::size_t(e)])
