@@ -35,7 +35,7 @@ constexpr double kSquatHeight[] = {0.5, 0.55, 0.45, 0.6, 0.4};
 constexpr double kSquatPitch[] = {0.6, 0.75, 0.45};
 constexpr double kSquatLumbar[] = {1.2, 1.35, 1.0};
 
-constexpr double kPitch = 1.3, kLumbar = 0.2, kNeck = -0.2, kHipAbduction = 0.05, kKnee = 2.1;
+constexpr double kPitch = 1.3, kLumbar = 0.3, kNeck = -0.2, kHipAbduction = 0.05, kKnee = 2.1;
 
 int coordinateIndex(const CharacterModel& character, const std::string& name) {
   for (int j = 0; j < character.dof(); ++j)
@@ -391,12 +391,57 @@ bool CrawlPlanner::kneel(Path& path, const std::array<HeldFoot, 2>& feet, double
   return false;
 }
 
+// One half-cycle: the pelvis from sA to sB along the way while hand `swingHand` and the
+// diagonal knee swing forward, to the floor at handS (shoulder-wide) and kneeS (under the
+// hip). The hand lifts straight off first and lands straight down last.
+bool CrawlPlanner::swingPair(Path& path, Limbs& limbs, int swingHand, double sA, double sB, double handS, double kneeS) {
+  const int knee = 1 - swingHand, hand = swingHand == 0 ? kLeftHand : kRightHand;
+  const glm::dvec3 forward = way_.direction(sB), left = leftOf(forward);
+  const std::optional<Hold> newHand = floorAt(way_.point(handS) + lateral(swingHand) * shoulderHalfWidth_ * left);
+  if (!newHand) return false;
+  const glm::dvec3 newKnee = way_.point(kneeS) + lateral(knee) * hipHalfWidth_ * left;
+  for (double handLift : {0.07, 0.11, 0.15}) {
+    const std::size_t mark = path.size();
+    const int grasp = addGrasp(*newHand);
+    Contacts swinging = path.back().contacts;
+    swinging.grasp[std::size_t(hand)] = -1;
+    Contacts landed = swinging;
+    landed.grasp[std::size_t(hand)] = grasp;
+    landed.since[std::size_t(hand)] = order_ + 1;
+    const int samples = std::max(12, int(std::ceil((sB - sA) / 0.01)));
+    Limbs now = limbs;
+    bool ok = true;
+    for (int i = 1; i <= samples && ok; ++i) {
+      const double u = double(i) / samples;
+      now.hand[std::size_t(swingHand)] = limbs.hand[std::size_t(swingHand)] +
+                                         ease(u) * (newHand->point - limbs.hand[std::size_t(swingHand)]) +
+                                         (kLiftOff + (handLift - kLiftOff) * std::pow(std::sin(kPi * u), 2)) * kUp;
+      now.knee[std::size_t(knee)] = limbs.knee[std::size_t(knee)] + ease(u) * (newKnee - limbs.knee[std::size_t(knee)]);
+      now.kneeLift[std::size_t(knee)] = 0.02 * std::sin(kPi * u);
+      if (i == samples) now.hand[std::size_t(swingHand)] = newHand->point;
+      PathNode node;
+      ok = crawlPose(sA + u * (sB - sA), now, i == samples ? landed : swinging, &path.back().q, node) && append(path, node);
+    }
+    if (ok) {
+      ++order_;
+      now.handGrasp[std::size_t(swingHand)] = grasp;
+      now.kneeLift = {0.0, 0.0};
+      limbs = now;
+      return true;
+    }
+    path.resize(mark);
+    grasps_.resize(std::size_t(grasp));
+  }
+  return false;
+}
+
 bool CrawlPlanner::gait(Path& path, Limbs& limbs, double& s, double sTo, std::string& failure) {
   // The hands' neutral place ahead of the pelvis, as the kneel left them.
   const glm::dvec3 forward0 = way_.direction(s);
   const double handLead = glm::dot(horizontal(0.5 * (limbs.hand[0] + limbs.hand[1]) - way_.point(s)), forward0);
   std::uniform_real_distribution<double> jitter(-0.03, 0.03);
   int swingHand = 0;  // the left hand (and the right knee) first
+  double lastLead = 0.0;
   while (s < sTo - 0.01) {
     if (std::chrono::steady_clock::now() > end_) {
       failure = "no path found within the time limit (crawling)";
@@ -405,50 +450,13 @@ bool CrawlPlanner::gait(Path& path, Limbs& limbs, double& s, double sTo, std::st
     const double stride = 0.36 + jitter(random_);
     bool done = false;
     for (double scale : {1.0, 0.6, 0.35}) {
-      const double sA = s, sB = std::min(sTo, s + 0.5 * scale * stride);
-      const int knee = 1 - swingHand, hand = swingHand == 0 ? kLeftHand : kRightHand;
-      const glm::dvec3 forward = way_.direction(sB), left = leftOf(forward);
-      const double lead = 0.25 * scale * stride;
-      const std::optional<Hold> newHand = floorAt(way_.point(sB + handLead + lead) +
-                                                  lateral(swingHand) * shoulderHalfWidth_ * left);
-      if (!newHand) continue;
-      const glm::dvec3 newKnee = way_.point(sB + lead) + lateral(knee) * hipHalfWidth_ * left;
-      for (double handLift : {0.07, 0.11, 0.15}) {
-        const std::size_t mark = path.size();
-        const int grasp = addGrasp(*newHand);
-        Contacts swinging = path.back().contacts;
-        swinging.grasp[std::size_t(hand)] = -1;
-        Contacts landed = swinging;
-        landed.grasp[std::size_t(hand)] = grasp;
-        landed.since[std::size_t(hand)] = order_ + 1;
-        const int samples = std::max(12, int(std::ceil((sB - sA) / 0.01)));
-        Limbs now = limbs;
-        bool ok = true;
-        for (int i = 1; i <= samples && ok; ++i) {
-          const double u = double(i) / samples;
-          now.hand[std::size_t(swingHand)] = limbs.hand[std::size_t(swingHand)] +
-                                             ease(u) * (newHand->point - limbs.hand[std::size_t(swingHand)]) +
-                                             (kLiftOff + (handLift - kLiftOff) * std::sin(kPi * u)) * kUp;
-          now.knee[std::size_t(knee)] = limbs.knee[std::size_t(knee)] + ease(u) * (newKnee - limbs.knee[std::size_t(knee)]);
-          now.kneeLift[std::size_t(knee)] = 0.02 * std::sin(kPi * u);
-          if (i == samples) now.hand[std::size_t(swingHand)] = newHand->point;
-          PathNode node;
-          ok = crawlPose(sA + u * (sB - sA), now, i == samples ? landed : swinging, &path.back().q, node) &&
-               append(path, node);
-        }
-        if (ok) {
-          ++order_;
-          now.handGrasp[std::size_t(swingHand)] = grasp;
-          now.kneeLift = {0.0, 0.0};
-          limbs = now;
-          s = sB;
-          done = true;
-          break;
-        }
-        path.resize(mark);
-        grasps_.resize(std::size_t(grasp));
+      const double sB = std::min(sTo, s + 0.5 * scale * stride), lead = 0.25 * scale * stride;
+      if (swingPair(path, limbs, swingHand, s, sB, sB + handLead + lead, sB + lead)) {
+        s = sB;
+        lastLead = lead;
+        done = true;
+        break;
       }
-      if (done) break;
     }
     if (!done) {
       failure = "no crawling step from " + std::to_string(way_.point(s).x) + ", " + std::to_string(way_.point(s).z) +
@@ -456,6 +464,11 @@ bool CrawlPlanner::gait(Path& path, Limbs& limbs, double& s, double sTo, std::st
       return false;
     }
     swingHand = 1 - swingHand;
+  }
+  // The trailing hand and knee come level with the leading ones, ready to stand up.
+  if (!swingPair(path, limbs, swingHand, s, s, s + handLead + lastLead, s + lastLead)) {
+    failure = "no closing crawl step at " + std::to_string(way_.point(s).x) + ", " + std::to_string(way_.point(s).z);
+    return false;
   }
   return true;
 }

@@ -84,6 +84,7 @@ class CrawlPlanner {
   bool lift(Path& into, const std::vector<int>& released, const std::array<std::optional<Hold>, 4>& held,
             const Contacts& contacts, Mode mode) const;
   bool kneel(Path& path, const std::array<HeldFoot, 2>& feet, double s, Limbs& limbs, double& crawlS, std::string& failure);
+  bool swingPair(Path& path, Limbs& limbs, int swingHand, double sA, double sB, double handS, double kneeS);
   bool gait(Path& path, Limbs& limbs, double& s, double sTo, std::string& failure);
   bool standUp(Path& path, const Limbs& limbs, double s, std::array<HeldFoot, 2>& feet, double& endS, std::string& failure);
   int addGrasp(const Hold& hold);
