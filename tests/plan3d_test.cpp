@@ -1,5 +1,5 @@
 // `clamber plan` end to end in 3D (issue 10): the humanoid walks the bundled rooms3d,
-// stairs3d and spiral3d, the motions pass `clamber verify`, face their way and are the same for the same
+// stairs3d and spiral3d and crawls through crawl3d, the motions pass `clamber verify`, face their way and are the same for the same
 // seed; and the 3D bad-input cases give their exit code and one line.
 #include <algorithm>
 #include <cmath>
@@ -131,6 +131,55 @@ TEST(Plan3d, SpiralStairClimbedOnTheWalkingLine) {
     const json& last = motion["frames"].back()["joints_world"][pelvis];
     EXPECT_GT(double(last[1]), 2.16 + 0.6);
     EXPECT_LT(std::hypot(double(last[0]) - 1.5, double(last[2]) - 1.5), 0.3);
+    EXPECT_GT(shareFacingTheWay(motion), 0.9);
+  }
+}
+
+// crawl3d: a table (underside 0.78 m, x 2.5-4.0) and a tunnel (roof 0.9 m, x 6-9) across a
+// corridor. The humanoid kneels before each, crawls on hands and knees under it and stands up
+// after it: segments walk, crawl, walk, crawl, walk, every frame under the table or in the
+// tunnel a crawling one, held by the hands alone, the hands taking turns.
+TEST(Plan3d, CrawlsUnderTheTableAndThroughTheTunnel) {
+  const fs::path folder = scratchFolder("plan3d_crawl");
+  for (const int seed : {1, 2}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = folder / std::to_string(seed);
+    const json motion = planAndVerify(bundled("crawl3d"), seed, out);
+    const json report = readJson(out / "report.json");
+    EXPECT_EQ(report["modes_used"], json::array({"walk", "crawl"}));
+    std::vector<std::string> modes;
+    for (const json& segment : report["segments"]) modes.push_back(segment["mode"]);
+    EXPECT_EQ(modes, (std::vector<std::string>{"walk", "crawl", "walk", "crawl", "walk"}));
+    EXPECT_EQ(report["mode_changes"], 4);
+    const int pelvis = jointIndex(motion, "pelvis");
+    int under = 0, handChanges = 0, sameHandAgain = 0;
+    std::string lastHand;
+    json previousContacts = json::array();
+    for (const json& frame : motion["frames"]) {
+      const double x = frame["joints_world"][pelvis][0];
+      if ((x > 2.6 && x < 3.9) || (x > 6.1 && x < 8.9)) {
+        ++under;
+        EXPECT_EQ(frame["mode"], "crawl") << "x " << x;
+        for (const json& c : frame["contacts"]) EXPECT_NE(std::string(c["effector"]).find("hand"), std::string::npos);
+        EXPECT_LT(double(frame["joints_world"][pelvis][1]), 0.6);
+      }
+      // A hand put down alone (both go down together when kneeling): the other hand's turn next.
+      std::vector<std::string> newHands;
+      for (const json& c : frame["contacts"])
+        if (std::string(c["effector"]).find("hand") != std::string::npos &&
+            std::find(previousContacts.begin(), previousContacts.end(), c) == previousContacts.end())
+          newHands.push_back(c["effector"]);
+      if (newHands.size() == 1) {
+        (newHands[0] == lastHand ? sameHandAgain : handChanges)++;
+        lastHand = newHands[0];
+      } else if (newHands.size() == 2) {
+        lastHand.clear();
+      }
+      previousContacts = frame["contacts"];
+    }
+    EXPECT_GT(under, 300);
+    EXPECT_GT(handChanges, 20);
+    EXPECT_LE(sameHandAgain, 2);
     EXPECT_GT(shareFacingTheWay(motion), 0.9);
   }
 }
