@@ -1013,7 +1013,11 @@ PlanResult planAlongGuide(const Environment& env, const CharacterModel& characte
   const auto started = Clock::now();
   const GuideParams& p = params.guide;
   const Scene& scene = env.scene;
-  Walkable walk(*env.collision, p, crawlShape(character));
+  const CrawlShape crawl = crawlShape(character);
+  Walkable walk(*env.collision, p, crawl);
+  if (std::getenv("CLAMBER_TRACE"))
+    std::fprintf(stderr, "crawl shape: pelvis %.3f, headroom %.3f, half width %.3f m\n", crawl.pelvisHeight,
+                 crawl.headroom, crawl.halfWidth);
   std::mt19937_64 random(seed);
 
   // The start: ground within a standing leg's reach under the pelvis.
