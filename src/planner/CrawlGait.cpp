@@ -21,10 +21,6 @@ double ease(double u) { return 0.5 - 0.5 * std::cos(kPi * u); }
 // +1 for the left limbs (towards leftOf(forward)), -1 for the right.
 double lateral(int side) { return side == 0 ? 1.0 : -1.0; }
 
-// The crawl posture's trunk and legs (the arms are placed by IK): pelvis pitched forward,
-// the back near level, the head in line looking a little ahead; thighs down from the hips
-// (turned forward by `kneeAngle` [rad] to keep a knee planted as the pelvis passes), shins
-// back and a little up, feet pointed back.
 // The squat with the hands down between walking and crawling: the pelvis `back` behind the
 // feet and `height` above the ground, pitched forward, the back bent (lumbar flexion) until
 // the hands reach the floor ahead. Tried in this order, most natural first. With the
@@ -35,6 +31,10 @@ constexpr double kSquatHeight[] = {0.5, 0.55, 0.45, 0.6, 0.4};
 constexpr double kSquatPitch[] = {0.6, 0.75, 0.45};
 constexpr double kSquatLumbar[] = {1.2, 1.35, 1.0};
 
+// The crawl posture's trunk and legs (the arms are placed by IK): pelvis pitched forward,
+// the back near level, the head in line looking a little ahead; thighs down from the hips
+// (turned forward by `kneeAngle` [rad] to keep a knee planted as the pelvis passes), shins
+// back and 30 degrees up, feet pointed back.
 constexpr double kPitch = 1.3, kLumbar = 0.3, kNeck = -0.2, kHipAbduction = 0.05, kKnee = 2.1;
 
 int coordinateIndex(const CharacterModel& character, const std::string& name) {
