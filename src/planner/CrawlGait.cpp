@@ -98,7 +98,6 @@ CrawlShape crawlShape(const CharacterModel& character) {
 
 struct CrawlPlanner::Limbs {
   std::array<glm::dvec3, 2> hand{};   // hand targets: on the floor while held [left, right]
-  std::array<int, 2> handGrasp{-1, -1};
   std::array<glm::dvec3, 2> knee{};   // planted knee points (their horizontal place counts)
   std::array<double, 2> kneeLift{0.0, 0.0};
 };
@@ -361,7 +360,6 @@ bool CrawlPlanner::kneel(Path& path, const std::array<HeldFoot, 2>& feet, double
               const double sc = s - back + shift;
               Limbs start;
               start.hand = {all[kLeftHand]->point, all[kRightHand]->point};
-              start.handGrasp = {onHands.grasp[kLeftHand], onHands.grasp[kRightHand]};
               for (int side = 0; side < 2; ++side)
                 start.knee[std::size_t(side)] = way_.point(sc) + lateral(side) * hipHalfWidth_ * left;
               PathNode crawl;
@@ -424,7 +422,6 @@ bool CrawlPlanner::swingPair(Path& path, Limbs& limbs, int swingHand, double sA,
     }
     if (ok) {
       ++order_;
-      now.handGrasp[std::size_t(swingHand)] = grasp;
       now.kneeLift = {0.0, 0.0};
       limbs = now;
       return true;

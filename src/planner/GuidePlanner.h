@@ -6,15 +6,18 @@
 // 1. Guide: a wavefront (Dijkstra, 8-connected on a 0.1 m lattice) over the root
 //    configurations that are valid for walking — the standing torso's capsules free and a
 //    load surface within leg reach below, steps up or down of at most `maxStepRise`, gaps
-//    of at most `maxGap` stepped over — then gradient descent on it from the start (the
-//    paper's 3.2 descent; this potential has no local minima, so the core's random walks
-//    never trigger), then the descended lattice path pulled straight where the straight
-//    line stays valid and its corners rounded.
+//    of at most `maxGap` stepped over; and, where the standing body does not fit but the
+//    crawling body does, the crawling places, at twice the cost (CrawlGait.h) — then
+//    gradient descent on it from the start (the paper's 3.2 descent; this potential has no
+//    local minima, so the core's random walks never trigger), then the descended lattice
+//    path pulled straight where the straight line stays valid and its corners rounded.
 // 2. Contacts: footsteps along the guide, alternating feet, `stepLength` along the travel
 //    direction and `stepWidth` across it (no crossed legs), each foot flat on a foothold
 //    placed on the load surface under it (heel supported, toe clear); the pelvis follows
 //    the guide facing its direction, the posture at every instant by the humanoid's IK;
 //    swing arcs raised until the swinging leg is collision-free.
+//    Along a crawling stretch of the guide the walk closes its feet, kneels, crawls on
+//    hands and knees and stands up again (CrawlPlanner, CrawlGait.h).
 // 3. Frames at an even speed of the fastest joint, as in 2D (Smoothing.h's resampling).
 //
 // Units: metres, radians. Errors: InputError when the start is not a place the character
