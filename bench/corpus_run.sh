@@ -2,24 +2,30 @@
 # Plans every scene of the real-mesh corpus (bench/corpus/make_corpus.py, docs/corpus.md) over
 # several seeds, verifies each solved motion, and prints per scene solved/verified, then the
 # success rate over all runs and the median and worst plan time of the verified runs.
-#   [JOBS=2] [SEEDS=3] [LIMIT=60] [ONLY=name,name] bench/corpus_run.sh
+#   [JOBS=2] [SEEDS=3] [LIMIT=60] [ONLY=name,name] [CORPUS=3d] bench/corpus_run.sh
 # Runs at nice 10 (the machine is shared). Outputs stay in CACHE/runs/SCENE/SEED/ (motion,
 # report, preview, stderr) for a look at the failures; CACHE as in make_corpus.py.
+# CORPUS=3d runs the 3D corpus instead (bench/corpus3d/make_corpus3d.py, CACHE/scenes3d/ and
+# CACHE/runs3d/; bench/corpus3d_run.sh, docs/corpus3d.md).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 clamber=$PWD/build/tools/clamber
 [ -x "$clamber" ] || { echo "build first: tools/test or cmake --build build" >&2; exit 2; }
 cache=${CLAMBER_CORPUS_CACHE:-$HOME/.cache/clamber-corpus}
 export CLAMBER_CORPUS_CACHE=$cache
-python3 bench/corpus/make_corpus.py ${ONLY:+--only "$ONLY"} >/dev/null || echo "corpus_run: some scenes were skipped (above)" >&2
+if [ "${CORPUS:-2d}" = 3d ]; then
+  make=bench/corpus3d/make_corpus3d.py scenes=$cache/scenes3d runs=$cache/runs3d
+else
+  make=bench/corpus/make_corpus.py scenes=$cache/scenes runs=$cache/runs
+fi
+python3 "$make" ${ONLY:+--only "$ONLY"} >/dev/null || echo "corpus_run: some scenes were skipped (above)" >&2
 seeds=${SEEDS:-3}
 limit=${LIMIT:-60}
-runs=$cache/runs
 mkdir -p "$runs"
 
 run_one() {
   name=$1 seed=$2
-  scene=$cache/scenes/$name/scene.json
+  scene=$scenes/$name/scene.json
   out=$runs/$name/$seed
   rm -rf "$out" && mkdir -p "$out"
   start=$(date +%s%N)
@@ -32,14 +38,14 @@ run_one() {
   printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$seed" "$status" "$verified" "$(( (end - start) / 1000000 ))e-3" "$reason"
 }
 export -f run_one
-export cache runs limit clamber
+export scenes runs limit clamber
 
-names=$(awk -F'\t' 'NR > 1 {print $1}' "$cache/scenes/index.tsv")
+names=$(awk -F'\t' 'NR > 1 {print $1}' "$scenes/index.tsv")
 if [ -n "${ONLY:-}" ]; then names=$(echo "$names" | grep -xF "$(echo "$ONLY" | tr ',' '\n')"); fi
 for name in $names; do for seed in $(seq 1 "$seeds"); do echo "$name $seed"; done; done |
   xargs -P "${JOBS:-1}" -L 1 bash -c 'run_one "$0" "$1"' > "$runs/summary.tsv"
 
-python3 - "$runs/summary.tsv" "$cache/scenes/index.tsv" <<'PY'
+python3 - "$runs/summary.tsv" "$scenes/index.tsv" <<'PY'
 import csv, statistics, sys
 rows = [r for r in csv.reader(open(sys.argv[1]), delimiter="\t") if r]
 covers = {r[0]: r[1] for r in csv.reader(open(sys.argv[2]), delimiter="\t")}

@@ -88,11 +88,10 @@ def openarena_level(cache, level):
     return [tuple(c * QUAKE_UNIT_M for c in v) for v in vertices], triangles
 
 
-def etr_elevation(cache, course, column_m, rows):
-    """A strip of an Extreme Tux Racer course, 5 samples wide around `column_m` (metres across
-    the course), over elevation-map rows rows[0]..rows[1] (Y grows down the fall line), between
-    two flat landings. ETR's rule: height = scale * (value -
-    127) / 255, with the whole course tilted down `angle` degrees along its length (Y here)."""
+def etr_course(cache, course):
+    """An Extreme Tux Racer course's elevation map: (nx, ny, image rows of grey values, dx, dy,
+    scale, tilt). ETR's rule: height = scale * (value - 127) / 255, with the whole course tilted
+    down by tilt = tan(angle) along its length (image rows, dy apart); columns are dx apart."""
     root = fetch("extremetuxracer-data", cache)
     folder = None
     for group in ("default", "extras"):
@@ -114,13 +113,19 @@ def etr_elevation(cache, course, column_m, rows):
         nx, ny, image = pngread.read_grey(open(os.path.join(folder, "elev.png"), "rb").read())
     except (OSError, pngread.PngError) as e:
         raise CorpusError("extremetuxracer course %s: elev.png: %s" % (course, e))
-    dx, dy = width / (nx - 1), length / (ny - 1)
+    return nx, ny, image, width / (nx - 1), length / (ny - 1), scale, math.tan(math.radians(angle))
+
+
+def etr_elevation(cache, course, column_m, rows):
+    """A strip of an Extreme Tux Racer course (etr_course), 5 samples wide around `column_m`
+    (metres across the course), over elevation-map rows rows[0]..rows[1] (Y grows down the fall
+    line), between two flat landings."""
+    nx, ny, image, dx, dy, scale, tilt = etr_course(cache, course)
     column = int(round(column_m / dx))
     columns = range(max(0, column - 2), min(nx, column + 3))
     first, last = max(0, rows[0]), min(ny - 1, rows[1])
     if last - first < 2 or len(columns) < 2:
         raise CorpusError("extremetuxracer course %s: window outside the map" % course)
-    tilt = math.tan(math.radians(angle))
     # Flat landings of LANDING_M at both ends, at the end rows' heights: somewhere to stand
     # before and after a slope too steep to stand on.
     stations = [(0.0, first)] + [(LANDING_M + (r - first) * dy, r) for r in range(first, last + 1)]
