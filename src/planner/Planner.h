@@ -23,7 +23,8 @@ namespace clamber {
 // The two-phase walker (GuidePlanner.h): guide path, then footsteps.
 struct GuideParams {
   double lattice = 0.1;          // guide lattice spacing [m] (0.02, 0.5]
-  double torsoRadius = 0.28;     // standing torso + hanging arms, as one capsule [m]
+  double torsoRadius = 0.30;     // standing torso + swinging arms, as one capsule [m] (the hands
+                                 // reach 0.24 m to the side of the pelvis, the forearm 4 cm more)
   double legRadius = 0.14;       // both legs, as one capsule from the pelvis down [m]
   double maxStepRise = 0.22;     // largest rise or drop of the ground between lattice cells [m]
   double maxGap = 0.6;           // widest stretch without ground that a step crosses [m]
