@@ -17,14 +17,6 @@ ScenePlan planScene(const Scene& scene, std::chrono::steady_clock::time_point st
   auto secondsSinceStart = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
 
   ScenePlan plan;
-  std::shared_ptr<Environment> environment = buildEnvironment(scene, true);
-  plan.environment = environment;
-  // The scene's own checks (a root inside a solid) come first, in buildEnvironment.
-  if (progress)
-    progress("field: " + std::to_string(environment->fieldVoxels) + " cells in " +
-             std::to_string(environment->fieldBuildSeconds) + " s, " + std::to_string(environment->grasps.size()) +
-             " grasp points");
-
   std::shared_ptr<CharacterModel> character;
   if (scene.space == Space::Planar) {
     const double along = glm::dot(scene.goalRoot - scene.startRoot, scene.plane->u);
@@ -33,6 +25,20 @@ ScenePlan planScene(const Scene& scene, std::chrono::steady_clock::time_point st
     character = makeCharacter(scene.character, nullptr);
   }
   plan.character = character;
+
+  // The wavefront field is the single-phase core's potential. A two-phase walker plans on
+  // its own walking wavefront (GuidePlanner.h) and never reads it, so it is not built; the
+  // goal checks the field would make are then made against the mesh (checkGoalRoom), and
+  // report.json's field says 0 voxels in 0 s, which is what was built.
+  const bool withField = character->planningStrategy() == PlanningStrategy::WholeBody;
+  std::shared_ptr<Environment> environment = buildEnvironment(scene, withField);
+  if (!withField) checkGoalRoom(*environment);
+  plan.environment = environment;
+  // The scene's own checks (a root inside a solid) come first, in buildEnvironment.
+  if (progress)
+    progress("field: " + std::to_string(environment->fieldVoxels) + " cells in " +
+             std::to_string(environment->fieldBuildSeconds) + " s, " + std::to_string(environment->grasps.size()) +
+             " grasp points");
 
   PlannerParams params;
   try {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "fields/Clearance.h"
 #include "geometry/Error.h"
@@ -65,6 +66,22 @@ glm::dvec3 surfaceNormalNear(const TriangleMesh& mesh, const glm::dvec3& p, doub
 // How far the centre of mass stays from surfaces in the potential [m]: a torso's radius and
 // as much again, so a climber's body hangs off the face and a crawler's back clears the roof.
 constexpr double kBodyClearance = 0.22;
+
+static std::string goalTooClose() { return "goal.root: closer than " + std::to_string(kBodyClearance) + " m to a surface"; }
+
+void checkGoalRoom(const Environment& env) {
+  const Scene& scene = env.scene;
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  for (const glm::vec3& v : env.mesh.vertices) {
+    lo = glm::min(lo, glm::dvec3(v));
+    hi = glm::max(hi, glm::dvec3(v));
+  }
+  const glm::dvec3 room(kStandingRoomMetres);
+  if (glm::any(glm::lessThan(scene.goalRoot, lo - room)) || glm::any(glm::greaterThan(scene.goalRoot, hi + room)))
+    throw InputError(scene.path, "goal.root: outside the environment's grid");
+  const glm::vec3 goal(scene.goalRoot);
+  if (env.collision->capsuleIntersects(Capsule{goal, goal, float(kBodyClearance)})) throw InputError(scene.path, goalTooClose());
+}
 
 std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField) {
   auto env = std::make_unique<Environment>();
@@ -143,8 +160,7 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
     // The centre of mass keeps a torso's width (kBodyClearance) off every surface.
     const DenseGrid<std::uint8_t> clearance =
         dilateOccupancy(voxels.occupancy, kBodyClearance / scene.planner.voxelSize);
-    if (clearance.at(goalCell))
-      throw InputError(scene.path, "goal.root: closer than " + std::to_string(kBodyClearance) + " m to a surface");
+    if (clearance.at(goalCell)) throw InputError(scene.path, goalTooClose());
     auto map = std::make_shared<DistanceMap>(computeWavefront(voxels.frame, clearance, goalCell));
     env->fieldVoxels = voxels.occupancy.values.size();
     env->fieldBuildSeconds = voxels.buildSeconds + map->buildSeconds;

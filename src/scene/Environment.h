@@ -40,4 +40,10 @@ struct Environment {
 // occupancy and wavefront distance to the goal. Throws InputError on bad scenes.
 std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField);
 
+// The goal checks buildEnvironment makes with the field, for a plan built without one,
+// against the mesh itself: goal.root within the grid the field would have had (the mesh's
+// bounds and kStandingRoomMetres around them) and at least kBodyClearance from every surface
+// (which covers "inside an obstacle"). Throws InputError with the field's messages.
+void checkGoalRoom(const Environment& env);
+
 }  // namespace clamber
