@@ -43,6 +43,8 @@ SCENES = [
      "source": ("openarena", "czest1dm"), "start": (-31.5, 30.12, -1.5), "goal": (-31.5, 24.12, -0.9)},
     {"name": "etr3d-terrain", "kind": "terrain patch, slopes to 12 deg",
      "source": ("etr", "el_reto", 62, 536, 8, 12), "start": (2, 2), "goal": (6, 10)},
+    {"name": "etr3d-slope-25-down", "kind": "terrain patch, 25 deg down the fall line",
+     "source": ("etr", "twists", 80, 900, 12, 16), "start": (6, 2), "goal": (6, 14)},
 ]
 
 

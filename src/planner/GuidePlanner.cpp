@@ -585,13 +585,14 @@ class StepPlanner {
 
   // The posture with the pelvis at `root` facing `forward`: held feet on their holds by IK,
   // the swinging foot (if any) at `swingPoint`, arms swinging against the legs.
+  // `swingNormal` (zero: level) is the surface the swinging sole is held parallel to.
   bool posture(const glm::dvec3& root, const glm::dvec3& forward, double armSwing, const std::array<Foothold, 2>& feet,
                const Contacts& contacts, int swingFoot, const glm::dvec3& swingPoint, PathNode& out,
-               const Config* previous = nullptr) const {
+               const Config* previous = nullptr, const glm::dvec3& swingNormal = glm::dvec3(0.0)) const {
     return atPelvisHeight(root, previous, [&](const glm::dvec3& pelvis) {
       Config q = character_.standingPose(pelvis, forward);
       if (swingFoot >= 0) {
-        const Hold air{swingPoint, glm::dvec3(0.0)};
+        const Hold air{swingPoint, swingNormal};
         const CollisionWorld* world = env_.collision.get();
         if (!(previous ? character_.reachHoldNear(q, swingFoot, air, world, *previous)
                        : character_.reachHold(q, swingFoot, air, world)))
@@ -617,6 +618,7 @@ class StepPlanner {
     }
     return false;
   }
+  static constexpr double kLevelFoot = 5.0 * 3.14159265358979 / 180.0;  // [rad] a hold this close to level is level
   static constexpr double kPelvisRate = 0.012;  // [m] per dense posture (about 1 cm of travel)
 
   // The rest of a posture whose swinging leg (if any) is set: arms, held feet by IK, checks.
@@ -767,9 +769,14 @@ class StepPlanner {
     // The posture just above the new hold, where the swing in joint space ends.
     // Touchdown first (the foot flat on its hold, the preferred knee), then the posture just
     // above it with the knee nearest to that.
+    // Onto a slope the foot comes down already tilted to it, as a person's does (held level
+    // until touchdown, its toe would swing 0.1 m in the last move onto a 25 degree slope);
+    // onto level ground (within kLevelFoot) it stays level in the air.
+    const glm::dvec3 aboveNormal = glm::dot(nb, kUp) < std::cos(kLevelFoot) ? nb : glm::dvec3(0.0);
     PathNode landing, above;
     if (!posture(pelvisAt(endS), headingAt(endS), armAt(endS), holdsAfter, after, -1, glm::dvec3(0.0), landing) ||
-        !posture(pelvisAt(sDown), headingAt(sDown), armAt(sDown), feet, single, swing, b + kLift * nb, above, &landing.q))
+        !posture(pelvisAt(sDown), headingAt(sDown), armAt(sDown), feet, single, swing, b + kLift * nb, above, &landing.q,
+                 aboveNormal))
       return false;
     const double hipRange = character_.upper(leg[0]), kneeRange = character_.upper(leg[3]);
     for (double bump : {0.5, 0.8, 1.1, 1.4, 1.8}) {
