@@ -208,7 +208,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene3d{"start_over_nothing", [](json& s) { s["start"]["root"] = {9.5, 0.9, 0.0}; }, 2,
                    "start.root: unsupported: no ground"},
         BadScene3d{"goal_on_the_block", [](json& s) { s["goal"]["root"] = {5.0, 2.4, 0.0}; }, 1,
-                   "cannot be reached walking"}),
+                   "cannot be reached walking"},
+        // The walker builds no field: its goal checks are made against the mesh (checkGoalRoom).
+        BadScene3d{"goal_against_the_block", [](json& s) { s["goal"]["root"] = {3.85, 0.9, 0.0}; }, 2,
+                   "goal.root: closer than 0.22"},
+        BadScene3d{"goal_beyond_the_grid", [](json& s) { s["goal"]["root"] = {12.0, 0.9, 0.0}; }, 2,
+                   "goal.root: outside the environment's grid"}),
     [](const ::testing::TestParamInfo<BadScene3d>& info) { return std::string(info.param.name); });
 
 }  // namespace
