@@ -3,8 +3,9 @@
 // hpp-rbprm (Tonneau et al., T-RO 2018): first a guide path for the root, then contacts
 // placed along it, one change per step.
 //
-// 1. Guide: a wavefront (Dijkstra, 8-connected on a 0.1 m lattice) over the root
-//    configurations that are valid for walking — the standing torso's capsules free and a
+// 1. Guide: a wavefront from the goal (Dijkstra, 8-connected on a 0.1 m lattice, spread
+//    as A* towards the start and stopped there) over the root configurations that are
+//    valid for walking — the standing torso's capsules free and a
 //    load surface within leg reach below, steps up or down of at most `maxStepRise`, gaps
 //    of at most `maxGap` stepped over — then gradient descent on it from the start (the
 //    paper's 3.2 descent; this potential has no local minima, so the core's random walks
