@@ -3,12 +3,14 @@
 // 3D, in three passes over plain arrays (no halfedge structure: it must take ~1 s for 1M triangles):
 //  1. load: a world-aligned XZ lattice at `spacing`, each lattice point projected vertically onto
 //     the up-facing triangles above which it lies; kept when a foot fits around it on the same
-//     surface and nothing is within freeHeight above it. Vertical "column" queries go through an
-//     XZ bucket grid of all non-vertical triangles.
+//     surface and nothing is within freeHeight above it (triangles steeper than the slope limit
+//     but inside the friction cone give friction holds the same way). Vertical "column" queries
+//     go through an XZ bucket grid of all non-vertical triangles.
 //  2. edges: vertices welded by exact position, edges keyed by sorted vertex pairs; a convex,
 //     roughly horizontal edge whose normals differ by more than edgeAngleDeg, free on both sides
 //     for a hand, is pendent, or hybrid when a foot, or at least a toe, fits on its upper face
-//     beside it.
+//     beside it. Blunter convex edges are walked across (face to face, in the plane normal to
+//     the edge) over rimWidth: a rounded or chamfered rim holds at its middle.
 //  3. bars: connected closed parts thin across their long (PCA) axis give pendent points along
 //     their underside (round bars have no sharp edges).
 // Then points closer than mergeFraction * spacing are merged (hybrid > pendent > load).
@@ -425,12 +427,26 @@ struct Candidate {
   glm::dvec3 footPoint{0.0};        // where that foot would stand, on the upper face's plane
   glm::dvec3 inward{0.0};           // unit, in the upper face, from the edge into that face
   glm::dvec3 along{0.0};            // unit edge direction
+  // Where the upper face begins (the toe's samples start here) and which face it is: the
+  // edge point and its upper face for a sharp edge; the rounded rim's top end otherwise.
+  glm::dvec3 toeBase{0.0};
+  int upperFace = -1;
+};
+
+// One step of a cross-section walk over the surface (roundedRim): the walk crossed the edge
+// between two faces at `point`, `arc` metres from the start, turning by `turn` [rad]
+// (convex positive, concave negative).
+struct Crossing {
+  glm::dvec3 point{0.0};
+  double arc = 0.0, turn = 0.0;
+  int from = -1, to = -1;  // faces before and after
 };
 
 class Extractor {
  public:
   Extractor(const TriangleMesh& mesh, const GraspParams& params)
-      : mesh_(mesh), params_(params), cosSlope_(std::cos(params.slopeLimitDeg * kDegree)), faces_(mesh) {}
+      : mesh_(mesh), params_(params), cosSlope_(std::cos(params.slopeLimitDeg * kDegree)),
+        cosFriction_(std::cos(params.frictionConeDeg * kDegree)), faces_(mesh) {}
 
   std::vector<GraspPoint> run() {
     std::vector<GraspPoint> points;
@@ -470,16 +486,18 @@ class Extractor {
   void checkLatticeSize() {
     double area = 0.0;
     for (std::size_t t = 0; t < faces_.size(); ++t)
-      if (const Face f = faces_[t]; upFacing(f)) area += 0.5 * std::abs(glm::cross(f.b - f.a, f.c - f.a).y);
+      if (const Face f = faces_[t]; f.valid && f.normal.y >= cosFriction_) area += 0.5 * std::abs(glm::cross(f.b - f.a, f.c - f.a).y);
     expectedLoadPoints_ = area / (params_.spacing * params_.spacing);
     if (expectedLoadPoints_ > kMaxLatticeSamples)
       throw InputError("grasp parameters: spacing " + std::to_string(params_.spacing) +
                        " m is too small for this mesh (more than 5e7 lattice samples)");
   }
 
-  // One vertical query at (x, z): the support near `expectedHeight`, and what lies above
-  // `expectedHeight + footLift`.
-  ColumnSample column(double x, double z, double expectedHeight) const {
+  // One vertical query at (x, z): the support near `expectedHeight` (a triangle whose normal
+  // has at least `supportCosine` of up: the slope limit, or the friction cone for friction
+  // holds), and what lies above `expectedHeight + footLift`.
+  ColumnSample column(double x, double z, double expectedHeight) const { return column(x, z, expectedHeight, cosSlope_); }
+  ColumnSample column(double x, double z, double expectedHeight, double supportCosine) const {
     ColumnSample s;
     double bestGap = params_.footHeightTolerance;
     double firstAbove = HUGE_VAL;
@@ -488,7 +506,7 @@ class Extractor {
     columns_->forColumn(x, z, [&](std::uint32_t t, double h) {
       const double normalY = faces_.normal(t).y;  // non-vertical, hence valid
       const double gap = std::abs(h - expectedHeight);
-      if (normalY >= cosSlope_ && gap <= bestGap) {
+      if (normalY >= supportCosine && gap <= bestGap) {
         bestGap = gap;
         s.supported = true;
         s.height = h;
@@ -507,7 +525,7 @@ class Extractor {
   // How many of the four foot orientations fit around point p on `face` (0..4): every
   // footprint sample supported on the same surface, not inside a solid, and reachable from
   // p without crossing a surface (a wall between them).
-  int footOrientationsThatFit(const glm::dvec3& p, const Face& face) const {
+  int footOrientationsThatFit(const glm::dvec3& p, const Face& face, double supportCosine) const {
     const double halfLength = 0.5 * params_.footLength, halfWidth = 0.5 * params_.footWidth;
     const glm::vec3 liftedP(p + glm::dvec3(0.0, params_.footLift, 0.0));
     const bool checkSegments = nearObstacle_->marked(p.x, p.z);
@@ -523,7 +541,7 @@ class Extractor {
       bool fits = true;
       for (const glm::dvec2& offset : offsets) {
         const double x = p.x + offset.x, z = p.z + offset.y;
-        const ColumnSample s = column(x, z, heightOnPlane(face, x, z));
+        const ColumnSample s = column(x, z, heightOnPlane(face, x, z), supportCosine);
         if (!s.supported || s.inside) {
           fits = false;
           break;
@@ -540,10 +558,13 @@ class Extractor {
   }
 
   // Foothold score at p on `face` in [0, 1], or a negative value when p is no foothold.
+  // A face steeper than the slope limit but inside the friction cone gives friction holds:
+  // the foot's room is judged on faces within the cone, and flatness is 0.
   double footholdScore(const glm::dvec3& p, const Face& face) const {
-    const ColumnSample here = column(p.x, p.z, p.y);
+    const double supportCosine = face.normal.y >= cosSlope_ ? cosSlope_ : cosFriction_;
+    const ColumnSample here = column(p.x, p.z, p.y, supportCosine);
     if (here.inside || here.clearAbove < params_.freeHeight - params_.footLift) return -1.0;
-    const int fitting = footOrientationsThatFit(p, face);
+    const int fitting = footOrientationsThatFit(p, face, supportCosine);
     if (fitting == 0) return -1.0;
     const double flatness = std::clamp((face.normal.y - cosSlope_) / (1.0 - cosSlope_), 0.0, 1.0);
     return 0.5 * flatness + 0.5 * fitting / 4.0;
@@ -552,7 +573,7 @@ class Extractor {
   void addLoadPoints(std::vector<GraspPoint>& points) const {
     const double spacing = params_.spacing;
     for (std::size_t t = 0; t < faces_.size(); ++t) {
-      if (!faces_.valid(t) || faces_.normal(t).y < cosSlope_) continue;
+      if (!faces_.valid(t) || faces_.normal(t).y < cosFriction_) continue;
       const Face f = faces_[t];
       const double minX = std::min({f.a.x, f.b.x, f.c.x}), maxX = std::max({f.a.x, f.b.x, f.c.x});
       const double minZ = std::min({f.a.z, f.b.z, f.c.z}), maxZ = std::max({f.a.z, f.b.z, f.c.z});
@@ -632,6 +653,7 @@ class Extractor {
       std::uint64_t key;  // (min welded vertex << 32) | max
       std::uint32_t face;
       bool forward;       // first vertex in winding order is the smaller id
+      int corner;         // the edge runs from corner `corner` of the face to the next one
     };
     std::vector<HalfEdge> edges;
     edges.reserve(3 * faces_.size());
@@ -642,7 +664,7 @@ class Extractor {
         const std::uint32_t a = weld_[tri[k]], b = weld_[tri[(k + 1) % 3]];
         if (a == b) continue;
         const std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-        edges.push_back({key, static_cast<std::uint32_t>(t), a < b});
+        edges.push_back({key, static_cast<std::uint32_t>(t), a < b, k});
       }
     }
     std::sort(edges.begin(), edges.end(), [](const HalfEdge& x, const HalfEdge& y) {
@@ -650,6 +672,17 @@ class Extractor {
     });
     openPart_.assign(mesh_.vertices.size(), 0);
     const double cosEdge = std::cos(params_.edgeAngleDeg * kDegree);
+    // Neighbours across manifold edges (two faces, opposite winding), for the rim walks.
+    neighbour_.assign(3 * faces_.size(), -1);
+    for (std::size_t begin = 0; begin < edges.size();) {
+      std::size_t end = begin + 1;
+      while (end < edges.size() && edges[end].key == edges[begin].key) ++end;
+      if (end - begin == 2 && edges[begin].forward != edges[begin + 1].forward) {
+        neighbour_[3 * edges[begin].face + edges[begin].corner] = static_cast<int>(edges[begin + 1].face);
+        neighbour_[3 * edges[begin + 1].face + edges[begin + 1].corner] = static_cast<int>(edges[begin].face);
+      }
+      begin = end;
+    }
     for (std::size_t begin = 0; begin < edges.size();) {
       std::size_t end = begin + 1;
       while (end < edges.size() && edges[end].key == edges[begin].key) ++end;
@@ -664,6 +697,8 @@ class Extractor {
           for (std::size_t j = i + 1; j < end; ++j)
             if (edges[i].forward != edges[j].forward)
               sampleEdge(edges[i].face, edges[j].face, a, b, cosEdge, holds);
+      if (end - begin == 2 && edges[begin].forward != edges[begin + 1].forward)
+        sampleRoundedRim(edges[begin].face, edges[begin + 1].face, a, b, cosEdge, holds);
       begin = end;
     }
   }
@@ -719,6 +754,185 @@ class Extractor {
         hold.footPoint = p + inward * (0.5 * params_.footWidth + 0.01);
         hold.inward = inward;
         hold.along = direction;
+        hold.toeBase = p;
+        hold.upperFace = static_cast<int>(upperIndex);
+      }
+      holds.push_back(hold);
+    });
+  }
+
+  // The corner of face t where the edge (a, b) (welded ids) starts, or -1.
+  int cornerOf(std::size_t t, std::uint32_t a, std::uint32_t b) const {
+    const glm::uvec3& tri = mesh_.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t u = weld_[tri[k]], v = weld_[tri[(k + 1) % 3]];
+      if ((u == a && v == b) || (u == b && v == a)) return k;
+    }
+    return -1;
+  }
+
+  // Signed turn [rad] of the surface from face f to its neighbour g across their shared
+  // edge at `onEdge`: positive where it bulges outward (g lies behind f's plane).
+  double turnBetween(std::size_t f, std::size_t g, const glm::dvec3& onEdge) const {
+    const Face ff = faces_[f], fg = faces_[g];
+    const double angle = std::acos(std::clamp(glm::dot(ff.normal, fg.normal), -1.0, 1.0));
+    const glm::dvec3 corners[3] = {fg.a, fg.b, fg.c};
+    double behind = 0.0;  // the corner of g farthest from f's plane decides
+    for (const glm::dvec3& c : corners) {
+      const double d = glm::dot(ff.normal, c - onEdge);
+      if (std::abs(d) > std::abs(behind)) behind = d;
+    }
+    return behind < 0.0 ? angle : -angle;
+  }
+
+  // Walks the surface from `start` (on corner edge `entry` of face `face`) across the face
+  // and on, in the plane through `start` normal to `along`, for up to `length` metres of
+  // arc. Records each edge crossed; returns the face the walk ends on (at `length`, or where
+  // the surface has no manifold neighbour, or the plane leaves it through a corner).
+  int walkCrossSection(std::size_t face, int entry, const glm::dvec3& start, const glm::dvec3& along, double length,
+                       std::vector<Crossing>& crossings) const {
+    glm::dvec3 at = start;
+    double arc = 0.0;
+    for (int steps = 0; steps < 256; ++steps) {
+      const Face f = faces_[face];
+      const glm::dvec3 corners[3] = {f.a, f.b, f.c};
+      double side[3];
+      for (int k = 0; k < 3; ++k) side[k] = glm::dot(corners[k] - start, along);
+      int exit = -1;
+      glm::dvec3 exitPoint(0.0);
+      for (int k = 0; k < 3 && exit < 0; ++k) {
+        if (k == entry) continue;
+        const double s0 = side[k], s1 = side[(k + 1) % 3];
+        if ((s0 >= 0.0) == (s1 >= 0.0) || s0 == s1) continue;
+        exit = k;
+        exitPoint = corners[k] + (s0 / (s0 - s1)) * (corners[(k + 1) % 3] - corners[k]);
+      }
+      if (exit < 0) return static_cast<int>(face);
+      const double step = glm::length(exitPoint - at);
+      if (arc + step >= length) return static_cast<int>(face);
+      arc += step;
+      const int next = neighbour_[3 * face + static_cast<std::size_t>(exit)];
+      if (next < 0 || !faces_.valid(static_cast<std::size_t>(next))) return static_cast<int>(face);
+      Crossing c;
+      c.point = exitPoint;
+      c.arc = arc;
+      c.from = static_cast<int>(face);
+      c.to = next;
+      c.turn = turnBetween(face, static_cast<std::size_t>(next), exitPoint);
+      crossings.push_back(c);
+      // Enter the neighbour through the edge just crossed.
+      const glm::uvec3& here = mesh_.triangles[face];
+      entry = cornerOf(static_cast<std::size_t>(next), weld_[here[exit]], weld_[here[(exit + 1) % 3]]);
+      if (entry < 0) return next;
+      face = static_cast<std::size_t>(next);
+      at = exitPoint;
+    }
+    return static_cast<int>(face);
+  }
+
+  // Rounded and chamfered rims (as rimWidth in 2D): from a convex, roughly horizontal edge
+  // too blunt to hold on its own, the surface is walked across in the plane normal to the
+  // edge, rimWidth/2 each way; when its blunt turns over that stretch sum to more than
+  // edgeAngleDeg it is a rim. The hold goes on the edge of the stretch where half the turn
+  // is reached (the rim's middle: every edge across one rim finds the same one, so their
+  // points coincide and merge), normal the bisector of the stretch's two end faces.
+  void sampleRoundedRim(std::size_t t1, std::size_t t2, std::uint32_t a, std::uint32_t b, double cosEdge,
+                        std::vector<Candidate>& holds) const {
+    const Face &f1 = faces_[t1], &f2 = faces_[t2];
+    const double cosAngle = glm::dot(f1.normal, f2.normal);
+    // Sharp edges hold on their own (sampleEdge); below 1 degree an edge is part of a smooth
+    // surface, not of a rim a hand could find (and a terrain has millions of those).
+    if (cosAngle < cosEdge || cosAngle > std::cos(1.0 * kDegree)) return;
+    const glm::dvec3 A(mesh_.vertices[a]), B(mesh_.vertices[b]);
+    const glm::dvec3 along = B - A;
+    const double length = glm::length(along);
+    if (length < 1e-9) return;
+    const glm::dvec3 direction = along / length;
+    if (std::abs(direction.y) >= params_.edgeMaxRise) return;
+    if (turnBetween(t1, t2, A + 0.5 * along) <= 0.0) return;  // concave
+    if (f1.normal.y <= 0.0 && f2.normal.y <= 0.0) return;      // the rim must rise to a top
+    const double threshold = params_.edgeAngleDeg * kDegree;
+    const double half = 0.5 * params_.rimWidth;
+    const int axis = std::abs(direction.x) >= std::abs(direction.z) ? 0 : 2;
+    const double lo = std::min(A[axis], B[axis]), hi = std::max(A[axis], B[axis]);
+    const int c1 = cornerOf(t1, a, b), c2 = cornerOf(t2, a, b);
+    if (c1 < 0 || c2 < 0) return;
+    refuseTooManySamples(holds.size() + (hi - lo) / params_.spacing);
+    std::vector<Crossing> side1, side2, path;
+    forLatticeValues(lo, hi, params_.spacing, [&](double c) {
+      const double s = (c - A[axis]) / (B[axis] - A[axis]);
+      const glm::dvec3 p = A + s * along;
+      side1.clear();
+      side2.clear();
+      const int end1 = walkCrossSection(t1, c1, p, direction, half, side1);
+      const int end2 = walkCrossSection(t2, c2, p, direction, half, side2);
+      // The stretch in order, from the end on face t1's side to the end on t2's side.
+      path.clear();
+      for (auto it = side1.rbegin(); it != side1.rend(); ++it) path.push_back(*it);
+      Crossing middle;
+      middle.point = p;
+      middle.from = static_cast<int>(t1);
+      middle.to = static_cast<int>(t2);
+      middle.turn = turnBetween(t1, t2, p);
+      path.push_back(middle);
+      for (const Crossing& x : side2) path.push_back(x);
+      auto blunt = [&](const Crossing& x) { return x.turn > threshold ? 0.0 : x.turn; };
+      double total = 0.0;
+      for (const Crossing& x : path) total += blunt(x);
+      if (total <= threshold) return;
+      // The rim's middle: the bend whose own half-turn mark is nearest half the total (ties:
+      // the higher one, where a hand hooks over). Flat crossings (a quad's diagonal) are no
+      // bend: on a chamfer the middle would fall anywhere along one.
+      std::size_t best = path.size() - 1;
+      double bestOffset = HUGE_VAL, before = 0.0;
+      for (std::size_t i = 0; i < path.size(); ++i) {
+        const double offset = std::abs(before + 0.5 * blunt(path[i]) - 0.5 * total);
+        const bool bend = blunt(path[i]) > 1e-6;
+        // Ties within 1e-5 rad: the normals come from float vertices.
+        if (bend && (offset < bestOffset - 1e-5 || (offset < bestOffset + 1e-5 && path[i].point.y > path[best].point.y))) {
+          best = i;
+          bestOffset = offset;
+        }
+        before += blunt(path[i]);
+      }
+      const Face &e1 = faces_[static_cast<std::size_t>(end1)], &e2 = faces_[static_cast<std::size_t>(end2)];
+      const glm::dvec3 sum = e1.normal + e2.normal;
+      if (glm::length(sum) < 1e-9) return;
+      const bool firstEndIsUpper = e1.normal.y >= e2.normal.y;
+      const Face& upper = firstEndIsUpper ? e1 : e2;
+      if (upper.normal.y <= 0.0) return;  // a hand hooks over a rim from above
+      const Crossing& rim = path[best];
+      const std::size_t rimFrom = static_cast<std::size_t>(rim.from), rimTo = static_cast<std::size_t>(rim.to);
+      Candidate hold;
+      hold.grasp.p = rim.point;
+      hold.grasp.n = glm::normalize(sum);
+      hold.grasp.type = GraspType::Pendent;
+      hold.grasp.score = edgeHoldScore(std::cos(std::min(total, kPi)));
+      hold.grasp.face = static_cast<int>(faces_.normal(rimFrom).y >= faces_.normal(rimTo).y ? rimFrom : rimTo);
+      // Off one facet the probe would meet the rim curving away: probe along the rim's normal.
+      hold.probes[0] = rim.point + hold.grasp.n * handProbe();
+      hold.probeCount = 1;
+      if (upFacing(upper)) {
+        // The top begins where the stretch enters the upper end face (or at the rim, when
+        // the rim's own edge borders it).
+        const int upperEnd = firstEndIsUpper ? end1 : end2;
+        glm::dvec3 base = rim.point;
+        for (const Crossing& x : path)
+          if (x.to == upperEnd || x.from == upperEnd) {
+            base = x.point;
+            if (firstEndIsUpper) break;  // the first crossing touching it from t1's side
+          }
+        glm::dvec3 inward = glm::cross(upper.normal, direction);
+        if (glm::length(inward) < 1e-9) return;
+        const glm::dvec3 upperCentre = (upper.a + upper.b + upper.c) / 3.0;
+        if (glm::dot(inward, upperCentre - base) < 0.0) inward = -inward;
+        inward = glm::normalize(inward);
+        hold.mayBeHybrid = true;
+        hold.footPoint = base + inward * (0.5 * params_.footWidth + 0.01);
+        hold.inward = inward;
+        hold.along = direction;
+        hold.toeBase = base;
+        hold.upperFace = upperEnd;
       }
       holds.push_back(hold);
     });
@@ -789,13 +1003,13 @@ class Extractor {
   // inward, on the edge's line and footWidth/2 to either side of it, each supported by the
   // same surface and not inside a solid, and none behind a wall from the first one.
   bool toeFits(const Candidate& hold) const {
-    const Face upper = faces_[static_cast<std::size_t>(hold.grasp.face)];
+    const Face upper = faces_[static_cast<std::size_t>(hold.upperFace)];
     const double halfWidth = 0.5 * params_.footWidth;
     glm::vec3 first(0.0f);
     bool haveFirst = false;
     for (double t : {0.25, 0.5, 0.75, 1.0})
       for (double side : {0.0, -1.0, 1.0}) {
-        const glm::dvec3 q = hold.grasp.p + hold.inward * (t * params_.toeLength) + hold.along * (side * halfWidth);
+        const glm::dvec3 q = hold.toeBase + hold.inward * (t * params_.toeLength) + hold.along * (side * halfWidth);
         const ColumnSample s = column(q.x, q.z, heightOnPlane(upper, q.x, q.z));
         if (!s.supported || s.inside) return false;
         const glm::vec3 lifted(glm::dvec3(q.x, s.height + params_.footLift, q.z));
@@ -963,7 +1177,7 @@ class Extractor {
 
   const TriangleMesh& mesh_;
   const GraspParams& params_;
-  const double cosSlope_;
+  const double cosSlope_, cosFriction_;
   FaceTable faces_;
   std::unique_ptr<ColumnGrid> columns_;
   std::unique_ptr<CollisionWorld> world_;
@@ -972,6 +1186,7 @@ class Extractor {
   std::vector<std::uint32_t> weld_;    // vertex -> representative vertex at the same position
   std::vector<std::uint32_t> parent_;  // union-find over representatives: connected parts
   std::vector<char> openPart_;         // by part root: has a boundary edge
+  std::vector<int> neighbour_;         // 3 * face + corner -> the face across that edge, or -1
 };
 
 // ------------------------------------------------------------------------------------------

@@ -7,8 +7,9 @@
 //
 // extractGrasps / extractSectionGrasps find them automatically from surface geometry
 // (docs/grasps.md): footholds on a lattice over up-facing surfaces with room for a foot
-// and free space above, handholds along convex roughly horizontal edges and thin bars,
-// hybrids on the top edges of ledges and jugs a toe fits on.
+// and free space above (friction holds on slopes within the friction cone), handholds along
+// convex roughly horizontal edges, rounded or chamfered rims and thin bars, hybrids on the
+// top edges of ledges and jugs a toe fits on.
 
 #include <string>
 #include <vector>
@@ -39,7 +40,7 @@ struct GraspPoint {
 struct GraspParams {
   // Load-bearing surface: outward normal within this angle of up.   [deg] (0, 90)
   double slopeLimitDeg = 35;
-  // 2D sections: friction holds. Surfaces steeper than slopeLimitDeg whose normal is still
+  // Friction holds (2D and 3D). Surfaces steeper than slopeLimitDeg whose normal is still
   // within this angle of up (a friction cone about the push against gravity, mu = tan 60 =
   // 1.7: rock, rough ground) get load points too, for hands and feet pressing on a slope
   // (scrambling: docs/locomotion.md); no one stands on them with the feet alone. Equal to
@@ -68,9 +69,10 @@ struct GraspParams {
   // An edge is holdable when its faces' normals differ by more than this, and it is
   // convex (bulges outward).  [deg] (0, 180)
   double edgeAngleDeg = 60;
-  // 2D sections: an edge is judged over this much arc around a convex vertex, the total
-  // turn of the surface across it against edgeAngleDeg, so a rounded or chamfered rim
-  // (many blunt facets) holds like a sharp one. About a hand's contact width.  [m] (0, 0.5]
+  // Rounded rims: a blunt convex vertex (2D) or edge (3D, walked across in the plane normal
+  // to it) is judged over this much arc, the total turn of the surface across it against
+  // edgeAngleDeg, so a rounded or chamfered rim (many blunt facets) holds like a sharp one.
+  // About a hand's contact width.  [m] (0, 0.5]
   double rimWidth = 0.10;
   // Edges and bars count as roughly horizontal while |direction.y| is below this.  [0, 1]
   double edgeMaxRise = 0.5;
