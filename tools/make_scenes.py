@@ -919,6 +919,40 @@ def scrambleup2d():
                       (0.3, 0.0), (5.5, 1.0))
 
 
+def climbwall3d():
+    """A climbing wall in 3D whose holds are geometry (automatic grasps): jugs bolted to the
+    face x = 1 in pairs 0.14 m apart, every 0.35 m up, the route drifting 0.3 m to +z on
+    its way up (a climber traverses as well as climbs), other routes' jugs off to both sides,
+    then the top-out onto the wall's top, a 2.5 m deep ledge 2.45 m up, to walk on."""
+    face_x, wall_top = 1.0, 2.45
+    solids = [
+        box3d("ground", -2.0, 5.0, -0.5, 0.0, -2.0, 2.0),
+        box3d("wall", face_x, 3.5, 0.0, wall_top, -2.0, 2.0),
+    ]
+    profiles = ("box", "wedge")
+    for i, top in enumerate((0.35, 0.70, 1.05, 1.40, 1.75, 2.10)):
+        centre = 0.06 * i
+        # 0.35 m wide: whatever the drift, a toe (0.10 m) fits around a point of the 0.2 m
+        # lattice of automatic grasps on each jug.
+        solids.append(jug("route_jug_%d_left" % (i + 1), face_x, top, centre - 0.42, centre - 0.07,
+                          profiles[i % 2]))
+        solids.append(jug("route_jug_%d_right" % (i + 1), face_x, top, centre + 0.07, centre + 0.42,
+                          profiles[(i + 1) % 2]))
+    # Holds of other routes, well to the sides of this one.
+    others = [(0.55, 0.80, 1.05, "wedge"), (0.90, -1.10, -0.80, "box"), (1.25, 0.95, 1.25, "box"),
+              (1.60, -0.95, -0.65, "wedge"), (1.95, 0.85, 1.15, "wedge"), (2.20, -1.30, -1.00, "box")]
+    for i, (top, z0, z1, profile) in enumerate(others):
+        solids.append(jug("other_jug_%d" % (i + 1), face_x, top, z0, z1, profile))
+    return {
+        "dir": "climbwall3d", "mesh": "climbwall3d.obj", "space": "3d", "character": "humanoid",
+        "title": "climbwall3d: a climbing wall of modelled jugs and a top-out onto a ledge",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.2, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [2.4, wall_top + PELVIS_3D, 0.3], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -936,7 +970,7 @@ def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
-                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d()):
+                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
