@@ -1,0 +1,224 @@
+#include "src/planner/ClimbPlanner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <queue>
+
+#include <glm/geometric.hpp>
+
+namespace clamber {
+namespace {
+
+const glm::dvec3 kUp(0.0, 1.0, 0.0);
+
+// The character's right when it faces the wall (body frame: x forward, y up, z right).
+glm::dvec3 rightOf(const ClimbWall& wall) { return glm::cross(-wall.outward, kUp); }
+
+// A hand hooks over a hold from above on the climber's side of it; a foot stands on a
+// foothold or on a hybrid (a jug's top, the toe rule).
+bool handHold(const GraspPoint& g, const ClimbWall& wall) {
+  return g.type != GraspType::Load && g.n.y > 0.0 && glm::dot(g.n, wall.outward) > -0.2;
+}
+bool footHold(const GraspPoint& g) { return g.type != GraspType::Pendent && g.n.y > 0.3; }
+
+// Limb root joints (shoulders, hips) relative to the pelvis of a standing figure facing the
+// wall: the climbing body is upright, so these stay put as the pelvis moves.
+std::array<glm::dvec3, kEffectorCount> limbRootOffsets(const CharacterModel& character, const ClimbWall& wall) {
+  const Config q = character.standingPose(glm::dvec3(0.0), -wall.outward);
+  Pose pose;
+  character.forwardKinematics(q, pose);
+  const glm::dvec3 pelvis = pose[character.landmarks().pelvis];
+  std::array<glm::dvec3, kEffectorCount> offsets{};
+  for (int e = 0; e < kEffectorCount; ++e) offsets[std::size_t(e)] = pose[character.limbRootJoint(e)] - pelvis;
+  return offsets;
+}
+
+struct StanceKey {
+  std::array<int, kEffectorCount> hold;
+  bool operator<(const StanceKey& other) const { return hold < other.hold; }
+};
+
+}  // namespace
+
+Hold climbContact(const GraspPoint& g, int effector) {
+  if (isHand(effector) || g.type == GraspType::Load) return Hold{g.p, g.n};
+  return Hold{g.p, kUp};
+}
+
+int ClimbStance::heldCount() const {
+  int n = 0;
+  for (int h : hold) n += h >= 0;
+  return n;
+}
+
+namespace {
+
+using LimbRoots = std::array<glm::dvec3, kEffectorCount>;
+
+bool placeWith(const LimbRoots& offsets, const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+               const ClimbWall& wall, const ClimbParams& params, ClimbStance& stance) {
+  glm::dvec3 mean(0.0);
+  double lowest = HUGE_VAL, highest = -HUGE_VAL;
+  int held = 0;
+  for (int e = 0; e < kEffectorCount; ++e) {
+    const int h = stance.hold[std::size_t(e)];
+    if (h < 0) continue;
+    const glm::dvec3& p = grasps[std::size_t(h)].p;
+    mean += p;
+    lowest = std::min(lowest, p.y);
+    highest = std::max(highest, p.y);
+    ++held;
+  }
+  if (held == 0) return false;
+  mean /= double(held);
+  const glm::dvec3 right = rightOf(wall);
+  bool found = false;
+  double best = HUGE_VAL;
+  glm::dvec3 bestPelvis(0.0);
+  // The pelvis off the holds' mean by standOff, a little to either side, at any height from
+  // the lowest hold to 1.2 m above the highest: the most comfortable place that reaches all.
+  for (double side : {0.0, -0.1, 0.1})
+    for (double y = lowest; y <= highest + 1.2; y += 0.03) {
+      glm::dvec3 pelvis = mean + wall.outward * params.standOff + right * side;
+      pelvis.y = y;
+      double discomfort = 0.0;
+      bool reaches = true;
+      for (int e = 0; e < kEffectorCount && reaches; ++e) {
+        const int h = stance.hold[std::size_t(e)];
+        if (h < 0) continue;
+        const glm::dvec3 root = pelvis + offsets[std::size_t(e)];
+        const glm::dvec3& p = grasps[std::size_t(h)].p;
+        const double span = glm::length(p - root) / character.limbLength(e);
+        // Feet below the hips (knees down the wall, not a frog's squat above its feet).
+        reaches = span <= params.reachFraction && (isHand(e) || p.y < root.y - 0.1);
+        discomfort += (span - params.comfyFraction) * (span - params.comfyFraction);
+      }
+      if (!reaches) continue;
+      discomfort += 0.01 * side * side;  // centred when it can be
+      if (discomfort < best) {
+        best = discomfort;
+        bestPelvis = pelvis;
+        found = true;
+      }
+    }
+  if (!found) return false;
+  stance.pelvis = bestPelvis;
+  stance.discomfort = best;
+  return true;
+}
+
+}  // namespace
+
+bool placePelvis(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const ClimbWall& wall,
+                 const ClimbParams& params, ClimbStance& stance) {
+  return placeWith(limbRootOffsets(character, wall), grasps, character, wall, params, stance);
+}
+
+std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                          const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
+                                          std::chrono::steady_clock::time_point deadline) {
+  const LimbRoots offsets = limbRootOffsets(character, wall);
+  auto place = [&](ClimbStance& s) { return placeWith(offsets, grasps, character, wall, params, s); };
+  ClimbStance first = start;
+  first.moved = -1;
+  if (!place(first)) return {};
+  const glm::dvec3 right = rightOf(wall);
+  // Feet leave the ground for the wall's holds; they do not shuffle about on the ground
+  // (a floor's lattice would multiply the stances by hundreds).
+  double groundHeight = HUGE_VAL;
+  for (int e : {kLeftFoot, kRightFoot})
+    if (first.hold[std::size_t(e)] >= 0) groundHeight = std::min(groundHeight, grasps[std::size_t(first.hold[std::size_t(e)])].p.y);
+  std::vector<int> hands, feet;
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    if (handHold(grasps[i], wall)) hands.push_back(int(i));
+    if (footHold(grasps[i]) && grasps[i].p.y > groundHeight + 0.1) feet.push_back(int(i));
+  }
+  auto atTop = [&](int h) { return h >= 0 && grasps[std::size_t(h)].p.y >= wall.topHeight - 0.03; };
+  auto isGoal = [&](const ClimbStance& s) {
+    return atTop(s.hold[kLeftHand]) && atTop(s.hold[kRightHand]) && s.hold[kLeftFoot] >= 0 && s.hold[kRightFoot] >= 0;
+  };
+  // Admissible: each hand still has to rise to the top, and a hold's travel is at least that.
+  auto remaining = [&](const ClimbStance& s) {
+    double h = 0.0;
+    for (int e : {kLeftHand, kRightHand}) {
+      const int g = s.hold[std::size_t(e)];
+      const double y = g >= 0 ? grasps[std::size_t(g)].p.y : s.pelvis.y;
+      h += std::max(0.0, wall.topHeight - y);
+    }
+    return h;
+  };
+  // Left of right (no crossed limbs), apart, feet under the hands.
+  auto consistent = [&](const ClimbStance& s) {
+    for (auto [left, r] : {std::pair<int, int>{kLeftHand, kRightHand}, std::pair<int, int>{kLeftFoot, kRightFoot}}) {
+      const int a = s.hold[std::size_t(left)], b = s.hold[std::size_t(r)];
+      if (a < 0 || b < 0) continue;
+      const glm::dvec3 &pa = grasps[std::size_t(a)].p, &pb = grasps[std::size_t(b)].p;
+      if (glm::dot(pb - pa, right) < 0.0 || glm::length(pb - pa) < params.minLimbGap) return false;
+    }
+    double lowerHand = HUGE_VAL;
+    for (int e : {kLeftHand, kRightHand})
+      if (s.hold[std::size_t(e)] >= 0) lowerHand = std::min(lowerHand, grasps[std::size_t(s.hold[std::size_t(e)])].p.y);
+    for (int e : {kLeftFoot, kRightFoot})
+      if (s.hold[std::size_t(e)] >= 0 && grasps[std::size_t(s.hold[std::size_t(e)])].p.y > lowerHand - params.footBelowHand)
+        return false;
+    return true;
+  };
+
+  struct Node {
+    ClimbStance stance;
+    double cost = 0.0;
+    int parent = -1;
+  };
+  std::vector<Node> nodes{{first, 0.0, -1}};
+  std::map<StanceKey, double> bestCost{{StanceKey{first.hold}, 0.0}};
+  using Entry = std::pair<double, int>;  // (cost + remaining, node)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  open.push({params.greed * remaining(first), 0});
+  int expansions = 0;
+  while (!open.empty() && expansions < params.maxExpansions) {
+    if ((expansions & 255) == 0 && std::chrono::steady_clock::now() > deadline) break;
+    const int index = open.top().second;
+    open.pop();
+    const Node node = nodes[std::size_t(index)];
+    if (node.cost > bestCost[StanceKey{node.stance.hold}] + 1e-12) continue;  // stale
+    if (isGoal(node.stance)) {
+      std::vector<ClimbStance> out;
+      for (int i = index; i >= 0; i = nodes[std::size_t(i)].parent) out.push_back(nodes[std::size_t(i)].stance);
+      std::reverse(out.begin(), out.end());
+      return out;
+    }
+    ++expansions;
+    for (int e = 0; e < kEffectorCount; ++e) {
+      // The others keep holding while this limb moves: at least two of them.
+      if (node.stance.heldCount() - (node.stance.hold[std::size_t(e)] >= 0) < 2) continue;
+      const int current = node.stance.hold[std::size_t(e)];
+      const glm::dvec3 from = current >= 0 ? grasps[std::size_t(current)].p
+                                           : node.stance.pelvis + (isHand(e) ? 0.5 : -0.6) * kUp;
+      for (int h : isHand(e) ? hands : feet) {
+        if (h == current) continue;
+        const glm::dvec3& p = grasps[std::size_t(h)].p;
+        const double travel = glm::length(p - from);
+        if (travel > params.maxHoldMove) continue;
+        bool taken = false;
+        for (int other : node.stance.hold) taken |= other == h;
+        if (taken) continue;
+        ClimbStance next = node.stance;
+        next.hold[std::size_t(e)] = h;
+        next.moved = e;
+        if (!consistent(next) || !place(next)) continue;
+        const double cost = node.cost + travel + next.discomfort;
+        auto [it, inserted] = bestCost.emplace(StanceKey{next.hold}, cost);
+        if (!inserted) {
+          if (cost >= it->second - 1e-12) continue;
+          it->second = cost;
+        }
+        nodes.push_back({next, cost, index});
+        open.push({cost + params.greed * remaining(next), int(nodes.size()) - 1});
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace clamber

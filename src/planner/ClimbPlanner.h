@@ -1,0 +1,81 @@
+#pragma once
+// Climbing in 3D, phase 1 (docs/planner.md, "3D climbing"): a guide over contact
+// configurations. Where the walking guide (GuidePlanner.h) searches root positions, this one
+// searches *stances* — which hold each hand and foot is on — over the scene's grasp points,
+// one limb moving at a time, each stance with a pelvis placed off the wall where every held
+// limb reaches its hold. Phase 2 (not yet: docs/planner.md) turns the stances into postures
+// with the humanoid's limb IK and the climb heuristics, and the moves between them into
+// frames.
+//
+// Units: metres. Nothing here throws: a search that finds no sequence within its budget
+// returns an empty vector.
+
+#include <array>
+#include <chrono>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "geometry/Grasps.h"
+#include "src/character/Character.h"
+
+namespace clamber {
+
+struct ClimbParams {
+  // The pelvis stands this far off the mean of its holds, along the wall's outward normal:
+  // the body kept off the wall (a torso radius and a bit; jugs stand 0.12 m out).  [m] > 0
+  double standOff = 0.30;
+  // A held limb spans at most this share of its length (root joint to effector).  (0, 1]
+  double reachFraction = 0.95;
+  // Its most comfortable span (the "comfy limbs" heuristic: discomfort grows from here).  (0, 1]
+  double comfyFraction = 0.75;
+  // A moving limb's hold moves at most this far.  [m] > 0
+  double maxHoldMove = 0.70;
+  // Two hands (or two feet) hold points at least this far apart.  [m] >= 0
+  double minLimbGap = 0.12;
+  // Feet stay at least this far below the lower held hand (body upright, head up).  [m]
+  double footBelowHand = 0.50;
+  // Weighted A*: the height still to climb counts this many times (greedy towards the top;
+  // 1 would be optimal and slow: many stances cost nearly the same).  >= 1
+  double greed = 3.0;
+  // Search budget: stances expanded.
+  int maxExpansions = 40000;
+};
+
+// Which grasp each effector holds (index into the grasp list, -1 free) and the pelvis that
+// holds them all within reach.
+struct ClimbStance {
+  std::array<int, kEffectorCount> hold{-1, -1, -1, -1};
+  glm::dvec3 pelvis{0.0};
+  int moved = -1;            // the effector whose hold changed from the previous stance; -1 first
+  double discomfort = 0.0;   // sum over held limbs of (span / length - comfyFraction)^2
+  int heldCount() const;
+};
+
+// The wall being climbed: its outward normal (horizontal, unit, into the free side) and the
+// height of its top edge, where both hands end (the top-out starts there).
+struct ClimbWall {
+  glm::dvec3 outward{-1.0, 0.0, 0.0};
+  double topHeight = 0.0;
+};
+
+// The contact a limb makes with a hold: a hand on the hold as it is (hooked over the rim,
+// along its normal); a foot on a jug's top (the toe rule: the sole level on the hold's upper
+// face, not tilted to the rim's bisector normal).
+Hold climbContact(const GraspPoint& g, int effector);
+
+// Places the pelvis for the holds of `stance` (reach, comfort); false when no place holds
+// them all. Sets stance.pelvis and stance.discomfort.
+bool placePelvis(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const ClimbWall& wall,
+                 const ClimbParams& params, ClimbStance& stance);
+
+// A* over stances from `start` (e.g. both feet on the ground at the wall's foot, hands free)
+// to one with both hands on holds at the wall's top: each step moves one limb to a new hold
+// (or grabs a first one) while the other held limbs stay, every stance placeable. Cost: the
+// holds' travel plus the stances' discomfort. Returns the stances, start first; empty when
+// none is found within params.maxExpansions or by `deadline`.
+std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                          const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
+                                          std::chrono::steady_clock::time_point deadline);
+
+}  // namespace clamber
