@@ -200,17 +200,17 @@ def ground_and_hill_grasps(first, last, hill_slope):
     return grasps
 
 
-def jug(name, face_x, top, z0, z1, profile):
+def jug(name, face_x, top, z0, z1, profile, depth=JUG_DEPTH):
     """A hold on a wall face x = face_x (the wall on the +x side), spanning z in [z0, z1]: a flat
     top at y = top standing JUG_DEPTH out of the face, over a "box" (a straight front JUG_HEIGHT
     tall) or a "wedge" (a 3 cm front, then an underside sloping back to the face 9 cm below the
     top). Its back is sunk JUG_EMBED into the wall."""
-    front, back = face_x - JUG_DEPTH, face_x + JUG_EMBED
+    front, back = face_x - depth, face_x + JUG_EMBED
     if profile == "box":
         polygon = [(front, top - JUG_HEIGHT), (back, top - JUG_HEIGHT), (back, top), (front, top)]
     else:
         # The sloping underside meets the face at top - 0.09 and goes on into the wall.
-        slope = (0.09 - 0.03) / JUG_DEPTH
+        slope = (0.09 - 0.03) / depth
         polygon = [(front, top - 0.03), (back, top - 0.09 - slope * JUG_EMBED), (back, top),
                    (front, top)]
     return Prism(name, polygon, z0, z1)
@@ -919,6 +919,11 @@ def scrambleup2d():
                       (0.3, 0.0), (5.5, 1.0))
 
 
+# climbwall3d's jugs stand out further than the 2D ones: the humanoid's foot points at the wall,
+# and a sole on a jug's outer edge needs its toe (0.17 m on, 0.03 m round) clear of the face.
+CLIMB3D_JUG_DEPTH = 0.22
+
+
 def climbwall3d():
     """A climbing wall in 3D whose holds are geometry (automatic grasps): jugs bolted to the
     face x = 1 in pairs 0.14 m apart, every 0.35 m up, the route drifting 0.3 m to +z on
@@ -935,14 +940,14 @@ def climbwall3d():
         # 0.35 m wide: whatever the drift, a toe (0.10 m) fits around a point of the 0.2 m
         # lattice of automatic grasps on each jug.
         solids.append(jug("route_jug_%d_left" % (i + 1), face_x, top, centre - 0.42, centre - 0.07,
-                          profiles[i % 2]))
+                          profiles[i % 2], CLIMB3D_JUG_DEPTH))
         solids.append(jug("route_jug_%d_right" % (i + 1), face_x, top, centre + 0.07, centre + 0.42,
-                          profiles[(i + 1) % 2]))
+                          profiles[(i + 1) % 2], CLIMB3D_JUG_DEPTH))
     # Holds of other routes, well to the sides of this one.
     others = [(0.55, 0.80, 1.05, "wedge"), (0.90, -1.10, -0.80, "box"), (1.25, 0.95, 1.25, "box"),
               (1.60, -0.95, -0.65, "wedge"), (1.95, 0.85, 1.15, "wedge"), (2.20, -1.30, -1.00, "box")]
     for i, (top, z0, z1, profile) in enumerate(others):
-        solids.append(jug("other_jug_%d" % (i + 1), face_x, top, z0, z1, profile))
+        solids.append(jug("other_jug_%d" % (i + 1), face_x, top, z0, z1, profile, CLIMB3D_JUG_DEPTH))
     return {
         "dir": "climbwall3d", "mesh": "climbwall3d.obj", "space": "3d", "character": "humanoid",
         "title": "climbwall3d: a climbing wall of modelled jugs and a top-out onto a ledge",

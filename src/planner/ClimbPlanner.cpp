@@ -7,6 +7,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "src/character/Skeleton.h"
+#include "src/motion/Motion.h"
+
 namespace clamber {
 namespace {
 
@@ -22,10 +25,17 @@ bool handHold(const GraspPoint& g, const ClimbWall& wall) {
 }
 bool footHold(const GraspPoint& g) { return g.type != GraspType::Pendent && g.n.y > 0.3; }
 
-// Limb root joints (shoulders, hips) relative to the pelvis of a standing figure facing the
-// wall: the climbing body is upright, so these stay put as the pelvis moves.
+const int kClimbMode = 2;  // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
+
+// q's pelvis at `pelvis`, facing the wall, in the climbing posture.
+Config climbingBody(const CharacterModel& character, const ClimbWall& wall, const glm::dvec3& pelvis) {
+  return character.modePosture(kClimbMode, character.standingPose(pelvis, -wall.outward));
+}
+
+// Limb root joints (shoulders, hips) relative to the pelvis of the climbing body facing the
+// wall: its torso keeps its posture, so these stay put as the pelvis moves.
 std::array<glm::dvec3, kEffectorCount> limbRootOffsets(const CharacterModel& character, const ClimbWall& wall) {
-  const Config q = character.standingPose(glm::dvec3(0.0), -wall.outward);
+  const Config q = climbingBody(character, wall, glm::dvec3(0.0));
   Pose pose;
   character.forwardKinematics(q, pose);
   const glm::dvec3 pelvis = pose[character.landmarks().pelvis];
@@ -92,7 +102,8 @@ bool placeWith(const LimbRoots& offsets, const std::vector<GraspPoint>& grasps, 
         const double span = glm::length(p - root) / character.limbLength(e);
         // Feet below the hips (knees down the wall, not a frog's squat above its feet).
         reaches = span <= params.reachFraction && (isHand(e) || p.y < root.y - 0.1);
-        discomfort += (span - params.comfyFraction) * (span - params.comfyFraction);
+        const double comfy = isHand(e) ? params.comfyFraction : params.comfyLegFraction;
+        discomfort += (span - comfy) * (span - comfy);
       }
       if (!reaches) continue;
       discomfort += 0.01 * side * side;  // centred when it can be
@@ -217,6 +228,109 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
         open.push({cost + params.greed * remaining(next), int(nodes.size()) - 1});
       }
     }
+  }
+  return {};
+}
+
+namespace {
+
+// No capsule of the body at q meets the world; the links ending at the effectors in
+// `holding` are trimmed at that end, as verify trims them (Skeleton.h, kContactTrimRadii).
+bool bodyClear(const CharacterModel& character, const CollisionWorld& world, const Config& q,
+               const std::array<bool, kEffectorCount>& holding) {
+  Pose pose;
+  character.forwardKinematics(q, pose);
+  const std::vector<glm::dvec3> joints(pose.joints.begin(), pose.joints.begin() + pose.size);
+  std::vector<Contact> contacts;
+  for (int e = 0; e < kEffectorCount; ++e)
+    if (holding[std::size_t(e)]) contacts.push_back(Contact{e, 0});
+  std::vector<Capsule> capsules;
+  frameCapsules(character.skeleton(), joints, contacts, capsules);
+  return !world.anyCapsuleIntersects(capsules.data(), capsules.size());
+}
+
+std::array<bool, kEffectorCount> holdingOf(const ClimbStance& s) {
+  std::array<bool, kEffectorCount> out{};
+  for (int e = 0; e < kEffectorCount; ++e) out[std::size_t(e)] = s.hold[std::size_t(e)] >= 0;
+  return out;
+}
+
+// Puts every limb of `stance` listed in `limbs` on its hold, nearest `near`'s swivel when
+// given.
+bool holdLimbs(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+               const ClimbStance& stance, Config& q, const Config* near) {
+  for (int e = 0; e < kEffectorCount; ++e) {
+    const int h = stance.hold[std::size_t(e)];
+    if (h < 0) continue;
+    const Hold contact = climbContact(grasps[std::size_t(h)], e);
+    const bool held = near ? character.reachHoldNear(q, e, contact, &world, *near)
+                           : character.reachHold(q, e, contact, &world);
+    if (!held) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool climbPosture(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const ClimbWall& wall,
+                  const CollisionWorld& world, const ClimbStance& stance, Config& q) {
+  q = climbingBody(character, wall, stance.pelvis);
+  return holdLimbs(grasps, character, world, stance, q, nullptr) && bodyClear(character, world, q, holdingOf(stance));
+}
+
+namespace {
+
+// One try at a move's postures with the moving limb's arc `lift` metres out at most.
+std::vector<Config> tryMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                            const ClimbWall& wall, const CollisionWorld& world, const ClimbStance& from,
+                            const ClimbStance& to, int steps, double lift, const Config& first) {
+  const int mover = to.moved;
+  Config previous = first;
+  std::vector<Config> out{previous};
+  // Where the moving limb starts: its hold, or (free) where the first posture put it.
+  Pose pose;
+  character.forwardKinematics(previous, pose);
+  const int effectorJoint = character.skeleton().effectors[std::size_t(mover)].joint;
+  const int fromHold = from.hold[std::size_t(mover)];
+  const glm::dvec3 start = fromHold >= 0 ? grasps[std::size_t(fromHold)].p : pose[effectorJoint];
+  const GraspPoint& target = grasps[std::size_t(to.hold[std::size_t(mover)])];
+  ClimbStance staying = from;
+  staying.hold[std::size_t(mover)] = -1;
+  for (int i = 1; i <= steps; ++i) {
+    const double t = double(i) / steps;
+    Config q = climbingBody(character, wall, glm::mix(from.pelvis, to.pelvis, t));
+    if (!holdLimbs(grasps, character, world, staying, q, &previous)) return {};
+    bool placed = false;
+    if (i == steps) {
+      placed = character.reachHoldNear(q, mover, climbContact(target, mover), &world, previous);
+    } else {
+      // An arc off the wall, out and up (a hand leaves a jug's rim and comes back onto it
+      // from above; a knee stays off the wall), leaving steeply: sqrt(sin) is already 0.5 of
+      // the way out at a twelfth of the move. In the air: no surface normal.
+      const double away = lift * std::sqrt(std::sin(t * 3.14159265358979323846));
+      const glm::dvec3 off = isHand(mover) ? glm::normalize(wall.outward + 0.5 * kUp) : wall.outward;
+      const glm::dvec3 point = glm::mix(start, target.p, t) + off * away;
+      placed = character.reachHoldNear(q, mover, Hold{point, glm::dvec3(0.0)}, &world, previous);
+    }
+    if (!placed || !bodyClear(character, world, q, holdingOf(i == steps ? to : staying))) return {};
+    out.push_back(q);
+    previous = q;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                              const ClimbWall& wall, const CollisionWorld& world, const ClimbStance& from,
+                              const ClimbStance& to, int steps, double lift) {
+  if (to.moved < 0 || steps < 1) return {};
+  Config first;
+  if (!climbPosture(grasps, character, wall, world, from, first)) return {};
+  // The arc as asked, then higher, then lower: the first whose postures are all clear.
+  for (double scale : {1.0, 1.6, 0.6, 2.2}) {
+    std::vector<Config> postures = tryMove(grasps, character, wall, world, from, to, steps, scale * lift, first);
+    if (!postures.empty()) return postures;
   }
   return {};
 }

@@ -16,6 +16,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "geometry/Collision.h"
 #include "geometry/Grasps.h"
 #include "src/character/Character.h"
 
@@ -27,8 +28,9 @@ struct ClimbParams {
   double standOff = 0.30;
   // A held limb spans at most this share of its length (root joint to effector).  (0, 1]
   double reachFraction = 0.95;
-  // Its most comfortable span (the "comfy limbs" heuristic: discomfort grows from here).  (0, 1]
-  double comfyFraction = 0.75;
+  // Its most comfortable span (the "comfy limbs" heuristic: discomfort grows from here), for
+  // arms and for legs: legs nearly straight keep the knees off the wall below.  (0, 1]
+  double comfyFraction = 0.75, comfyLegFraction = 0.88;
   // A moving limb's hold moves at most this far.  [m] > 0
   double maxHoldMove = 0.70;
   // Two hands (or two feet) hold points at least this far apart.  [m] >= 0
@@ -48,7 +50,7 @@ struct ClimbStance {
   std::array<int, kEffectorCount> hold{-1, -1, -1, -1};
   glm::dvec3 pelvis{0.0};
   int moved = -1;            // the effector whose hold changed from the previous stance; -1 first
-  double discomfort = 0.0;   // sum over held limbs of (span / length - comfyFraction)^2
+  double discomfort = 0.0;   // sum over held limbs of (span / length - comfy fraction)^2
   int heldCount() const;
 };
 
@@ -73,9 +75,29 @@ bool placePelvis(const std::vector<GraspPoint>& grasps, const CharacterModel& ch
 // to one with both hands on holds at the wall's top: each step moves one limb to a new hold
 // (or grabs a first one) while the other held limbs stay, every stance placeable. Cost: the
 // holds' travel plus the stances' discomfort. Returns the stances, start first; empty when
-// none is found within params.maxExpansions or by `deadline`.
+// none is found within params.maxExpansions or by `deadline`. Reach only: whether each move
+// can be made clear of the wall is climbMove's to say (not yet fed back into this search:
+// docs/planner.md, "3D climbing").
 std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                           const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
                                           std::chrono::steady_clock::time_point deadline);
+
+// Phase 2, first part: postures. The humanoid at a stance: the pelvis where placePelvis put
+// it, facing the wall, the joint angles of its climbing posture (modePosture, mode 2: arms
+// up, knees bent), every held limb on its hold by the limb IK (climbContact), a collision-free
+// elbow or knee preferred. False when a limb cannot reach its hold or any capsule of the body
+// meets `world` (contacting ends trimmed as verify trims them).
+bool climbPosture(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const ClimbWall& wall,
+                  const CollisionWorld& world, const ClimbStance& stance, Config& q);
+
+// The postures of one move, `from` to `to` (one limb's hold changed), `steps` + 1 of them,
+// the first at `from`'s pelvis, the last at `to`'s: the pelvis goes straight between them
+// while the limbs that stay keep their holds (IK at every posture, each limb's swivel kept
+// nearest the last); the moving limb lets go and travels on an arc at most `lift` metres off
+// the wall (a hand out and up, a foot out; 1.6, 0.6 and 2.2 times as far when that is not
+// clear), then grabs. Empty when no arc gives postures all clear of the world.
+std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                              const ClimbWall& wall, const CollisionWorld& world, const ClimbStance& from,
+                              const ClimbStance& to, int steps, double lift = 0.12);
 
 }  // namespace clamber
