@@ -188,7 +188,7 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
   open.push({params.greed * remaining(first), 0});
   int expansions = 0;
   while (!open.empty() && expansions < params.maxExpansions) {
-    if ((expansions & 255) == 0 && std::chrono::steady_clock::now() > deadline) break;
+    if ((expansions & 15) == 0 && std::chrono::steady_clock::now() > deadline) break;
     const int index = open.top().second;
     open.pop();
     const Node node = nodes[std::size_t(index)];
