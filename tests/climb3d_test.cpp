@@ -40,18 +40,38 @@ int groundHold(const std::vector<GraspPoint>& grasps, double x, double z) {
   return best;
 }
 
-// The wall's jugs give hand holds on their outer top edges, hybrid by the toe rule, and the
-// wall's top edge gives a hold the whole way along it (the top-out's).
+// Holds of `type` (any hand hold when Load is given) on the front edge of the jug whose top
+// is at `top` over z in [z0, z1].
+int jugHolds(const std::vector<GraspPoint>& grasps, double top, double z0, double z1, GraspType type) {
+  int n = 0;
+  for (const GraspPoint& g : grasps)
+    if (std::abs(g.p.x - (kFaceX - kJugDepth)) < 1e-6 && std::abs(g.p.y - top) < 1e-6 && g.p.z > z0 && g.p.z < z1)
+      n += type == GraspType::Load ? g.type != GraspType::Load : g.type == type;
+  return n;
+}
+
+// Every route jug (tools/make_scenes.py: rows alternate between a pair to the sides and one
+// in the middle, drifting 0.06 m a row to +z) takes a toe on its front edge (hybrid), every
+// other route's jug a hand, and the wall's top edge gives a hold the whole way along it (the
+// top-out's).
 TEST(Climb3d, ClimbWallHasJugHoldsAndATopEdge) {
   const ClimbWallScene scene;
-  int jugHolds = 0, topHolds = 0;
-  for (const GraspPoint& g : scene.grasps) {
-    if (g.type == GraspType::Load) continue;
-    if (std::abs(g.p.x - (kFaceX - kJugDepth)) < 1e-6 && g.p.y < kTop - 0.1) jugHolds += g.type == GraspType::Hybrid;
-    if (std::abs(g.p.x - kFaceX) < 1e-6 && std::abs(g.p.y - kTop) < 1e-6) ++topHolds;
+  for (int i = 0; i < 6; ++i) {
+    const double top = 0.35 * (i + 1), c = 0.06 * i;
+    if (i % 2 == 0) {
+      EXPECT_GE(jugHolds(scene.grasps, top, c - 0.52, c - 0.22, GraspType::Hybrid), 1) << "row " << i + 1 << " left";
+      EXPECT_GE(jugHolds(scene.grasps, top, c + 0.22, c + 0.52, GraspType::Hybrid), 1) << "row " << i + 1 << " right";
+    } else {
+      EXPECT_GE(jugHolds(scene.grasps, top, c - 0.17, c + 0.17, GraspType::Hybrid), 1) << "row " << i + 1;
+    }
   }
-  EXPECT_GE(jugHolds, 12 + 6);  // a toe's room: at least one per route jug and per other jug
-  EXPECT_EQ(topHolds, 20);          // z = -1.9 .. 1.9 every 0.2 m
+  const double others[6][3] = {{0.55, 0.80, 1.05}, {0.90, -1.10, -0.80}, {1.25, 0.95, 1.25},
+                               {1.60, -0.95, -0.65}, {1.95, 0.85, 1.15}, {2.20, -1.30, -1.00}};
+  for (const auto& o : others) EXPECT_GE(jugHolds(scene.grasps, o[0], o[1], o[2], GraspType::Load), 1) << o[0];
+  int topHolds = 0;
+  for (const GraspPoint& g : scene.grasps)
+    topHolds += g.type != GraspType::Load && std::abs(g.p.x - kFaceX) < 1e-6 && std::abs(g.p.y - kTop) < 1e-6;
+  EXPECT_EQ(topHolds, 20);  // z = -1.9 .. 1.9 every 0.2 m
 }
 
 // From both feet on the ground at the wall's foot to both hands on the top edge: one limb
@@ -120,19 +140,25 @@ std::vector<ClimbStance> climbWallSequence(const ClimbWallScene& scene) {
 }
 
 // Phase 2's postures for the walk -> climb transition at the wall's foot: standing on the
-// ground, the hands take their first holds one at a time, each move 12 postures in which no
-// capsule of the body meets the wall or a jug (contacting ends trimmed as verify trims them),
-// the limbs that stay do not slide on their holds, and the moving hand ends on its hold.
-// (The feet's first step onto a jug is not clear yet: the knee meets the jug above it.)
-TEST(Climb3d, FirstGrabsFromTheGroundAreClearAndTheFeetStay) {
+// ground, the hands take their first holds one at a time, then a foot steps onto the lowest
+// jug, a hand moves up, and the other foot leaves the ground. Each move is 12 postures in
+// which no capsule of the body meets the wall or a jug (contacting ends trimmed as verify
+// trims them), the limbs that stay do not slide on their holds, and the moving one ends on
+// its hold. (Further up, 4 of the sequence's 13 moves are not clear yet: docs/planner.md.)
+TEST(Climb3d, FirstMovesOffTheGroundAreClearAndTheHoldsStay) {
   const ClimbWallScene scene;
   const CollisionWorld world(scene.mesh);
   const std::vector<ClimbStance> stances = climbWallSequence(scene);
-  ASSERT_GE(stances.size(), 3u);
+  ASSERT_GE(stances.size(), 6u);
   const Skeleton& skeleton = scene.humanoid->skeleton();
-  for (std::size_t i = 1; i <= 2; ++i) {
+  int handMoves = 0, footMoves = 0;
+  for (std::size_t i = 1; i <= 5; ++i) {
     const ClimbStance &from = stances[i - 1], &to = stances[i];
-    ASSERT_TRUE(isHand(to.moved)) << "move " << i;
+    ASSERT_GE(to.moved, 0) << "move " << i;
+    ++(isHand(to.moved) ? handMoves : footMoves);
+    if (i <= 2) {
+      EXPECT_TRUE(isHand(to.moved)) << "the hands grab first, standing: move " << i;
+    }
     const std::vector<Config> postures = climbMove(scene.grasps, *scene.humanoid, scene.wall, world, from, to, 12);
     ASSERT_EQ(postures.size(), 13u) << "move " << i;
     std::vector<glm::dvec3> firstJoints;
@@ -144,7 +170,7 @@ TEST(Climb3d, FirstGrabsFromTheGroundAreClearAndTheFeetStay) {
       std::vector<Contact> contacts;
       const ClimbStance& held = k + 1 == postures.size() ? to : from;
       for (int e = 0; e < kEffectorCount; ++e)
-        if (held.hold[std::size_t(e)] >= 0 && (e != to.moved || k + 1 == postures.size()))
+        if (held.hold[std::size_t(e)] >= 0 && (e != to.moved || k == 0 || k + 1 == postures.size()))
           contacts.push_back(Contact{e, held.hold[std::size_t(e)]});
       std::vector<Capsule> capsules;
       frameCapsules(skeleton, joints, contacts, capsules);
@@ -161,6 +187,8 @@ TEST(Climb3d, FirstGrabsFromTheGroundAreClearAndTheFeetStay) {
       }
     }
   }
+  EXPECT_GE(footMoves, 1);  // the walk -> climb transition: a foot leaves the ground
+  EXPECT_GE(handMoves, 2);
 }
 
 }  // namespace

@@ -926,7 +926,8 @@ CLIMB3D_JUG_DEPTH = 0.22
 
 def climbwall3d():
     """A climbing wall in 3D whose holds are geometry (automatic grasps): jugs bolted to the
-    face x = 1 in pairs 0.14 m apart, every 0.35 m up, the route drifting 0.3 m to +z on
+    face x = 1 every 0.35 m up, rows alternating between a pair to the sides and one in the
+    middle, the route drifting 0.3 m to +z on
     its way up (a climber traverses as well as climbs), other routes' jugs off to both sides,
     then the top-out onto the wall's top, a 2.5 m deep ledge 2.45 m up, to walk on."""
     face_x, wall_top = 1.0, 2.45
@@ -937,12 +938,18 @@ def climbwall3d():
     profiles = ("box", "wedge")
     for i, top in enumerate((0.35, 0.70, 1.05, 1.40, 1.75, 2.10)):
         centre = 0.06 * i
-        # 0.35 m wide: whatever the drift, a toe (0.10 m) fits around a point of the 0.2 m
-        # lattice of automatic grasps on each jug.
-        solids.append(jug("route_jug_%d_left" % (i + 1), face_x, top, centre - 0.42, centre - 0.07,
-                          profiles[i % 2], CLIMB3D_JUG_DEPTH))
-        solids.append(jug("route_jug_%d_right" % (i + 1), face_x, top, centre + 0.07, centre + 0.42,
-                          profiles[(i + 1) % 2], CLIMB3D_JUG_DEPTH))
+        # Rows alternate between a pair of jugs to the sides and one in the middle, so no jug
+        # stands straight above another: a knee over a foothold has room. Each is at least
+        # 0.3 m wide: whatever the drift, a toe (0.10 m) fits around a point of the 0.2 m
+        # lattice of automatic grasps on it.
+        if i % 2 == 0:
+            solids.append(jug("route_jug_%d_left" % (i + 1), face_x, top, centre - 0.52, centre - 0.22,
+                              profiles[i % 2], CLIMB3D_JUG_DEPTH))
+            solids.append(jug("route_jug_%d_right" % (i + 1), face_x, top, centre + 0.22, centre + 0.52,
+                              profiles[(i + 1) % 2], CLIMB3D_JUG_DEPTH))
+        else:
+            solids.append(jug("route_jug_%d_middle" % (i + 1), face_x, top, centre - 0.17, centre + 0.17,
+                              profiles[i % 2], CLIMB3D_JUG_DEPTH))
     # Holds of other routes, well to the sides of this one.
     others = [(0.55, 0.80, 1.05, "wedge"), (0.90, -1.10, -0.80, "box"), (1.25, 0.95, 1.25, "box"),
               (1.60, -0.95, -0.65, "wedge"), (1.95, 0.85, 1.15, "wedge"), (2.20, -1.30, -1.00, "box")]

@@ -23,7 +23,11 @@ glm::dvec3 rightOf(const ClimbWall& wall) { return glm::cross(-wall.outward, kUp
 bool handHold(const GraspPoint& g, const ClimbWall& wall) {
   return g.type != GraspType::Load && g.n.y > 0.0 && glm::dot(g.n, wall.outward) > -0.2;
 }
-bool footHold(const GraspPoint& g) { return g.type != GraspType::Pendent && g.n.y > 0.3; }
+// (A hybrid on an edge must face the climber: the foot points at the wall, and on a jug's
+// side edge its toe would be in the wall.)
+bool footHold(const GraspPoint& g, const ClimbWall& wall) {
+  return g.type != GraspType::Pendent && g.n.y > 0.3 && (g.type == GraspType::Load || glm::dot(g.n, wall.outward) > 0.3);
+}
 
 const int kClimbMode = 2;  // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
 
@@ -143,7 +147,7 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
   std::vector<int> hands, feet;
   for (std::size_t i = 0; i < grasps.size(); ++i) {
     if (handHold(grasps[i], wall)) hands.push_back(int(i));
-    if (footHold(grasps[i]) && grasps[i].p.y > groundHeight + 0.1) feet.push_back(int(i));
+    if (footHold(grasps[i], wall) && grasps[i].p.y > groundHeight + 0.1) feet.push_back(int(i));
   }
   auto atTop = [&](int h) { return h >= 0 && grasps[std::size_t(h)].p.y >= wall.topHeight - 0.03; };
   auto isGoal = [&](const ClimbStance& s) {
