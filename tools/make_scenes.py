@@ -200,17 +200,17 @@ def ground_and_hill_grasps(first, last, hill_slope):
     return grasps
 
 
-def jug(name, face_x, top, z0, z1, profile):
+def jug(name, face_x, top, z0, z1, profile, depth=JUG_DEPTH):
     """A hold on a wall face x = face_x (the wall on the +x side), spanning z in [z0, z1]: a flat
     top at y = top standing JUG_DEPTH out of the face, over a "box" (a straight front JUG_HEIGHT
     tall) or a "wedge" (a 3 cm front, then an underside sloping back to the face 9 cm below the
     top). Its back is sunk JUG_EMBED into the wall."""
-    front, back = face_x - JUG_DEPTH, face_x + JUG_EMBED
+    front, back = face_x - depth, face_x + JUG_EMBED
     if profile == "box":
         polygon = [(front, top - JUG_HEIGHT), (back, top - JUG_HEIGHT), (back, top), (front, top)]
     else:
         # The sloping underside meets the face at top - 0.09 and goes on into the wall.
-        slope = (0.09 - 0.03) / JUG_DEPTH
+        slope = (0.09 - 0.03) / depth
         polygon = [(front, top - 0.03), (back, top - 0.09 - slope * JUG_EMBED), (back, top),
                    (front, top)]
     return Prism(name, polygon, z0, z1)
@@ -919,6 +919,52 @@ def scrambleup2d():
                       (0.3, 0.0), (5.5, 1.0))
 
 
+# climbwall3d's jugs stand out further than the 2D ones: the humanoid's foot points at the wall,
+# and a sole on a jug's outer edge needs its toe (0.17 m on, 0.03 m round) clear of the face.
+CLIMB3D_JUG_DEPTH = 0.22
+
+
+def climbwall3d():
+    """A climbing wall in 3D whose holds are geometry (automatic grasps): jugs bolted to the
+    face x = 1 every 0.35 m up, rows alternating between a pair to the sides and one in the
+    middle, the route drifting 0.3 m to +z on
+    its way up (a climber traverses as well as climbs), other routes' jugs off to both sides,
+    then the top-out onto the wall's top, a 2.5 m deep ledge 2.45 m up, to walk on."""
+    face_x, wall_top = 1.0, 2.45
+    solids = [
+        box3d("ground", -2.0, 5.0, -0.5, 0.0, -2.0, 2.0),
+        box3d("wall", face_x, 3.5, 0.0, wall_top, -2.0, 2.0),
+    ]
+    profiles = ("box", "wedge")
+    for i, top in enumerate((0.35, 0.70, 1.05, 1.40, 1.75, 2.10)):
+        centre = 0.06 * i
+        # Rows alternate between a pair of jugs to the sides and one in the middle, so no jug
+        # stands straight above another: a knee over a foothold has room. Each is at least
+        # 0.3 m wide: whatever the drift, a toe (0.10 m) fits around a point of the 0.2 m
+        # lattice of automatic grasps on it.
+        if i % 2 == 0:
+            solids.append(jug("route_jug_%d_left" % (i + 1), face_x, top, centre - 0.52, centre - 0.22,
+                              profiles[i % 2], CLIMB3D_JUG_DEPTH))
+            solids.append(jug("route_jug_%d_right" % (i + 1), face_x, top, centre + 0.22, centre + 0.52,
+                              profiles[(i + 1) % 2], CLIMB3D_JUG_DEPTH))
+        else:
+            solids.append(jug("route_jug_%d_middle" % (i + 1), face_x, top, centre - 0.17, centre + 0.17,
+                              profiles[i % 2], CLIMB3D_JUG_DEPTH))
+    # Holds of other routes, well to the sides of this one.
+    others = [(0.55, 0.80, 1.05, "wedge"), (0.90, -1.10, -0.80, "box"), (1.25, 0.95, 1.25, "box"),
+              (1.60, -0.95, -0.65, "wedge"), (1.95, 0.85, 1.15, "wedge"), (2.20, -1.30, -1.00, "box")]
+    for i, (top, z0, z1, profile) in enumerate(others):
+        solids.append(jug("other_jug_%d" % (i + 1), face_x, top, z0, z1, profile, CLIMB3D_JUG_DEPTH))
+    return {
+        "dir": "climbwall3d", "mesh": "climbwall3d.obj", "space": "3d", "character": "humanoid",
+        "title": "climbwall3d: a climbing wall of modelled jugs and a top-out onto a ledge",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.2, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [2.4, wall_top + PELVIS_3D, 0.3], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -936,7 +982,7 @@ def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
-                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d()):
+                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
