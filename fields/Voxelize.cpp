@@ -125,7 +125,7 @@ GridPlan planGrid(const TriangleMesh& mesh, const std::vector<glm::dvec3>& point
   const double thickness = 2.0 * band + 1.0;
   double bandLimit = (dims.x + 2 * band) * (dims.y + 2 * band) *
                      (options.planar ? 2.0 * reach + 1.0 : dims.z + 2 * band);
-  plan.bandVoxels = std::min(area * thickness, bandLimit);
+  plan.bandVoxels = options.withSdf ? std::min(area * thickness, bandLimit) : 0.0;
 
   const bool indexable = std::max({std::abs(cellLo.x), std::abs(cellLo.y), std::abs(cellLo.z),
                                    std::abs(cellHi.x), std::abs(cellHi.y), std::abs(cellHi.z)}) < kMaxIndex;
@@ -477,11 +477,13 @@ VoxelField voxelize(const TriangleMesh& mesh, const VoxelizeOptions& options) {
   field.planar = options.planar;
   field.signedDistance = isClosed(mesh);
 
-  const Clock::time_point sdfStart = Clock::now();
-  auto sdf = std::make_shared<SdfVolume>();
-  sdf->grid = computeSdf(mesh, points, options, field.signedDistance);
-  field.sdf = sdf;
-  field.sdfSeconds = secondsSince(sdfStart);
+  if (options.withSdf) {
+    const Clock::time_point sdfStart = Clock::now();
+    auto sdf = std::make_shared<SdfVolume>();
+    sdf->grid = computeSdf(mesh, points, options, field.signedDistance);
+    field.sdf = sdf;
+    field.sdfSeconds = secondsSince(sdfStart);
+  }
 
   const Clock::time_point occupancyStart = Clock::now();
   field.occupancy = DenseGrid<std::uint8_t>(plan.box, 0);

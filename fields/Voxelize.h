@@ -28,6 +28,10 @@ struct VoxelizeOptions {
                                             // 2 is the widest OpenVDB fills without its band
                                             // expansion pass (bench: band 3 costs ~40 % more)
   std::size_t memoryCapBytes = std::size_t(4) << 30;  // refuse grids needing more [bytes]
+  // Compute the distance grid (for export, `clamber field`). The planner reads occupancy
+  // only and turns it off: on a section whose mesh holds a level-sized floor or sky
+  // triangle, meshToVolume's 3D band around it was most of a planar field's build time.
+  bool withSdf = true;
 };
 
 // Opaque handle on the OpenVDB distance grid (defined in the .cpp: no OpenVDB in headers).
@@ -38,7 +42,7 @@ struct VoxelField {
   bool planar = false;
   bool signedDistance = false;              // true when the mesh was closed
   DenseGrid<std::uint8_t> occupancy;        // 1 occupied, 0 free
-  std::shared_ptr<const SdfVolume> sdf;
+  std::shared_ptr<const SdfVolume> sdf;  // null when built with withSdf = false
   double buildSeconds = 0.0;
   double sdfSeconds = 0.0;        // part of buildSeconds spent in OpenVDB's meshToVolume
   double occupancySeconds = 0.0;  // part spent on surface overlap and interior fill

@@ -154,6 +154,31 @@ TEST(Voxelize, PlanarSectionOfClosedBox) {
       EXPECT_EQ(field.occupancy.at({i, j, 0}), (inRange(i, 0, 4) && inRange(j, 0, 2)) ? 1 : 0) << i << "," << j;
 }
 
+// The planner's grid (withSdf = false, src/scene/Environment.cpp): the same occupancy cell for
+// cell, in 3D and on a plane, with no distance grid; a plate 40 m wide (a level's floor) under
+// a 1 m box drops the sdf band's bytes from the memory estimate.
+TEST(Voxelize, WithoutSdfSameOccupancyNoDistanceGrid) {
+  TriangleMesh scene = makeBox({0, 0, -0.3f}, {1, 0.5f, 0.4f});
+  const TriangleMesh floor = makeQuad({-20, -0.1f, -20}, {-20, -0.1f, 20}, {20, -0.1f, 20}, {20, -0.1f, -20});
+  const std::uint32_t base = std::uint32_t(scene.vertices.size());
+  scene.vertices.insert(scene.vertices.end(), floor.vertices.begin(), floor.vertices.end());
+  for (const glm::uvec3& t : floor.triangles) scene.triangles.push_back(t + glm::uvec3(base));
+  for (bool planar : {false, true}) {
+    VoxelizeOptions with = optionsWithVoxel(0.25), without = with;
+    with.planar = without.planar = planar;
+    without.withSdf = false;
+    const VoxelField a = voxelize(scene, with), b = voxelize(scene, without);
+    EXPECT_TRUE(a.sdf != nullptr);
+    EXPECT_TRUE(b.sdf == nullptr);
+    EXPECT_EQ(b.sdfSeconds, 0.0);
+    ASSERT_EQ(a.occupancy.box.min, b.occupancy.box.min);
+    ASSERT_EQ(a.occupancy.box.max, b.occupancy.box.max);
+    EXPECT_EQ(a.occupancy.values, b.occupancy.values) << "planar " << planar;
+    EXPECT_GT(countOccupied(b.occupancy), 0u);
+    EXPECT_LT(estimateVoxelizeBytes(scene, without), estimateVoxelizeBytes(scene, with));
+  }
+}
+
 // The same box without its +z face is open: the section's ring only, interior i 1..3, j 1 free.
 TEST(Voxelize, PlanarSectionOfOpenBoxIsRingOnly) {
   VoxelizeOptions options = optionsWithVoxel(0.25);

@@ -120,6 +120,7 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
   if (withField) {
     VoxelizeOptions options;
     options.frame.voxelSize = scene.planner.voxelSize;
+    options.withSdf = false;  // the planner reads occupancy and the wavefront only
     if (scene.plane) {
       options.planar = true;
       options.frame.origin = scene.plane->origin;
