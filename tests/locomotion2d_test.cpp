@@ -155,4 +155,21 @@ TEST(Locomotion2d, ScramblesUpA45DegreeBankOnHandsAndFeet) {
   });
 }
 
+// A rounded 0.45 m boulder whose steep flanks give friction holds below step height: stepped
+// onto and over, hands free (before the rule, a hand went onto a flank and the walker crawled
+// onto the boulder and stuck there: no path in 30 s on seed 1).
+TEST(Locomotion2d, StepsOverARoundedBoulderHandsFree) {
+  planEachSeed("boulder2d", [](const json& motion, int seed) {
+    bool onBoulder = false, handUsed = false;
+    for (const json& f : motion["frames"]) {
+      EXPECT_EQ(f["mode"], "walk") << "seed " << seed;
+      const Holds h = holdsOf(motion, f);
+      handUsed |= !h.hands.empty();
+      for (double y : h.feet) onBoulder |= y > 0.3;
+    }
+    EXPECT_TRUE(onBoulder) << "seed " << seed << ": no foot on the boulder";
+    EXPECT_FALSE(handUsed) << "seed " << seed;
+  });
+}
+
 }  // namespace

@@ -919,6 +919,16 @@ def scrambleup2d():
                       (0.3, 0.0), (5.5, 1.0))
 
 
+def boulder2d():
+    """A rounded boulder 0.45 m high (half an ellipse 1 m across and 0.65 m high, sunk 0.2 m
+    into the ground, in 10 facets): its steep flanks give friction holds below step height, and
+    it is stepped over, hands free, not scrambled over."""
+    arc = [(2.6 + 0.5 * math.cos(math.pi * k / 10), -0.2 + 0.65 * math.sin(math.pi * k / 10)) for k in range(11)]
+    return walk_scene("boulder2d", "boulder.obj", "boulder2d: step over a rounded 0.45 m boulder",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), Prism("boulder", arc)],
+                      (0.3, 0.0), (5.2, 0.0))
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -936,7 +946,7 @@ def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
-                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d()):
+                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), boulder2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

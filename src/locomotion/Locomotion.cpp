@@ -96,6 +96,26 @@ Locomotion::Locomotion(const ContactKinematics& kinematics, const LocomotionPara
   }
 }
 
+double Locomotion::higherFoot(const Contacts& contacts) const {
+  double feet = -std::numeric_limits<double>::infinity();
+  for (int e = kLeftFoot; e <= kRightFoot; ++e)
+    if (contacts.holds(e)) feet = std::max(feet, glm::dot(kinematics_.grasp(contacts.grasp[std::size_t(e)]).p, kinematics_.up()));
+  return feet;
+}
+
+bool Locomotion::footholdNear(const glm::dvec3& p, double feet, double highest) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  const glm::dvec3 up = kinematics_.up();
+  for (std::size_t f = 0; f < grasps.size(); ++f) {
+    const double height = glm::dot(grasps[f].p, up);
+    if (!standable(grasps[f], params_) || !headroom_[f] || height < feet + 0.05 || height > highest + 0.02) continue;
+    glm::dvec3 d = grasps[f].p - p;
+    d -= glm::dot(d, up) * up;
+    if (glm::length(d) < params_.stride[0]) return true;
+  }
+  return false;
+}
+
 bool Locomotion::hasHeadroom(const glm::dvec3& p) const {
   const glm::dvec3 up = kinematics_.up();
   return !kinematics_.environment().collision->segmentHits(glm::vec3(p + 0.05 * up), glm::vec3(p + params_.headroom * up));
@@ -165,10 +185,15 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     // Go down on all fours only where a ceiling stops standing: at the new hand hold or
     // within a body length beyond it (one kneels down before a tunnel, not in it); or where
     // the new hold is on a slope too steep to stand on (scrambling up or down it).
-    for (int e = kLeftHand; e <= kRightHand; ++e)
-      if (after.holds(e) && !before.holds(e) &&
-          (frictionHold(held(after, e), params_) || ceilingAhead(held(after, e).p, heading(before, after))))
-        return true;
+    // A low slope with footing on it (a boulder's flank below step height) is stepped onto.
+    const double feet = higherFoot(before);
+    for (int e = kLeftHand; e <= kRightHand; ++e) {
+      if (!after.holds(e) || before.holds(e)) continue;
+      const GraspPoint& hand = held(after, e);
+      const bool lowRise = glm::dot(hand.p, kinematics_.up()) - feet <= params_.stepRise + 0.02 &&
+                           footholdNear(hand.p, feet, feet + params_.stepRise);
+      if ((frictionHold(hand, params_) && !lowRise) || ceilingAhead(hand.p, heading(before, after))) return true;
+    }
     return false;
   }
   if ((mode == Mode::Crawl || mode == Mode::Climb) && to == Mode::Walk) {
@@ -207,13 +232,13 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     // Take a handhold on a steep face or overhead, but not the edge of a step low enough to
     // walk up (a kerb, a stair, a 0.5 m block: the walker steps onto its top instead).
     const glm::dvec3 up = kinematics_.up();
-    double feet = -std::numeric_limits<double>::infinity();
-    for (int e = kLeftFoot; e <= kRightFoot; ++e)
-      if (before.holds(e)) feet = std::max(feet, glm::dot(held(before, e).p, up));
+    const double feet = higherFoot(before);
     for (int e = kLeftHand; e <= kRightHand; ++e) {
       if (!after.holds(e) || before.holds(e)) continue;
       const int g = after.grasp[std::size_t(e)];
-      if (stepEdge_[std::size_t(g)] && glm::dot(grasps[std::size_t(g)].p, up) - feet <= params_.stepRise + 0.02) return false;
+      if (glm::dot(grasps[std::size_t(g)].p, up) - feet <= params_.stepRise + 0.02 &&
+          (stepEdge_[std::size_t(g)] || footholdNear(grasps[std::size_t(g)].p, feet, feet + params_.stepRise)))
+        return false;
       return upness(held(after, e)) < params_.steepCosine;
     }
     return false;

@@ -99,6 +99,12 @@ class Locomotion {
 
  private:
   bool hasHeadroom(const glm::dvec3& p) const;
+  // A standable foothold with headroom above the feet (`feet`, a kerb's 5 cm at least) and no
+  // higher than `highest`, within a walking stride of p horizontally: a low hold there is on
+  // a rise to step onto (a rounded boulder's flank), not on a wall rising from the floor.
+  bool footholdNear(const glm::dvec3& p, double feet, double highest) const;
+  // Height of the higher held foot (-inf with no foot held) [m].
+  double higherFoot(const Contacts& contacts) const;
   bool withinStepWidth(const Pose& pose, const Contacts& contacts, int foot, const glm::dvec3& target) const;
   double outwardOf(const Pose& pose, int foot, const glm::dvec3& from, const glm::dvec3& p) const;
   // A ceiling lower than standing height above p or up to 1.2 m beyond it along `ahead`.
