@@ -125,7 +125,7 @@ GridPlan planGrid(const TriangleMesh& mesh, const std::vector<glm::dvec3>& point
   const double thickness = 2.0 * band + 1.0;
   double bandLimit = (dims.x + 2 * band) * (dims.y + 2 * band) *
                      (options.planar ? 2.0 * reach + 1.0 : dims.z + 2 * band);
-  plan.bandVoxels = std::min(area * thickness, bandLimit);
+  plan.bandVoxels = options.withSdf ? std::min(area * thickness, bandLimit) : 0.0;
 
   const bool indexable = std::max({std::abs(cellLo.x), std::abs(cellLo.y), std::abs(cellLo.z),
                                    std::abs(cellHi.x), std::abs(cellHi.y), std::abs(cellHi.z)}) < kMaxIndex;

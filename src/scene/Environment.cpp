@@ -137,6 +137,7 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
   if (withField) {
     VoxelizeOptions options;
     options.frame.voxelSize = scene.planner.voxelSize;
+    options.withSdf = false;  // the planner reads occupancy and the wavefront only
     if (scene.plane) {
       options.planar = true;
       options.frame.origin = scene.plane->origin;
@@ -146,7 +147,6 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
     }
     // Room above the highest surface for a standing character.
     options.paddingCells = int(std::ceil(kStandingRoomMetres / scene.planner.voxelSize));
-    options.withSdf = false;  // the potential is the wavefront over occupancy
     VoxelField voxels;
     try {
       voxels = voxelize(env->mesh, options);
