@@ -57,6 +57,21 @@ class Walkable {
     if (hit < 1e-3) return std::nullopt;
     return top - hit;
   }
+  // The ground of a high step from `from`: more than maxStepRise and at most maxHighStep up
+  // or down (nothing when the ground there is within a step, or beyond a high one).
+  std::optional<double> highStepGround(double x, double z, double from) const {
+    const std::optional<double> g = groundBelow(x, z, from + p_.maxHighStep, 2.0 * p_.maxHighStep);
+    if (!g || std::abs(*g - from) <= p_.maxStepRise) return std::nullopt;
+    return g;
+  }
+  // A step's ground, or else a high step's. A tread a high step up comes first: the step
+  // probe would start inside its riser's solid and find that solid's underside.
+  std::optional<double> stepOrHighGround(double x, double z, double from) const {
+    const std::optional<double> high = highStepGround(x, z, from);
+    if (high && *high > from) return high;
+    const std::optional<double> g = stepGround(x, z, from);
+    return g ? g : high;
+  }
   // The ground of a step from a place whose ground is at `from`: within maxStepRise up or down.
   std::optional<double> stepGround(double x, double z, double from) const {
     return groundBelow(x, z, from + p_.maxStepRise, 2.0 * p_.maxStepRise);
@@ -186,6 +201,15 @@ class GuideSearch {
     open.push({toStart(gi, gk), g});
     static const int di[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dk[8] = {0, 0, 1, -1, 1, -1, 1, -1};
     const int gapCells = int(std::floor(p_.maxGap / p_.lattice + 1e-9)) + 1;
+    int from = g;
+    auto relax = [&](int i, int k, double ground, bool crawls, double distance) {
+      const int m = node(i, k, ground, crawls);
+      if (distance < nodes_[std::size_t(m)].distance) {
+        nodes_[std::size_t(m)].distance = distance;
+        next_[std::size_t(m)] = from;
+        open.push({distance + toStart(i, k), m});
+      }
+    };
     while (!open.empty() && nodes_.size() < nodeLimit && !outOfTime()) {
       const auto [priority, n] = open.top();
       open.pop();
@@ -193,6 +217,7 @@ class GuideSearch {
       const double d = here.distance;
       if (priority > d + toStart(here.i, here.k) + 1e-12) continue;  // a stale entry
       if (key(here.i, here.k, here.ground) == startKey) return;
+      from = n;
       for (int dir = 0; dir < 8; ++dir) {
         // A neighbour cell; along the axes, a gap of up to maxGap is stepped over.
         for (int reach = 1; reach <= (dir < 4 ? gapCells : 1); ++reach) {
@@ -222,16 +247,38 @@ class GuideSearch {
           const double walkCost = reach * p_.lattice * (dir < 4 ? 1.0 : std::sqrt(2.0)) + (reach > 1 ? 0.3 : 0.0) +
                                   (there.supported ? 0.0 : 0.3);
           const double cost = (crawls ? kCrawlCost : 1.0) * walkCost + (crawls != here.crawl ? kPostureChangeCost : 0.0);
-          if (d + cost < there.distance) {
-            there.distance = d + cost;
-            next_[std::size_t(m)] = n;
-            open.push({d + cost + toStart(i, k), m});
-          }
+          relax(i, k, *ground, crawls, d + cost);
           break;
         }
+        if (dir < 4 && !here.crawl) highStep(here, d, di[dir], dk[dir], relax);
       }
     }
   }
+
+  // A high step (issue 10: a game level's 0.4 m risers): along an axis, within
+  // kHighStepCells, the first cell whose ground is more than maxStepRise and at most
+  // maxHighStep above or below with the body free over it (cells at a riser's foot or edge,
+  // where the standing body's leg capsule touches the riser, are passed over), and treads
+  // for both feet on both sides. It costs a metre more than its length, so the way
+  // takes ordinary stairs where there are any.
+  template <class Relax>
+  void highStep(const LatticeNode& here, double d, int di, int dk, Relax& relax) {
+    const glm::dvec3 along(di, 0.0, dk);
+    for (int reach = 1; reach <= kHighStepCells; ++reach) {
+      const int i = here.i + reach * di, k = here.k + reach * dk;
+      const double x = origin_.x + i * p_.lattice, z = origin_.z + k * p_.lattice;
+      const std::optional<double> ground = walk_.highStepGround(x, z, here.ground);
+      if (!ground) continue;
+      if (!walk_.bodyFree(x, z, *ground)) continue;  // at a riser's foot: the next cell
+      if (!walk_.treadHoldsFeet(x, z, *ground, along, true) ||
+          !walk_.treadHoldsFeet(at(here).x, at(here).z, here.ground, along, true))
+        return;
+      relax(i, k, *ground, false, d + reach * p_.lattice + kHighStepCost);
+      return;
+    }
+  }
+  static constexpr int kHighStepCells = 3;
+  static constexpr double kHighStepCost = 1.0;
 
   // The cell of a point, when the wavefront reached it.
   std::optional<int> find(const glm::dvec3& p, double ground) const {
@@ -417,9 +464,10 @@ class Guide {
     double last = points_.front().y;
     for (int i = 0; i < n; ++i) {
       const glm::dvec3 q = flat(i * kSample);
-      const std::optional<double> g = walk.stepGround(q.x, q.z, last);
+      const std::optional<double> g = walk.stepOrHighGround(q.x, q.z, last);
       raw[std::size_t(i)] = last = g ? *g : last;
     }
+    raw_ = raw;
     const int window = int(std::lround(0.3 / kSample));
     for (int i = 0; i < n; ++i) {
       double sum = 0.0;
@@ -429,6 +477,14 @@ class Guide {
     }
   }
   double length() const { return s_.back(); }
+  // The largest change of the ground between neighbouring samples over [a, b]: a riser's.
+  double largestRise(double a, double b) const {
+    const int i0 = std::max(0, int(std::floor(std::min(a, b) / kSample))), i1 = int(std::ceil(std::max(a, b) / kSample));
+    double rise = 0.0;
+    for (int i = i0 + 1; i <= std::min(i1, int(raw_.size()) - 1); ++i)
+      rise = std::max(rise, std::abs(raw_[std::size_t(i)] - raw_[std::size_t(i - 1)]));
+    return rise;
+  }
   // The guide point at s, at its corner heights (linear between corners).
   glm::dvec3 flat(double s) const {
     s = std::clamp(s, 0.0, length());
@@ -456,7 +512,7 @@ class Guide {
   static constexpr double kSample = 0.05;
   std::vector<double> s_;
   std::vector<glm::dvec3> points_;
-  std::vector<double> ground_;
+  std::vector<double> ground_, raw_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -539,8 +595,14 @@ class StepPlanner {
         const double target = std::min(total, std::max(stance.s, stance.s + shrink * (wanted - stance.s)));
         const double lastLeg = total - target < 0.15 ? total : target;
         for (const Foothold& next : footholds(lastLeg, swing, stance.s, 3)) {
-          // One stair at a time: a step rises or drops at most kMaxFootRise from the stance foot.
-          if (std::fabs(next.hold.point.y - stance.hold.point.y) > kMaxFootRise) {
+          // One stair at a time: a step rises or drops at most kMaxFootRise from the stance foot,
+          // or a high step's riser and 2 cm where the guide crosses one.
+          // A high step is a step-to: the swinging foot itself rises or drops at most one riser
+          // (the rear foot comes up beside the lead foot before the next riser).
+          const bool high = guide_.largestRise(std::min(stance.s, old.s), next.s) > p_.maxStepRise;
+          const double maxRise = high ? p_.maxHighStep + 0.02 : kMaxFootRise;
+          if (std::fabs(next.hold.point.y - stance.hold.point.y) > maxRise ||
+              (high && std::fabs(next.hold.point.y - old.hold.point.y) > maxRise)) {
             ++stats_.noFoothold;
             continue;
           }
@@ -630,8 +692,11 @@ class StepPlanner {
       const double at = s + shift;
       if (notBefore >= 0.0 && at < notBefore + 0.05 && at < sectionEnd_ - 1e-6) continue;
       const glm::dvec3 c = guide_.flat(at) + p_.stepWidth * across;
-      const std::optional<double> ground = walk_.groundBelow(c.x, c.z, guide_.ground(at) + p_.maxStepRise + 0.05,
-                                                             2 * p_.maxStepRise + 0.1);
+      // Near a high step's riser the smoothed ground lies up to half the riser below a tread.
+      const double reachUp = guide_.largestRise(at - 0.5, at + 0.5) > p_.maxStepRise ? p_.maxHighStep : p_.maxStepRise;
+      const std::optional<double> ground = walk_.groundBelow(c.x, c.z, guide_.ground(at) + reachUp + 0.05, 2 * reachUp + 0.1);
+      if (std::getenv("CLAMBER_TRACE_FEET"))
+        std::fprintf(stderr, "foothold at s %.3f x %.3f: smoothed %.3f reach %.2f ground %.3f\n", at, c.x, guide_.ground(at), reachUp, ground ? *ground : -9.0);
       if (!ground) {
         ++stats_.footNoGround;
         continue;
@@ -843,7 +908,11 @@ class StepPlanner {
     // The pelvis ends the step between the feet; stepping up it stays nearer the lower foot,
     // so the leading knee can stand over its foot instead of far ahead of the ankle.
     const double rise = std::clamp((next.hold.point.y - stance.hold.point.y) / 0.17, 0.0, 1.0);
-    const double endS = std::min(guide_.length(), stance.s + (0.5 - 0.2 * rise) * (next.s - stance.s));
+    // Up a high step's riser it stays further back, behind the riser until the rear foot
+    // comes up: over a lead foot 0.4 m up the knee would need more than the ankle's 38
+    // degrees of dorsiflexion with the hips less than 0.2 m behind that foot.
+    const double highRise = std::clamp((next.hold.point.y - stance.hold.point.y - p_.maxStepRise) / 0.18, 0.0, 1.0);
+    const double endS = std::min(guide_.length(), stance.s + (0.5 - 0.2 * rise - 0.15 * highRise) * (next.s - stance.s));
     const double startS = pelvisS;
     const double shiftEnd = startS + 0.15 * (endS - startS);
     step_ = StepContext{true, swing, stance.hold.point, old.hold.point, next.hold.point, shiftEnd, endS};
@@ -897,7 +966,11 @@ class StepPlanner {
                  aboveNormal))
       return false;
     const double hipRange = character_.upper(leg[0]), kneeRange = character_.upper(leg[3]);
-    for (double bump : {0.5, 0.8, 1.1, 1.4, 1.8}) {
+    // A high step's swing lifts the foot higher still (the toe must clear a 0.4 m riser).
+    std::vector<double> bumps{0.5, 0.8, 1.1, 1.4, 1.8};
+    // Then (negative) a swing through keyframes above the nosing (highSwing).
+    if (std::fabs(b.y - a.y) > p_.maxStepRise) bumps.insert(bumps.end(), {2.3, 2.8, 3.4, -1.0, -2.0, -3.0});
+    for (double bump : bumps) {
       std::vector<PathNode> swingNodes = stepNodes;
       bool ok = true;
       // Lift-off: the heel rises as the foot pitches toe-down about its toe (heel-off), far
@@ -933,10 +1006,14 @@ class StepPlanner {
         ok = ok && lifted;
       }
       if (!ok) continue;
+      if (bump < 0.0 && !highSwing(swingNodes, feet, single, swing, a, b + kLift * nb, -bump, sLift, sDown, above.q, armAt))
+        continue;
       // Through the air in joint space.
       const Config liftQ = swingNodes.back().q;
-      const int samples = std::max(8, int(std::ceil((sDown - sLift) / 0.01)) + int(std::ceil(glm::length(b - a) / 0.012)));
-      for (int i = 1; i <= samples && ok; ++i) {
+      const int baseSamples = std::max(8, int(std::ceil((sDown - sLift) / 0.01)) + int(std::ceil(glm::length(b - a) / 0.012)));
+      // The high bumps move the leg faster: more samples, so no joint jumps (ordinary ones unchanged).
+      const int samples = bump > 1.8 ? int(std::ceil(baseSamples * bump / 1.4)) : baseSamples;
+      for (int i = 1; i <= samples && ok && bump > 0.0; ++i) {
         const double u = double(i) / samples;
         const double s = sLift + (sDown - sLift) * u;
         // The knee folds first (the foot rises and leaves the riser ahead), the hip follows.
@@ -974,6 +1051,82 @@ class StepPlanner {
       return true;
     }
     return false;
+  }
+
+  // A high step's swing (a riser of more than maxStepRise between a and b): the sole is put
+  // by IK at a few keyframes only — straight up from its lift-off to above the higher hold
+  // plus clearance, then over the riser's nosing, then at `aboveQ`'s posture over the new
+  // hold — and the leg moves between keyframes in joint space. IK at every sample moved
+  // the knee between swivel choices (joints jumping more than 6 cm); each keyframe's IK
+  // starts from the previous keyframe's posture, and between keyframes the joints
+  // interpolate, so the knee's circle stays continuous. `level` (1, 2, 3) raises the
+  // clearance. Appends to `nodes` (whose last is the lift-off posture); false if refused.
+  template <class ArmAt>
+  bool highSwing(std::vector<PathNode>& nodes, const std::array<Foothold, 2>& feet, const Contacts& single, int swing,
+                 const glm::dvec3& from, const glm::dvec3& to, double level, double sLift, double sDown,
+                 const Config& aboveQ, ArmAt armAt) const {
+    auto headingAt = [&](double s) { return guide_.direction(s); };
+    const double top = std::max(from.y, to.y) + 0.04 + 0.04 * level;
+    const glm::dvec3 run = horizontal(to - from);
+    // Sole points: up over its own hold (a little forward), then over the middle of the way.
+    const std::array<glm::dvec3, 2> points{glm::dvec3(from.x, top, from.z) + 0.15 * run,
+                                           glm::dvec3(from.x, top, from.z) + 0.55 * run};
+    const std::array<double, 2> at{0.35, 0.7};  // where each keyframe lies between sLift and sDown
+    std::vector<Config> keys;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const double s = sLift + (sDown - sLift) * at[k];
+      PathNode key;
+      const Config& near = keys.empty() ? nodes.back().q : keys.back();
+      // The foot may hang toe-down (its sole parallel to a plane tilted forward by `pitch`):
+      // held level, a foot high behind the hip needs more dorsiflexion than the ankle's 38°.
+      const glm::dvec3 toeward = glm::normalize(horizontal(headingAt(s)));
+      bool posed = false;
+      for (double pitch : {0.0, 0.3, 0.6, 0.9, 1.2}) {
+        const glm::dvec3 tilt = std::cos(pitch) * kUp + std::sin(pitch) * toeward;
+        const glm::dvec3 point = points[k] + glm::dvec3(0.0, 0.17 * std::sin(pitch), 0.0);
+        // The pelvis where the guide has it at s (not within a step of `near`'s height: the
+        // keyframe lies far along the swing); the knee's swivel nearest to `near`'s.
+        for (double offset : {0.0, 0.03, -0.03, 0.06}) {
+          Config q = character_.standingPose(pelvisAt(s) + glm::dvec3(0.0, offset, 0.0), headingAt(s));
+          const Hold air{point, pitch > 0.0 ? tilt : glm::dvec3(0.0)};
+          if (!character_.reachHoldNear(q, swing, air, env_.collision.get(), near)) {
+            ++stats_.swingIk;
+            continue;
+          }
+          if ((posed = finishPosture(q, armAt(s), feet, single, swing, key, &near))) break;
+        }
+        if (posed) break;
+      }
+      if (!posed) {
+        if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "high level %g key %zu refused at (%.3f %.3f %.3f)\n", level, k, points[k].x, points[k].y, points[k].z);
+        return false;
+      }
+      keys.push_back(key.q);
+    }
+    keys.push_back(aboveQ);
+    const std::vector<int> leg = character_.limbCoordinates(swing);
+    double uFrom = 0.0;
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      const Config legFrom = nodes.back().q;
+      const double uTo = k < at.size() ? at[k] : 1.0;
+      int samples = 1;
+      for (int coordinate : leg) samples = std::max(samples, int(std::ceil(std::fabs(keys[k][coordinate] - legFrom[coordinate]) / 0.03)));
+      samples = std::max(samples, int(std::ceil((uTo - uFrom) * (sDown - sLift) / 0.01)));
+      for (int i = 1; i <= samples; ++i) {
+        const double t = double(i) / samples, u = uFrom + (uTo - uFrom) * t;
+        const double s = sLift + (sDown - sLift) * u;
+        std::array<double, 6> coordinates{};
+        for (std::size_t c = 0; c < leg.size(); ++c) coordinates[c] = (1 - t) * legFrom[leg[c]] + t * keys[k][leg[c]];
+        PathNode node;
+        if (!swingPosture(pelvisAt(s), headingAt(s), armAt(s), feet, single, swing, coordinates, node, &nodes.back().q) ||
+            !append(nodes, node)) {
+          if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "high level %g segment %zu refused at t %.3f\n", level, k, t);
+          return false;
+        }
+      }
+      uFrom = uTo;
+    }
+    return true;
   }
 
   // The arms swing against the legs: the left arm forward while the right foot leads.

@@ -27,6 +27,7 @@ struct GuideParams {
                                  // reach 0.24 m to the side of the pelvis, the forearm 4 cm more)
   double legRadius = 0.14;       // both legs, as one capsule from the pelvis down [m]
   double maxStepRise = 0.22;     // largest rise or drop of the ground between lattice cells [m]
+  double maxHighStep = 0.42;     // largest riser taken as a high step (a game level's 0.4 m) [m]
   double maxGap = 0.6;           // widest stretch without ground that a step crosses [m]
   double walkPelvisHeight = 0.88;// pelvis above the (smoothed) ground while walking [m]
   double stepLength = 0.34;      // mean distance between consecutive footholds along the way [m]
