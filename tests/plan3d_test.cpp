@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -132,6 +133,40 @@ TEST(Plan3d, SpiralStairClimbedOnTheWalkingLine) {
     EXPECT_GT(double(last[1]), 2.16 + 0.6);
     EXPECT_LT(std::hypot(double(last[0]) - 1.5, double(last[2]) - 1.5), 0.3);
     EXPECT_GT(shareFacingTheWay(motion), 0.9);
+  }
+}
+
+// risers3d's flight up (three 0.4 m risers with 0.5 m treads, x 2-3.5, to the landing at
+// 1.2 m): the goal put on the landing. Each riser is a step-to: the lead foot goes up one
+// riser, the rear foot comes up beside it, so the footholds stand on all four levels and no
+// foot rises more than one riser (0.42 m) at a time. (The flight down is not planned yet.)
+TEST(Plan3d, RisersClimbedOneRiserAtATime) {
+  const fs::path folder = scratchFolder("plan3d_risers");
+  json scene = readJson(bundled("risers3d"));
+  scene["environment"]["mesh"] = std::string(CLAMBER_SOURCE_DIR) + "/meshes/risers3d/risers.obj";
+  scene["goal"]["root"] = {4.3, 2.1, 2.0};
+  std::ofstream(folder / "scene.json") << scene.dump(2);
+  for (const int seed : {1, 2}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const json motion = planAndVerify((folder / "scene.json").string(), seed, folder / std::to_string(seed));
+    const json& last = motion["frames"].back()["joints_world"][jointIndex(motion, "pelvis")];
+    EXPECT_GT(double(last[1]), 1.2 + 0.6);  // standing on the landing
+    EXPECT_GT(shareFacingTheWay(motion), 0.9);
+    // The sole heights where each foot lands, in order.
+    std::map<std::string, double> held;  // foot -> height of its current hold
+    std::set<long> levels;
+    double largestRise = 0.0;
+    for (const json& frame : motion["frames"]) {
+      for (const json& c : frame["contacts"]) {
+        const std::string foot = c["effector"];
+        const double y = double(frame["joints_world"][jointIndex(motion, foot)][1]);
+        if (held.count(foot)) largestRise = std::max(largestRise, std::fabs(y - held[foot]));
+        held[foot] = y;
+        levels.insert(std::lround(y / 0.4));
+      }
+    }
+    EXPECT_EQ(levels, (std::set<long>{0, 1, 2, 3}));
+    EXPECT_LT(largestRise, 0.43);
   }
 }
 
