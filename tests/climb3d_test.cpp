@@ -131,28 +131,31 @@ TEST(Climb3d, HoldSequenceUpClimbWallIsReachableByTheHumanoid) {
 }
 
 // The hold sequence up climbwall3d from the ground at its foot.
-std::vector<ClimbStance> climbWallSequence(const ClimbWallScene& scene) {
+std::vector<ClimbStance> climbWallSequence(const ClimbWallScene& scene, const CollisionWorld* world = nullptr) {
   ClimbStance start;
   start.hold[kLeftFoot] = groundHold(scene.grasps, 0.5, -0.1);
   start.hold[kRightFoot] = groundHold(scene.grasps, 0.5, 0.1);
   return planHoldSequence(scene.grasps, *scene.humanoid, scene.wall, start, ClimbParams{},
-                          std::chrono::steady_clock::now() + std::chrono::seconds(20));
+                          std::chrono::steady_clock::now() + std::chrono::seconds(20), world);
 }
 
-// Phase 2's postures for the walk -> climb transition at the wall's foot: standing on the
-// ground, the hands take their first holds one at a time, then a foot steps onto the lowest
-// jug, a hand moves up, and the other foot leaves the ground. Each move is 12 postures in
-// which no capsule of the body meets the wall or a jug (contacting ends trimmed as verify
-// trims them), the limbs that stay do not slide on their holds, and the moving one ends on
-// its hold. (Further up, 4 of the sequence's 13 moves are not clear yet: docs/planner.md.)
-TEST(Climb3d, FirstMovesOffTheGroundAreClearAndTheHoldsStay) {
+// Phase 2's postures, the whole way up: standing on the ground, the hands take their first
+// holds one at a time, then the feet step onto the lowest jugs and the limbs go on up one at a
+// time to both hands on the top edge. With the world given, the search keeps only moves
+// climbMove makes clear, so every one of them is 12 postures in which no capsule of the body
+// meets the wall or a jug (contacting ends trimmed as verify trims them), the limbs that stay
+// do not slide on their holds, and the moving one ends on its hold.
+TEST(Climb3d, EveryMoveUpClimbWallIsClearAndTheHoldsStay) {
   const ClimbWallScene scene;
   const CollisionWorld world(scene.mesh);
-  const std::vector<ClimbStance> stances = climbWallSequence(scene);
-  ASSERT_GE(stances.size(), 6u);
+  const std::vector<ClimbStance> stances = climbWallSequence(scene, &world);
+  ASSERT_GE(stances.size(), 8u);
+  for (int e : {kLeftHand, kRightHand}) {
+    EXPECT_NEAR(scene.grasps[std::size_t(stances.back().hold[std::size_t(e)])].p.y, kTop, 0.03);
+  }
   const Skeleton& skeleton = scene.humanoid->skeleton();
   int handMoves = 0, footMoves = 0;
-  for (std::size_t i = 1; i <= 5; ++i) {
+  for (std::size_t i = 1; i < stances.size(); ++i) {
     const ClimbStance &from = stances[i - 1], &to = stances[i];
     ASSERT_GE(to.moved, 0) << "move " << i;
     ++(isHand(to.moved) ? handMoves : footMoves);

@@ -14,6 +14,7 @@ namespace clamber {
 namespace {
 
 const glm::dvec3 kUp(0.0, 1.0, 0.0);
+const double kPi = 3.14159265358979323846;
 
 // The character's right when it faces the wall (body frame: x forward, y up, z right).
 glm::dvec3 rightOf(const ClimbWall& wall) { return glm::cross(-wall.outward, kUp); }
@@ -132,7 +133,7 @@ bool placePelvis(const std::vector<GraspPoint>& grasps, const CharacterModel& ch
 
 std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                           const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
-                                          std::chrono::steady_clock::time_point deadline) {
+                                          std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf) {
   const LimbRoots offsets = limbRootOffsets(character, wall);
   auto place = [&](ClimbStance& s) { return placeWith(offsets, grasps, character, wall, params, s); };
   ClimbStance first = start;
@@ -197,6 +198,15 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
     open.pop();
     const Node node = nodes[std::size_t(index)];
     if (node.cost > bestCost[StanceKey{node.stance.hold}] + 1e-12) continue;  // stale
+    // Lazily, as the stance comes off the queue: the move that reaches it must be clear of
+    // the world. When it is not, another way to the same stance may still be.
+    if (clearOf && node.parent >= 0 &&
+        climbMove(grasps, character, wall, *clearOf, nodes[std::size_t(node.parent)].stance, node.stance,
+                  params.moveSteps)
+            .empty()) {
+      bestCost[StanceKey{node.stance.hold}] = HUGE_VAL;
+      continue;
+    }
     if (isGoal(node.stance)) {
       std::vector<ClimbStance> out;
       for (int i = index; i >= 0; i = nodes[std::size_t(i)].parent) out.push_back(nodes[std::size_t(i)].stance);
@@ -298,6 +308,12 @@ std::vector<Config> tryMove(const std::vector<GraspPoint>& grasps, const Charact
   const int fromHold = from.hold[std::size_t(mover)];
   const glm::dvec3 start = fromHold >= 0 ? grasps[std::size_t(fromHold)].p : pose[effectorJoint];
   const GraspPoint& target = grasps[std::size_t(to.hold[std::size_t(mover)])];
+  // The arc leaves a hold and comes onto the next from its open side: a hand along the
+  // hold's normal (a jug's side edge from beside the jug, not through it), a foot straight
+  // out from the wall; off the ground or free, out (and, for a hand, up) from the wall.
+  const glm::dvec3 wallOff = isHand(mover) ? glm::normalize(wall.outward + 0.5 * kUp) : wall.outward;
+  const glm::dvec3 leaveOff = isHand(mover) && fromHold >= 0 ? glm::normalize(grasps[std::size_t(fromHold)].n) : wallOff;
+  const glm::dvec3 arriveOff = isHand(mover) ? glm::normalize(target.n) : wallOff;
   ClimbStance staying = from;
   staying.hold[std::size_t(mover)] = -1;
   for (int i = 1; i <= steps; ++i) {
@@ -311,8 +327,8 @@ std::vector<Config> tryMove(const std::vector<GraspPoint>& grasps, const Charact
       // An arc off the wall, out and up (a hand leaves a jug's rim and comes back onto it
       // from above; a knee stays off the wall), leaving steeply: sqrt(sin) is already 0.5 of
       // the way out at a twelfth of the move. In the air: no surface normal.
-      const double away = lift * std::sqrt(std::sin(t * 3.14159265358979323846));
-      const glm::dvec3 off = isHand(mover) ? glm::normalize(wall.outward + 0.5 * kUp) : wall.outward;
+      const double away = lift * std::sqrt(std::sin(t * kPi));
+      const glm::dvec3 off = glm::normalize(glm::mix(leaveOff, arriveOff, t) + wallOff);
       const glm::dvec3 point = glm::mix(start, target.p, t) + off * away;
       placed = character.reachHoldNear(q, mover, Hold{point, glm::dvec3(0.0)}, &world, previous);
     }
@@ -331,6 +347,9 @@ std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const Chara
   if (to.moved < 0 || steps < 1) return {};
   Config first;
   if (!climbPosture(grasps, character, wall, world, from, first)) return {};
+  // No arc helps when the stance it ends in has no clear posture (cheap, so first).
+  Config last;
+  if (!climbPosture(grasps, character, wall, world, to, last)) return {};
   // The arc as asked, then higher, then lower: the first whose postures are all clear.
   for (double scale : {1.0, 1.6, 0.6, 2.2}) {
     std::vector<Config> postures = tryMove(grasps, character, wall, world, from, to, steps, scale * lift, first);

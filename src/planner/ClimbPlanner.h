@@ -42,6 +42,8 @@ struct ClimbParams {
   double greed = 3.0;
   // Search budget: stances expanded.
   int maxExpansions = 40000;
+  // Postures per limb move (climbMove's steps) when the search checks its moves.  >= 1
+  int moveSteps = 12;
 };
 
 // Which grasp each effector holds (index into the grasp list, -1 free) and the pelvis that
@@ -75,12 +77,13 @@ bool placePelvis(const std::vector<GraspPoint>& grasps, const CharacterModel& ch
 // to one with both hands on holds at the wall's top: each step moves one limb to a new hold
 // (or grabs a first one) while the other held limbs stay, every stance placeable. Cost: the
 // holds' travel plus the stances' discomfort. Returns the stances, start first; empty when
-// none is found within params.maxExpansions or by `deadline`. Reach only: whether each move
-// can be made clear of the wall is climbMove's to say (not yet fed back into this search:
-// docs/planner.md, "3D climbing").
+// none is found within params.maxExpansions or by `deadline`. Given `clearOf`, every move of
+// the sequence is one climbMove makes clear of that world (params.moveSteps postures), checked
+// lazily as each stance leaves the queue; without it, reach only.
 std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                           const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
-                                          std::chrono::steady_clock::time_point deadline);
+                                          std::chrono::steady_clock::time_point deadline,
+                                          const CollisionWorld* clearOf = nullptr);
 
 // Phase 2, first part: postures. The humanoid at a stance: the pelvis where placePelvis put
 // it, facing the wall, the joint angles of its climbing posture (modePosture, mode 2: arms
