@@ -185,8 +185,9 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
     ClimbStance stance;
     double cost = 0.0;
     int parent = -1;
+    Config arrived;  // the last posture of the move here (checked moves only)
   };
-  std::vector<Node> nodes{{first, 0.0, -1}};
+  std::vector<Node> nodes{{first, 0.0, -1, Config{}}};
   std::map<StanceKey, double> bestCost{{StanceKey{first.hold}, 0.0}};
   using Entry = std::pair<double, int>;  // (cost + remaining, node)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
@@ -200,12 +201,17 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
     if (node.cost > bestCost[StanceKey{node.stance.hold}] + 1e-12) continue;  // stale
     // Lazily, as the stance comes off the queue: the move that reaches it must be clear of
     // the world. When it is not, another way to the same stance may still be.
-    if (clearOf && node.parent >= 0 &&
-        climbMove(grasps, character, wall, *clearOf, nodes[std::size_t(node.parent)].stance, node.stance,
-                  params.moveSteps)
-            .empty()) {
-      bestCost[StanceKey{node.stance.hold}] = HUGE_VAL;
-      continue;
+    // Each move starts from the last posture of the one before, as climbFrames makes them.
+    if (clearOf && node.parent >= 0) {
+      const Node& parent = nodes[std::size_t(node.parent)];
+      const std::vector<Config> postures =
+          climbMove(grasps, character, wall, *clearOf, parent.stance, node.stance, params.moveSteps, 0.12,
+                    parent.parent >= 0 ? &parent.arrived : nullptr);
+      if (postures.empty()) {
+        bestCost[StanceKey{node.stance.hold}] = HUGE_VAL;
+        continue;
+      }
+      nodes[std::size_t(index)].arrived = postures.back();
     }
     if (isGoal(node.stance)) {
       std::vector<ClimbStance> out;
@@ -238,7 +244,7 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
           if (cost >= it->second - 1e-12) continue;
           it->second = cost;
         }
-        nodes.push_back({next, cost, index});
+        nodes.push_back({next, cost, index, Config{}});
         open.push({cost + params.greed * remaining(next), int(nodes.size()) - 1});
       }
     }
@@ -343,10 +349,11 @@ std::vector<Config> tryMove(const std::vector<GraspPoint>& grasps, const Charact
 
 std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                               const ClimbWall& wall, const CollisionWorld& world, const ClimbStance& from,
-                              const ClimbStance& to, int steps, double lift) {
+                              const ClimbStance& to, int steps, double lift, const Config* startAt) {
   if (to.moved < 0 || steps < 1) return {};
   Config first;
-  if (!climbPosture(grasps, character, wall, world, from, first)) return {};
+  if (startAt) first = *startAt;
+  else if (!climbPosture(grasps, character, wall, world, from, first)) return {};
   // No arc helps when the stance it ends in has no clear posture (cheap, so first).
   Config last;
   if (!climbPosture(grasps, character, wall, world, to, last)) return {};
@@ -356,6 +363,44 @@ std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const Chara
     if (!postures.empty()) return postures;
   }
   return {};
+}
+
+std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                     const ClimbWall& wall, const CollisionWorld& world,
+                                     const std::vector<ClimbStance>& stances, int steps) {
+  std::vector<MotionFrame> frames;
+  // A frame at q whose contacts are the holds of `held`.
+  auto addFrame = [&](const Config& q, const ClimbStance& held) {
+    MotionFrame frame;
+    frame.q.assign(q.values.begin(), q.values.begin() + character.dof());
+    Pose pose;
+    character.forwardKinematics(q, pose);
+    frame.jointsWorld.assign(pose.joints.begin(), pose.joints.begin() + pose.size);
+    bool handHolds = false;
+    for (int e = 0; e < kEffectorCount; ++e) {
+      const int h = held.hold[std::size_t(e)];
+      if (h < 0) continue;
+      frame.contacts.push_back(Contact{e, h});
+      handHolds |= isHand(e);
+    }
+    frame.mode = handHolds ? Mode::Climb : Mode::Walk;
+    frames.push_back(std::move(frame));
+  };
+  Config last;
+  for (std::size_t i = 1; i < stances.size(); ++i) {
+    const ClimbStance &from = stances[i - 1], &to = stances[i];
+    const std::vector<Config> postures =
+        climbMove(grasps, character, wall, world, from, to, steps, 0.12, i > 1 ? &last : nullptr);
+    if (postures.empty()) return {};
+    // The move's first posture is the last of the one before (all of it held); in the air
+    // between, the moving limb holds nothing; at the last it holds its new hold.
+    ClimbStance staying = from;
+    staying.hold[std::size_t(to.moved)] = -1;
+    if (i == 1) addFrame(postures.front(), from);
+    for (std::size_t k = 1; k < postures.size(); ++k) addFrame(postures[k], k + 1 == postures.size() ? to : staying);
+    last = postures.back();
+  }
+  return frames;
 }
 
 }  // namespace clamber

@@ -19,6 +19,7 @@
 #include "geometry/Collision.h"
 #include "geometry/Grasps.h"
 #include "src/character/Character.h"
+#include "src/motion/Motion.h"
 
 namespace clamber {
 
@@ -98,9 +99,22 @@ bool climbPosture(const std::vector<GraspPoint>& grasps, const CharacterModel& c
 // while the limbs that stay keep their holds (IK at every posture, each limb's swivel kept
 // nearest the last); the moving limb lets go and travels on an arc at most `lift` metres off
 // the wall (a hand out and up, a foot out; 1.6, 0.6 and 2.2 times as far when that is not
-// clear), then grabs. Empty when no arc gives postures all clear of the world.
+// clear), then grabs. Empty when no arc gives postures all clear of the world. Given
+// `startAt` (the last posture of the move before, at `from`), the move starts from it
+// instead of from climbPosture's, so consecutive moves join without a jump.
 std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                               const ClimbWall& wall, const CollisionWorld& world, const ClimbStance& from,
-                              const ClimbStance& to, int steps, double lift = 0.12);
+                              const ClimbStance& to, int steps, double lift = 0.12, const Config* startAt = nullptr);
+
+// Phase 2, frames: the moves of a hold sequence one after another (climbMove, `steps`
+// postures each, each starting from the last posture of the one before), as motion frames
+// of `character` with contacts into `grasps` (Motion::grasps = these grasps): the limbs
+// that hold at each frame, the moving one on its old hold only at the move's first frame
+// and on its new one at its last. Not yet: joints kept within verify's 0.10 m a frame (an
+// elbow swivelling at a grab, a hand leaving its hold fast, move more: docs/planner.md). Mode climb wherever a hand holds, walk before (standing on
+// the ground). Empty when a move is not clear.
+std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                     const ClimbWall& wall, const CollisionWorld& world,
+                                     const std::vector<ClimbStance>& stances, int steps);
 
 }  // namespace clamber
