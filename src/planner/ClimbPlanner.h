@@ -19,6 +19,7 @@
 #include "geometry/Collision.h"
 #include "geometry/Grasps.h"
 #include "src/character/Character.h"
+#include "src/motion/Motion.h"
 
 namespace clamber {
 
@@ -42,6 +43,8 @@ struct ClimbParams {
   double greed = 3.0;
   // Search budget: stances expanded.
   int maxExpansions = 40000;
+  // Postures per limb move (climbMove's steps) when the search checks its moves.  >= 1
+  int moveSteps = 12;
 };
 
 // Which grasp each effector holds (index into the grasp list, -1 free) and the pelvis that
@@ -75,12 +78,13 @@ bool placePelvis(const std::vector<GraspPoint>& grasps, const CharacterModel& ch
 // to one with both hands on holds at the wall's top: each step moves one limb to a new hold
 // (or grabs a first one) while the other held limbs stay, every stance placeable. Cost: the
 // holds' travel plus the stances' discomfort. Returns the stances, start first; empty when
-// none is found within params.maxExpansions or by `deadline`. Reach only: whether each move
-// can be made clear of the wall is climbMove's to say (not yet fed back into this search:
-// docs/planner.md, "3D climbing").
+// none is found within params.maxExpansions or by `deadline`. Given `clearOf`, every move of
+// the sequence is one climbMove makes clear of that world (params.moveSteps postures), checked
+// lazily as each stance leaves the queue; without it, reach only.
 std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                           const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
-                                          std::chrono::steady_clock::time_point deadline);
+                                          std::chrono::steady_clock::time_point deadline,
+                                          const CollisionWorld* clearOf = nullptr);
 
 // Phase 2, first part: postures. The humanoid at a stance: the pelvis where placePelvis put
 // it, facing the wall, the joint angles of its climbing posture (modePosture, mode 2: arms
@@ -95,9 +99,22 @@ bool climbPosture(const std::vector<GraspPoint>& grasps, const CharacterModel& c
 // while the limbs that stay keep their holds (IK at every posture, each limb's swivel kept
 // nearest the last); the moving limb lets go and travels on an arc at most `lift` metres off
 // the wall (a hand out and up, a foot out; 1.6, 0.6 and 2.2 times as far when that is not
-// clear), then grabs. Empty when no arc gives postures all clear of the world.
+// clear), then grabs. Empty when no arc gives postures all clear of the world. Given
+// `startAt` (the last posture of the move before, at `from`), the move starts from it
+// instead of from climbPosture's, so consecutive moves join without a jump.
 std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                               const ClimbWall& wall, const CollisionWorld& world, const ClimbStance& from,
-                              const ClimbStance& to, int steps, double lift = 0.12);
+                              const ClimbStance& to, int steps, double lift = 0.12, const Config* startAt = nullptr);
+
+// Phase 2, frames: the moves of a hold sequence one after another (climbMove, `steps`
+// postures each, each starting from the last posture of the one before), as motion frames
+// of `character` with contacts into `grasps` (Motion::grasps = these grasps): the limbs
+// that hold at each frame, the moving one on its old hold only at the move's first frame
+// and on its new one at its last. Not yet: joints kept within verify's 0.10 m a frame (an
+// elbow swivelling at a grab, a hand leaving its hold fast, move more: docs/planner.md). Mode climb wherever a hand holds, walk before (standing on
+// the ground). Empty when a move is not clear.
+std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                     const ClimbWall& wall, const CollisionWorld& world,
+                                     const std::vector<ClimbStance>& stances, int steps);
 
 }  // namespace clamber
