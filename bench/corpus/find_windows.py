@@ -27,7 +27,7 @@ CATEGORIES = {
     and d["min_headroom_m"] >= 1.9 and d["gap_m"] == 0,
     "low_ceiling": lambda d, L: d["risers"] == 0 and d["max_drop_m"] == 0 and d["max_slope_deg"] < 10
     and 1.0 <= d["min_headroom_m"] <= 1.6 and d["gap_m"] == 0,
-    "gap": lambda d, L: 0.3 <= d["gap_m"] <= 0.8 and d["risers"] == 0 and abs(d["climb_m"]) < 0.2
+    "gap": lambda d, L: 0.5 <= d["gap_m"] <= 0.8 and abs(d["climb_m"]) < 0.2
     and d["min_headroom_m"] >= 1.9,
 }
 
@@ -48,6 +48,8 @@ def scan(name, vertices, triangles, window=6.0):
                         if not path or path[-1][1] is None or path[-1][2] < prof.STANDING_HEADROOM:
                             continue
                         d = prof.describe(path)
+                        if profile.walls_crossed(path):
+                            continue  # a jamb or pillar in the way: the plane cuts a wall
                         for category, test in CATEGORIES.items():
                             if test(d, window):
                                 yield category, name, axis, offset, a0, floor, a1, path[-1][1], d

@@ -284,6 +284,8 @@ def build_scene(spec, cache, meshes):
         ends.append((a, floor[0]))
     path = profile.walk(ends[0][0], ends[1][0], ends[0][1] + 0.05)
     features = prof.describe(path) if path else {}
+    if path:
+        features["walls"] = len(profile.walls_crossed(path))  # in the way even of a crawl
     # keep the mesh small: the triangles within 3 m of the plane and 4 m of the walk
     a_lo, a_hi = min(ends[0][0], ends[1][0]) - 4.0, max(ends[0][0], ends[1][0]) + 4.0
     other = 1 - axis_index

@@ -11,6 +11,7 @@ import math
 
 MIN_HEADROOM = 1.0   # m: below this nobody passes, not even crawling
 STANDING_HEADROOM = 1.9
+GAP_DEPTH = 0.5      # m: a floor this far below the walk's level under a stride is a pit
 
 
 def slice_triangles(vertices, triangles, axis, offset, up=2):
@@ -39,6 +40,8 @@ def slice_triangles(vertices, triangles, axis, offset, up=2):
 class Profile:
     def __init__(self, segments):
         self.segments = [s for s in segments if abs(s[0][0] - s[1][0]) > 1e-9]
+        self.walls = sorted((s[0][0], min(s[0][1], s[1][1]), max(s[0][1], s[1][1]))
+                            for s in segments if abs(s[0][0] - s[1][0]) <= 1e-9)
         self.segments.sort(key=lambda s: min(s[0][0], s[1][0]))
         self.starts = [min(s[0][0], s[1][0]) for s in self.segments]
         self.longest = max((abs(s[0][0] - s[1][0]) for s in self.segments), default=0.0)
@@ -89,6 +92,32 @@ class Profile:
             path.append((a, h, room))
         return path
 
+    def walls_crossed(self, path):
+        """The vertical faces a walk along `path` runs into: [(a, bottom, top)] of each wall
+        between two samples that reaches into the band from just above the higher of their
+        floors up to MIN_HEADROOM over it, where not even a crawl passes. A riser or a ledge's
+        face ends at the floor above it and a low ceiling's lintel starts above the band, so
+        neither counts; a jamb or a pillar the plane cuts does. Over a gap (no floor) the last
+        floor is the reference, and so it is over a pit (a floor more than GAP_DEPTH below it:
+        the pit's sides are not in the way of a stride over it)."""
+        crossed = []
+        last = None
+        for (a0, h0, _), (a1, h1, _) in zip(path, path[1:]):
+            floors = [h for h in (h0, h1) if h is not None and (last is None or h >= last - GAP_DEPTH)]
+            floor = max(floors) if floors else last
+            last = floors[-1] if floors else last
+            if floor is None:
+                continue
+            lo, hi = floor + 0.05, floor + MIN_HEADROOM
+            left, right = min(a0, a1), max(a0, a1)
+            i = bisect.bisect_right(self.walls, (left, math.inf, math.inf))
+            while i < len(self.walls) and self.walls[i][0] <= right:
+                a, bottom, top = self.walls[i]
+                if bottom < hi and top > lo:
+                    crossed.append(self.walls[i])
+                i += 1
+        return crossed
+
 
 def describe(path):
     """Measured features of a walk: rises and drops (height changes over 0.3 m), slope,
@@ -105,11 +134,18 @@ def describe(path):
             drops.append(-dh)
         elif run > 0:
             slopes.append(math.degrees(math.atan2(abs(dh), run)))
+    # A gap: a run of samples with no floor, or a floor more than GAP_DEPTH below the level
+    # before it, that ends on a floor back within 0.3 m of that level (a pit one strides
+    # over; a drop that goes on is a drop). Samples are 0.1 m apart along the walk.
     gap = 0.0
-    run = 0.0
+    run, level = 0.0, None
     for p in path:
-        run = run + 0.1 if p[1] is None else 0.0
-        gap = max(gap, run)
+        if p[1] is None or (level is not None and p[1] < level - GAP_DEPTH):
+            run += 0.1
+            continue
+        if run and level is not None and abs(p[1] - level) <= 0.3:
+            gap = max(gap, run)
+        run, level = 0.0, p[1]
     return {
         "max_rise_m": round(max(rises, default=0.0), 2),
         "risers": len(rises),
