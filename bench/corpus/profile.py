@@ -102,20 +102,23 @@ class Profile:
         the pit's sides are not in the way of a stride over it)."""
         crossed = []
         last = None
-        for (a0, h0, _), (a1, h1, _) in zip(path, path[1:]):
-            floors = [h for h in (h0, h1) if h is not None and (last is None or h >= last - GAP_DEPTH)]
+        for i, ((a0, h0, _), (a1, h1, _)) in enumerate(zip(path, path[1:])):
+            # the sample after the pair too: a riser's face that falls on a1 belongs to the
+            # floor beyond it
+            h2 = path[i + 2][1] if i + 2 < len(path) else None
+            floors = [h for h in (h0, h1, h2) if h is not None and (last is None or h >= last - GAP_DEPTH)]
             floor = max(floors) if floors else last
-            last = floors[-1] if floors else last
+            last = next((h for h in (h1, h0) if h in floors), last)
             if floor is None:
                 continue
             lo, hi = floor + 0.05, floor + MIN_HEADROOM
             left, right = min(a0, a1), max(a0, a1)
-            i = bisect.bisect_right(self.walls, (left, math.inf, math.inf))
-            while i < len(self.walls) and self.walls[i][0] <= right:
-                a, bottom, top = self.walls[i]
+            k = bisect.bisect_right(self.walls, (left, math.inf, math.inf))
+            while k < len(self.walls) and self.walls[k][0] <= right:
+                _, bottom, top = self.walls[k]
                 if bottom < hi and top > lo:
-                    crossed.append(self.walls[i])
-                i += 1
+                    crossed.append(self.walls[k])
+                k += 1
         return crossed
 
 
