@@ -220,8 +220,8 @@ SCENES = [
      "source": ("openarena", "oa_shouse"), "plane": ("x", -17.5), "start": (20.98, 8.2), "goal": (26.98, 6.3)},
     {"name": "oa-low-ceiling", "covers": "low ceiling, 1.42 m headroom, interior",
      "source": ("openarena", "czest1dm"), "plane": ("y", 35.5), "start": (-9.81, -2.4), "goal": (-3.81, -2.4)},
-    {"name": "oa-gap", "covers": "gap of 0.8 m in the floor a stride crosses, interior",
-     "source": ("openarena", "aggressor"), "plane": ("y", -1.5), "start": (11.81, 3.3), "goal": (5.81, 3.3)},
+    {"name": "oa-gap", "covers": "gap of 0.5 m in the floor a stride crosses",
+     "source": ("openarena", "oa_shouse"), "plane": ("x", 2.5), "start": (-47.52, 15.5), "goal": (-42.0, 15.5)},
     # Extreme Tux Racer terrain strips between flat landings: slopes 5-60 degrees.
     {"name": "etr-slope-5", "covers": "terrain, gentle slope (5 deg)",
      "source": ("etr", "keep_country_tidy", 25.0, (2323, 2330)), "plane": ("x", 0.0), "start": (10.0, None), "goal": (1.0, None)},
