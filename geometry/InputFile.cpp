@@ -28,19 +28,21 @@ std::size_t lineOf(const std::string& text, std::size_t offset) {
   return 1 + std::size_t(std::count(text.begin(), text.begin() + long(offset), '\n'));
 }
 
+// The index of the quote that closes the JSON string opening at text[open] (text.size()
+// when unclosed): every scan below skips strings, whose brackets and digits are text.
+std::size_t closingQuote(const std::string& text, std::size_t open) {
+  std::size_t i = open + 1;
+  while (i < text.size() && text[i] != '"') i += text[i] == '\\' ? 2 : 1;
+  return std::min(i, text.size());
+}
+
 // nlohmann's number-overflow error carries no position: find the first number literal
 // outside strings that does not fit a double, for the user's line number.
 std::string findOverflowingNumber(const std::string& text, std::size_t& line) {
-  bool inString = false;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
-    if (inString) {
-      if (c == '\\') ++i;
-      else if (c == '"') inString = false;
-      continue;
-    }
     if (c == '"') {
-      inString = true;
+      i = closingQuote(text, i);
       continue;
     }
     if (c == '-' || std::isdigit(static_cast<unsigned char>(c))) {
@@ -60,6 +62,24 @@ std::string findOverflowingNumber(const std::string& text, std::size_t& line) {
   }
   line = 0;
   return {};
+}
+
+// The deepest nesting of arrays and objects in `text`, outside strings. A linear pre-scan:
+// nlohmann's parser callback would do it too, but its DOM builder then rescans the parent
+// container at every closing brace (quadratic: a 10^5-frame motion took 20 s to refuse).
+int jsonNestingDepth(const std::string& text) {
+  int depth = 0, deepest = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      i = closingQuote(text, i);
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
 }
 
 }  // namespace
@@ -100,32 +120,6 @@ std::string readInputFile(const std::string& path, std::uint64_t maxBytes, const
   }
   return bytes;
 }
-
-namespace {
-
-// The deepest nesting of arrays and objects in `text`, outside strings. A linear pre-scan:
-// nlohmann's parser callback would do it too, but its DOM builder then rescans the parent
-// container at every closing brace (quadratic: a 10^5-frame motion took 20 s to refuse).
-int jsonNestingDepth(const std::string& text) {
-  int depth = 0, deepest = 0;
-  bool inString = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (inString) {
-      if (c == '\\') ++i;
-      else if (c == '"') inString = false;
-    } else if (c == '"') {
-      inString = true;
-    } else if (c == '[' || c == '{') {
-      deepest = std::max(deepest, ++depth);
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return deepest;
-}
-
-}  // namespace
 
 nlohmann::ordered_json parseJsonDocument(const std::string& text, const std::string& path) {
   using Json = nlohmann::ordered_json;
