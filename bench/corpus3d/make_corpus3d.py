@@ -45,6 +45,10 @@ SCENES = [
      "source": ("etr", "el_reto", 62, 536, 8, 12), "start": (2, 2), "goal": (6, 10)},
     {"name": "etr3d-slope-25-down", "kind": "terrain patch, 25 deg down the fall line",
      "source": ("etr", "twists", 80, 900, 12, 16), "start": (6, 2), "goal": (6, 14)},
+    # issue 11's real rock: the 2D corpus's rock-1.5 (CGAL's blobby, rounded all over) whole,
+    # to scramble and mantle onto, the goal standing on its top.
+    {"name": "rock3d-top-1.5", "kind": "real rock 1.5 m high, rounded rim: climb onto its top",
+     "source": ("cgal", "blobby.off", 1.5), "start": (-3.5, 0.0, 0.5), "goal": (0.4, -0.1, 2.0)},
 ]
 
 
@@ -168,8 +172,22 @@ def terrain_scene(spec, cache, meshes):
     return vertices, triangles, ends
 
 
+def rock_scene(spec, cache, meshes):
+    _, member, height = spec["source"]
+    vertices, triangles = corpus.cgal_rock(cache, member, height)
+    ends = []
+    for label in ("start", "goal"):
+        x, y, cap = spec[label]
+        floor = floor_below(vertices, triangles, x, y, cap)
+        if floor is None:
+            raise corpus.CorpusError("scene %s: no floor under the %s (%.2f, %.2f) below %.2f m"
+                                     % (spec["name"], label, x, y, cap))
+        ends.append((x, y, floor))
+    return vertices, triangles, ends
+
+
 def build_scene(spec, cache, meshes):
-    make = level_scene if spec["source"][0] == "openarena" else terrain_scene
+    make = {"openarena": level_scene, "etr": terrain_scene, "cgal": rock_scene}[spec["source"][0]]
     vertices, triangles, ends = make(spec, cache, meshes)
     if not triangles:
         raise corpus.CorpusError("scene %s: no triangles left" % spec["name"])
