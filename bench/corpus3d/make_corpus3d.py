@@ -131,11 +131,8 @@ def max_slope_deg(vertices, triangles):
 
 # --- scenes ---------------------------------------------------------------------------------
 
-def level_scene(spec, cache, meshes):
-    level = spec["source"][1]
-    if level not in meshes:
-        meshes[level] = corpus.openarena_level(cache, level)
-    vertices, triangles = meshes[level]
+def ends_on_floors(spec, vertices, triangles):
+    """The start and goal of `spec`, each (x, y, cap), put on the highest floor under its cap."""
     ends = []
     for label in ("start", "goal"):
         x, y, cap = spec[label]
@@ -144,6 +141,15 @@ def level_scene(spec, cache, meshes):
             raise corpus.CorpusError("scene %s: no floor with %.1f m headroom under the %s (%.2f, %.2f) below %.2f m"
                                      % (spec["name"], FLOOR_HEADROOM_M, label, x, y, cap))
         ends.append((x, y, floor))
+    return ends
+
+
+def level_scene(spec, cache, meshes):
+    level = spec["source"][1]
+    if level not in meshes:
+        meshes[level] = corpus.openarena_level(cache, level)
+    vertices, triangles = meshes[level]
+    ends = ends_on_floors(spec, vertices, triangles)
     margin_h, margin_v = CROP_MARGIN_M
     lower = [min(e[k] for e in ends) - (margin_v if k == 2 else margin_h) for k in range(3)]
     upper = [max(e[k] for e in ends) + (margin_v if k == 2 else margin_h) for k in range(3)]
@@ -175,15 +181,7 @@ def terrain_scene(spec, cache, meshes):
 def rock_scene(spec, cache, meshes):
     _, member, height = spec["source"]
     vertices, triangles = corpus.cgal_rock(cache, member, height)
-    ends = []
-    for label in ("start", "goal"):
-        x, y, cap = spec[label]
-        floor = floor_below(vertices, triangles, x, y, cap)
-        if floor is None:
-            raise corpus.CorpusError("scene %s: no floor under the %s (%.2f, %.2f) below %.2f m"
-                                     % (spec["name"], label, x, y, cap))
-        ends.append((x, y, floor))
-    return vertices, triangles, ends
+    return vertices, triangles, ends_on_floors(spec, vertices, triangles)
 
 
 def build_scene(spec, cache, meshes):

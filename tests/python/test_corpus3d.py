@@ -70,3 +70,20 @@ def test_a_level_scene_it_writes_plans_and_verifies(tmp_path, monkeypatch):
     assert code == 0, err
     code, _, err = run_cli("verify", folder / "scene.json", tmp_path / "out" / "motion.json", "--quiet")
     assert code == 0, err
+
+
+def test_a_rock_scene_puts_its_goal_on_the_rock_top(tmp_path, monkeypatch):
+    # A 1.5 m block on a ground plane standing in for a converted CGAL rock (+Z up, metres).
+    vertices, triangles = [], []
+    quad(vertices, triangles, [(-7, -3, 0), (7, -3, 0), (7, 3, 0), (-7, 3, 0)])
+    quad(vertices, triangles, [(-1, -1, 1.5), (1, -1, 1.5), (1, 1, 1.5), (-1, 1, 1.5)])
+    monkeypatch.setattr(corpus3d.corpus, "cgal_rock", lambda cache, member, height: (vertices, triangles))
+    spec = {"name": "block", "kind": "test", "source": ("cgal", "block.off", 1.5),
+            "start": (-3.5, 0.0, 0.5), "goal": (0.4, -0.1, 2.0)}
+    features = corpus3d.build_scene(spec, str(tmp_path), {})
+    assert features["climb_m"] == pytest.approx(1.5)
+    scene = json.loads((tmp_path / "scenes3d" / "block" / "scene.json").read_text())
+    assert scene["start"]["root"] == [-3.5, 0.0, 0.9] and scene["goal"]["root"] == [0.4, -0.1, 2.4]
+    # An end with no floor under its cap is reported by the scene's name.
+    with pytest.raises(corpus3d.corpus.CorpusError, match="scene block: no floor"):
+        corpus3d.build_scene(dict(spec, goal=(0.4, -0.1, 1.0)), str(tmp_path), {})
