@@ -416,8 +416,12 @@ std::vector<glm::dvec3> guideCorners(const Walkable& walk, const GuideParams& p,
   for (std::size_t i = 0; i < lattice.size();) {
     std::size_t j = i;
     while (j < lattice.size() && crawl[j] == crawl[i]) ++j;
+    // The run's length, summed over its neighbouring pairs by iterator: GCC 12 at -O3 read
+    // the index form (lattice[k - 1] for k from i + 1) as possibly wrapping and warned
+    // (-Waggressive-loop-optimizations); k never passes j <= lattice.size(), so no UB.
     double length = 0.0;
-    for (std::size_t k = i + 1; k < j; ++k) length += glm::length(horizontal(lattice[k] - lattice[k - 1]));
+    const auto runEnd = lattice.begin() + long(j);
+    for (auto it = lattice.begin() + long(i); it + 1 < runEnd; ++it) length += glm::length(horizontal(*(it + 1) - *it));
     if (!crawl[i] && i > 0 && j < lattice.size() && length < kShortestStand)
       for (std::size_t k = i; k < j; ++k) crawl[k] = true;
     i = j;
