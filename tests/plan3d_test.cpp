@@ -136,10 +136,35 @@ TEST(Plan3d, SpiralStairClimbedOnTheWalkingLine) {
   }
 }
 
+// Where the feet of a risers3d motion land: the levels (multiples of its 0.4 m riser) of the
+// holds in the order they are taken, and the largest change of a foot's height from one
+// hold to its next.
+struct HeldLevels {
+  std::vector<long> order;  // the level of each new hold
+  double largestChange = 0.0;
+};
+HeldLevels heldLevels(const json& motion) {
+  HeldLevels out;
+  std::map<std::string, double> held;  // foot -> height of its current hold
+  std::map<std::string, long> grasp;   // foot -> its current grasp
+  for (const json& frame : motion["frames"]) {
+    for (const json& c : frame["contacts"]) {
+      const std::string foot = c["effector"];
+      if (grasp.count(foot) && grasp[foot] == long(c["grasp"])) continue;
+      const double y = double(frame["joints_world"][jointIndex(motion, foot)][1]);
+      if (held.count(foot)) out.largestChange = std::max(out.largestChange, std::fabs(y - held[foot]));
+      held[foot] = y;
+      grasp[foot] = long(c["grasp"]);
+      out.order.push_back(std::lround(y / 0.4));
+    }
+  }
+  return out;
+}
+
 // risers3d's flight up (three 0.4 m risers with 0.5 m treads, x 2-3.5, to the landing at
 // 1.2 m): the goal put on the landing. Each riser is a step-to: the lead foot goes up one
 // riser, the rear foot comes up beside it, so the footholds stand on all four levels and no
-// foot rises more than one riser (0.42 m) at a time. (The flight down is not planned yet.)
+// foot rises more than one riser (0.42 m) at a time.
 TEST(Plan3d, RisersClimbedOneRiserAtATime) {
   const fs::path folder = scratchFolder("plan3d_risers");
   json scene = readJson(bundled("risers3d"));
@@ -152,21 +177,34 @@ TEST(Plan3d, RisersClimbedOneRiserAtATime) {
     const json& last = motion["frames"].back()["joints_world"][jointIndex(motion, "pelvis")];
     EXPECT_GT(double(last[1]), 1.2 + 0.6);  // standing on the landing
     EXPECT_GT(shareFacingTheWay(motion), 0.9);
-    // The sole heights where each foot lands, in order.
-    std::map<std::string, double> held;  // foot -> height of its current hold
-    std::set<long> levels;
-    double largestRise = 0.0;
-    for (const json& frame : motion["frames"]) {
-      for (const json& c : frame["contacts"]) {
-        const std::string foot = c["effector"];
-        const double y = double(frame["joints_world"][jointIndex(motion, foot)][1]);
-        if (held.count(foot)) largestRise = std::max(largestRise, std::fabs(y - held[foot]));
-        held[foot] = y;
-        levels.insert(std::lround(y / 0.4));
-      }
-    }
-    EXPECT_EQ(levels, (std::set<long>{0, 1, 2, 3}));
-    EXPECT_LT(largestRise, 0.43);
+    const HeldLevels levels = heldLevels(motion);
+    EXPECT_EQ(std::set<long>(levels.order.begin(), levels.order.end()), (std::set<long>{0, 1, 2, 3}));
+    EXPECT_LT(levels.largestChange, 0.43);
+  }
+}
+
+// The whole of risers3d: up the three 0.4 m risers, over the landing and down the three on
+// its far side (x 5-6.5) to the goal on the floor at x 8. Down each riser the stance leg
+// squats with the pelvis behind the stance foot while the lead foot reaches down, then the
+// rear foot steps to beside it: the holds visit the levels up and then down in order
+// (never skipping one), and no foot drops more than one riser at a time.
+TEST(Plan3d, RisersUpAndDownOneRiserAtATime) {
+  const fs::path folder = scratchFolder("plan3d_risers_down");
+  for (const int seed : {1, 2}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const json motion = planAndVerify(bundled("risers3d"), seed, folder / std::to_string(seed));
+    const json& last = motion["frames"].back()["joints_world"][jointIndex(motion, "pelvis")];
+    EXPECT_LT(std::hypot(double(last[0]) - 8.0, double(last[2]) - 2.0), 0.3);
+    EXPECT_LT(double(last[1]), 1.0);  // back on the floor
+    EXPECT_GT(shareFacingTheWay(motion), 0.9);
+    const HeldLevels levels = heldLevels(motion);
+    EXPECT_LT(levels.largestChange, 0.43);
+    // The levels of the holds in the order taken, repeats dropped: 0, 1, 2, 3 going up,
+    // then 2, 1, 0 going down (a foot that went back a level would show here).
+    std::vector<long> reached;
+    for (long level : levels.order)
+      if (reached.empty() || level != reached.back()) reached.push_back(level);
+    EXPECT_EQ(reached, (std::vector<long>{0, 1, 2, 3, 2, 1, 0}));
   }
 }
 

@@ -595,7 +595,7 @@ class StepPlanner {
       const double wanted = stance.s + p_.stepLength + jitter(random_);
       // Shorter steps first fall back, then longer ones (over a gap); the last step closes
       // the feet at the end.
-      for (double shrink : {1.0, 0.75, 0.5, 0.3, 1.3, 1.55, 1.8}) {
+      for (double shrink : highDropAhead(stance, wanted, swing) ? kShortFirst : kLongFirst) {
         const double target = std::min(total, std::max(stance.s, stance.s + shrink * (wanted - stance.s)));
         const double lastLeg = total - target < 0.15 ? total : target;
         for (const Foothold& next : footholds(lastLeg, swing, stance.s, 3)) {
@@ -624,6 +624,20 @@ class StepPlanner {
       swing = 1 - swing;
     }
     return true;
+  }
+
+  // Step lengths tried, as fractions of the wanted step: the wanted one, shorter ones, then
+  // longer ones (over a gap); down a high riser the short ones first (highDropAhead).
+  static constexpr std::array<double, 7> kLongFirst{1.0, 0.75, 0.5, 0.3, 1.3, 1.55, 1.8};
+  static constexpr std::array<double, 7> kShortFirst{0.3, 0.5, 0.75, 1.0, 1.3, 1.55, 1.8};
+  // Whether the step from `stance` towards `wanted` goes down a high riser (more than
+  // maxStepRise). Then the lead foot lands near the riser's foot: the stance leg squats
+  // less deep (squatStepDownS), and the rear foot, stepping to, finds toe room beside it on
+  // a tread of 0.5 m (landing 0.3 m out, the rear foot had none: footholds stay 5 cm ahead).
+  bool highDropAhead(const Foothold& stance, double wanted, int swing) {
+    if (guide_.largestRise(stance.s, wanted) <= p_.maxStepRise) return false;
+    const std::optional<Foothold> ahead = foothold(std::min(wanted, sectionEnd_), swing, stance.s);
+    return ahead && stance.hold.point.y - ahead->hold.point.y > p_.maxStepRise;
   }
 
   // Where the guide crawls: [last standing place, first standing place again] by arc length.
@@ -741,11 +755,19 @@ class StepPlanner {
   // a foot would be out of reach — of the stance foot's hold and of the swinging foot's
   // reference (its old hold blending into its new one over the step), so the height is
   // continuous across contact changes.
+  // How far s lies from `from` to `to`, in [0, 1], either way: a high step down's pelvis
+  // may travel back (squatStepDownS).
+  static double progress(double s, double from, double to) {
+    const double span = to - from;
+    return std::clamp((s - from) / (span < 0.0 ? span : std::max(1e-9, span)), 0.0, 1.0);
+  }
   glm::dvec3 pelvisAt(double s) const {
     const glm::dvec3 g = guide_.flat(s);
     glm::dvec3 pelvis(g.x, pelvisHeight(s), g.z);
     if (!step_.active) return pelvis;
-    const double t = std::clamp((s - step_.swingStart) / std::max(1e-9, step_.swingEnd - step_.swingStart), 0.0, 1.0);
+    // The swing's progress; a high step down's pelvis may travel back (squatStepDownS), so
+    // swingEnd may lie before swingStart.
+    const double t = progress(s, step_.swingStart, step_.swingEnd);
     const double ease = 0.5 - 0.5 * std::cos(3.14159265358979 * t);
     const glm::dvec3 left = leftOf(guide_.direction(s));
     const glm::dvec3 swingRef = step_.swingFrom + ease * (step_.swingTo - step_.swingFrom);
@@ -905,6 +927,19 @@ class StepPlanner {
     return true;
   }
 
+  // Down a high step's riser (more than maxStepRise) the stance leg squats: the lead foot
+  // reaches 0.4 m down while the stance foot stays flat on the upper tread, whose ankle
+  // allows 38 degrees of dorsiflexion. Worked by hand (docs/planner.md, "High steps"): the
+  // stance shin then leans at most 38 degrees with the knee at most 135 degrees bent, which
+  // puts the lowest hip about 0.36 m above the stance sole and 0.17 m behind its ankle; with
+  // the lead foot 0.1-0.25 m beyond the stance foot it is then within reach. So the pelvis
+  // ends such a step kSquatBack behind the stance foot, not between the feet (there the
+  // stance ankle would need about 75 degrees), travelling back by at most kSquatBackTravel.
+  static constexpr double kSquatBack = 0.2, kSquatBackTravel = 0.15;
+  double squatStepDownS(const Foothold& stance, double startS) const {
+    return std::max({0.0, startS - kSquatBackTravel, stance.s - kSquatBack});
+  }
+
   // One step: weight shift with both feet down, lift-off, swing, touchdown. The pelvis
   // moves from the middle of the old stance to the middle of the new one.
   bool takeStep(std::array<Foothold, 2>& feet, int swing, const Foothold& next, double& pelvisS) {
@@ -916,9 +951,17 @@ class StepPlanner {
     // comes up: over a lead foot 0.4 m up the knee would need more than the ankle's 38
     // degrees of dorsiflexion with the hips less than 0.2 m behind that foot.
     const double highRise = std::clamp((next.hold.point.y - stance.hold.point.y - p_.maxStepRise) / 0.18, 0.0, 1.0);
-    const double endS = std::min(guide_.length(), stance.s + (0.5 - 0.2 * rise - 0.15 * highRise) * (next.s - stance.s));
     const double startS = pelvisS;
-    const double shiftEnd = startS + 0.15 * (endS - startS);
+    const bool highDrop = stance.hold.point.y - next.hold.point.y > p_.maxStepRise;
+    const double endS = highDrop ? squatStepDownS(stance, startS)
+                                 : std::min(guide_.length(), stance.s + (0.5 - 0.2 * rise - 0.15 * highRise) * (next.s - stance.s));
+    // The rear foot of a high step down lifts at once: its leg squats at the limit of the
+    // ankle's dorsiflexion (squatStepDownS), and a weight shift forward would pass it.
+    const bool fromHighDrop = old.hold.point.y - stance.hold.point.y > p_.maxStepRise;
+    const double shiftEnd = fromHighDrop ? startS : startS + 0.15 * (endS - startS);
+    if (std::getenv("CLAMBER_TRACE"))
+      std::fprintf(stderr, "step swing %d from %s to %s, stance %s, pelvis s %.3f -> %.3f\n", swing, point(old.hold.point).c_str(),
+                   point(next.hold.point).c_str(), point(stance.hold.point).c_str(), startS, endS);
     step_ = StepContext{true, swing, stance.hold.point, old.hold.point, next.hold.point, shiftEnd, endS};
     Contacts both = dense_.back().contacts, single = both;
     single.grasp[std::size_t(swing)] = -1;
@@ -952,7 +995,7 @@ class StepPlanner {
     const glm::dvec3 a = old.hold.point, b = next.hold.point;
     const glm::dvec3 na = old.hold.normal, nb = next.hold.normal;
     auto armAt = [&](double s) {
-      const double t = std::clamp((s - shiftEnd) / std::max(1e-9, endS - shiftEnd), 0.0, 1.0);
+      const double t = progress(s, shiftEnd, endS);
       return armFrom + (armTo - armFrom) * (0.5 - 0.5 * std::cos(3.14159265358979 * t));
     };
     std::array<Foothold, 2> holdsAfter = feet;
