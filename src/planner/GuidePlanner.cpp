@@ -489,6 +489,17 @@ class Guide {
       rise = std::max(rise, std::abs(raw_[std::size_t(i)] - raw_[std::size_t(i - 1)]));
     return rise;
   }
+  // The first drop of more than `drop` between neighbouring samples over (a, b]: the arc
+  // lengths of the last sample above it and the first below it, and the upper height.
+  struct Drop {
+    double above, below, height;
+  };
+  std::optional<Drop> firstDrop(double a, double b, double drop) const {
+    const int i0 = std::max(0, int(std::floor(a / kSample))), i1 = std::min(int(std::ceil(b / kSample)), int(raw_.size()) - 1);
+    for (int i = i0 + 1; i <= i1; ++i)
+      if (raw_[std::size_t(i - 1)] - raw_[std::size_t(i)] > drop) return Drop{(i - 1) * kSample, i * kSample, raw_[std::size_t(i - 1)]};
+    return std::nullopt;
+  }
   // The guide point at s, at its corner heights (linear between corners).
   glm::dvec3 flat(double s) const {
     s = std::clamp(s, 0.0, length());
@@ -592,7 +603,7 @@ class StepPlanner {
           dense_.back().contacts.footCount() == 2)
         break;
       bool done = false;
-      const double wanted = stance.s + p_.stepLength + jitter(random_);
+      const double wanted = closeUpAtDrop(stance, stance.s + p_.stepLength + jitter(random_));
       // Shorter steps first fall back, then longer ones (over a gap); the last step closes
       // the feet at the end.
       for (double shrink : highDropAhead(stance, wanted, swing) ? kShortFirst : kLongFirst) {
@@ -610,10 +621,11 @@ class StepPlanner {
             ++stats_.noFoothold;
             continue;
           }
-          if (takeStep(feet, swing, next, pelvisS)) {
-            done = true;
-            break;
-          }
+          // Down a high riser the squat goes deeper the further back the pelvis (squatStepDownS).
+          const bool highDrop = stance.hold.point.y - next.hold.point.y > p_.maxStepRise;
+          for (double squatBack : highDrop ? kSquatBacks : kNoSquat)
+            if ((done = takeStep(feet, swing, next, pelvisS, squatBack))) break;
+          if (done) break;
         }
         if (done) break;
       }
@@ -638,6 +650,25 @@ class StepPlanner {
     if (guide_.largestRise(stance.s, wanted) <= p_.maxStepRise) return false;
     const std::optional<Foothold> ahead = foothold(std::min(wanted, sectionEnd_), swing, stance.s);
     return ahead && stance.hold.point.y - ahead->hold.point.y > p_.maxStepRise;
+  }
+
+  // Before a high step down the feet close up at its nosing, so the step down's stance
+  // foot stands at most 2 cm short of it (squatStepDownS's figures): a stance foot 5 cm
+  // short left the lead leg no posture clear of the nosing. So when the step towards
+  // `wanted` would cross the nosing from a stance foot more than 4 cm short of it, it ends
+  // at the nosing instead (the edge found to 1 cm along the foot's line).
+  double closeUpAtDrop(const Foothold& stance, double wanted) const {
+    const std::optional<Guide::Drop> drop = guide_.firstDrop(stance.s, wanted + 0.05, p_.maxStepRise);
+    if (!drop) return wanted;
+    double above = drop->above, below = drop->below;
+    for (int k = 0; k < 3; ++k) {
+      const double mid = 0.5 * (above + below);
+      const glm::dvec3 c = guide_.flat(mid);
+      const std::optional<double> g = walk_.groundBelow(c.x, c.z, drop->height + 0.05, p_.maxStepRise);
+      (g ? above : below) = mid;
+    }
+    const double nosing = above - 0.01;
+    return nosing - stance.s > 0.04 ? nosing : wanted;
   }
 
   // Where the guide crawls: [last standing place, first standing place again] by arc length.
@@ -933,16 +964,20 @@ class StepPlanner {
   // stance shin then leans at most 38 degrees with the knee at most 135 degrees bent, which
   // puts the lowest hip about 0.36 m above the stance sole and 0.17 m behind its ankle; with
   // the lead foot 0.1-0.25 m beyond the stance foot it is then within reach. So the pelvis
-  // ends such a step kSquatBack behind the stance foot, not between the feet (there the
-  // stance ankle would need about 75 degrees), travelling back by at most kSquatBackTravel.
-  static constexpr double kSquatBack = 0.2, kSquatBackTravel = 0.15;
-  double squatStepDownS(const Foothold& stance, double startS) const {
-    return std::max({0.0, startS - kSquatBackTravel, stance.s - kSquatBack});
+  // ends such a step `squatBack` (kSquatBacks, nearest first) behind the stance foot, not
+  // between the feet (there the stance ankle would need about 75 degrees), travelling back
+  // by at most kSquatBackTravel. The same worked by hand: 0.15 m back leaves no posture,
+  // 0.2 m a margin of 8-12 cm of hip height, 0.3 m 15-21 cm (a stance foot 0-6 cm short of
+  // the nosing, the lead foot 0.10-0.14 m beyond it).
+  inline static const std::vector<double> kSquatBacks{0.2, 0.25, 0.3}, kNoSquat{0.0};
+  static constexpr double kSquatBackTravel = 0.15;
+  double squatStepDownS(const Foothold& stance, double startS, double squatBack) const {
+    return std::max({0.0, startS - kSquatBackTravel, stance.s - squatBack});
   }
 
   // One step: weight shift with both feet down, lift-off, swing, touchdown. The pelvis
   // moves from the middle of the old stance to the middle of the new one.
-  bool takeStep(std::array<Foothold, 2>& feet, int swing, const Foothold& next, double& pelvisS) {
+  bool takeStep(std::array<Foothold, 2>& feet, int swing, const Foothold& next, double& pelvisS, double squatBack) {
     const Foothold stance = feet[std::size_t(1 - swing)], old = feet[std::size_t(swing)];
     // The pelvis ends the step between the feet; stepping up it stays nearer the lower foot,
     // so the leading knee can stand over its foot instead of far ahead of the ankle.
@@ -953,7 +988,7 @@ class StepPlanner {
     const double highRise = std::clamp((next.hold.point.y - stance.hold.point.y - p_.maxStepRise) / 0.18, 0.0, 1.0);
     const double startS = pelvisS;
     const bool highDrop = stance.hold.point.y - next.hold.point.y > p_.maxStepRise;
-    const double endS = highDrop ? squatStepDownS(stance, startS)
+    const double endS = highDrop ? squatStepDownS(stance, startS, squatBack)
                                  : std::min(guide_.length(), stance.s + (0.5 - 0.2 * rise - 0.15 * highRise) * (next.s - stance.s));
     // The rear foot of a high step down lifts at once: its leg squats at the limit of the
     // ankle's dorsiflexion (squatStepDownS), and a weight shift forward would pass it.
