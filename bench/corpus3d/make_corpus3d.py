@@ -41,6 +41,12 @@ SCENES = [
      "source": ("openarena", "aggressor"), "start": (11.81, -1.5, 3.4), "goal": (-3.5, 11.93, 3.4)},
     {"name": "oa3d-stairs", "kind": "game level: a walk up 3 stairs of 0.2 m",
      "source": ("openarena", "czest1dm"), "start": (-31.5, 30.12, -1.5), "goal": (-31.5, 24.12, -0.9)},
+    # OpenArena's usual stairs: the 2D corpus's oa-stairs-up and oa-stairs-down windows (aggressor,
+    # the section at x = -3.5), here whole.
+    {"name": "oa3d-risers-up", "kind": "game level: a flight of 6 risers of 0.41 m up",
+     "source": ("openarena", "aggressor"), "start": (-3.5, 18.33, 1.0), "goal": (-3.5, 11.93, 3.4)},
+    {"name": "oa3d-risers-down", "kind": "game level: a flight of 6 risers of 0.41 m down",
+     "source": ("openarena", "aggressor"), "start": (-3.5, 11.93, 3.4), "goal": (-3.5, 18.33, 1.0)},
     {"name": "etr3d-terrain", "kind": "terrain patch, slopes to 12 deg",
      "source": ("etr", "el_reto", 62, 536, 8, 12), "start": (2, 2), "goal": (6, 10)},
     {"name": "etr3d-slope-25-down", "kind": "terrain patch, 25 deg down the fall line",
