@@ -47,6 +47,8 @@ SCENES = [
      "source": ("openarena", "aggressor"), "start": (-3.5, 18.33, 1.0), "goal": (-3.5, 11.93, 3.4)},
     {"name": "oa3d-risers-down", "kind": "game level: a flight of 6 risers of 0.41 m down",
      "source": ("openarena", "aggressor"), "start": (-3.5, 11.93, 3.4), "goal": (-3.5, 18.33, 1.0)},
+    {"name": "etr3d-slope-25-up", "kind": "terrain patch, 25 deg up the fall line",
+     "source": ("etr", "twists", 80, 900, 12, 16), "start": (6, 14), "goal": (6, 2)},
     {"name": "etr3d-terrain", "kind": "terrain patch, slopes to 12 deg",
      "source": ("etr", "el_reto", 62, 536, 8, 12), "start": (2, 2), "goal": (6, 10)},
     {"name": "etr3d-slope-25-down", "kind": "terrain patch, 25 deg down the fall line",
