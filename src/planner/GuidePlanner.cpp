@@ -546,6 +546,8 @@ class StepPlanner {
       : env_(env), character_(character), p_(params.guide), walk_(walk), guide_(guide),
         kin_(character, env), random_(random), end_(end) {
     grasps_ = env.grasps;
+    for (int j = 0; j < character.dof(); ++j)
+      if (character.coordinateName(j) == "lumbar_flexion") lumbarFlexion_ = j;
   }
 
   // Plans the whole walk; false with `failure` set when a step finds no valid posture.
@@ -821,7 +823,42 @@ class StepPlanner {
     int swing = 0;
     glm::dvec3 stance{0.0}, swingFrom{0.0}, swingTo{0.0};
     double swingStart = 0.0, swingEnd = 0.0;
+    glm::dvec3 forward{1.0, 0.0, 0.0};              // horizontal travel direction at the step's end
+    double pelvisFrom = 0.0, pelvisTo = 0.0;         // pelvis heights at the step's start and end
   } step_;
+
+  // Down a high riser the trunk leans forward over the squatting stance leg, as a person's
+  // does: with the pelvis 0.2-0.3 m behind the stance foot and the trunk upright, the body's
+  // centre of mass lay 0.12 m behind the stance sole (measured at each landing, risers3d seed
+  // 1). The lean puts it over the sole of the foot at the nosing (the stance foot of the step
+  // down, the rear foot of the step-to after it), found from two trial leans (the centre of
+  // mass moves about linearly with it); during the step down it grows as the pelvis sinks,
+  // and in the step-to it fades as the pelvis comes forward over the lower feet. Elsewhere
+  // the standing pose's lean is kept.
+  int lumbarFlexion_ = -1;
+  static constexpr double kUprightLean = 0.05, kDeepestLean = 0.9;  // [rad]; standingPose's 0.05
+  void leanToBalance(Config& q) const {
+    if (lumbarFlexion_ < 0 || !step_.active) return;
+    const bool down = step_.stance.y - step_.swingTo.y > p_.maxStepRise;
+    const bool stepTo = step_.swingFrom.y - step_.stance.y > p_.maxStepRise;
+    if (!down && !stepTo) return;
+    const glm::dvec3 over = down ? step_.stance : step_.swingFrom;
+    double pelvisHeight = 0.0;
+    auto offset = [&](double lean) {
+      Config trial = q;
+      trial[lumbarFlexion_] = lean;
+      Pose pose;
+      character_.forwardKinematics(trial, pose);
+      pelvisHeight = pose[0].y;
+      return glm::dot(character_.centreOfMass(pose) - over, step_.forward);
+    };
+    const double a = offset(kUprightLean), b = offset(0.5);
+    double lean = std::fabs(b - a) < 1e-9 ? kUprightLean : kUprightLean + (0.0 - a) * (0.5 - kUprightLean) / (b - a);
+    lean = std::clamp(lean, kUprightLean, kDeepestLean);
+    // As the pelvis sinks (the step down), fully in the step-to.
+    const double sunk = down ? progress(pelvisHeight, step_.pelvisFrom, step_.pelvisTo) : 1.0;
+    q[lumbarFlexion_] = kUprightLean + sunk * (lean - kUprightLean);
+  }
 
   // The posture with the pelvis at `root` facing `forward`: held feet on their holds by IK,
   // the swinging foot (if any) at `swingPoint`, arms swinging against the legs.
@@ -884,6 +921,7 @@ class StepPlanner {
         return ++stats_.stanceIk, false;
       }
     }
+    leanToBalance(q);
     if (!character_.withinLimits(q)) return ++stats_.limits, false;
     out.q = q;
     character_.forwardKinematics(q, out.pose);
@@ -997,7 +1035,9 @@ class StepPlanner {
     if (std::getenv("CLAMBER_TRACE"))
       std::fprintf(stderr, "step swing %d from %s to %s, stance %s, pelvis s %.3f -> %.3f\n", swing, point(old.hold.point).c_str(),
                    point(next.hold.point).c_str(), point(stance.hold.point).c_str(), startS, endS);
-    step_ = StepContext{true, swing, stance.hold.point, old.hold.point, next.hold.point, shiftEnd, endS};
+    step_ = StepContext{true, swing, stance.hold.point, old.hold.point, next.hold.point, shiftEnd, endS,
+                        glm::normalize(horizontal(guide_.direction(endS))), dense_.back().pose[0].y, 0.0};
+    step_.pelvisTo = pelvisAt(endS).y;
     Contacts both = dense_.back().contacts, single = both;
     single.grasp[std::size_t(swing)] = -1;
     Contacts after = single;
@@ -1043,7 +1083,12 @@ class StepPlanner {
     // onto level ground (within kLevelFoot) it stays level in the air.
     const glm::dvec3 aboveNormal = glm::dot(nb, kUp) < std::cos(kLevelFoot) ? nb : glm::dvec3(0.0);
     PathNode landing, above;
-    if (!posture(pelvisAt(endS), headingAt(endS), armAt(endS), holdsAfter, after, -1, glm::dvec3(0.0), landing) ||
+    const bool landingPosed = posture(pelvisAt(endS), headingAt(endS), armAt(endS), holdsAfter, after, -1, glm::dvec3(0.0), landing);
+    if (landingPosed && std::getenv("CLAMBER_TRACE"))
+      std::fprintf(stderr, "landing: centre of mass %.3f m ahead of the stance sole, pelvis %.3f m\n",
+                   glm::dot(character_.centreOfMass(landing.pose) - stance.hold.point, step_.forward),
+                   glm::dot(landing.pose[0] - stance.hold.point, step_.forward));
+    if (!landingPosed ||
         !posture(pelvisAt(sDown), headingAt(sDown), armAt(sDown), feet, single, swing, b + kLift * nb, above, &landing.q,
                  aboveNormal))
       return false;
