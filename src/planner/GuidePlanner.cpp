@@ -658,7 +658,7 @@ class StepPlanner {
   // foot stands at most 2 cm short of it (squatStepDownS's figures): a stance foot 5 cm
   // short left the lead leg no posture clear of the nosing. So when the step towards
   // `wanted` would cross the nosing from a stance foot more than 4 cm short of it, it ends
-  // at the nosing instead (the edge found to 1 cm along the foot's line).
+  // at the nosing instead (the edge bisected to under 1 cm along the guide).
   double closeUpAtDrop(const Foothold& stance, double wanted) const {
     const std::optional<Guide::Drop> drop = guide_.firstDrop(stance.s, wanted + 0.05, p_.maxStepRise);
     if (!drop) return wanted;
@@ -784,16 +784,16 @@ class StepPlanner {
     const double blend = std::clamp(s / 0.5, 0.0, 1.0);
     return guide_.ground(s) + p_.walkPelvisHeight + (1.0 - blend) * startLift_;
   }
-  // The pelvis on the guide at s: the walking height over the smoothed ground, lowered where
-  // a foot would be out of reach — of the stance foot's hold and of the swinging foot's
-  // reference (its old hold blending into its new one over the step), so the height is
-  // continuous across contact changes.
   // How far s lies from `from` to `to`, in [0, 1], either way: a high step down's pelvis
   // may travel back (squatStepDownS).
   static double progress(double s, double from, double to) {
     const double span = to - from;
     return std::clamp((s - from) / (span < 0.0 ? span : std::max(1e-9, span)), 0.0, 1.0);
   }
+  // The pelvis on the guide at s: the walking height over the smoothed ground, lowered where
+  // a foot would be out of reach — of the stance foot's hold and of the swinging foot's
+  // reference (its old hold blending into its new one over the step), so the height is
+  // continuous across contact changes.
   glm::dvec3 pelvisAt(double s) const {
     const glm::dvec3 g = guide_.flat(s);
     glm::dvec3 pelvis(g.x, pelvisHeight(s), g.z);
