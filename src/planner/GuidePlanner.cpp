@@ -416,8 +416,12 @@ std::vector<glm::dvec3> guideCorners(const Walkable& walk, const GuideParams& p,
   for (std::size_t i = 0; i < lattice.size();) {
     std::size_t j = i;
     while (j < lattice.size() && crawl[j] == crawl[i]) ++j;
+    // The run's length, summed over its neighbouring pairs by iterator: GCC 12 at -O3 read
+    // the index form (lattice[k - 1] for k from i + 1) as possibly wrapping and warned
+    // (-Waggressive-loop-optimizations); k never passes j <= lattice.size(), so no UB.
     double length = 0.0;
-    for (std::size_t k = i + 1; k < j; ++k) length += glm::length(horizontal(lattice[k] - lattice[k - 1]));
+    const auto runEnd = lattice.begin() + long(j);
+    for (auto it = lattice.begin() + long(i); it + 1 < runEnd; ++it) length += glm::length(horizontal(*(it + 1) - *it));
     if (!crawl[i] && i > 0 && j < lattice.size() && length < kShortestStand)
       for (std::size_t k = i; k < j; ++k) crawl[k] = true;
     i = j;
@@ -485,6 +489,17 @@ class Guide {
       rise = std::max(rise, std::abs(raw_[std::size_t(i)] - raw_[std::size_t(i - 1)]));
     return rise;
   }
+  // The first drop of more than `drop` between neighbouring samples over (a, b]: the arc
+  // lengths of the last sample above it and the first below it, and the upper height.
+  struct Drop {
+    double above, below, height;
+  };
+  std::optional<Drop> firstDrop(double a, double b, double drop) const {
+    const int i0 = std::max(0, int(std::floor(a / kSample))), i1 = std::min(int(std::ceil(b / kSample)), int(raw_.size()) - 1);
+    for (int i = i0 + 1; i <= i1; ++i)
+      if (raw_[std::size_t(i - 1)] - raw_[std::size_t(i)] > drop) return Drop{(i - 1) * kSample, i * kSample, raw_[std::size_t(i - 1)]};
+    return std::nullopt;
+  }
   // The guide point at s, at its corner heights (linear between corners).
   glm::dvec3 flat(double s) const {
     s = std::clamp(s, 0.0, length());
@@ -531,6 +546,8 @@ class StepPlanner {
       : env_(env), character_(character), p_(params.guide), walk_(walk), guide_(guide),
         kin_(character, env), random_(random), end_(end) {
     grasps_ = env.grasps;
+    for (int j = 0; j < character.dof(); ++j)
+      if (character.coordinateName(j) == "lumbar_flexion") lumbarFlexion_ = j;
   }
 
   // Plans the whole walk; false with `failure` set when a step finds no valid posture.
@@ -588,10 +605,10 @@ class StepPlanner {
           dense_.back().contacts.footCount() == 2)
         break;
       bool done = false;
-      const double wanted = stance.s + p_.stepLength + jitter(random_);
+      const double wanted = closeUpAtDrop(stance, stance.s + p_.stepLength + jitter(random_));
       // Shorter steps first fall back, then longer ones (over a gap); the last step closes
       // the feet at the end.
-      for (double shrink : {1.0, 0.75, 0.5, 0.3, 1.3, 1.55, 1.8}) {
+      for (double shrink : highDropAhead(stance, wanted, swing) ? kShortFirst : kLongFirst) {
         const double target = std::min(total, std::max(stance.s, stance.s + shrink * (wanted - stance.s)));
         const double lastLeg = total - target < 0.15 ? total : target;
         for (const Foothold& next : footholds(lastLeg, swing, stance.s, 3)) {
@@ -606,10 +623,11 @@ class StepPlanner {
             ++stats_.noFoothold;
             continue;
           }
-          if (takeStep(feet, swing, next, pelvisS)) {
-            done = true;
-            break;
-          }
+          // Down a high riser the squat goes deeper the further back the pelvis (squatStepDownS).
+          const bool highDrop = stance.hold.point.y - next.hold.point.y > p_.maxStepRise;
+          for (double squatBack : highDrop ? kSquatBacks : kNoSquat)
+            if ((done = takeStep(feet, swing, next, pelvisS, squatBack))) break;
+          if (done) break;
         }
         if (done) break;
       }
@@ -620,6 +638,39 @@ class StepPlanner {
       swing = 1 - swing;
     }
     return true;
+  }
+
+  // Step lengths tried, as fractions of the wanted step: the wanted one, shorter ones, then
+  // longer ones (over a gap); down a high riser the short ones first (highDropAhead).
+  static constexpr std::array<double, 7> kLongFirst{1.0, 0.75, 0.5, 0.3, 1.3, 1.55, 1.8};
+  static constexpr std::array<double, 7> kShortFirst{0.3, 0.5, 0.75, 1.0, 1.3, 1.55, 1.8};
+  // Whether the step from `stance` towards `wanted` goes down a high riser (more than
+  // maxStepRise). Then the lead foot lands near the riser's foot: the stance leg squats
+  // less deep (squatStepDownS), and the rear foot, stepping to, finds toe room beside it on
+  // a tread of 0.5 m (landing 0.3 m out, the rear foot had none: footholds stay 5 cm ahead).
+  bool highDropAhead(const Foothold& stance, double wanted, int swing) {
+    if (guide_.largestRise(stance.s, wanted) <= p_.maxStepRise) return false;
+    const std::optional<Foothold> ahead = foothold(std::min(wanted, sectionEnd_), swing, stance.s);
+    return ahead && stance.hold.point.y - ahead->hold.point.y > p_.maxStepRise;
+  }
+
+  // Before a high step down the feet close up at its nosing, so the step down's stance
+  // foot stands at most 2 cm short of it (squatStepDownS's figures): a stance foot 5 cm
+  // short left the lead leg no posture clear of the nosing. So when the step towards
+  // `wanted` would cross the nosing from a stance foot more than 4 cm short of it, it ends
+  // at the nosing instead (the edge bisected to under 1 cm along the guide).
+  double closeUpAtDrop(const Foothold& stance, double wanted) const {
+    const std::optional<Guide::Drop> drop = guide_.firstDrop(stance.s, wanted + 0.05, p_.maxStepRise);
+    if (!drop) return wanted;
+    double above = drop->above, below = drop->below;
+    for (int k = 0; k < 3; ++k) {
+      const double mid = 0.5 * (above + below);
+      const glm::dvec3 c = guide_.flat(mid);
+      const std::optional<double> g = walk_.groundBelow(c.x, c.z, drop->height + 0.05, p_.maxStepRise);
+      (g ? above : below) = mid;
+    }
+    const double nosing = above - 0.01;
+    return nosing - stance.s > 0.04 ? nosing : wanted;
   }
 
   // Where the guide crawls: [last standing place, first standing place again] by arc length.
@@ -733,6 +784,12 @@ class StepPlanner {
     const double blend = std::clamp(s / 0.5, 0.0, 1.0);
     return guide_.ground(s) + p_.walkPelvisHeight + (1.0 - blend) * startLift_;
   }
+  // How far s lies from `from` to `to`, in [0, 1], either way: a high step down's pelvis
+  // may travel back (squatStepDownS).
+  static double progress(double s, double from, double to) {
+    const double span = to - from;
+    return std::clamp((s - from) / (span < 0.0 ? span : std::max(1e-9, span)), 0.0, 1.0);
+  }
   // The pelvis on the guide at s: the walking height over the smoothed ground, lowered where
   // a foot would be out of reach — of the stance foot's hold and of the swinging foot's
   // reference (its old hold blending into its new one over the step), so the height is
@@ -741,7 +798,9 @@ class StepPlanner {
     const glm::dvec3 g = guide_.flat(s);
     glm::dvec3 pelvis(g.x, pelvisHeight(s), g.z);
     if (!step_.active) return pelvis;
-    const double t = std::clamp((s - step_.swingStart) / std::max(1e-9, step_.swingEnd - step_.swingStart), 0.0, 1.0);
+    // The swing's progress; a high step down's pelvis may travel back (squatStepDownS), so
+    // swingEnd may lie before swingStart.
+    const double t = progress(s, step_.swingStart, step_.swingEnd);
     const double ease = 0.5 - 0.5 * std::cos(3.14159265358979 * t);
     const glm::dvec3 left = leftOf(guide_.direction(s));
     const glm::dvec3 swingRef = step_.swingFrom + ease * (step_.swingTo - step_.swingFrom);
@@ -764,7 +823,42 @@ class StepPlanner {
     int swing = 0;
     glm::dvec3 stance{0.0}, swingFrom{0.0}, swingTo{0.0};
     double swingStart = 0.0, swingEnd = 0.0;
+    glm::dvec3 forward{1.0, 0.0, 0.0};              // horizontal travel direction at the step's end
+    double pelvisFrom = 0.0, pelvisTo = 0.0;         // pelvis heights at the step's start and end
   } step_;
+
+  // Down a high riser the trunk leans forward over the squatting stance leg, as a person's
+  // does: with the pelvis 0.2-0.3 m behind the stance foot and the trunk upright, the body's
+  // centre of mass lay 0.12 m behind the stance sole (measured at each landing, risers3d seed
+  // 1). The lean puts it over the sole of the foot at the nosing (the stance foot of the step
+  // down, the rear foot of the step-to after it), found from two trial leans (the centre of
+  // mass moves about linearly with it); during the step down it grows as the pelvis sinks,
+  // and in the step-to it fades as the pelvis comes forward over the lower feet. Elsewhere
+  // the standing pose's lean is kept.
+  int lumbarFlexion_ = -1;
+  static constexpr double kUprightLean = 0.05, kDeepestLean = 0.9;  // [rad]; standingPose's 0.05
+  void leanToBalance(Config& q) const {
+    if (lumbarFlexion_ < 0 || !step_.active) return;
+    const bool down = step_.stance.y - step_.swingTo.y > p_.maxStepRise;
+    const bool stepTo = step_.swingFrom.y - step_.stance.y > p_.maxStepRise;
+    if (!down && !stepTo) return;
+    const glm::dvec3 over = down ? step_.stance : step_.swingFrom;
+    double pelvisHeight = 0.0;
+    auto offset = [&](double lean) {
+      Config trial = q;
+      trial[lumbarFlexion_] = lean;
+      Pose pose;
+      character_.forwardKinematics(trial, pose);
+      pelvisHeight = pose[0].y;
+      return glm::dot(character_.centreOfMass(pose) - over, step_.forward);
+    };
+    const double a = offset(kUprightLean), b = offset(0.5);
+    double lean = std::fabs(b - a) < 1e-9 ? kUprightLean : kUprightLean + (0.0 - a) * (0.5 - kUprightLean) / (b - a);
+    lean = std::clamp(lean, kUprightLean, kDeepestLean);
+    // As the pelvis sinks (the step down), fully in the step-to.
+    const double sunk = down ? progress(pelvisHeight, step_.pelvisFrom, step_.pelvisTo) : 1.0;
+    q[lumbarFlexion_] = kUprightLean + sunk * (lean - kUprightLean);
+  }
 
   // The posture with the pelvis at `root` facing `forward`: held feet on their holds by IK,
   // the swinging foot (if any) at `swingPoint`, arms swinging against the legs.
@@ -827,6 +921,7 @@ class StepPlanner {
         return ++stats_.stanceIk, false;
       }
     }
+    leanToBalance(q);
     if (!character_.withinLimits(q)) return ++stats_.limits, false;
     out.q = q;
     character_.forwardKinematics(q, out.pose);
@@ -901,9 +996,26 @@ class StepPlanner {
     return true;
   }
 
+  // Down a high step's riser (more than maxStepRise) the stance leg squats: the lead foot
+  // reaches 0.4 m down while the stance foot stays flat on the upper tread, whose ankle
+  // allows 38 degrees of dorsiflexion. Worked by hand (docs/planner.md, "High steps"): the
+  // stance shin then leans at most 38 degrees with the knee at most 135 degrees bent, which
+  // puts the lowest hip about 0.36 m above the stance sole and 0.17 m behind its ankle; with
+  // the lead foot 0.1-0.25 m beyond the stance foot it is then within reach. So the pelvis
+  // ends such a step `squatBack` (kSquatBacks, nearest first) behind the stance foot, not
+  // between the feet (there the stance ankle would need about 75 degrees), travelling back
+  // by at most kSquatBackTravel. The same worked by hand: 0.15 m back leaves no posture,
+  // 0.2 m a margin of 8-12 cm of hip height, 0.3 m 15-21 cm (a stance foot 0-6 cm short of
+  // the nosing, the lead foot 0.10-0.14 m beyond it).
+  inline static const std::vector<double> kSquatBacks{0.2, 0.25, 0.3}, kNoSquat{0.0};
+  static constexpr double kSquatBackTravel = 0.15;
+  double squatStepDownS(const Foothold& stance, double startS, double squatBack) const {
+    return std::max({0.0, startS - kSquatBackTravel, stance.s - squatBack});
+  }
+
   // One step: weight shift with both feet down, lift-off, swing, touchdown. The pelvis
   // moves from the middle of the old stance to the middle of the new one.
-  bool takeStep(std::array<Foothold, 2>& feet, int swing, const Foothold& next, double& pelvisS) {
+  bool takeStep(std::array<Foothold, 2>& feet, int swing, const Foothold& next, double& pelvisS, double squatBack) {
     const Foothold stance = feet[std::size_t(1 - swing)], old = feet[std::size_t(swing)];
     // The pelvis ends the step between the feet; stepping up it stays nearer the lower foot,
     // so the leading knee can stand over its foot instead of far ahead of the ankle.
@@ -912,10 +1024,20 @@ class StepPlanner {
     // comes up: over a lead foot 0.4 m up the knee would need more than the ankle's 38
     // degrees of dorsiflexion with the hips less than 0.2 m behind that foot.
     const double highRise = std::clamp((next.hold.point.y - stance.hold.point.y - p_.maxStepRise) / 0.18, 0.0, 1.0);
-    const double endS = std::min(guide_.length(), stance.s + (0.5 - 0.2 * rise - 0.15 * highRise) * (next.s - stance.s));
     const double startS = pelvisS;
-    const double shiftEnd = startS + 0.15 * (endS - startS);
-    step_ = StepContext{true, swing, stance.hold.point, old.hold.point, next.hold.point, shiftEnd, endS};
+    const bool highDrop = stance.hold.point.y - next.hold.point.y > p_.maxStepRise;
+    const double endS = highDrop ? squatStepDownS(stance, startS, squatBack)
+                                 : std::min(guide_.length(), stance.s + (0.5 - 0.2 * rise - 0.15 * highRise) * (next.s - stance.s));
+    // The rear foot of a high step down lifts at once: its leg squats at the limit of the
+    // ankle's dorsiflexion (squatStepDownS), and a weight shift forward would pass it.
+    const bool fromHighDrop = old.hold.point.y - stance.hold.point.y > p_.maxStepRise;
+    const double shiftEnd = fromHighDrop ? startS : startS + 0.15 * (endS - startS);
+    if (std::getenv("CLAMBER_TRACE"))
+      std::fprintf(stderr, "step swing %d from %s to %s, stance %s, pelvis s %.3f -> %.3f\n", swing, point(old.hold.point).c_str(),
+                   point(next.hold.point).c_str(), point(stance.hold.point).c_str(), startS, endS);
+    step_ = StepContext{true, swing, stance.hold.point, old.hold.point, next.hold.point, shiftEnd, endS,
+                        glm::normalize(horizontal(guide_.direction(endS))), dense_.back().pose[0].y, 0.0};
+    step_.pelvisTo = pelvisAt(endS).y;
     Contacts both = dense_.back().contacts, single = both;
     single.grasp[std::size_t(swing)] = -1;
     Contacts after = single;
@@ -948,7 +1070,7 @@ class StepPlanner {
     const glm::dvec3 a = old.hold.point, b = next.hold.point;
     const glm::dvec3 na = old.hold.normal, nb = next.hold.normal;
     auto armAt = [&](double s) {
-      const double t = std::clamp((s - shiftEnd) / std::max(1e-9, endS - shiftEnd), 0.0, 1.0);
+      const double t = progress(s, shiftEnd, endS);
       return armFrom + (armTo - armFrom) * (0.5 - 0.5 * std::cos(3.14159265358979 * t));
     };
     std::array<Foothold, 2> holdsAfter = feet;
@@ -961,7 +1083,12 @@ class StepPlanner {
     // onto level ground (within kLevelFoot) it stays level in the air.
     const glm::dvec3 aboveNormal = glm::dot(nb, kUp) < std::cos(kLevelFoot) ? nb : glm::dvec3(0.0);
     PathNode landing, above;
-    if (!posture(pelvisAt(endS), headingAt(endS), armAt(endS), holdsAfter, after, -1, glm::dvec3(0.0), landing) ||
+    const bool landingPosed = posture(pelvisAt(endS), headingAt(endS), armAt(endS), holdsAfter, after, -1, glm::dvec3(0.0), landing);
+    if (landingPosed && std::getenv("CLAMBER_TRACE"))
+      std::fprintf(stderr, "landing: centre of mass %.3f m ahead of the stance sole, pelvis %.3f m\n",
+                   glm::dot(character_.centreOfMass(landing.pose) - stance.hold.point, step_.forward),
+                   glm::dot(landing.pose[0] - stance.hold.point, step_.forward));
+    if (!landingPosed ||
         !posture(pelvisAt(sDown), headingAt(sDown), armAt(sDown), feet, single, swing, b + kLift * nb, above, &landing.q,
                  aboveNormal))
       return false;
