@@ -317,7 +317,9 @@ TEST_P(Plan3dBadInput, GivesItsExitCodeAndOneLine) {
   EXPECT_EQ(result.exitCode, bad.exitCode) << result.err;
   EXPECT_NE(result.err.find(bad.message), std::string::npos) << result.err;
   EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
-  if (bad.exitCode == 2) EXPECT_FALSE(fs::exists(out / "motion.json"));
+  if (bad.exitCode == 2) {
+    EXPECT_FALSE(fs::exists(out / "motion.json"));
+  }
 }
 
 // The character/space mismatches and a root inside a solid are scene3d_test's
