@@ -199,12 +199,10 @@ TEST(Climb3d, EveryMoveUpClimbWallIsClearAndTheHoldsStay) {
 
 // Phase 2's frames: the whole climb from standing at the wall's foot to both hands on the top
 // edge, as a motion of the humanoid checked by `clamber verify`'s checks against climbwall3d,
-// its ends taken as the climb's own (the walk to the wall and the top-out are not planned
-// yet): the contacts within 0.01 m and not skating, no penetration or tunnelling, joint limits
-// and q, a contact in every frame all pass. Continuity does not yet (ClimbPlanner.h,
-// climbFrames): the one check that fails, so this test says when it is fixed. Walk while
-// only the feet stand, then climb.
-TEST(Climb3d, ClimbFramesUpClimbWallPassVerifyButContinuity) {
+// its ends taken as the climb's own: the contacts within 0.01 m and not skating, no
+// penetration or tunnelling, joint limits and q, no joint moving more than 0.10 m a frame, a
+// contact in every frame: every check passes. Walk while only the feet stand, then climb.
+TEST(Climb3d, ClimbFramesUpClimbWallPassVerify) {
   const ClimbWallScene scene;
   std::unique_ptr<Environment> environment =
       buildEnvironment(loadScene(std::string(CLAMBER_SOURCE_DIR) + "/meshes/climbwall3d/scene.json"), false);
@@ -215,14 +213,13 @@ TEST(Climb3d, ClimbFramesUpClimbWallPassVerifyButContinuity) {
   motion.skeleton = scene.humanoid->skeleton();
   motion.grasps = environment->grasps;
   motion.frames = climbFrames(environment->grasps, *scene.humanoid, scene.wall, *environment->collision, stances, ClimbParams{}.moveSteps);
-  ASSERT_EQ(motion.frames.size(), std::size_t(ClimbParams{}.moveSteps) * (stances.size() - 1) + 1);
+  ASSERT_GE(motion.frames.size(), std::size_t(ClimbParams{}.moveSteps) * (stances.size() - 1) + 1);
   environment->scene.startRoot = motion.frames.front().jointsWorld[0];
   environment->scene.goalRoot = motion.frames.back().jointsWorld[0];
   const VerifyResult result = verifyMotion(*environment, motion);
-  EXPECT_EQ(result.failedChecks, std::vector<std::string>{"continuity"});
-  for (const std::string& line : result.failures)
-    if (line.find("continuity") == std::string::npos) ADD_FAILURE() << line;
-  EXPECT_LT(result.maxJointStep, 0.40);  // 0.34 m: not yet <= 0.10
+  EXPECT_TRUE(result.passed);
+  for (const std::string& line : result.failures) ADD_FAILURE() << line;
+  EXPECT_LE(result.maxJointStep, 0.10);
   EXPECT_EQ(result.maxPenetration, 0.0);
   EXPECT_LT(result.maxContactDistance, 1e-6);
   EXPECT_LT(result.maxContactDrift, 1e-6);

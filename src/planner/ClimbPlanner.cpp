@@ -30,7 +30,9 @@ bool footHold(const GraspPoint& g, const ClimbWall& wall) {
   return g.type != GraspType::Pendent && g.n.y > 0.3 && (g.type == GraspType::Load || glm::dot(g.n, wall.outward) > 0.3);
 }
 
-const int kClimbMode = 2;  // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
+const int kClimbMode = 2;
+// Largest joint travel between frames: verify's 0.10 m (CONTRACT.md, continuity) with room.  [m]
+const double kFrameStep = 0.09;  // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
 
 // q's pelvis at `pelvis`, facing the wall, in the climbing posture.
 Config climbingBody(const CharacterModel& character, const ClimbWall& wall, const glm::dvec3& pelvis) {
@@ -276,13 +278,16 @@ std::array<bool, kEffectorCount> holdingOf(const ClimbStance& s) {
 }
 
 // Puts every limb of `stance` listed in `limbs` on its hold, nearest `near`'s swivel when
-// given.
+// given. With handsAtPoints a hand only reaches its hold's point (no side its forearm must
+// come from: between a move's postures an elbow may have to pass the hold's plane to get
+// from one swivel to another; verify checks a hand's position, not its forearm's side).
 bool holdLimbs(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
-               const ClimbStance& stance, Config& q, const Config* near) {
+               const ClimbStance& stance, Config& q, const Config* near, bool handsAtPoints = false) {
   for (int e = 0; e < kEffectorCount; ++e) {
     const int h = stance.hold[std::size_t(e)];
     if (h < 0) continue;
-    const Hold contact = climbContact(grasps[std::size_t(h)], e);
+    Hold contact = climbContact(grasps[std::size_t(h)], e);
+    if (handsAtPoints && isHand(e)) contact.normal = glm::dvec3(0.0);
     const bool held = near ? character.reachHoldNear(q, e, contact, &world, *near)
                            : character.reachHold(q, e, contact, &world);
     if (!held) return false;
@@ -365,6 +370,110 @@ std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const Chara
   return {};
 }
 
+namespace {
+
+Config blend(const Config& a, const Config& b, double t) {
+  Config q = a;
+  for (int j = 0; j < a.size; ++j) q[j] = a[j] + (b[j] - a[j]) * t;
+  return q;
+}
+
+bool sameConfig(const Config& a, const Config& b) {
+  for (int j = 0; j < a.size; ++j)
+    if (a[j] != b[j]) return false;
+  return a.size == b.size;
+}
+
+double largestJointStep(const CharacterModel& character, const Config& a, const Config& b) {
+  Pose pa, pb;
+  character.forwardKinematics(a, pa);
+  character.forwardKinematics(b, pb);
+  double step = 0.0;
+  for (int j = 0; j < pa.size; ++j) step = std::max(step, glm::length(pa[j] - pb[j]));
+  return step;
+}
+
+// Postures strictly between `a` and `b` (consecutive postures of one move) until no joint
+// moves more than `maxStep` from one to the next, appended to `out` in order: each the blend
+// of its neighbours' coordinates, the limbs of `staying` put back on their holds (IK, swivel
+// nearest the blend: an elbow that jumped between swivels goes round in small steps), the
+// moving limb's effector half-way between its neighbours' (in the air). False when a blend
+// is not clear of the world or more than 2^depth postures would be needed.
+bool fillBetween(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+                 const ClimbStance& staying, int mover, const Config& a, const Config& b, double maxStep, int depth,
+                 std::vector<Config>& out) {
+  if (largestJointStep(character, a, b) <= maxStep) return true;
+  if (depth == 0) return false;
+  Config middle = blend(a, b, 0.5);
+  const Config near = middle;
+  if (!holdLimbs(grasps, character, world, staying, middle, &near, true)) return false;
+  Pose pa, pb;
+  character.forwardKinematics(a, pa);
+  character.forwardKinematics(b, pb);
+  const int joint = character.skeleton().effectors[std::size_t(mover)].joint;
+  const glm::dvec3 point = 0.5 * (pa[joint] + pb[joint]);
+  if (!character.reachHoldNear(middle, mover, Hold{point, glm::dvec3(0.0)}, &world, near)) return false;
+  if (!bodyClear(character, world, middle, holdingOf(staying))) return false;
+  return fillBetween(grasps, character, world, staying, mover, a, middle, maxStep, depth - 1, out) &&
+         (out.push_back(middle), true) &&
+         fillBetween(grasps, character, world, staying, mover, middle, b, maxStep, depth - 1, out);
+}
+
+// A move's postures (climbMove's, first and last kept) made continuous: between each two,
+// fillBetween's postures. Where a staying limb's elbow or knee jumps between swivels that no
+// blend joins at that place (the ones between are blocked there), the limb takes the later
+// swivel earlier: the postures before the jump re-solved nearest the one after them, back to
+// the first place from which the blends join. Empty when no such place is found.
+std::vector<Config> continuousMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                   const CollisionWorld& world, const ClimbStance& staying, int mover,
+                                   std::vector<Config> postures) {
+  const int depth = 4;
+  auto fill = [&](const Config& a, const Config& b, std::vector<Config>& out) {
+    return fillBetween(grasps, character, world, staying, mover, a, b, kFrameStep, depth, out);
+  };
+  std::vector<Config> out{postures.front()};
+  for (std::size_t k = 1; k < postures.size(); ++k) {
+    std::vector<Config> between;
+    if (!fill(postures[k - 1], postures[k], between)) {
+      // Re-solve k-1, k-2, ... nearest their successor until the original before them joins.
+      std::vector<Config> revised = postures;
+      bool joined = false;
+      std::size_t j = k - 1;
+      for (; j >= 1 && !joined; --j) {
+        Config q = postures[j];
+        Pose pose;
+        character.forwardKinematics(q, pose);
+        const Hold air{pose[character.skeleton().effectors[std::size_t(mover)].joint], glm::dvec3(0.0)};
+        if (!holdLimbs(grasps, character, world, staying, q, &revised[j + 1], true) ||
+            !character.reachHoldNear(q, mover, air, &world, revised[j + 1]) ||
+            !bodyClear(character, world, q, holdingOf(staying)))
+          break;
+        revised[j] = q;
+        std::vector<Config> chain;
+        joined = fill(postures[j - 1], revised[j], chain);
+        for (std::size_t m = j + 1; joined && m <= k; ++m) {
+          chain.push_back(revised[m - 1]);
+          joined = fill(revised[m - 1], revised[m], chain);
+        }
+        if (joined) {
+          // out holds postures[0..k-1] with their fills: cut back to postures[j-1].
+          while (out.size() > 1 && !sameConfig(out.back(), postures[j - 1])) out.pop_back();
+          out.insert(out.end(), chain.begin(), chain.end());
+          postures = revised;
+          break;
+        }
+      }
+      if (!joined) return {};
+    } else {
+      out.insert(out.end(), between.begin(), between.end());
+    }
+    out.push_back(postures[k]);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                      const ClimbWall& wall, const CollisionWorld& world,
                                      const std::vector<ClimbStance>& stances, int steps) {
@@ -396,8 +505,10 @@ std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, cons
     // between, the moving limb holds nothing; at the last it holds its new hold.
     ClimbStance staying = from;
     staying.hold[std::size_t(to.moved)] = -1;
-    if (i == 1) addFrame(postures.front(), from);
-    for (std::size_t k = 1; k < postures.size(); ++k) addFrame(postures[k], k + 1 == postures.size() ? to : staying);
+    const std::vector<Config> dense = continuousMove(grasps, character, world, staying, to.moved, postures);
+    if (dense.empty()) return {};
+    if (i == 1) addFrame(dense.front(), from);
+    for (std::size_t k = 1; k < dense.size(); ++k) addFrame(dense[k], k + 1 == dense.size() ? to : staying);
     last = postures.back();
   }
   return frames;

@@ -110,9 +110,11 @@ std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const Chara
 // postures each, each starting from the last posture of the one before), as motion frames
 // of `character` with contacts into `grasps` (Motion::grasps = these grasps): the limbs
 // that hold at each frame, the moving one on its old hold only at the move's first frame
-// and on its new one at its last. Not yet: joints kept within verify's 0.10 m a frame (an
-// elbow swivelling at a grab, a hand leaving its hold fast, move more: docs/planner.md). Mode climb wherever a hand holds, walk before (standing on
-// the ground). Empty when a move is not clear.
+// and on its new one at its last. Between the moves' postures, more of them (blends with the
+// held limbs put back on their holds) until no joint moves more than 0.09 m a frame (verify
+// allows 0.10); an elbow or knee that jumps between swivels takes its new one earlier, where
+// the blends join. Mode climb wherever a hand holds, walk before (standing on the ground).
+// Empty when a move is not clear or cannot be made continuous.
 std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                      const ClimbWall& wall, const CollisionWorld& world,
                                      const std::vector<ClimbStance>& stances, int steps);
