@@ -32,12 +32,10 @@ bool footHold(const GraspPoint& g, const ClimbWall& wall) {
 
 const int kClimbMode = 2;
 // Largest joint travel between frames: verify's 0.10 m (CONTRACT.md, continuity) with room.  [m]
-const double kFrameStep = 0.09;  // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
+const double kFrameStep = 0.09;
+const double kMaxFrameStep = 0.0995;
+const float kGrazeTolerance = 0.006f;  // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
 
-// q's pelvis at `pelvis`, facing the wall, in the climbing posture.
-Config climbingBody(const CharacterModel& character, const ClimbWall& wall, const glm::dvec3& pelvis) {
-  return character.modePosture(kClimbMode, character.standingPose(pelvis, -wall.outward));
-}
 
 // Limb root joints (shoulders, hips) relative to the pelvis of the climbing body facing the
 // wall: its torso keeps its posture, so these stay put as the pelvis moves.
@@ -57,6 +55,10 @@ struct StanceKey {
 };
 
 }  // namespace
+
+Config climbingBody(const CharacterModel& character, const ClimbWall& wall, const glm::dvec3& pelvis) {
+  return character.modePosture(kClimbMode, character.standingPose(pelvis, -wall.outward));
+}
 
 Hold climbContact(const GraspPoint& g, int effector) {
   if (isHand(effector) || g.type == GraspType::Load) return Hold{g.p, g.n};
@@ -259,7 +261,7 @@ namespace {
 // No capsule of the body at q meets the world; the links ending at the effectors in
 // `holding` are trimmed at that end, as verify trims them (Skeleton.h, kContactTrimRadii).
 bool bodyClear(const CharacterModel& character, const CollisionWorld& world, const Config& q,
-               const std::array<bool, kEffectorCount>& holding) {
+               const std::array<bool, kEffectorCount>& holding, float tolerance = 0.0f) {
   Pose pose;
   character.forwardKinematics(q, pose);
   const std::vector<glm::dvec3> joints(pose.joints.begin(), pose.joints.begin() + pose.size);
@@ -268,7 +270,7 @@ bool bodyClear(const CharacterModel& character, const CollisionWorld& world, con
     if (holding[std::size_t(e)]) contacts.push_back(Contact{e, 0});
   std::vector<Capsule> capsules;
   frameCapsules(character.skeleton(), joints, contacts, capsules);
-  return !world.anyCapsuleIntersects(capsules.data(), capsules.size());
+  return !world.anyCapsuleIntersects(capsules.data(), capsules.size(), tolerance);
 }
 
 std::array<bool, kEffectorCount> holdingOf(const ClimbStance& s) {
@@ -280,7 +282,8 @@ std::array<bool, kEffectorCount> holdingOf(const ClimbStance& s) {
 // Puts every limb of `stance` listed in `limbs` on its hold, nearest `near`'s swivel when
 // given. With handsAtPoints a hand only reaches its hold's point (no side its forearm must
 // come from: between a move's postures an elbow may have to pass the hold's plane to get
-// from one swivel to another; verify checks a hand's position, not its forearm's side).
+// from one swivel to another; verify checks a hand's position, not its forearm's side), and
+// a foot that cannot lie flat stands with its toe up.
 bool holdLimbs(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
                const ClimbStance& stance, Config& q, const Config* near, bool handsAtPoints = false) {
   for (int e = 0; e < kEffectorCount; ++e) {
@@ -288,9 +291,13 @@ bool holdLimbs(const std::vector<GraspPoint>& grasps, const CharacterModel& char
     if (h < 0) continue;
     Hold contact = climbContact(grasps[std::size_t(h)], e);
     if (handsAtPoints && isHand(e)) contact.normal = glm::dvec3(0.0);
-    const bool held = near ? character.reachHoldNear(q, e, contact, &world, *near)
-                           : character.reachHold(q, e, contact, &world);
-    if (!held) return false;
+    auto reach = [&](const Hold& hold) {
+      return near ? character.reachHoldNear(q, e, hold, &world, *near) : character.reachHold(q, e, hold, &world);
+    };
+    if (reach(contact)) continue;
+    // A foot that cannot lie flat on its hold (the leg nearly level: a foot onto a ledge
+    // from below) stands on it with the toe up as far as the ankle allows.
+    if (!(handsAtPoints && !isHand(e) && reach(Hold{contact.point, glm::dvec3(0.0)}))) return false;
   }
   return true;
 }
@@ -397,26 +404,37 @@ double largestJointStep(const CharacterModel& character, const Config& a, const 
 // moves more than `maxStep` from one to the next, appended to `out` in order: each the blend
 // of its neighbours' coordinates, the limbs of `staying` put back on their holds (IK, swivel
 // nearest the blend: an elbow that jumped between swivels goes round in small steps), the
-// moving limb's effector half-way between its neighbours' (in the air). False when a blend
+// moving limb's effector (if any: mover >= 0) half-way between its neighbours' (in the air),
+// any other free limb as blended. False when a blend
 // is not clear of the world or more than 2^depth postures would be needed.
 bool fillBetween(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
                  const ClimbStance& staying, int mover, const Config& a, const Config& b, double maxStep, int depth,
-                 std::vector<Config>& out) {
+                 std::vector<Config>& out, float tolerance = 0.0f) {
   if (largestJointStep(character, a, b) <= maxStep) return true;
+  // Out of depth, verify's own limit is the bar (kFrameStep leaves room for rounding).
+  if (depth == 0 && largestJointStep(character, a, b) <= kMaxFrameStep) return true;
   if (depth == 0) return false;
   Config middle = blend(a, b, 0.5);
   const Config near = middle;
   if (!holdLimbs(grasps, character, world, staying, middle, &near, true)) return false;
-  Pose pa, pb;
-  character.forwardKinematics(a, pa);
-  character.forwardKinematics(b, pb);
-  const int joint = character.skeleton().effectors[std::size_t(mover)].joint;
-  const glm::dvec3 point = 0.5 * (pa[joint] + pb[joint]);
-  if (!character.reachHoldNear(middle, mover, Hold{point, glm::dvec3(0.0)}, &world, near)) return false;
-  if (!bodyClear(character, world, middle, holdingOf(staying))) return false;
-  return fillBetween(grasps, character, world, staying, mover, a, middle, maxStep, depth - 1, out) &&
+  if (mover >= 0) {
+    Pose pa, pb;
+    character.forwardKinematics(a, pa);
+    character.forwardKinematics(b, pb);
+    const int joint = character.skeleton().effectors[std::size_t(mover)].joint;
+    const glm::dvec3 point = 0.5 * (pa[joint] + pb[joint]);
+    // (Where the straight line's midpoint is out of reach, or reached only by a limb far from
+    // the blend (another swivel), the limb keeps the blend: it is free, and the body check
+    // below still holds.)
+    Config straight = middle;
+    if (character.reachHoldNear(straight, mover, Hold{point, glm::dvec3(0.0)}, &world, near) &&
+        largestJointStep(character, straight, near) <= maxStep)
+      middle = straight;
+  }
+  if (!bodyClear(character, world, middle, holdingOf(staying), tolerance)) return false;
+  return fillBetween(grasps, character, world, staying, mover, a, middle, maxStep, depth - 1, out, tolerance) &&
          (out.push_back(middle), true) &&
-         fillBetween(grasps, character, world, staying, mover, middle, b, maxStep, depth - 1, out);
+         fillBetween(grasps, character, world, staying, mover, middle, b, maxStep, depth - 1, out, tolerance);
 }
 
 // A move's postures (climbMove's, first and last kept) made continuous: between each two,
@@ -474,27 +492,57 @@ std::vector<Config> continuousMove(const std::vector<GraspPoint>& grasps, const 
 
 }  // namespace
 
+MotionFrame climbFrame(const CharacterModel& character, const Config& q, const std::array<int, kEffectorCount>& hold) {
+  MotionFrame frame;
+  frame.q.assign(q.values.begin(), q.values.begin() + character.dof());
+  Pose pose;
+  character.forwardKinematics(q, pose);
+  frame.jointsWorld.assign(pose.joints.begin(), pose.joints.begin() + pose.size);
+  bool handHolds = false;
+  for (int e = 0; e < kEffectorCount; ++e) {
+    const int h = hold[std::size_t(e)];
+    if (h < 0) continue;
+    frame.contacts.push_back(Contact{e, h});
+    handHolds |= isHand(e);
+  }
+  frame.mode = handHolds ? Mode::Climb : Mode::Walk;
+  return frame;
+}
+
+bool holdKey(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+             ClimbKey& key, const Config* near) {
+  ClimbStance stance;
+  stance.hold = key.hold;
+  if (!holdLimbs(grasps, character, world, stance, key.q, near, true)) return false;
+  return bodyClear(character, world, key.q, holdingOf(stance));
+}
+
+std::vector<MotionFrame> keyedFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                     const CollisionWorld& world, const ClimbKey& from, const ClimbKey& to,
+                                     int straight) {
+  ClimbStance staying;
+  int changes = 0, mover = -1;
+  for (int e = 0; e < kEffectorCount; ++e) {
+    if (from.hold[std::size_t(e)] == to.hold[std::size_t(e)]) staying.hold[std::size_t(e)] = from.hold[std::size_t(e)];
+    else ++changes, mover = e;
+  }
+  // One limb taking or leaving a hold goes there in a straight line (IK), not as a blend.
+  if (changes != 1) mover = straight;
+  std::vector<Config> between;
+  // A foot setting down on a ledge from above grazes it in the last centimetres: allowed as
+  // far as verify allows (0.01 m), less a margin.
+  if (!fillBetween(grasps, character, world, staying, mover, from.q, to.q, kFrameStep, 6, between, kGrazeTolerance)) return {};
+  std::vector<MotionFrame> frames;
+  for (const Config& q : between) frames.push_back(climbFrame(character, q, staying.hold));
+  frames.push_back(climbFrame(character, to.q, to.hold));
+  return frames;
+}
+
 std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                      const ClimbWall& wall, const CollisionWorld& world,
                                      const std::vector<ClimbStance>& stances, int steps) {
   std::vector<MotionFrame> frames;
-  // A frame at q whose contacts are the holds of `held`.
-  auto addFrame = [&](const Config& q, const ClimbStance& held) {
-    MotionFrame frame;
-    frame.q.assign(q.values.begin(), q.values.begin() + character.dof());
-    Pose pose;
-    character.forwardKinematics(q, pose);
-    frame.jointsWorld.assign(pose.joints.begin(), pose.joints.begin() + pose.size);
-    bool handHolds = false;
-    for (int e = 0; e < kEffectorCount; ++e) {
-      const int h = held.hold[std::size_t(e)];
-      if (h < 0) continue;
-      frame.contacts.push_back(Contact{e, h});
-      handHolds |= isHand(e);
-    }
-    frame.mode = handHolds ? Mode::Climb : Mode::Walk;
-    frames.push_back(std::move(frame));
-  };
+  auto addFrame = [&](const Config& q, const ClimbStance& held) { frames.push_back(climbFrame(character, q, held.hold)); };
   Config last;
   for (std::size_t i = 1; i < stances.size(); ++i) {
     const ClimbStance &from = stances[i - 1], &to = stances[i];

@@ -64,6 +64,10 @@ struct ClimbWall {
   double topHeight = 0.0;
 };
 
+// The climbing body: the humanoid's pelvis at `pelvis`, facing the wall, in its climbing
+// posture (modePosture 2: arms up, knees bent), no limb on a hold yet.
+Config climbingBody(const CharacterModel& character, const ClimbWall& wall, const glm::dvec3& pelvis);
+
 // The contact a limb makes with a hold: a hand on the hold as it is (hooked over the rim,
 // along its normal); a foot on a jug's top (the toe rule: the sole level on the hold's upper
 // face, not tilted to the rim's bisector normal).
@@ -118,5 +122,33 @@ std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const Chara
 std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                      const ClimbWall& wall, const CollisionWorld& world,
                                      const std::vector<ClimbStance>& stances, int steps);
+
+// A frame of the humanoid at q holding the grasps of `hold` (-1 free): mode climb when a hand
+// holds, walk otherwise.
+MotionFrame climbFrame(const CharacterModel& character, const Config& q, const std::array<int, kEffectorCount>& hold);
+
+// Keyed stretches of a climb (the top-out): a posture and the grasp each effector holds in it.
+struct ClimbKey {
+  Config q;
+  std::array<int, kEffectorCount> hold{-1, -1, -1, -1};
+};
+
+// Puts every held limb of `key` on its grasp (climbContact, limb IK: swivel nearest `near`'s
+// when given, a collision-free one; a hand at the point whatever its forearm's side, a foot
+// that cannot lie flat with its toe up) and checks the whole body clear of `world` (holding ends
+// trimmed as verify trims them). False when a limb cannot reach or the body is not clear.
+bool holdKey(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+             ClimbKey& key, const Config* near = nullptr);
+
+// The frames from `from` to `to`, to's posture last (from's not included): every limb that
+// holds the same grasp in both keeps it (IK at every posture), a single limb that takes or
+// leaves a hold goes straight between its two places (IK), as does effector `straight` (free
+// in both) when no limb changes its hold; the rest of the body blends
+// coordinate by coordinate, postures added until no joint moves more than 0.09 m a frame,
+// each clear of the world. Contacts: the kept holds between, to's at the last frame. Empty
+// when a blend is not clear (or more than 64 postures a step would be needed).
+std::vector<MotionFrame> keyedFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                     const CollisionWorld& world, const ClimbKey& from, const ClimbKey& to,
+                                     int straight = -1);
 
 }  // namespace clamber

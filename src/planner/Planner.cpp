@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
+#include "src/planner/ClimbRoute.h"
 #include "src/planner/GuidePlanner.h"
 #include "src/planner/Path.h"
 #include "src/planner/PostureMoves.h"
@@ -1024,8 +1025,14 @@ void summarise(const Path& frames, PlanReport& report) {
 PlanResult planMotion(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
                       unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                       const ProgressSink& progress) {
-  if (character.planningStrategy() == PlanningStrategy::GuideThenContacts)
-    return planAlongGuide(environment, character, params, seed, searchEnd, finishEnd, progress);
+  if (character.planningStrategy() == PlanningStrategy::GuideThenContacts) {
+    // No walkable route: a wall to climb between start and goal, if there is one.
+    try {
+      return planAlongGuide(environment, character, params, seed, searchEnd, finishEnd, progress);
+    } catch (const PlanningFailure& walking) {
+      return planClimbRoute(environment, character, params, seed, searchEnd, finishEnd, progress, walking.what());
+    }
+  }
   const auto started = Clock::now();
   PlanResult result;
   Search search(environment, character, params, seed, searchEnd, progress);

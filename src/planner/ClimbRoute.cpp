@@ -1,0 +1,463 @@
+#include "src/planner/ClimbRoute.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include <glm/geometric.hpp>
+
+#include "geometry/Error.h"
+#include "src/planner/GuidePlanner.h"
+
+namespace clamber {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+const glm::dvec3 kUp(0.0, 1.0, 0.0);
+const double kPi = 3.14159265358979323846;
+
+// Height of the first surface below p within `depth`, by bisection on segment hits.
+std::optional<double> groundBelow(const CollisionWorld& world, const glm::dvec3& p, double depth) {
+  auto hits = [&](double d) { return world.segmentHits(glm::vec3(p), glm::vec3(p - kUp * d)); };
+  if (!hits(depth)) return std::nullopt;
+  double lo = 0.0, hi = depth;
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (hits(mid) ? hi : lo) = mid;
+  }
+  return p.y - hi;
+}
+
+glm::dvec3 horizontal(const glm::dvec3& v) { return glm::dvec3(v.x, 0.0, v.z); }
+
+double distanceToSegment(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 ab = b - a;
+  const double t = std::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-12), 0.0, 1.0);
+  return glm::length(p - (a + t * ab));
+}
+
+int coordinate(const CharacterModel& character, const std::string& name) {
+  for (int j = 0; j < character.dof(); ++j)
+    if (character.coordinateName(j) == name) return j;
+  return -1;
+}
+
+Config configOf(const CharacterModel& character, const MotionFrame& frame) {
+  Config q;
+  q.size = character.dof();
+  for (int j = 0; j < q.size; ++j) q[j] = frame.q[std::size_t(j)];
+  return q;
+}
+
+// The ground's load point nearest `p` (on the ground at height `ground`), within 0.15 m.
+int groundPoint(const std::vector<GraspPoint>& grasps, const glm::dvec3& p, double ground) {
+  int best = -1;
+  double bestDistance = 0.15;
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    const GraspPoint& g = grasps[i];
+    if (g.type != GraspType::Load || g.n.y < 0.9 || std::abs(g.p.y - ground) > 0.02) continue;
+    const double d = glm::length(horizontal(g.p - p));
+    if (d < bestDistance) bestDistance = d, best = int(i);
+  }
+  return best;
+}
+
+// The report's counts from the frames (as planAlongGuide makes them).
+void summarise(const Motion& motion, PlanReport& report) {
+  report.frames = motion.frames.size();
+  report.modesUsed.clear();
+  report.modeChanges = report.graspChanges = 0;
+  report.pathLengthMetres = 0.0;
+  for (std::size_t i = 0; i < motion.frames.size(); ++i) {
+    const MotionFrame& frame = motion.frames[i];
+    const std::string name = modeName(frame.mode);
+    if (std::find(report.modesUsed.begin(), report.modesUsed.end(), name) == report.modesUsed.end())
+      report.modesUsed.push_back(name);
+    if (i == 0) continue;
+    const MotionFrame& before = motion.frames[i - 1];
+    report.modeChanges += frame.mode != before.mode;
+    report.pathLengthMetres += glm::length(frame.jointsWorld[0] - before.jointsWorld[0]);
+    for (const Contact& c : frame.contacts) {
+      bool held = false;
+      for (const Contact& b : before.contacts) held |= b.effector == c.effector && b.grasp == c.grasp;
+      report.graspChanges += !held;
+    }
+  }
+}
+
+// CLAMBER_TRACE=1: why a top-out try stopped (as GuidePlanner's trace lines).
+bool traceFailure(const char* what, int firstFoot, double lean) {
+  if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "top-out (foot %d first, lean %.2f): %s\n", firstFoot, lean, what);
+  return false;
+}
+
+// The top-out's keyed postures, from the last climbing posture to the walk's first.
+class TopOut {
+ public:
+  using Frames = std::vector<MotionFrame>;
+  TopOut(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+         const ClimbWall& wall)
+      : grasps_(grasps), character_(character), world_(world), wall_(wall),
+        pitch_(coordinate(character, "pitch")), yaw_(coordinate(character, "yaw")),
+        lumbar_(coordinate(character, "lumbar_flexion")) {}
+
+  // Frames after `hang` (both hands on the top edge) up to `stand` (the walk's first
+  // posture, its feet on their footholds), or empty. `firstFoot` goes up first; the torso
+  // leans `lean` radians over the top in the press-up.
+  std::vector<MotionFrame> frames(const ClimbKey& hang, const ClimbKey& stand, int firstFoot, double lean) const {
+    const int secondFoot = firstFoot == kLeftFoot ? kRightFoot : kLeftFoot;
+    const glm::dvec3 hands = 0.5 * (grasp(hang, kLeftHand) + grasp(hang, kRightHand));
+    const glm::dvec3 firstSpot = grasp(stand, firstFoot), secondSpot = grasp(stand, secondFoot);
+    bool placed = false;
+    std::vector<ClimbKey> keys{hang};
+    std::vector<std::string> names{"hang"};
+    std::vector<int> straightMover;  // per key: the free effector that goes straight to it
+    // The feet let go of their holds, out from the wall (the knees away from the jugs).
+    ClimbKey letGo = hang;
+    letGo.hold[kLeftFoot] = letGo.hold[kRightFoot] = -1;
+    placed = false;
+    for (double away : {0.25, 0.35, 0.15})
+      if (!placed) {
+        letGo.q = hang.q;
+        placed = true;
+        for (int e : {kLeftFoot, kRightFoot})
+          placed = placed && inAir(letGo, e, grasp(hang, e) + wall_.outward * away - kUp * 0.05);
+        placed = placed && settle(letGo);
+      }
+    if (!placed) return traceFailure("feet off the wall", firstFoot, lean), Frames{};
+    keys.push_back(letGo), names.push_back("letGo");
+    // The press-up: the pelvis up above the hands, off the wall, the torso bent over the top
+    // (the shoulders over the edge, the arms nearly straight), the feet hanging out from the
+    // wall. High enough that a foot can come up in front of the edge and over it: the hip
+    // flexes at most 120 degrees, so the foot goes onto the top nearly straight (0.6-0.7 m
+    // from the hip) rather than folded up under the body.
+    ClimbKey press;
+    press.hold = {-1, -1, hang.hold[kLeftHand], hang.hold[kRightHand]};
+    placed = false;
+    for (double above : {0.50, 0.45, 0.40, 0.30})
+      for (double off : {0.42, 0.38, 0.46, 0.30})
+        for (double bend : {1.39, 1.3, 1.1})
+          if (!placed) {
+            press.q = body(hands + wall_.outward * off + kUp * above, bend);
+            placed = hangFeet(press) && settle(press);
+            // From here the first foot must reach the top, in the air and standing on it.
+            ClimbKey reaching = press, onTop = press;
+            onTop.hold[std::size_t(firstFoot)] = stand.hold[std::size_t(firstFoot)];
+            placed = placed && inAir(reaching, firstFoot, firstSpot + kUp * 0.12 + wall_.outward * 0.04) &&
+                     settle(reaching) && holdKey(grasps_, character_, world_, onTop);
+          }
+    if (!placed) return traceFailure("press-up", firstFoot, lean), Frames{};
+    // On the way up the feet keep hanging below the hips (keys every 0.15 m or so).
+    const glm::dvec3 from(letGo.q[0], letGo.q[1], letGo.q[2]), to(press.q[0], press.q[1], press.q[2]);
+    const int rises = int(std::ceil(glm::length(to - from) / 0.15));
+    for (int i = 1; i < rises; ++i) {
+      const double t = double(i) / rises;
+      ClimbKey rise = press;
+      rise.q = body(glm::mix(from, to, t), t * press.q[lumbar_]);
+      if (!hangFeet(rise) || !settle(rise)) return traceFailure("rising to the press-up", firstFoot, lean), Frames{};
+      keys.push_back(rise), names.push_back("rise");
+    }
+    keys.push_back(press), names.push_back("press");
+    // Each foot in turn comes up in front of the edge and over it onto the top, the body
+    // staying pressed up.
+    ClimbKey stepped = press;
+    for (int foot : {firstFoot, secondFoot}) {
+      const glm::dvec3 spot = foot == firstFoot ? firstSpot : secondSpot;
+      if (!footOntoTop(stepped, foot, hands, spot + kUp * 0.12 + wall_.outward * 0.04, keys, straightMover))
+        return traceFailure(foot == firstFoot ? "first foot up" : "second foot up", firstFoot, lean), Frames{};
+      names.resize(keys.size(), "foot up");
+      stepped = keys.back();
+      stepped.hold[std::size_t(foot)] = stand.hold[std::size_t(foot)];
+      // (The swivel nearest the foot's way there, else any clear one.)
+      ClimbKey fresh = stepped;
+      if (!settle(stepped) && !(holdKey(grasps_, character_, world_, fresh) && (stepped = fresh, true))) return traceFailure(foot == firstFoot ? "first foot onto the top" : "second foot onto the top", firstFoot, lean), Frames{};
+      keys.push_back(stepped), names.push_back("stepped");
+    }
+    // The hands let go, lifting off the edge.
+    ClimbKey release = stepped;
+    release.hold[kLeftHand] = release.hold[kRightHand] = -1;
+    for (int e : {kLeftHand, kRightHand})
+      if (!inAir(release, e, grasp(hang, e) + kUp * 0.10)) return traceFailure("hands off the edge", firstFoot, lean), Frames{};
+    if (!settle(release)) return traceFailure("hands off the edge", firstFoot, lean), Frames{};
+    keys.push_back(release), names.push_back("release");
+    // The pelvis forward over the feet, crouching, the hands in front of the chest.
+    ClimbKey both;
+    both.hold = release.hold;
+    placed = false;
+    // (Not deeper: the ankle's dorsiflexion limits how far the knee goes over the toes.)
+    for (double height : {0.80, 0.75, 0.85})
+      for (double back : {0.0, 0.08})
+        if (!placed) {
+          glm::dvec3 pelvis = 0.5 * (firstSpot + secondSpot) + wall_.outward * back;
+          pelvis.y = firstSpot.y + height;
+          both.q = body(pelvis, 0.4 * lean);
+          placed = true;
+          for (int e : {kLeftHand, kRightHand})
+            placed = placed && inAir(both, e, pelvis - wall_.outward * 0.30 + kUp * 0.20 +
+                                                  rightOf() * (e == kRightHand ? 0.22 : -0.22));
+          placed = placed && settle(both);
+        }
+    if (!placed) return traceFailure("crouch over the feet", firstFoot, lean), Frames{};
+    keys.push_back(both), names.push_back("crouch");
+    // Stand: into the walk's first posture (its yaw taken the short way round).
+    ClimbKey last = stand;
+    const double turn = last.q[yaw_] - both.q[yaw_];
+    last.q[yaw_] -= 2.0 * kPi * std::round(turn / (2.0 * kPi));
+    keys.push_back(last), names.push_back("last");
+    std::vector<MotionFrame> out;
+    for (std::size_t k = 1; k < keys.size(); ++k) {
+      const int straight = k < straightMover.size() ? straightMover[k] : -1;
+      std::vector<MotionFrame> part = keyedFrames(grasps_, character_, world_, keys[k - 1], keys[k], straight);
+      if (part.empty()) return traceFailure(("blend to " + names[k] + " (key " + std::to_string(k) + " of " + std::to_string(keys.size()) + ")").c_str(), firstFoot, lean), Frames{};
+      out.insert(out.end(), part.begin(), part.end());
+    }
+    // The walk starts from the stand's own yaw: the last frame is exactly its first.
+    out.back() = climbFrame(character_, stand.q, stand.hold);
+    return out;
+  }
+
+ private:
+  glm::dvec3 rightOf() const { return glm::cross(-wall_.outward, kUp); }
+
+  glm::dvec3 grasp(const ClimbKey& key, int effector) const {
+    return grasps_[std::size_t(key.hold[std::size_t(effector)])].p;
+  }
+
+  // The climbing body at `pelvis`, its torso bent `lean` radians towards the wall at the
+  // waist (the pelvis upright: a leaning pelvis would use up the hip's 120 degrees of flexion
+  // that a foot onto the top needs).
+  Config body(const glm::dvec3& pelvis, double lean) const {
+    Config q = climbingBody(character_, wall_, pelvis);
+    q[pitch_] = 0.0;
+    q[lumbar_] = std::clamp(lean, character_.lower(lumbar_), character_.upper(lumbar_));
+    return q;
+  }
+
+  // Puts `effector` in the air at `point` (limb IK, clear of the world).
+  bool inAir(ClimbKey& key, int effector, const glm::dvec3& point) const {
+    const Config near = key.q;
+    return character_.reachHoldNear(key.q, effector, Hold{point, glm::dvec3(0.0)}, &world_, near);
+  }
+
+  // Moves `foot` (in the air, hanging) from key `from` up in front of the edge and over it to
+  // `end` above the top, appending the keys (the foot going straight between them): below
+  // the hip, in front of the face far enough for the toe (it points at the wall), above the
+  // edge, over the top. Each posture's swivel nearest the last. The hip flexes at most 120
+  // degrees, so the foot never comes nearer the hip than ~0.45 m: the pelvis must be pressed
+  // up high above the edge for these to be reachable.
+  bool footOntoTop(const ClimbKey& from, int foot, const glm::dvec3& hands, const glm::dvec3& end,
+                   std::vector<ClimbKey>& keys, std::vector<int>& straightMover) const {
+    Pose pose;
+    character_.forwardKinematics(from.q, pose);
+    const glm::dvec3 hip = pose[character_.limbRootJoint(foot)];
+    const glm::dvec3 side = rightOf();
+    const glm::dvec3 level = hands + side * glm::dot(end - hands, side);
+    const glm::dvec3 via[] = {hip - kUp * 0.78 + wall_.outward * 0.05, hip - kUp * 0.65 - wall_.outward * 0.12,
+                              level + wall_.outward * 0.32 - kUp * 0.15, level + wall_.outward * 0.20 + kUp * 0.10,
+                              level + wall_.outward * 0.02 + kUp * 0.14, end};
+    ClimbKey along = from;
+    for (const glm::dvec3& point : via) {
+      if (!inAir(along, foot, point) || !settle(along)) return false;
+      keys.push_back(along);
+      straightMover.resize(keys.size(), -1);
+      straightMover.back() = foot;
+    }
+    return true;
+  }
+
+  // Free feet (or only `only`) hanging below their hips and out from the wall.
+  bool hangFeet(ClimbKey& key, int only = -1) const {
+    Pose pose;
+    character_.forwardKinematics(key.q, pose);
+    for (int e : {kLeftFoot, kRightFoot}) {
+      if (key.hold[std::size_t(e)] >= 0 || (only >= 0 && e != only)) continue;
+      const glm::dvec3 hip = pose[character_.limbRootJoint(e)];
+      bool placed = false;
+      for (double out : {0.3, 0.45, 0.15})
+        for (double down : {0.8, 0.7, 0.6})
+          if (!placed) placed = inAir(key, e, hip - kUp * down + wall_.outward * out);
+      if (!placed) return false;
+    }
+    return true;
+  }
+
+  // Every held limb of `key` on its hold (swivels nearest its posture), the body clear.
+  bool settle(ClimbKey& key) const {
+    const Config near = key.q;
+    return holdKey(grasps_, character_, world_, key, &near);
+  }
+
+  const std::vector<GraspPoint>& grasps_;
+  const CharacterModel& character_;
+  const CollisionWorld& world_;
+  const ClimbWall wall_;
+  const int pitch_, yaw_, lumbar_;
+};
+
+// A copy of the environment's world with another start (the walk on from the top).
+std::unique_ptr<Environment> withStart(const Environment& env, const glm::dvec3& start) {
+  auto out = std::make_unique<Environment>();
+  out->scene = env.scene;
+  out->scene.startRoot = start;
+  out->mesh = env.mesh;
+  out->collision = std::make_unique<CollisionWorld>(out->mesh);
+  out->solidsClosed = env.solidsClosed;
+  out->grasps = env.grasps;
+  return out;
+}
+
+PlanResult unsolved(unsigned long long seed, const std::string& reason, Clock::time_point started) {
+  PlanResult result;
+  result.report.seed = seed;
+  result.report.failureReason = reason;
+  result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+}  // namespace
+
+std::optional<FoundWall> findClimbWall(const Environment& env) {
+  const Scene& scene = env.scene;
+  const std::optional<double> startGround = groundBelow(*env.collision, scene.startRoot, 3.0);
+  const std::optional<double> topGround = groundBelow(*env.collision, scene.goalRoot, 3.0);
+  if (!startGround || !topGround || *topGround < *startGround + 1.0) return std::nullopt;
+  const glm::dvec3 a = horizontal(scene.startRoot), b = horizontal(scene.goalRoot);
+  std::optional<FoundWall> found;
+  double nearest = HUGE_VAL;
+  for (const GraspPoint& g : env.grasps) {
+    const glm::dvec3 across = horizontal(g.n);
+    if (g.type == GraspType::Load || g.n.y <= 0.0 || std::abs(g.p.y - *topGround) > 0.03 || glm::length(across) < 0.3 ||
+        glm::dot(across, scene.startRoot - g.p) <= 0.0)
+      continue;
+    const double d = distanceToSegment(horizontal(g.p), a, b);
+    if (d >= nearest) continue;
+    nearest = d;
+    found = FoundWall{ClimbWall{glm::normalize(across), g.p.y}, g.p, *startGround, *topGround};
+  }
+  return found;
+}
+
+PlanResult planClimbRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+                          unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
+                          const ProgressSink& progress, const std::string& walkingFailure) {
+  const auto started = Clock::now();
+  const std::optional<FoundWall> found = findClimbWall(env);
+  if (!found) throw PlanningFailure(walkingFailure);
+  const Scene& scene = env.scene;
+  const ClimbWall& wall = found->wall;
+  const glm::dvec3 right = glm::cross(-wall.outward, kUp);
+  const double out = glm::dot(horizontal(scene.startRoot - found->edge), wall.outward);
+  if (out < 0.4 || out > 1.2)
+    throw PlanningFailure(walkingFailure + "; a wall to climb is " + std::to_string(out) +
+                          " m from the start, and walking to its foot first is not yet done (0.4-1.2 m)");
+  const ClimbParams climb;
+  auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+
+  // The climb's start: at the wall's foot, both feet on the ground's load points standOff
+  // nearer the wall than the start's pelvis (as placePelvis places it).
+  ClimbStance start;
+  glm::dvec3 feet = scene.startRoot - wall.outward * climb.standOff;
+  feet.y = found->startGround;
+  start.hold[kLeftFoot] = groundPoint(env.grasps, feet - right * 0.1, found->startGround);
+  start.hold[kRightFoot] = groundPoint(env.grasps, feet + right * 0.1, found->startGround);
+  if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0)
+    return unsolved(seed, "no ground grasp points under the start's feet at the wall's foot", started);
+  const std::vector<ClimbStance> stances =
+      planHoldSequence(env.grasps, character, wall, start, climb, searchEnd, env.collision.get());
+  if (stances.empty()) return unsolved(seed, "no hold sequence up the wall within the time limit", started);
+  std::vector<MotionFrame> climbing = climbFrames(env.grasps, character, wall, *env.collision, stances, climb.moveSteps);
+  if (climbing.empty()) return unsolved(seed, "the hold sequence's moves could not be made continuous", started);
+  say("climb: " + std::to_string(stances.size()) + " stances, " + std::to_string(climbing.size()) + " frames");
+
+  // The walk on from the top: from a standing place on the top behind the hands.
+  const ClimbStance& top = stances.back();
+  glm::dvec3 standPlace = 0.5 * (env.grasps[std::size_t(top.hold[kLeftHand])].p + env.grasps[std::size_t(top.hold[kRightHand])].p) -
+                          wall.outward * 0.30;
+  standPlace.y = found->topGround + params.guide.walkPelvisHeight;
+  const std::unique_ptr<Environment> onTop = withStart(env, standPlace);
+  PlanResult walkOn;
+  try {
+    walkOn = planAlongGuide(*onTop, character, params, seed, searchEnd, finishEnd, progress);
+  } catch (const std::exception& e) {
+    return unsolved(seed, std::string("the walk on from the top: ") + e.what(), started);
+  }
+  if (!walkOn.report.solved || walkOn.motion.frames.empty())
+    return unsolved(seed, "the walk on from the top: " + walkOn.report.failureReason, started);
+  const std::vector<GraspPoint>& grasps = walkOn.motion.grasps;  // env's, then its footholds
+
+  // The top-out, from the last climbing posture into the walk's first.
+  ClimbKey hang{configOf(character, climbing.back()), top.hold};
+  ClimbKey stand{configOf(character, walkOn.motion.frames.front()), {-1, -1, -1, -1}};
+  for (const Contact& c : walkOn.motion.frames.front().contacts) stand.hold[std::size_t(c.effector)] = c.grasp;
+  if (stand.hold[kLeftFoot] < 0 || stand.hold[kRightFoot] < 0)
+    return unsolved(seed, "the walk on from the top does not start on both feet", started);
+  const TopOut topOut(grasps, character, *env.collision, wall);
+  std::vector<MotionFrame> toppingOut;
+  for (int firstFoot : {kRightFoot, kLeftFoot})
+    for (double lean : {0.9, 0.7, 1.1})
+      if (toppingOut.empty() && Clock::now() < searchEnd) toppingOut = topOut.frames(hang, stand, firstFoot, lean);
+  if (toppingOut.empty()) return unsolved(seed, "no clear top-out onto the top of the wall", started);
+  say("top-out: " + std::to_string(toppingOut.size()) + " frames");
+
+  // The lead-in: from the start itself (the scene's start root, standing with the feet under
+  // the hips) a step of each foot up to the wall, then into the climb's first posture.
+  ClimbKey standing{climbingBody(character, wall, scene.startRoot), {-1, -1, -1, -1}};
+  glm::dvec3 under = scene.startRoot;
+  under.y = found->startGround;
+  standing.hold[kLeftFoot] = groundPoint(env.grasps, under - right * 0.1, found->startGround);
+  standing.hold[kRightFoot] = groundPoint(env.grasps, under + right * 0.1, found->startGround);
+  if (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || !holdKey(env.grasps, character, *env.collision, standing))
+    return unsolved(seed, "the start's feet do not reach the ground under it", started);
+  std::vector<ClimbKey> leadKeys{standing};
+  // (The pelvis sinking to the climb's first place on the way: a foot 0.3 m ahead is beyond a
+  // leg's reach from the standing pelvis.)
+  const glm::dvec3 firstPelvis = stances.front().pelvis;
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    ClimbKey lifted = leadKeys.back(), down = leadKeys.back();
+    const double t = foot == kLeftFoot ? 0.0 : 0.5;
+    lifted.q = climbingBody(character, wall, glm::mix(scene.startRoot, firstPelvis, t + 0.25));
+    lifted.hold[std::size_t(foot)] = -1;
+    const glm::dvec3 mid = 0.5 * (env.grasps[std::size_t(standing.hold[std::size_t(foot)])].p +
+                                  env.grasps[std::size_t(start.hold[std::size_t(foot)])].p);
+    const Config near = leadKeys.back().q;
+    down.hold[std::size_t(foot)] = start.hold[std::size_t(foot)];
+    if (!character.reachHoldNear(lifted.q, foot, Hold{mid + kUp * 0.10, glm::dvec3(0.0)}, env.collision.get(), near) ||
+        !holdKey(env.grasps, character, *env.collision, lifted, &near) ||
+        (down.q = climbingBody(character, wall, glm::mix(scene.startRoot, firstPelvis, t + 0.5)), false) ||
+        !holdKey(env.grasps, character, *env.collision, down, &lifted.q))
+      return unsolved(seed, "no step from the start to the wall's foot", started);
+    leadKeys.push_back(lifted);
+    leadKeys.push_back(down);
+  }
+  leadKeys.push_back(ClimbKey{configOf(character, climbing.front()), stances.front().hold});
+  std::vector<MotionFrame> leadIn;
+  for (std::size_t k = 1; k < leadKeys.size(); ++k) {
+    std::vector<MotionFrame> part = keyedFrames(env.grasps, character, *env.collision, leadKeys[k - 1], leadKeys[k]);
+    if (part.empty()) return unsolved(seed, "no clear way from the start into the climb", started);
+    leadIn.insert(leadIn.end(), part.begin(), part.end());
+  }
+
+  PlanResult result;
+  Motion& motion = result.motion;
+  motion.fps = params.fps;
+  motion.skeleton = character.skeleton();
+  motion.grasps = grasps;
+  motion.frames.push_back(climbFrame(character, standing.q, standing.hold));
+  motion.frames.insert(motion.frames.end(), leadIn.begin(), leadIn.end());
+  motion.frames.insert(motion.frames.end(), climbing.begin() + 1, climbing.end());
+  motion.frames.insert(motion.frames.end(), toppingOut.begin(), toppingOut.end());
+  motion.frames.insert(motion.frames.end(), walkOn.motion.frames.begin() + 1, walkOn.motion.frames.end());
+  PlanReport& report = result.report;
+  summarise(motion, report);
+  report.seed = seed;
+  report.solved = glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot) <= scene.goalTolerance;
+  if (!report.solved) report.failureReason = "the walk on from the top ended outside the goal tolerance";
+  report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+}  // namespace clamber

@@ -1,0 +1,54 @@
+#pragma once
+// Climbing in `clamber plan` (docs/planner.md, "3D climbing"): where the walking guide finds
+// no route, a wall between start and goal is climbed. The parts, in order:
+// 1. The wall (findClimbWall): the top edge is where the goal's ground ends towards the
+//    start — hand holds (pendent or hybrid grasps) on an edge at the height of the ground
+//    under the goal, their normals' horizontal part towards the start (the wall's outward
+//    normal); the one nearest the straight line from start to goal.
+// 2. The climb: from the start standing at the wall's foot (both feet on the ground's load
+//    points), the hold sequence up the wall (planHoldSequence, moves checked against the
+//    world) and its frames (climbFrames).
+// 3. The top-out (a 3D mantle): from both hands on the top edge, a press-up (the pelvis up
+//    to the hands, the torso leaning over the top, the feet off the wall), a foot onto the
+//    top beside the hands, the pelvis over that foot, the other foot up, stand: keyed
+//    postures joined by keyedFrames, tried with either foot first and a few leans.
+// 4. The walk on from the top to the goal (planAlongGuide from a standing place on the top);
+//    the top-out ends in that walk's first posture, on its footholds.
+// Modes follow from the contacts: walk while only the feet hold, climb while a hand does;
+// report.json's segments read walk, climb, walk.
+//
+// Not yet: walking to the wall's foot first (the start must stand 0.4-1.2 m out from the
+// face), traversing and down-climbing.
+//
+// Units: metres. Errors as planMotion's: PlanningFailure when there is no wall to climb
+// (with the walking guide's reason), report.solved = false when a part finds nothing in time.
+
+#include <chrono>
+#include <optional>
+#include <string>
+
+#include "src/planner/ClimbPlanner.h"
+#include "src/planner/Planner.h"
+
+namespace clamber {
+
+struct FoundWall {
+  ClimbWall wall;
+  glm::dvec3 edge{0.0};         // the top edge's hold nearest the line from start to goal
+  double startGround = 0.0;     // ground height under the start and under the goal (the top)
+  double topGround = 0.0;
+};
+
+// The wall a climb from scene start to goal would go up, or none: the ground under the goal
+// at least 1 m above the ground under the start, and a top edge as above.
+std::optional<FoundWall> findClimbWall(const Environment& environment);
+
+// Plans start -> goal over a wall for the humanoid (the steps above). `walkingFailure` is
+// the walking guide's reason, thrown again (PlanningFailure) when there is no wall.
+PlanResult planClimbRoute(const Environment& environment, const CharacterModel& character,
+                          const PlannerParams& params, unsigned long long seed,
+                          std::chrono::steady_clock::time_point searchEnd,
+                          std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
+                          const std::string& walkingFailure);
+
+}  // namespace clamber
