@@ -128,15 +128,35 @@ TEST(ClimbRoute, BareWallWithoutHoldsHasNoClimb) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), 20.0);
 }
 
-// The climb starts at the wall's foot: a start 3 m out would need the walk there first, which
-// is not done yet; the plan says so (no path, the walking guide's reason kept).
-TEST(ClimbRoute, StartFarFromTheWallSaysWalkingThereIsNotYetDone) {
-  const fs::path scene = blockScene("climbroute_far", 1.8, -1.8);
+// climbwall3d with the start 2.5 m out from the face and off to the side: the walking planner
+// takes the humanoid to the wall's foot first, then it climbs, tops out and walks on; one
+// motion, verified, still walk, climb, walk (the first walk now 1.5 m and more long).
+TEST(ClimbRoute, StartFarFromTheWallWalksToItsFootFirst) {
+  const fs::path folder = scratchFolder("climbroute_far");
+  fs::copy_file(std::string(CLAMBER_SOURCE_DIR) + "/meshes/climbwall3d/climbwall3d.obj", folder / "climbwall3d.obj");
+  json scene = json::parse(testing::slurpFile(kClimbWall));
+  scene["start"]["root"] = {-1.5, 0.9, -0.6};
+  std::ofstream(folder / "scene.json") << scene.dump(2);
+  const ScenePlan plan = planScene(loadScene((folder / "scene.json").string()), std::chrono::steady_clock::now(), nullptr);
+  const PlanReport& report = plan.result.report;
+  ASSERT_TRUE(report.solved) << report.failureReason;
+  EXPECT_TRUE(plan.check.passed) << (plan.check.failures.empty() ? "" : plan.check.failures[0]);
+  ASSERT_EQ(report.segments.size(), 3u);
+  EXPECT_EQ(report.segments[0].mode, Mode::Walk);
+  EXPECT_EQ(report.segments[1].mode, Mode::Climb);
+  EXPECT_EQ(report.segments[2].mode, Mode::Walk);
+  EXPECT_GT(glm::length(report.segments[0].rootLast - report.segments[0].rootFirst), 1.5);
+}
+
+// A start nearer the face than a standing place at its foot is refused (no path, the walking
+// guide's reason kept).
+TEST(ClimbRoute, StartAgainstTheWallIsTooNear) {
+  const fs::path scene = blockScene("climbroute_near", 1.8, 1.65);
   const CliResult run = runClamber("plan " + shellQuote(scene.string()) + " -o " +
                                    shellQuote((scene.parent_path() / "out").string()) + " --quiet");
   EXPECT_EQ(run.exitCode, 1) << run.err;
   EXPECT_NE(run.err.find("no walkable route"), std::string::npos) << run.err;
-  EXPECT_NE(run.err.find("walking to its foot first is not yet done"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("too near to stand at its foot"), std::string::npos) << run.err;
 }
 
 // Where the goal's ground is not 1 m above the start's there is no wall to climb: the block

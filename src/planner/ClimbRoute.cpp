@@ -104,20 +104,19 @@ class TopOut {
         lumbar_(coordinate(character, "lumbar_flexion")) {}
 
   // Frames after `hang` (both hands on the top edge) up to `stand` (the walk's first
-  // posture, its feet on their footholds), or empty. `firstFoot` goes up first; the torso
-  // leans `lean` radians over the top in the press-up.
+  // posture, its feet on their footholds), or empty. `firstFoot` goes up first; in the
+  // crouch over the feet the torso bends 0.4 `lean` radians forward.
   std::vector<MotionFrame> frames(const ClimbKey& hang, const ClimbKey& stand, int firstFoot, double lean) const {
     const int secondFoot = firstFoot == kLeftFoot ? kRightFoot : kLeftFoot;
     const glm::dvec3 hands = 0.5 * (grasp(hang, kLeftHand) + grasp(hang, kRightHand));
     const glm::dvec3 firstSpot = grasp(stand, firstFoot), secondSpot = grasp(stand, secondFoot);
     bool placed = false;
     std::vector<ClimbKey> keys{hang};
-    std::vector<std::string> names{"hang"};
+    std::vector<std::string> names{"hang"};  // for CLAMBER_TRACE
     std::vector<int> straightMover;  // per key: the free effector that goes straight to it
     // The feet let go of their holds, out from the wall (the knees away from the jugs).
     ClimbKey letGo = hang;
     letGo.hold[kLeftFoot] = letGo.hold[kRightFoot] = -1;
-    placed = false;
     for (double away : {0.25, 0.35, 0.15})
       if (!placed) {
         letGo.q = hang.q;
@@ -349,33 +348,73 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   const ClimbWall& wall = found->wall;
   const glm::dvec3 right = glm::cross(-wall.outward, kUp);
   const double out = glm::dot(horizontal(scene.startRoot - found->edge), wall.outward);
-  if (out < 0.4 || out > 1.2)
-    throw PlanningFailure(walkingFailure + "; a wall to climb is " + std::to_string(out) +
-                          " m from the start, and walking to its foot first is not yet done (0.4-1.2 m)");
+  if (out < 0.4)
+    throw PlanningFailure(walkingFailure + "; a wall to climb is only " + std::to_string(out) +
+                          " m from the start: too near to stand at its foot (0.4 m)");
   const ClimbParams climb;
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
 
-  // The climb's start: at the wall's foot, both feet on the ground's load points standOff
-  // nearer the wall than the start's pelvis (as placePelvis places it).
-  ClimbStance start;
-  glm::dvec3 feet = scene.startRoot - wall.outward * climb.standOff;
-  feet.y = found->startGround;
-  start.hold[kLeftFoot] = groundPoint(env.grasps, feet - right * 0.1, found->startGround);
-  start.hold[kRightFoot] = groundPoint(env.grasps, feet + right * 0.1, found->startGround);
-  if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0)
-    return unsolved(seed, "no ground grasp points under the start's feet at the wall's foot", started);
+  // The climb's first stance for a pelvis standing at the wall's foot: both feet on the
+  // ground's load points standOff nearer the wall (as placePelvis places the pelvis).
+  auto climbStart = [&](const glm::dvec3& pelvis) {
+    ClimbStance stance;
+    glm::dvec3 feet = pelvis - wall.outward * climb.standOff;
+    feet.y = found->startGround;
+    stance.hold[kLeftFoot] = groundPoint(env.grasps, feet - right * 0.1, found->startGround);
+    stance.hold[kRightFoot] = groundPoint(env.grasps, feet + right * 0.1, found->startGround);
+    return stance;
+  };
+
+  // Further out than the wall's foot: the walking planner first, to a standing place 0.8 m out
+  // from the face (as the start of a climb from its foot stands) in front of the top edge's
+  // hold or beside it: the first from which a hold sequence up the wall exists by reach
+  // (planHoldSequence without the world: a tenth of a second).
+  std::vector<GraspPoint> grasps = env.grasps;  // env's, the walks' footholds appended
+  PlanResult walkTo;
+  glm::dvec3 standPelvis = scene.startRoot;
+  const bool walkFirst = out > 1.2;
+  if (walkFirst) {
+    std::optional<glm::dvec3> place;
+    for (double along : {0.0, 0.2, -0.2, 0.4, -0.4, 0.6, -0.6}) {
+      if (place) break;
+      glm::dvec3 p = horizontal(found->edge) + wall.outward * 0.8 + right * along;
+      p.y = found->startGround + params.guide.walkPelvisHeight;
+      const ClimbStance stance = climbStart(p);
+      const auto budget = std::min(searchEnd, Clock::now() + std::chrono::milliseconds(500));
+      if (stance.hold[kLeftFoot] >= 0 && stance.hold[kRightFoot] >= 0 &&
+          !planHoldSequence(env.grasps, character, wall, stance, climb, budget).empty())
+        place = p;
+    }
+    if (!place) return unsolved(seed, "no standing place at the wall's foot with its holds in reach", started);
+    std::unique_ptr<Environment> toFoot = withStart(env, scene.startRoot);
+    toFoot->scene.goalRoot = *place;
+    toFoot->scene.goalTolerance = 0.1;
+    try {
+      walkTo = planAlongGuide(*toFoot, character, params, seed, searchEnd, finishEnd, progress);
+    } catch (const std::exception& e) {
+      return unsolved(seed, std::string("the walk to the wall's foot: ") + e.what(), started);
+    }
+    if (!walkTo.report.solved || walkTo.motion.frames.empty())
+      return unsolved(seed, "the walk to the wall's foot: " + walkTo.report.failureReason, started);
+    grasps = walkTo.motion.grasps;
+    standPelvis = walkTo.motion.frames.back().jointsWorld[0];
+    say("walk to the wall: " + std::to_string(walkTo.motion.frames.size()) + " frames");
+  }
+  const ClimbStance start = climbStart(standPelvis);
+  if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
+    return unsolved(seed, "the climb does not start on both feet at the wall's foot", started);
   const std::vector<ClimbStance> stances =
-      planHoldSequence(env.grasps, character, wall, start, climb, searchEnd, env.collision.get());
+      planHoldSequence(grasps, character, wall, start, climb, searchEnd, env.collision.get());
   if (stances.empty()) return unsolved(seed, "no hold sequence up the wall within the time limit", started);
-  std::vector<MotionFrame> climbing = climbFrames(env.grasps, character, wall, *env.collision, stances, climb.moveSteps);
+  std::vector<MotionFrame> climbing = climbFrames(grasps, character, wall, *env.collision, stances, climb.moveSteps);
   if (climbing.empty()) return unsolved(seed, "the hold sequence's moves could not be made continuous", started);
   say("climb: " + std::to_string(stances.size()) + " stances, " + std::to_string(climbing.size()) + " frames");
 
   // The walk on from the top: from a standing place on the top behind the hands.
   const ClimbStance& top = stances.back();
-  glm::dvec3 standPlace = 0.5 * (env.grasps[std::size_t(top.hold[kLeftHand])].p + env.grasps[std::size_t(top.hold[kRightHand])].p) -
+  glm::dvec3 standPlace = 0.5 * (grasps[std::size_t(top.hold[kLeftHand])].p + grasps[std::size_t(top.hold[kRightHand])].p) -
                           wall.outward * 0.30;
   standPlace.y = found->topGround + params.guide.walkPelvisHeight;
   const std::unique_ptr<Environment> onTop = withStart(env, standPlace);
@@ -387,7 +426,12 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   }
   if (!walkOn.report.solved || walkOn.motion.frames.empty())
     return unsolved(seed, "the walk on from the top: " + walkOn.report.failureReason, started);
-  const std::vector<GraspPoint>& grasps = walkOn.motion.grasps;  // env's, then its footholds
+  // Its footholds join the list after the walk there's: its contacts renumbered.
+  const std::size_t walkOnBase = grasps.size();
+  grasps.insert(grasps.end(), walkOn.motion.grasps.begin() + std::ptrdiff_t(env.grasps.size()), walkOn.motion.grasps.end());
+  for (MotionFrame& frame : walkOn.motion.frames)
+    for (Contact& c : frame.contacts)
+      if (std::size_t(c.grasp) >= env.grasps.size()) c.grasp += int(walkOnBase - env.grasps.size());
 
   // The top-out, from the last climbing posture into the walk's first.
   ClimbKey hang{configOf(character, climbing.back()), top.hold};
@@ -403,41 +447,97 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   if (toppingOut.empty()) return unsolved(seed, "no clear top-out onto the top of the wall", started);
   say("top-out: " + std::to_string(toppingOut.size()) + " frames");
 
-  // The lead-in: from the start itself (the scene's start root, standing with the feet under
-  // the hips) a step of each foot up to the wall, then into the climb's first posture.
+  // The lead-in: from the walk there's last posture, or from the start itself (the scene's
+  // start root, standing with the feet under the hips) a step of each foot up to the wall;
+  // then into the climb's first posture.
+  // The lead-in: from the start's own posture (standing with the feet under the hips) or the
+  // walk there's last, a step of each foot up to the wall, then into the climb's first posture.
   ClimbKey standing{climbingBody(character, wall, scene.startRoot), {-1, -1, -1, -1}};
-  glm::dvec3 under = scene.startRoot;
-  under.y = found->startGround;
-  standing.hold[kLeftFoot] = groundPoint(env.grasps, under - right * 0.1, found->startGround);
-  standing.hold[kRightFoot] = groundPoint(env.grasps, under + right * 0.1, found->startGround);
-  if (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || !holdKey(env.grasps, character, *env.collision, standing))
-    return unsolved(seed, "the start's feet do not reach the ground under it", started);
+  if (walkFirst) {
+    standing.q = configOf(character, walkTo.motion.frames.back());
+    for (const Contact& c : walkTo.motion.frames.back().contacts) standing.hold[std::size_t(c.effector)] = c.grasp;
+    // (Its yaw taken the short way round to the wall's: the same joints, a blend that turns
+    // less than half a turn.)
+    const int yaw = coordinate(character, "yaw");
+    const double facing = climbingBody(character, wall, standPelvis)[yaw];
+    standing.q[yaw] -= 2.0 * kPi * std::round((standing.q[yaw] - facing) / (2.0 * kPi));
+  } else {
+    glm::dvec3 under = scene.startRoot;
+    under.y = found->startGround;
+    standing.hold[kLeftFoot] = groundPoint(env.grasps, under - right * 0.1, found->startGround);
+    standing.hold[kRightFoot] = groundPoint(env.grasps, under + right * 0.1, found->startGround);
+  }
+  if (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || standing.hold[kLeftHand] >= 0 ||
+      standing.hold[kRightHand] >= 0 || !holdKey(grasps, character, *env.collision, standing))
+    return unsolved(seed, "the start's feet do not stand on the ground under it", started);
   std::vector<ClimbKey> leadKeys{standing};
+  if (walkFirst) {
+    // The walk's hanging arms go up to the climbing body's, out to the sides and overhead on
+    // the way (a blend straight up in front would swing the hands into the jugs).
+    ClimbKey armsOut = standing, armsHigh = standing, armsUp = standing;
+    const Config climbing = climbingBody(character, wall, standPelvis);
+    for (const char* side : {"l_", "r_"}) {
+      const std::string prefix(side);
+      const int flexion = coordinate(character, prefix + "shoulder_flexion"), abduction = coordinate(character, prefix + "shoulder_abduction");
+      const int rotation = coordinate(character, prefix + "shoulder_rotation"), elbow = coordinate(character, prefix + "elbow");
+      armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
+      armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
+      for (int j : {flexion, abduction, rotation, elbow}) armsUp.q[j] = climbing[j];
+    }
+    // Then straight up overhead (limb IK from the arms high at the sides), then forward a
+    // little into the climbing arms.
+    ClimbKey overhead = armsHigh;
+    Pose pose;
+    character.forwardKinematics(armsHigh.q, pose);
+    for (int hand : {kLeftHand, kRightHand}) {
+      const glm::dvec3 shoulder = pose[character.limbRootJoint(hand)];
+      const Config near = overhead.q;
+      if (!character.reachHoldNear(overhead.q, hand, Hold{shoulder + kUp * 0.6, glm::dvec3(0.0)}, env.collision.get(), near))
+        return unsolved(seed, "no way to raise the arms at the wall's foot", started);
+    }
+    leadKeys.push_back(armsOut);
+    leadKeys.push_back(armsHigh);
+    leadKeys.push_back(overhead);
+    leadKeys.push_back(armsUp);
+  }
   // (The pelvis sinking to the climb's first place on the way: a foot 0.3 m ahead is beyond a
   // leg's reach from the standing pelvis.)
   const glm::dvec3 firstPelvis = stances.front().pelvis;
   for (int foot : {kLeftFoot, kRightFoot}) {
     ClimbKey lifted = leadKeys.back(), down = leadKeys.back();
     const double t = foot == kLeftFoot ? 0.0 : 0.5;
-    lifted.q = climbingBody(character, wall, glm::mix(scene.startRoot, firstPelvis, t + 0.25));
+    lifted.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.25));
     lifted.hold[std::size_t(foot)] = -1;
-    const glm::dvec3 mid = 0.5 * (env.grasps[std::size_t(standing.hold[std::size_t(foot)])].p +
-                                  env.grasps[std::size_t(start.hold[std::size_t(foot)])].p);
+    const glm::dvec3 mid = 0.5 * (grasps[std::size_t(standing.hold[std::size_t(foot)])].p +
+                                  grasps[std::size_t(start.hold[std::size_t(foot)])].p);
     const Config near = leadKeys.back().q;
     down.hold[std::size_t(foot)] = start.hold[std::size_t(foot)];
     if (!character.reachHoldNear(lifted.q, foot, Hold{mid + kUp * 0.10, glm::dvec3(0.0)}, env.collision.get(), near) ||
-        !holdKey(env.grasps, character, *env.collision, lifted, &near) ||
-        (down.q = climbingBody(character, wall, glm::mix(scene.startRoot, firstPelvis, t + 0.5)), false) ||
-        !holdKey(env.grasps, character, *env.collision, down, &lifted.q))
+        !holdKey(grasps, character, *env.collision, lifted, &near) ||
+        (down.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.5)), false) ||
+        !holdKey(grasps, character, *env.collision, down, &lifted.q))
       return unsolved(seed, "no step from the start to the wall's foot", started);
+    // The foot first straight up off the ground where it stands (a heel dragged along it
+    // would graze it), the body as it was.
+    ClimbKey off = leadKeys.back();
+    off.hold[std::size_t(foot)] = -1;
+    const Config before = off.q;
+    if (!character.reachHoldNear(off.q, foot, Hold{grasps[std::size_t(standing.hold[std::size_t(foot)])].p + kUp * 0.08, glm::dvec3(0.0)},
+                                 env.collision.get(), before) ||
+        !holdKey(grasps, character, *env.collision, off, &before))
+      return unsolved(seed, "no step from the start to the wall's foot", started);
+    leadKeys.push_back(off);
     leadKeys.push_back(lifted);
     leadKeys.push_back(down);
   }
   leadKeys.push_back(ClimbKey{configOf(character, climbing.front()), stances.front().hold});
   std::vector<MotionFrame> leadIn;
   for (std::size_t k = 1; k < leadKeys.size(); ++k) {
-    std::vector<MotionFrame> part = keyedFrames(env.grasps, character, *env.collision, leadKeys[k - 1], leadKeys[k]);
-    if (part.empty()) return unsolved(seed, "no clear way from the start into the climb", started);
+    std::vector<MotionFrame> part = keyedFrames(grasps, character, *env.collision, leadKeys[k - 1], leadKeys[k]);
+    if (part.empty()) {
+      if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "lead-in: no blend into key %zu of %zu\n", k, leadKeys.size());
+      return unsolved(seed, "no clear way from the start into the climb", started);
+    }
     leadIn.insert(leadIn.end(), part.begin(), part.end());
   }
 
@@ -446,8 +546,10 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   motion.fps = params.fps;
   motion.skeleton = character.skeleton();
   motion.grasps = grasps;
-  motion.frames.push_back(climbFrame(character, standing.q, standing.hold));
+  if (walkFirst) motion.frames = walkTo.motion.frames;
+  else motion.frames.push_back(climbFrame(character, standing.q, standing.hold));
   motion.frames.insert(motion.frames.end(), leadIn.begin(), leadIn.end());
+  // (The climb's first frame is the lead-in's last: the same posture, on the first stance.)
   motion.frames.insert(motion.frames.end(), climbing.begin() + 1, climbing.end());
   motion.frames.insert(motion.frames.end(), toppingOut.begin(), toppingOut.end());
   motion.frames.insert(motion.frames.end(), walkOn.motion.frames.begin() + 1, walkOn.motion.frames.end());
