@@ -5,9 +5,11 @@
 //    start — hand holds (pendent or hybrid grasps) on an edge at the height of the ground
 //    under the goal, their normals' horizontal part towards the start (the wall's outward
 //    normal); the one nearest the straight line from start to goal.
-// 2. The climb: from the start standing at the wall's foot (both feet on the ground's load
-//    points), the hold sequence up the wall (planHoldSequence, moves checked against the
-//    world) and its frames (climbFrames).
+// 2. The climb: from the start standing at the wall's foot — or, when it stands further out
+//    than 1.2 m, from where the walking planner (planAlongGuide) takes it first: a standing
+//    place 0.8 m out whose hold sequence exists by reach — the arms up (out to the sides and
+//    overhead after a walk), a step of each foot up to the wall, the hold sequence up the wall
+//    (planHoldSequence, moves checked against the world) and its frames (climbFrames).
 // 3. The top-out (a 3D mantle): from both hands on the top edge, a press-up (the pelvis up
 //    to the hands, the torso leaning over the top, the feet off the wall), a foot onto the
 //    top beside the hands, the pelvis over that foot, the other foot up, stand: keyed
@@ -17,8 +19,7 @@
 // Modes follow from the contacts: walk while only the feet hold, climb while a hand does;
 // report.json's segments read walk, climb, walk.
 //
-// Not yet: walking to the wall's foot first (the start must stand 0.4-1.2 m out from the
-// face), traversing and down-climbing.
+// Not yet: traversing and down-climbing; a start nearer the face than 0.4 m is refused.
 //
 // Units: metres. Errors as planMotion's: PlanningFailure when there is no wall to climb
 // (with the walking guide's reason), report.solved = false when a part finds nothing in time.
