@@ -410,6 +410,10 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   if (stances.empty()) return unsolved(seed, "no hold sequence up the wall within the time limit", started);
   std::vector<MotionFrame> climbing = climbFrames(grasps, character, wall, *env.collision, stances, climb.moveSteps);
   if (climbing.empty()) return unsolved(seed, "the hold sequence's moves could not be made continuous", started);
+  // (climbFrames has no deadline of its own: the limit is checked after it and each part.)
+  auto late = [&] { return Clock::now() > finishEnd; };
+  const std::string outOfTime = "no path found within the time limit (climbing)";
+  if (late()) return unsolved(seed, outOfTime, started);
   say("climb: " + std::to_string(stances.size()) + " stances, " + std::to_string(climbing.size()) + " frames");
 
   // The walk on from the top: from a standing place on the top behind the hands.
@@ -444,6 +448,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   for (int firstFoot : {kRightFoot, kLeftFoot})
     for (double lean : {0.9, 0.7, 1.1})
       if (toppingOut.empty() && Clock::now() < searchEnd) toppingOut = topOut.frames(hang, stand, firstFoot, lean);
+  if (late()) return unsolved(seed, outOfTime, started);
   if (toppingOut.empty()) return unsolved(seed, "no clear top-out onto the top of the wall", started);
   say("top-out: " + std::to_string(toppingOut.size()) + " frames");
 
@@ -541,6 +546,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
     leadIn.insert(leadIn.end(), part.begin(), part.end());
   }
 
+  if (late()) return unsolved(seed, outOfTime, started);
   PlanResult result;
   Motion& motion = result.motion;
   motion.fps = params.fps;
