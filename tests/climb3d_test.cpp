@@ -231,5 +231,38 @@ TEST(Climb3d, ClimbFramesUpClimbWallPassVerify) {
   EXPECT_EQ(segments[1].mode, Mode::Climb);
 }
 
+// Traversing: the same search to a goal off to the side instead of the top (planHoldSequenceTo):
+// from the ground at the wall's foot to both hands on other_jug_3 (top 1.25 m, z 0.95..1.25,
+// a metre to the side), every move checked against the world, and its frames pass verify.
+TEST(Climb3d, TraverseToJugsAsideIsClearAndPassesVerify) {
+  const ClimbWallScene scene;
+  std::unique_ptr<Environment> environment =
+      buildEnvironment(loadScene(std::string(CLAMBER_SOURCE_DIR) + "/meshes/climbwall3d/scene.json"), false);
+  ClimbStance start;
+  start.hold[kLeftFoot] = groundHold(scene.grasps, 0.5, -0.1);
+  start.hold[kRightFoot] = groundHold(scene.grasps, 0.5, 0.1);
+  const ClimbGoal goal{glm::dvec3(kFaceX - kJugDepth, 1.25, 1.1), 0.3};
+  const std::vector<ClimbStance> stances =
+      planHoldSequenceTo(scene.grasps, *scene.humanoid, scene.wall, start, ClimbParams{},
+                         std::chrono::steady_clock::now() + std::chrono::seconds(20), environment->collision.get(), goal);
+  ASSERT_GE(stances.size(), 3u);
+  for (int e : {kLeftHand, kRightHand}) {
+    const GraspPoint& g = scene.grasps[std::size_t(stances.back().hold[std::size_t(e)])];
+    EXPECT_LE(glm::length(g.p - goal.point), goal.radius + 1e-9) << e;
+  }
+  Motion motion;
+  motion.skeleton = scene.humanoid->skeleton();
+  motion.grasps = environment->grasps;
+  motion.frames = climbFrames(environment->grasps, *scene.humanoid, scene.wall, *environment->collision, stances, ClimbParams{}.moveSteps);
+  ASSERT_FALSE(motion.frames.empty());
+  environment->scene.startRoot = motion.frames.front().jointsWorld[0];
+  environment->scene.goalRoot = motion.frames.back().jointsWorld[0];
+  const VerifyResult result = verifyMotion(*environment, motion);
+  EXPECT_TRUE(result.passed);
+  for (const std::string& line : result.failures) ADD_FAILURE() << line;
+  // Sideways as much as up: the pelvis ends over a metre to +z of where it started.
+  EXPECT_GT(motion.frames.back().jointsWorld[0].z - motion.frames.front().jointsWorld[0].z, 0.8);
+}
+
 }  // namespace
 }  // namespace clamber

@@ -135,9 +135,13 @@ bool placePelvis(const std::vector<GraspPoint>& grasps, const CharacterModel& ch
   return placeWith(limbRootOffsets(character, wall), grasps, character, wall, params, stance);
 }
 
-std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
-                                          const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
-                                          std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf) {
+namespace {
+
+// planHoldSequence's search, to the top (goal null) or to planHoldSequenceTo's goal.
+std::vector<ClimbStance> searchStances(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                       const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
+                                       std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf,
+                                       const ClimbGoal* goal) {
   const LimbRoots offsets = limbRootOffsets(character, wall);
   auto place = [&](ClimbStance& s) { return placeWith(offsets, grasps, character, wall, params, s); };
   ClimbStance first = start;
@@ -154,20 +158,26 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
     if (handHold(grasps[i], wall)) hands.push_back(int(i));
     if (footHold(grasps[i], wall) && grasps[i].p.y > groundHeight + 0.1) feet.push_back(int(i));
   }
-  auto atTop = [&](int h) { return h >= 0 && grasps[std::size_t(h)].p.y >= wall.topHeight - 0.03; };
-  auto isGoal = [&](const ClimbStance& s) {
-    return atTop(s.hold[kLeftHand]) && atTop(s.hold[kRightHand]) && s.hold[kLeftFoot] >= 0 && s.hold[kRightFoot] >= 0;
-  };
-  // Admissible: each hand still has to rise to the top, and a hold's travel is at least that.
-  auto remaining = [&](const ClimbStance& s) {
-    double h = 0.0;
-    for (int e : {kLeftHand, kRightHand}) {
-      const int g = s.hold[std::size_t(e)];
-      const double y = g >= 0 ? grasps[std::size_t(g)].p.y : s.pelvis.y;
-      h += std::max(0.0, wall.topHeight - y);
+  // A hand's distance still to go: up to the top, or to within the goal's radius of its point.
+  auto handToGo = [&](const ClimbStance& s, int e) {
+    const int g = s.hold[std::size_t(e)];
+    if (goal) {
+      const glm::dvec3 p = g >= 0 ? grasps[std::size_t(g)].p : s.pelvis + 0.5 * kUp;
+      return std::max(0.0, glm::length(p - goal->point) - goal->radius);
     }
-    return h;
+    const double y = g >= 0 ? grasps[std::size_t(g)].p.y : s.pelvis.y;
+    return std::max(0.0, wall.topHeight - y);
   };
+  auto arrived = [&](const ClimbStance& s, int e) {
+    if (s.hold[std::size_t(e)] < 0) return false;
+    if (goal) return handToGo(s, e) <= 0.0;
+    return grasps[std::size_t(s.hold[std::size_t(e)])].p.y >= wall.topHeight - 0.03;
+  };
+  auto isGoal = [&](const ClimbStance& s) {
+    return arrived(s, kLeftHand) && arrived(s, kRightHand) && s.hold[kLeftFoot] >= 0 && s.hold[kRightFoot] >= 0;
+  };
+  // Admissible: what each hand still has to go, and a hold's travel is at least that.
+  auto remaining = [&](const ClimbStance& s) { return handToGo(s, kLeftHand) + handToGo(s, kRightHand); };
   // Left of right (no crossed limbs), apart, feet under the hands.
   auto consistent = [&](const ClimbStance& s) {
     for (auto [left, r] : {std::pair<int, int>{kLeftHand, kRightHand}, std::pair<int, int>{kLeftFoot, kRightFoot}}) {
@@ -254,6 +264,21 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
     }
   }
   return {};
+}
+
+}  // namespace
+
+std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                          const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
+                                          std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf) {
+  return searchStances(grasps, character, wall, start, params, deadline, clearOf, nullptr);
+}
+
+std::vector<ClimbStance> planHoldSequenceTo(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                            const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
+                                            std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf,
+                                            const ClimbGoal& goal) {
+  return searchStances(grasps, character, wall, start, params, deadline, clearOf, &goal);
 }
 
 namespace {

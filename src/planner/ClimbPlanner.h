@@ -90,6 +90,20 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
                                           std::chrono::steady_clock::time_point deadline,
                                           const CollisionWorld* clearOf = nullptr);
 
+// Another goal for a hold sequence than the top: both hands on holds within `radius` of
+// `point` (and both feet held). A point to the side is a traverse.
+struct ClimbGoal {
+  glm::dvec3 point{0.0};
+  double radius = 0.3;  // [m] > 0
+};
+
+// planHoldSequence to `goal` instead of the top (the heuristic: each hand's distance still to
+// go). Empty when none is found within params.maxExpansions or by `deadline`.
+std::vector<ClimbStance> planHoldSequenceTo(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                            const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
+                                            std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf,
+                                            const ClimbGoal& goal);
+
 // Phase 2, first part: postures. The humanoid at a stance: the pelvis where placePelvis put
 // it, facing the wall, the joint angles of its climbing posture (modePosture, mode 2: arms
 // up, knees bent), every held limb on its hold by the limb IK (climbContact), a collision-free

@@ -352,6 +352,8 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
     throw PlanningFailure(walkingFailure + "; a wall to climb is only " + std::to_string(out) +
                           " m from the start: too near to stand at its foot (0.4 m)");
   const ClimbParams climb;
+  // A climb that fails says why walking did too.
+  const std::string why = walkingFailure + "; climbing the wall: ";
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
@@ -387,33 +389,33 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
           !planHoldSequence(env.grasps, character, wall, stance, climb, budget).empty())
         place = p;
     }
-    if (!place) return unsolved(seed, "no standing place at the wall's foot with its holds in reach", started);
+    if (!place) return unsolved(seed, why + "no standing place at the wall's foot with its holds in reach", started);
     std::unique_ptr<Environment> toFoot = withStart(env, scene.startRoot);
     toFoot->scene.goalRoot = *place;
     toFoot->scene.goalTolerance = 0.1;
     try {
       walkTo = planAlongGuide(*toFoot, character, params, seed, searchEnd, finishEnd, progress);
     } catch (const std::exception& e) {
-      return unsolved(seed, std::string("the walk to the wall's foot: ") + e.what(), started);
+      return unsolved(seed, why + std::string("the walk to the wall's foot: ") + e.what(), started);
     }
     if (!walkTo.report.solved || walkTo.motion.frames.empty())
-      return unsolved(seed, "the walk to the wall's foot: " + walkTo.report.failureReason, started);
+      return unsolved(seed, why + "the walk to the wall's foot: " + walkTo.report.failureReason, started);
     grasps = walkTo.motion.grasps;
     standPelvis = walkTo.motion.frames.back().jointsWorld[0];
     say("walk to the wall: " + std::to_string(walkTo.motion.frames.size()) + " frames");
   }
   const ClimbStance start = climbStart(standPelvis);
   if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
-    return unsolved(seed, "the climb does not start on both feet at the wall's foot", started);
+    return unsolved(seed, why + "the climb does not start on both feet at the wall's foot", started);
   const std::vector<ClimbStance> stances =
       planHoldSequence(grasps, character, wall, start, climb, searchEnd, env.collision.get());
-  if (stances.empty()) return unsolved(seed, "no hold sequence up the wall within the time limit", started);
+  if (stances.empty()) return unsolved(seed, why + "no hold sequence up the wall within the time limit", started);
   std::vector<MotionFrame> climbing = climbFrames(grasps, character, wall, *env.collision, stances, climb.moveSteps);
-  if (climbing.empty()) return unsolved(seed, "the hold sequence's moves could not be made continuous", started);
+  if (climbing.empty()) return unsolved(seed, why + "the hold sequence's moves could not be made continuous", started);
   // (climbFrames has no deadline of its own: the limit is checked after it and each part.)
   auto late = [&] { return Clock::now() > finishEnd; };
   const std::string outOfTime = "no path found within the time limit (climbing)";
-  if (late()) return unsolved(seed, outOfTime, started);
+  if (late()) return unsolved(seed, why + outOfTime, started);
   say("climb: " + std::to_string(stances.size()) + " stances, " + std::to_string(climbing.size()) + " frames");
 
   // The walk on from the top: from a standing place on the top behind the hands.
@@ -426,10 +428,10 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   try {
     walkOn = planAlongGuide(*onTop, character, params, seed, searchEnd, finishEnd, progress);
   } catch (const std::exception& e) {
-    return unsolved(seed, std::string("the walk on from the top: ") + e.what(), started);
+    return unsolved(seed, why + std::string("the walk on from the top: ") + e.what(), started);
   }
   if (!walkOn.report.solved || walkOn.motion.frames.empty())
-    return unsolved(seed, "the walk on from the top: " + walkOn.report.failureReason, started);
+    return unsolved(seed, why + "the walk on from the top: " + walkOn.report.failureReason, started);
   // Its footholds join the list after the walk there's: its contacts renumbered.
   const std::size_t walkOnBase = grasps.size();
   grasps.insert(grasps.end(), walkOn.motion.grasps.begin() + std::ptrdiff_t(env.grasps.size()), walkOn.motion.grasps.end());
@@ -442,14 +444,14 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   ClimbKey stand{configOf(character, walkOn.motion.frames.front()), {-1, -1, -1, -1}};
   for (const Contact& c : walkOn.motion.frames.front().contacts) stand.hold[std::size_t(c.effector)] = c.grasp;
   if (stand.hold[kLeftFoot] < 0 || stand.hold[kRightFoot] < 0)
-    return unsolved(seed, "the walk on from the top does not start on both feet", started);
+    return unsolved(seed, why + "the walk on from the top does not start on both feet", started);
   const TopOut topOut(grasps, character, *env.collision, wall);
   std::vector<MotionFrame> toppingOut;
   for (int firstFoot : {kRightFoot, kLeftFoot})
     for (double lean : {0.9, 0.7, 1.1})
       if (toppingOut.empty() && Clock::now() < searchEnd) toppingOut = topOut.frames(hang, stand, firstFoot, lean);
-  if (late()) return unsolved(seed, outOfTime, started);
-  if (toppingOut.empty()) return unsolved(seed, "no clear top-out onto the top of the wall", started);
+  if (late()) return unsolved(seed, why + outOfTime, started);
+  if (toppingOut.empty()) return unsolved(seed, why + "no clear top-out onto the top of the wall", started);
   say("top-out: " + std::to_string(toppingOut.size()) + " frames");
 
   // The lead-in: from the walk there's last posture, or from the start itself (the scene's
@@ -474,7 +476,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   }
   if (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || standing.hold[kLeftHand] >= 0 ||
       standing.hold[kRightHand] >= 0 || !holdKey(grasps, character, *env.collision, standing))
-    return unsolved(seed, "the start's feet do not stand on the ground under it", started);
+    return unsolved(seed, why + "the start's feet do not stand on the ground under it", started);
   std::vector<ClimbKey> leadKeys{standing};
   if (walkFirst) {
     // The walk's hanging arms go up to the climbing body's, out to the sides and overhead on
@@ -498,7 +500,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
       const glm::dvec3 shoulder = pose[character.limbRootJoint(hand)];
       const Config near = overhead.q;
       if (!character.reachHoldNear(overhead.q, hand, Hold{shoulder + kUp * 0.6, glm::dvec3(0.0)}, env.collision.get(), near))
-        return unsolved(seed, "no way to raise the arms at the wall's foot", started);
+        return unsolved(seed, why + "no way to raise the arms at the wall's foot", started);
     }
     leadKeys.push_back(armsOut);
     leadKeys.push_back(armsHigh);
@@ -521,7 +523,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
         !holdKey(grasps, character, *env.collision, lifted, &near) ||
         (down.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.5)), false) ||
         !holdKey(grasps, character, *env.collision, down, &lifted.q))
-      return unsolved(seed, "no step from the start to the wall's foot", started);
+      return unsolved(seed, why + "no step from the start to the wall's foot", started);
     // The foot first straight up off the ground where it stands (a heel dragged along it
     // would graze it), the body as it was.
     ClimbKey off = leadKeys.back();
@@ -530,7 +532,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
     if (!character.reachHoldNear(off.q, foot, Hold{grasps[std::size_t(standing.hold[std::size_t(foot)])].p + kUp * 0.08, glm::dvec3(0.0)},
                                  env.collision.get(), before) ||
         !holdKey(grasps, character, *env.collision, off, &before))
-      return unsolved(seed, "no step from the start to the wall's foot", started);
+      return unsolved(seed, why + "no step from the start to the wall's foot", started);
     leadKeys.push_back(off);
     leadKeys.push_back(lifted);
     leadKeys.push_back(down);
@@ -541,12 +543,12 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
     std::vector<MotionFrame> part = keyedFrames(grasps, character, *env.collision, leadKeys[k - 1], leadKeys[k]);
     if (part.empty()) {
       if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "lead-in: no blend into key %zu of %zu\n", k, leadKeys.size());
-      return unsolved(seed, "no clear way from the start into the climb", started);
+      return unsolved(seed, why + "no clear way from the start into the climb", started);
     }
     leadIn.insert(leadIn.end(), part.begin(), part.end());
   }
 
-  if (late()) return unsolved(seed, outOfTime, started);
+  if (late()) return unsolved(seed, why + outOfTime, started);
   PlanResult result;
   Motion& motion = result.motion;
   motion.fps = params.fps;
