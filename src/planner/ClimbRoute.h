@@ -10,10 +10,11 @@
 //    place 0.8 m out whose hold sequence exists by reach — the arms up (out to the sides and
 //    overhead after a walk), a step of each foot up to the wall, the hold sequence up the wall
 //    (planHoldSequence, moves checked against the world) and its frames (climbFrames).
-// 3. The top-out (a 3D mantle): from both hands on the top edge, a press-up (the pelvis up
-//    to the hands, the torso leaning over the top, the feet off the wall), a foot onto the
-//    top beside the hands, the pelvis over that foot, the other foot up, stand: keyed
-//    postures joined by keyedFrames, tried with either foot first and a few leans.
+// 3. The top-out (a 3D mantle): from both hands on the top edge, the feet off their holds,
+//    a press-up (the pelvis 0.3-0.5 m above the hands, off the wall, the torso bent over the
+//    top at the waist, the feet hanging), each foot in turn up in front of the face and over
+//    the edge onto the top beside the hands, the hands off, the pelvis forward over the feet
+//    (a crouch), stand: keyed postures joined by keyedFrames, tried with either foot first.
 // 4. The walk on from the top to the goal (planAlongGuide from a standing place on the top);
 //    the top-out ends in that walk's first posture, on its footholds.
 // Modes follow from the contacts: walk while only the feet hold, climb while a hand does;
