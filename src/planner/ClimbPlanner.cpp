@@ -30,12 +30,12 @@ bool footHold(const GraspPoint& g, const ClimbWall& wall) {
   return g.type != GraspType::Pendent && g.n.y > 0.3 && (g.type == GraspType::Load || glm::dot(g.n, wall.outward) > 0.3);
 }
 
-const int kClimbMode = 2;  // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
+const int kClimbMode = 2;
+// Largest joint travel between frames: verify's 0.10 m (CONTRACT.md, continuity) with room.  [m]
+const double kFrameStep = 0.09;
+const double kMaxFrameStep = 0.0995;
+const float kGrazeTolerance = 0.006f;  // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
 
-// q's pelvis at `pelvis`, facing the wall, in the climbing posture.
-Config climbingBody(const CharacterModel& character, const ClimbWall& wall, const glm::dvec3& pelvis) {
-  return character.modePosture(kClimbMode, character.standingPose(pelvis, -wall.outward));
-}
 
 // Limb root joints (shoulders, hips) relative to the pelvis of the climbing body facing the
 // wall: its torso keeps its posture, so these stay put as the pelvis moves.
@@ -55,6 +55,10 @@ struct StanceKey {
 };
 
 }  // namespace
+
+Config climbingBody(const CharacterModel& character, const ClimbWall& wall, const glm::dvec3& pelvis) {
+  return character.modePosture(kClimbMode, character.standingPose(pelvis, -wall.outward));
+}
 
 Hold climbContact(const GraspPoint& g, int effector) {
   if (isHand(effector) || g.type == GraspType::Load) return Hold{g.p, g.n};
@@ -131,9 +135,13 @@ bool placePelvis(const std::vector<GraspPoint>& grasps, const CharacterModel& ch
   return placeWith(limbRootOffsets(character, wall), grasps, character, wall, params, stance);
 }
 
-std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
-                                          const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
-                                          std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf) {
+namespace {
+
+// planHoldSequence's search, to the top (goal null) or to planHoldSequenceTo's goal.
+std::vector<ClimbStance> searchStances(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                       const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
+                                       std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf,
+                                       const ClimbGoal* goal) {
   const LimbRoots offsets = limbRootOffsets(character, wall);
   auto place = [&](ClimbStance& s) { return placeWith(offsets, grasps, character, wall, params, s); };
   ClimbStance first = start;
@@ -150,20 +158,26 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
     if (handHold(grasps[i], wall)) hands.push_back(int(i));
     if (footHold(grasps[i], wall) && grasps[i].p.y > groundHeight + 0.1) feet.push_back(int(i));
   }
-  auto atTop = [&](int h) { return h >= 0 && grasps[std::size_t(h)].p.y >= wall.topHeight - 0.03; };
-  auto isGoal = [&](const ClimbStance& s) {
-    return atTop(s.hold[kLeftHand]) && atTop(s.hold[kRightHand]) && s.hold[kLeftFoot] >= 0 && s.hold[kRightFoot] >= 0;
-  };
-  // Admissible: each hand still has to rise to the top, and a hold's travel is at least that.
-  auto remaining = [&](const ClimbStance& s) {
-    double h = 0.0;
-    for (int e : {kLeftHand, kRightHand}) {
-      const int g = s.hold[std::size_t(e)];
-      const double y = g >= 0 ? grasps[std::size_t(g)].p.y : s.pelvis.y;
-      h += std::max(0.0, wall.topHeight - y);
+  // A hand's distance still to go: up to the top, or to within the goal's radius of its point.
+  auto handToGo = [&](const ClimbStance& s, int e) {
+    const int g = s.hold[std::size_t(e)];
+    if (goal) {
+      const glm::dvec3 p = g >= 0 ? grasps[std::size_t(g)].p : s.pelvis + 0.5 * kUp;
+      return std::max(0.0, glm::length(p - goal->point) - goal->radius);
     }
-    return h;
+    const double y = g >= 0 ? grasps[std::size_t(g)].p.y : s.pelvis.y;
+    return std::max(0.0, wall.topHeight - y);
   };
+  auto arrived = [&](const ClimbStance& s, int e) {
+    if (s.hold[std::size_t(e)] < 0) return false;
+    if (goal) return handToGo(s, e) <= 0.0;
+    return grasps[std::size_t(s.hold[std::size_t(e)])].p.y >= wall.topHeight - 0.03;
+  };
+  auto isGoal = [&](const ClimbStance& s) {
+    return arrived(s, kLeftHand) && arrived(s, kRightHand) && s.hold[kLeftFoot] >= 0 && s.hold[kRightFoot] >= 0;
+  };
+  // Admissible: what each hand still has to go, and a hold's travel is at least that.
+  auto remaining = [&](const ClimbStance& s) { return handToGo(s, kLeftHand) + handToGo(s, kRightHand); };
   // Left of right (no crossed limbs), apart, feet under the hands.
   auto consistent = [&](const ClimbStance& s) {
     for (auto [left, r] : {std::pair<int, int>{kLeftHand, kRightHand}, std::pair<int, int>{kLeftFoot, kRightFoot}}) {
@@ -252,12 +266,27 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
   return {};
 }
 
+}  // namespace
+
+std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                          const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
+                                          std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf) {
+  return searchStances(grasps, character, wall, start, params, deadline, clearOf, nullptr);
+}
+
+std::vector<ClimbStance> planHoldSequenceTo(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                            const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
+                                            std::chrono::steady_clock::time_point deadline, const CollisionWorld* clearOf,
+                                            const ClimbGoal& goal) {
+  return searchStances(grasps, character, wall, start, params, deadline, clearOf, &goal);
+}
+
 namespace {
 
 // No capsule of the body at q meets the world; the links ending at the effectors in
 // `holding` are trimmed at that end, as verify trims them (Skeleton.h, kContactTrimRadii).
 bool bodyClear(const CharacterModel& character, const CollisionWorld& world, const Config& q,
-               const std::array<bool, kEffectorCount>& holding) {
+               const std::array<bool, kEffectorCount>& holding, float tolerance = 0.0f) {
   Pose pose;
   character.forwardKinematics(q, pose);
   const std::vector<glm::dvec3> joints(pose.joints.begin(), pose.joints.begin() + pose.size);
@@ -266,7 +295,7 @@ bool bodyClear(const CharacterModel& character, const CollisionWorld& world, con
     if (holding[std::size_t(e)]) contacts.push_back(Contact{e, 0});
   std::vector<Capsule> capsules;
   frameCapsules(character.skeleton(), joints, contacts, capsules);
-  return !world.anyCapsuleIntersects(capsules.data(), capsules.size());
+  return !world.anyCapsuleIntersects(capsules.data(), capsules.size(), tolerance);
 }
 
 std::array<bool, kEffectorCount> holdingOf(const ClimbStance& s) {
@@ -276,16 +305,24 @@ std::array<bool, kEffectorCount> holdingOf(const ClimbStance& s) {
 }
 
 // Puts every limb of `stance` listed in `limbs` on its hold, nearest `near`'s swivel when
-// given.
+// given. With handsAtPoints a hand only reaches its hold's point (no side its forearm must
+// come from: between a move's postures an elbow may have to pass the hold's plane to get
+// from one swivel to another; verify checks a hand's position, not its forearm's side), and
+// a foot that cannot lie flat stands with its toe up.
 bool holdLimbs(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
-               const ClimbStance& stance, Config& q, const Config* near) {
+               const ClimbStance& stance, Config& q, const Config* near, bool handsAtPoints = false) {
   for (int e = 0; e < kEffectorCount; ++e) {
     const int h = stance.hold[std::size_t(e)];
     if (h < 0) continue;
-    const Hold contact = climbContact(grasps[std::size_t(h)], e);
-    const bool held = near ? character.reachHoldNear(q, e, contact, &world, *near)
-                           : character.reachHold(q, e, contact, &world);
-    if (!held) return false;
+    Hold contact = climbContact(grasps[std::size_t(h)], e);
+    if (handsAtPoints && isHand(e)) contact.normal = glm::dvec3(0.0);
+    auto reach = [&](const Hold& hold) {
+      return near ? character.reachHoldNear(q, e, hold, &world, *near) : character.reachHold(q, e, hold, &world);
+    };
+    if (reach(contact)) continue;
+    // A foot that cannot lie flat on its hold (the leg nearly level: a foot onto a ledge
+    // from below) stands on it with the toe up as far as the ankle allows.
+    if (!(handsAtPoints && !isHand(e) && reach(Hold{contact.point, glm::dvec3(0.0)}))) return false;
   }
   return true;
 }
@@ -365,27 +402,172 @@ std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const Chara
   return {};
 }
 
+namespace {
+
+Config blend(const Config& a, const Config& b, double t) {
+  Config q = a;
+  for (int j = 0; j < a.size; ++j) q[j] = a[j] + (b[j] - a[j]) * t;
+  return q;
+}
+
+bool sameConfig(const Config& a, const Config& b) {
+  for (int j = 0; j < a.size; ++j)
+    if (a[j] != b[j]) return false;
+  return a.size == b.size;
+}
+
+double largestJointStep(const CharacterModel& character, const Config& a, const Config& b) {
+  Pose pa, pb;
+  character.forwardKinematics(a, pa);
+  character.forwardKinematics(b, pb);
+  double step = 0.0;
+  for (int j = 0; j < pa.size; ++j) step = std::max(step, glm::length(pa[j] - pb[j]));
+  return step;
+}
+
+// Postures strictly between `a` and `b` (consecutive postures of one move) until no joint
+// moves more than `maxStep` from one to the next, appended to `out` in order: each the blend
+// of its neighbours' coordinates, the limbs of `staying` put back on their holds (IK, swivel
+// nearest the blend: an elbow that jumped between swivels goes round in small steps), the
+// moving limb's effector (if any: mover >= 0) half-way between its neighbours' (in the air),
+// any other free limb as blended. False when a blend
+// is not clear of the world or more than 2^depth postures would be needed.
+bool fillBetween(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+                 const ClimbStance& staying, int mover, const Config& a, const Config& b, double maxStep, int depth,
+                 std::vector<Config>& out, float tolerance = 0.0f) {
+  if (largestJointStep(character, a, b) <= maxStep) return true;
+  // Out of depth, verify's own limit is the bar (kFrameStep leaves room for rounding).
+  if (depth == 0 && largestJointStep(character, a, b) <= kMaxFrameStep) return true;
+  if (depth == 0) return false;
+  Config middle = blend(a, b, 0.5);
+  const Config near = middle;
+  if (!holdLimbs(grasps, character, world, staying, middle, &near, true)) return false;
+  if (mover >= 0) {
+    Pose pa, pb;
+    character.forwardKinematics(a, pa);
+    character.forwardKinematics(b, pb);
+    const int joint = character.skeleton().effectors[std::size_t(mover)].joint;
+    const glm::dvec3 point = 0.5 * (pa[joint] + pb[joint]);
+    // (Where the straight line's midpoint is out of reach, or reached only by a limb far from
+    // the blend (another swivel), the limb keeps the blend: it is free, and the body check
+    // below still holds.)
+    Config straight = middle;
+    if (character.reachHoldNear(straight, mover, Hold{point, glm::dvec3(0.0)}, &world, near) &&
+        largestJointStep(character, straight, near) <= maxStep)
+      middle = straight;
+  }
+  if (!bodyClear(character, world, middle, holdingOf(staying), tolerance)) return false;
+  return fillBetween(grasps, character, world, staying, mover, a, middle, maxStep, depth - 1, out, tolerance) &&
+         (out.push_back(middle), true) &&
+         fillBetween(grasps, character, world, staying, mover, middle, b, maxStep, depth - 1, out, tolerance);
+}
+
+// A move's postures (climbMove's, first and last kept) made continuous: between each two,
+// fillBetween's postures. Where a staying limb's elbow or knee jumps between swivels that no
+// blend joins at that place (the ones between are blocked there), the limb takes the later
+// swivel earlier: the postures before the jump re-solved nearest the one after them, back to
+// the first place from which the blends join. Empty when no such place is found.
+std::vector<Config> continuousMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                   const CollisionWorld& world, const ClimbStance& staying, int mover,
+                                   std::vector<Config> postures) {
+  const int depth = 4;
+  auto fill = [&](const Config& a, const Config& b, std::vector<Config>& out) {
+    return fillBetween(grasps, character, world, staying, mover, a, b, kFrameStep, depth, out);
+  };
+  std::vector<Config> out{postures.front()};
+  for (std::size_t k = 1; k < postures.size(); ++k) {
+    std::vector<Config> between;
+    if (!fill(postures[k - 1], postures[k], between)) {
+      // Re-solve k-1, k-2, ... nearest their successor until the original before them joins.
+      std::vector<Config> revised = postures;
+      bool joined = false;
+      std::size_t j = k - 1;
+      for (; j >= 1 && !joined; --j) {
+        Config q = postures[j];
+        Pose pose;
+        character.forwardKinematics(q, pose);
+        const Hold air{pose[character.skeleton().effectors[std::size_t(mover)].joint], glm::dvec3(0.0)};
+        if (!holdLimbs(grasps, character, world, staying, q, &revised[j + 1], true) ||
+            !character.reachHoldNear(q, mover, air, &world, revised[j + 1]) ||
+            !bodyClear(character, world, q, holdingOf(staying)))
+          break;
+        revised[j] = q;
+        std::vector<Config> chain;
+        joined = fill(postures[j - 1], revised[j], chain);
+        for (std::size_t m = j + 1; joined && m <= k; ++m) {
+          chain.push_back(revised[m - 1]);
+          joined = fill(revised[m - 1], revised[m], chain);
+        }
+        if (joined) {
+          // out holds postures[0..k-1] with their fills: cut back to postures[j-1].
+          while (out.size() > 1 && !sameConfig(out.back(), postures[j - 1])) out.pop_back();
+          out.insert(out.end(), chain.begin(), chain.end());
+          postures = revised;
+          break;
+        }
+      }
+      if (!joined) return {};
+    } else {
+      out.insert(out.end(), between.begin(), between.end());
+    }
+    out.push_back(postures[k]);
+  }
+  return out;
+}
+
+}  // namespace
+
+MotionFrame climbFrame(const CharacterModel& character, const Config& q, const std::array<int, kEffectorCount>& hold) {
+  MotionFrame frame;
+  frame.q.assign(q.values.begin(), q.values.begin() + character.dof());
+  Pose pose;
+  character.forwardKinematics(q, pose);
+  frame.jointsWorld.assign(pose.joints.begin(), pose.joints.begin() + pose.size);
+  bool handHolds = false;
+  for (int e = 0; e < kEffectorCount; ++e) {
+    const int h = hold[std::size_t(e)];
+    if (h < 0) continue;
+    frame.contacts.push_back(Contact{e, h});
+    handHolds |= isHand(e);
+  }
+  frame.mode = handHolds ? Mode::Climb : Mode::Walk;
+  return frame;
+}
+
+bool holdKey(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+             ClimbKey& key, const Config* near) {
+  ClimbStance stance;
+  stance.hold = key.hold;
+  if (!holdLimbs(grasps, character, world, stance, key.q, near, true)) return false;
+  return bodyClear(character, world, key.q, holdingOf(stance));
+}
+
+std::vector<MotionFrame> keyedFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                     const CollisionWorld& world, const ClimbKey& from, const ClimbKey& to,
+                                     int straight) {
+  ClimbStance staying;
+  int changes = 0, mover = -1;
+  for (int e = 0; e < kEffectorCount; ++e) {
+    if (from.hold[std::size_t(e)] == to.hold[std::size_t(e)]) staying.hold[std::size_t(e)] = from.hold[std::size_t(e)];
+    else ++changes, mover = e;
+  }
+  // One limb taking or leaving a hold goes there in a straight line (IK), not as a blend.
+  if (changes != 1) mover = straight;
+  std::vector<Config> between;
+  // A foot setting down on a ledge from above grazes it in the last centimetres: allowed as
+  // far as verify allows (0.01 m), less a margin.
+  if (!fillBetween(grasps, character, world, staying, mover, from.q, to.q, kFrameStep, 6, between, kGrazeTolerance)) return {};
+  std::vector<MotionFrame> frames;
+  for (const Config& q : between) frames.push_back(climbFrame(character, q, staying.hold));
+  frames.push_back(climbFrame(character, to.q, to.hold));
+  return frames;
+}
+
 std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                      const ClimbWall& wall, const CollisionWorld& world,
                                      const std::vector<ClimbStance>& stances, int steps) {
   std::vector<MotionFrame> frames;
-  // A frame at q whose contacts are the holds of `held`.
-  auto addFrame = [&](const Config& q, const ClimbStance& held) {
-    MotionFrame frame;
-    frame.q.assign(q.values.begin(), q.values.begin() + character.dof());
-    Pose pose;
-    character.forwardKinematics(q, pose);
-    frame.jointsWorld.assign(pose.joints.begin(), pose.joints.begin() + pose.size);
-    bool handHolds = false;
-    for (int e = 0; e < kEffectorCount; ++e) {
-      const int h = held.hold[std::size_t(e)];
-      if (h < 0) continue;
-      frame.contacts.push_back(Contact{e, h});
-      handHolds |= isHand(e);
-    }
-    frame.mode = handHolds ? Mode::Climb : Mode::Walk;
-    frames.push_back(std::move(frame));
-  };
+  auto addFrame = [&](const Config& q, const ClimbStance& held) { frames.push_back(climbFrame(character, q, held.hold)); };
   Config last;
   for (std::size_t i = 1; i < stances.size(); ++i) {
     const ClimbStance &from = stances[i - 1], &to = stances[i];
@@ -396,8 +578,10 @@ std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, cons
     // between, the moving limb holds nothing; at the last it holds its new hold.
     ClimbStance staying = from;
     staying.hold[std::size_t(to.moved)] = -1;
-    if (i == 1) addFrame(postures.front(), from);
-    for (std::size_t k = 1; k < postures.size(); ++k) addFrame(postures[k], k + 1 == postures.size() ? to : staying);
+    const std::vector<Config> dense = continuousMove(grasps, character, world, staying, to.moved, postures);
+    if (dense.empty()) return {};
+    if (i == 1) addFrame(dense.front(), from);
+    for (std::size_t k = 1; k < dense.size(); ++k) addFrame(dense[k], k + 1 == dense.size() ? to : staying);
     last = postures.back();
   }
   return frames;
