@@ -975,6 +975,14 @@ def boulder2d():
                       (0.3, 0.0), (5.2, 0.0))
 
 
+def lowerdown2d():
+    """A 1.3 m ledge with a smooth face, deeper than a walking step down: sit on its edge, hands
+    on the top beside the hips, slide off and lower onto the ground below."""
+    return walk_scene("lowerdown2d", "lowerdown.obj", "lowerdown2d: lower off a 1.3 m ledge",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), box2d("ledge", -1.0, 2.0, 0.0, 1.3)],
+                      (0.6, 1.3), (4.0, 0.0))
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -992,7 +1000,8 @@ def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
-                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d()):
+                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
+                  lowerdown2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -157,7 +157,7 @@ Contacts Locomotion::apply(const Contacts& contacts, const Move& move, long orde
   }
   // Topping out has no single effector (effector -1): the mantle's own search changes the
   // contacts step by step. Indexing with it wrote before the arrays (UBSan finding).
-  if (move.mantle) return after;
+  if (move.mantle || move.lowerOff) return after;
   after.grasp[std::size_t(move.effector)] = move.target;
   after.since[std::size_t(move.effector)] = order;
   return after;
@@ -376,6 +376,11 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     mantle.score = 10.0;
     if (mantle.footholds.size() >= 2) moves.push_back(mantle);
   }
+  // Lowering off a drop too deep to step down (walk -> walk through a seated slide).
+  if (mode == Mode::Walk && contacts.footCount() == 2 && contacts.handCount() == 0) {
+    Move lower = lowerOffMove(pose, contacts);
+    if (!lower.footholds.empty()) moves.push_back(lower);
+  }
   std::stable_sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) { return a.score > b.score; });
   return moves;
 }
@@ -419,6 +424,59 @@ std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& cont
   std::vector<int> out;
   for (const auto& f : found) out.push_back(f.second);
   return out;
+}
+
+Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  const CollisionWorld& world = *kinematics_.environment().collision;
+  const glm::dvec3 up = kinematics_.up();
+  auto horizontal = [&](glm::dvec3 d) { return d - glm::dot(d, up) * up; };
+  Move lower;
+  lower.lowerOff = true;
+  lower.resultMode = Mode::Walk;
+  lower.score = 10.0;
+  const double feet = higherFoot(contacts);
+  double feetPotential = std::numeric_limits<double>::infinity();
+  for (int e = kLeftFoot; e <= kRightFoot; ++e)
+    feetPotential = std::min(feetPotential, graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])]);
+  // A walking step reaches down about a leg's length; deeper drops are lowered off.
+  const double shallowest = kinematics_.character().limbLength(kLeftFoot);
+  // The rim: the hold level with the feet farthest out towards the lower ground, within a
+  // step of the pelvis; the drop below it: no surface between the rim and the landing.
+  std::vector<std::pair<double, int>> landings;
+  for (std::size_t l = 0; l < grasps.size(); ++l) {
+    const double drop = feet - glm::dot(grasps[l].p, up);
+    if (drop <= shallowest || drop > params_.lowerDepth || !standable(grasps[l], params_) || !headroom_[l]) continue;
+    if (!(graspPotential_[l] < feetPotential - params_.minProgress)) continue;
+    const glm::dvec3 toLanding = horizontal(grasps[l].p - pose[0]);
+    if (glm::length(toLanding) < 1e-6) continue;
+    const glm::dvec3 over = glm::normalize(toLanding);
+    // The walker stands on the rim itself, the hold level with the feet farthest out.
+    double front = -std::numeric_limits<double>::infinity();
+    for (int e = kLeftFoot; e <= kRightFoot; ++e)
+      front = std::max(front, glm::dot(grasps[std::size_t(contacts.grasp[std::size_t(e)])].p - pose[0], over));
+    int rim = -1;
+    double rimOut = -std::numeric_limits<double>::infinity();
+    for (std::size_t g = 0; g < grasps.size(); ++g) {
+      if (grasps[g].type == GraspType::Pendent || std::abs(glm::dot(grasps[g].p, up) - feet) > 0.05) continue;
+      const double out = glm::dot(grasps[g].p - pose[0], over);
+      if (out > rimOut && out < front + params_.stride[0] && glm::length(horizontal(grasps[g].p - pose[0])) < 1.2)
+        rimOut = out, rim = int(g);
+    }
+    if (rim < 0 || !contacts.holdsGrasp(rim)) continue;  // the walker stands on the rim
+    if (rim < 0) continue;
+    const double beyond = glm::dot(grasps[l].p - grasps[std::size_t(rim)].p, over);
+    if (beyond < 0.1 || beyond > 1.2) continue;
+    // Free fall line just beyond the rim down to the landing's level: a drop, not a wall.
+    const glm::dvec3 edge = grasps[std::size_t(rim)].p + 0.1 * over;
+    if (world.segmentHits(glm::vec3(edge + 0.05 * up), glm::vec3(edge - (drop - 0.1) * up))) continue;
+    if (lower.target >= 0 && lower.target != rim) continue;  // one rim per move
+    lower.target = rim;
+    landings.push_back({beyond, int(l)});
+  }
+  std::sort(landings.begin(), landings.end());
+  for (const auto& l : landings) lower.footholds.push_back(l.second);
+  return lower;
 }
 
 }  // namespace clamber

@@ -40,6 +40,9 @@ struct LocomotionParams {
   // candidates may lie beyond the leg's reach (the body crouches first) and, when its swing
   // arc fails, posture synthesis makes it. Lower steps (a kerb, a hill) keep the arc [m]
   double highStep = 0.3;
+  // A drop deeper than a leg's length (a walking step down) and at most this deep below a rim
+  // the walker stands at is lowered off: sit on the rim, slide off on the hands, feet down [m]
+  double lowerDepth = 1.7;
 };
 
 // A foot alone may stand on g: a foothold or hybrid that faces up enough, and no friction
@@ -67,6 +70,10 @@ struct Move {
   // onto `footholds` (the top's holds, nearest the edge first), stand up.
   bool mantle = false;
   std::vector<int> footholds;
+  // The walk -> walk action of lowering off a drop (docs/locomotion.md): sit on the rim
+  // `target`, hands on the top behind it, slide off, feet onto `footholds` (the ground below,
+  // nearest the face first), let go of the top.
+  bool lowerOff = false;
   bool isRelease() const { return target < 0 && !mantle; }
 };
 
@@ -90,6 +97,9 @@ class Locomotion {
   // headroom, level with the edge, up to 1.6 m beyond it, nearest the edge first (empty
   // when that hand is not at a top edge).
   std::vector<int> topFootholds(const Pose& pose, const Contacts& contacts) const;
+  // A walker standing on both feet within a step of a drop edge: the lower-off move (rim in
+  // `target`, landing holds in `footholds`), or a move with no footholds when there is none.
+  Move lowerOffMove(const Pose& pose, const Contacts& contacts) const;
 
   // Wavefront distance near grasp g, just off its surface: how far it is from the goal.
   double graspPotential(int g) const { return graspPotential_[std::size_t(g)]; }

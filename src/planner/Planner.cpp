@@ -25,6 +25,8 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Largest joint motion between two postures that stay consecutive frames (a grasp change):
 // below the 0.10 m continuity check of `verify`.
 constexpr double kMaxFrameMotion = 0.09;
+// A free fall's frames are kept as they are (never resampled), so they may come closer to it.
+constexpr double kMaxFallFrameMotion = 0.099;
 // Room kept between the body and the world in the postures the search moves to (descent,
 // random walks, synthesised postures): from a posture that touches, every move touches.
 constexpr double kRoom = 0.01;
@@ -95,8 +97,13 @@ class Search {
   // A walking step onto a hold more than LocomotionParams::highStep above or below a foot's hold.
   bool highStep(const Contacts& contacts, const Move& move) const;
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
+  // `spread`: how far around the hint task-space samples place the pelvis [m]; `shape`: puts
+  // the free limbs of a sampled posture where a stage wants them (legs over a rim) and says
+  // whether the result is what it wants, collision-free; none by default.
+  using Shape = PostureMoves::Shape;
   bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
-                    const glm::dvec3* rootHint = nullptr, int samples = 0);
+                    const glm::dvec3* rootHint = nullptr, int samples = 0, double spread = 0.8,
+                    const Shape& shape = {});
   struct MantleSearch {
     int edge = -1;                 // the hold on the edge
     std::vector<int> top;          // the edge, then the top's holds nearest first
@@ -116,6 +123,16 @@ class Search {
   bool makeLiftRoom(const PathNode& from, const Contacts& during, std::vector<PathNode>& nodes, PathNode& lifted);
   bool mantle(State& s, const Move& move);
   bool mantleStep(State& s, MantleSearch& m, int depth);
+  bool lowerOff(State& s, const Move& move);
+  // The free fall from the last of `nodes` (the `low` foot hanging above hold `landing`, the
+  // `rear` foot on the rim, lifted over `overRim`): appends a frame per 1/fps until the low
+  // foot lands; false when a frame is invalid.
+  bool dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim);
+  // Moves the body from `from` to `to` holding `during`, the free feet carried on straight
+  // up off their holds, through `via` (over a rim) and on; appends the postures to `nodes`, false at the first
+  // invalid one.
+  bool carryFeet(const PathNode& from, const Config& to, const Contacts& during, const glm::dvec3& via,
+                 std::vector<PathNode>& nodes);
   void randomWalk();
   void backtrack();
   void startPosture();
@@ -427,7 +444,7 @@ bool Search::makeLiftRoom(const PathNode& from, const Contacts& during, std::vec
 // moving limb free, touching down last. For a release (target -1) `during` is already the
 // contact set after it.
 bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
-                          const glm::dvec3* rootHint, int samples) {
+                          const glm::dvec3* rootHint, int samples, double spread, const Shape& shape) {
   if (samples <= 0) samples = params_.postureSynthesisSamples;
   static constexpr int kModeIndex[] = {0, 1, 2, 3, 0};
   Config bases[4];
@@ -457,8 +474,9 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
         if (!character_.isRootTranslation(j)) q[j] += noise(random_);
       character_.clamp(q);
       if (!kin_.satisfy(q, after, pose) || !std::isfinite(kin_.potential(pose))) continue;
+      if (shape && (!shape(q) || !kin_.satisfy(q, after, pose))) continue;
       if (!kin_.collisionFree(pose, after, kRoom)) continue;
-    } else if (!moves_.sample(base, after, hint, 0.8, 0.5, q, pose)) {
+    } else if (!moves_.sample(base, after, hint, spread, 0.5, q, pose, shape)) {
       continue;
     }
     options.push_back({kin_.discomfort(to, pose, after), q});
@@ -665,6 +683,172 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   return false;
 }
 
+// Stepping off a drop (walk -> walk, docs/locomotion.md): a person standing on the rim crouches
+// on that leg and reaches down beyond the face with the other foot until it hangs a short fall
+// above the ground, then lets go: both feet leave (the rear foot lifted over the rim), the body
+// falls under gravity at the frame rate, and the low foot lands on its hold.
+bool Search::lowerOff(State& s, const Move& move) {
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+  const glm::dvec3 up = kin_.up();
+  auto horizontal = [&](glm::dvec3 d) { return d - glm::dot(d, up) * up; };
+  const glm::dvec3 rim = kin_.grasp(move.target).p;
+  const glm::dvec3 over = glm::normalize(horizontal(kin_.grasp(move.footholds.front()).p - rim));
+  const int stance = s.contacts.grasp[kLeftFoot] == move.target ? kLeftFoot : kRightFoot;
+  const int swing = stance == kLeftFoot ? kRightFoot : kLeftFoot;
+  Contacts onRim = s.contacts;
+  onRim.grasp[std::size_t(swing)] = -1;
+  for (std::size_t i = 0; i < move.footholds.size() && i < 3; ++i) {
+    const GraspPoint& landing = kin_.grasp(move.footholds[i]);
+    // The shortest fall first: the swing foot as low as the crouch on the rim lets it go.
+    for (double fall : {0.2, 0.3, 0.4}) {
+      const glm::dvec3 hang = landing.p + fall * up;
+      auto reachDown = [&](Config& q) { return character_.reach(q, swing, hang); };
+      for (int k = 0; k < 12 && !outOfTime(); ++k) {
+        PathNode low{s.q, s.pose, onRim, Mode::Walk, false};
+        if (!moves_.sample(s.q, onRim, rim + 0.15 * over + 0.25 * up, 0.3, 0.4, low.q, low.pose, reachDown)) continue;
+        PathNode previous{s.q, s.pose, s.contacts, s.mode, false}, lifted;
+        if (!liftOff(previous, onRim, lifted) || !validLift(previous, lifted)) continue;
+        std::vector<PathNode> nodes{lifted};
+        if (!carryFeet(lifted, low.q, onRim, rim + 0.15 * over + 0.1 * up, nodes)) continue;
+        if (!dropFrom(nodes, stance, swing, move.footholds[i], rim + 0.12 * over + 0.08 * up)) continue;
+        if (trace) std::fprintf(stderr, "  lower-off: dropped %.2f m onto g%d\n", fall, move.footholds[i]);
+        path_.insert(path_.end(), nodes.begin(), nodes.end());
+        s.q = nodes.back().q;
+        s.pose = nodes.back().pose;
+        s.contacts = nodes.back().contacts;
+        s.mode = Mode::Walk;
+        return true;
+      }
+    }
+  }
+  if (trace) std::fprintf(stderr, "  lower-off: no way down\n");
+  return false;
+}
+
+bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim) {
+  const glm::dvec3 up = kin_.up();
+  const GraspPoint& land = kin_.grasp(landing);
+  const PathNode release = nodes.back();
+  const glm::dvec3 lowStart = kin_.effectorPosition(release.pose, low);
+  const double height = glm::dot(lowStart - land.p, up);
+  // The free fall, sampled at the frame rate (these frames are kept as they are: the fall's
+  // timing is physical, and at 30 fps a fall of up to about 0.45 m keeps every joint within
+  // 0.10 m a frame).
+  const double dt = 1.0 / params_.fps, gravity = 9.81;
+  const glm::dvec3 rearStart = kin_.effectorPosition(release.pose, rear);
+  glm::dvec3 overDir = overRim - rearStart;
+  overDir -= glm::dot(overDir, up) * up;
+  overDir = glm::length(overDir) > 1e-9 ? glm::normalize(overDir) : glm::dvec3(0.0);
+  PathNode previous = release;
+  bool overTheRim = false;
+  const Contacts none;
+  for (int k = 1; k < 200; ++k) {
+    const double fallen = 0.5 * gravity * (k * dt) * (k * dt);
+    PathNode node = previous;
+    node.q = release.q;
+    const bool touch = fallen >= height;
+    character_.anchorAt(node.q, low, (touch ? land.p : lowStart - fallen * up));
+    // The rear foot comes up off the rim and over its edge, then hangs beside the low foot; it
+    // moves towards each aim by at most 9 cm a frame.
+    const glm::dvec3 lowNow = touch ? land.p : lowStart - fallen * up;
+    const glm::dvec3 rearNow = kin_.effectorPosition(previous.pose, rear);
+    if (!overTheRim && glm::length(rearNow - overRim) < 0.02) overTheRim = true;
+    const glm::dvec3 aim = overTheRim ? lowNow + 0.15 * up - 0.1 * overDir : overRim;
+    glm::dvec3 towards = aim - rearNow;
+    if (glm::length(towards) > 0.09) towards *= 0.09 / glm::length(towards);
+    if (!character_.reach(node.q, rear, rearNow + towards))
+      for (int c : character_.limbCoordinates(rear)) node.q[c] = previous.q[c];  // the leg as it was
+    node.contacts = none;
+    if (touch) node.contacts.grasp[std::size_t(low)] = landing;
+    node.mode = touch ? Mode::Walk : Mode::Free;
+    node.fromRandomWalk = false;
+    character_.forwardKinematics(node.q, node.pose);
+    if (!character_.withinLimits(node.q) || !kin_.collisionFree(node.pose, node.contacts) ||
+        !kin_.pathClear(previous.pose, previous.contacts, node.pose, node.contacts) ||
+        maxJointDisplacement(previous.pose, node.pose) > kMaxFallFrameMotion) {
+      static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+      if (trace) std::fprintf(stderr, "    drop: frame %d of a %.2f m fall invalid\n", k, height);
+      return false;
+    }
+    nodes.push_back(node);
+    previous = node;
+    if (touch) return true;
+  }
+  return false;
+}
+
+bool Search::carryFeet(const PathNode& from, const Config& to, const Contacts& during, const glm::dvec3& via,
+                       std::vector<PathNode>& nodes) {
+  Pose toPose;
+  character_.forwardKinematics(to, toPose);
+  // Each free foot's way: from where it is to `via` (the same offset for both feet, kept from
+  // the front foot), then to where `to` puts it.
+  // Each free foot's way: straight up off its hold (by a hand's breadth, clear of the top),
+  // to `via`, to where `to` puts it; walked at an even pace along its length.
+  constexpr double kRise = 0.15;
+  std::vector<glm::dvec3> way[kEffectorCount];
+  double length[kEffectorCount] = {};
+  double travel = maxJointDisplacement(from.pose, toPose);
+  const glm::dvec3 up = kin_.up();
+  for (int e = kLeftFoot; e <= kRightFoot; ++e) {
+    const glm::dvec3 start = kin_.effectorPosition(from.pose, e);
+    way[e] = {start, start + kRise * up, via, kin_.effectorPosition(toPose, e)};
+    for (std::size_t i = 1; i < way[e].size(); ++i) length[e] += glm::length(way[e][i] - way[e][i - 1]);
+    travel = std::max(travel, length[e]);
+  }
+  auto along = [&](int e, double t) {
+    double d = t * length[e];
+    for (std::size_t i = 1; i < way[e].size(); ++i) {
+      const double piece = glm::length(way[e][i] - way[e][i - 1]);
+      if (d <= piece || i + 1 == way[e].size()) return glm::mix(way[e][i - 1], way[e][i], piece > 0 ? std::min(1.0, d / piece) : 1.0);
+      d -= piece;
+    }
+    return way[e].back();
+  };
+  const int steps = std::max(1, int(std::ceil(travel / params_.transferStep)));
+  PathNode previous = from;
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = double(k) / steps;
+    PathNode node = previous;
+    // The body follows late (t squared): the feet are over the edge before it moves far.
+    for (int j = 0; j < character_.dof(); ++j) {
+      const double w = character_.isRootTranslation(j) ? t * t : t;
+      node.q[j] = (1 - w) * from.q[j] + w * to[j];
+    }
+    node.contacts = during;
+    node.fromRandomWalk = false;
+    // The held limbs first (satisfy places the body on its anchor hold), then the free feet.
+    bool ok = kin_.satisfy(node.q, during, node.pose);
+    for (int e = kLeftFoot; e <= kRightFoot && ok; ++e)
+      if (!during.holds(e) && !character_.reach(node.q, e, along(e, t)) && trace) {
+        Pose p;
+        character_.forwardKinematics(node.q, p);
+        std::fprintf(stderr, "      carry: foot %d cannot reach (%.2f,%.2f) from pelvis (%.2f,%.2f), q", e, along(e, t).x,
+                     along(e, t).y, p[0].x, p[0].y);
+        for (int j = 0; j < character_.dof(); ++j) std::fprintf(stderr, " %.2f", node.q[j]);
+        std::fprintf(stderr, "\n");
+      }
+    character_.forwardKinematics(node.q, node.pose);
+    const char* why = !ok || !character_.withinLimits(node.q)                                 ? "ik"
+                      : !kin_.collisionFree(node.pose, during)                               ? "hit"
+                      : !kin_.pathClear(previous.pose, previous.contacts, node.pose, during) ? "tunnel"
+                      : maxJointDisplacement(previous.pose, node.pose) > kMaxFrameMotion     ? "jump"
+                                                                                             : nullptr;
+    if (why) {
+      if (trace)
+        std::fprintf(stderr, "      carry: %s at step %d/%d, pelvis (%.2f,%.2f) feet (%.2f,%.2f) (%.2f,%.2f)\n", why, k,
+                     steps, node.pose[0].x, node.pose[0].y, kin_.effectorPosition(node.pose, 0).x,
+                     kin_.effectorPosition(node.pose, 0).y, kin_.effectorPosition(node.pose, 1).x,
+                     kin_.effectorPosition(node.pose, 1).y);
+      return false;
+    }
+    nodes.push_back(node);
+    previous = node;
+  }
+  return true;
+}
+
 bool Search::highStep(const Contacts& contacts, const Move& move) const {
   const double limit = params_.locomotion.highStep;
   if (move.target < 0 || isHand(move.effector)) return false;
@@ -715,6 +899,11 @@ bool Search::tryMove(const Move& move) {
   ++moveStats_.tried;
   if (move.mantle) {
     if (!mantle(s, move)) return fail();
+    return commit(s);
+  }
+  if (move.lowerOff) {
+    if (!lowerOff(s, move)) return fail();
+    for (std::size_t i = rollback; i < path_.size(); ++i) path_[i].mode = classify(path_[i].contacts, env_.grasps);
     return commit(s);
   }
   if (move.isRelease()) {
@@ -935,7 +1124,7 @@ bool Search::run() {
     for (const Move& m : moves) {
       // No move back to a contact set of the last few moves (a foot put on a hold and let go
       // of again, round and round, now with one foot, now with the other).
-      if (!m.mantle && recentlyHeld(fsm_.apply(state_.contacts, m, 0))) continue;
+      if (!m.mantle && !m.lowerOff && recentlyHeld(fsm_.apply(state_.contacts, m, 0))) continue;
       if (tried++ >= params_.movesPerRound || outOfTime()) break;
       if (tryMove(m)) {
         moved = true;

@@ -39,7 +39,7 @@ const std::vector<glm::dvec3>& PostureMoves::rootAxes() {
 // body's place directly finds the narrow postures (a press-up over a wall's top) that joint
 // noise around a template, re-rooted at a hold, almost never hits.
 bool PostureMoves::sample(const Config& base, const Contacts& after, const glm::dvec3& rootHint, double spread,
-                          double jointNoise, Config& q, Pose& pose) {
+                          double jointNoise, Config& q, Pose& pose, const Shape& shape) {
   std::normal_distribution<double> noise(0.0, jointNoise);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   // IK is cheap and fails often (a hip or shoulder at its limit): draw the joints and the
@@ -107,6 +107,10 @@ bool PostureMoves::sample(const Config& base, const Contacts& after, const glm::
     for (int e = 0; e < kEffectorCount && reached; ++e)
       reached = !after.holds(e) || character_.reach(q, e, kin_.grasp(after.grasp[std::size_t(e)]).p);
     if (!reached) {
+      ++stats_.unreachable;
+      continue;
+    }
+    if (shape && !shape(q)) {
       ++stats_.unreachable;
       continue;
     }

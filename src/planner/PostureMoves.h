@@ -10,6 +10,7 @@
 // apart). One random stream, shared with the planner: same seed, same result.
 
 #include <chrono>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -36,8 +37,11 @@ class PostureMoves {
 
   // A posture holding `after`: the joints of `base` with noise, the pelvis within `spread` of
   // `rootHint` and where every held limb reaches its hold, collision-free with room.
+  // `shape`, when given, places the free limbs of a drawn posture (legs over a rim) before the
+  // collision test, or rejects the posture (false).
+  using Shape = std::function<bool(Config&)>;
   bool sample(const Config& base, const Contacts& after, const glm::dvec3& rootHint, double spread, double jointNoise,
-              Config& q, Pose& pose);
+              Config& q, Pose& pose, const Shape& shape = {});
   // Appends the postures after `from` up to `to` holding `during`; false (nodes partly
   // appended) when the straight way is blocked.
   bool interpolate(const PathNode& from, const Config& to, const Contacts& during, std::vector<PathNode>& nodes);

@@ -128,7 +128,7 @@ void smoothPath(Path& path, const ContactKinematics& kin, const SmoothingParams&
   {
     std::vector<std::pair<std::size_t, std::size_t>> longRuns;
     for (const auto& r : contactRuns(path))
-      if (r.second >= r.first + 2) longRuns.push_back(r);
+      if (r.second >= r.first + 2 && path[r.first].mode != Mode::Free) longRuns.push_back(r);
     smoothRuns(path, longRuns, {}, params.attemptsPerNode, kin, params, random, outOfTime);
   }
   // Pass 2: limb by limb, over runs where that limb is free (its swing phase) while the
@@ -142,7 +142,8 @@ void smoothPath(Path& path, const ContactKinematics& kin, const SmoothingParams&
                           path[i].contacts.grasp[std::size_t(effector)] != path[first].contacts.grasp[std::size_t(effector)] ||
                           path[i].contacts.count() != path[i - 1].contacts.count() || path[i].mode != path[i - 1].mode;
       if (breaks) {
-        if (!path[first].contacts.holds(effector) && i - 1 >= first + 2) runs.emplace_back(first, i - 1);
+        if (!path[first].contacts.holds(effector) && i - 1 >= first + 2 && path[first].mode != Mode::Free)
+          runs.emplace_back(first, i - 1);
         first = i;
       }
     }
@@ -160,8 +161,8 @@ Path resampleEvenly(const Path& path, const ContactKinematics& kin, double frame
     const PathNode& b = path[i];
     const bool sameContacts = a.contacts == b.contacts && a.mode == b.mode;
     const double length = maxJointDisplacement(a.pose, b.pose);
-    if (!sameContacts) {
-      // A grasp change: keep both postures as they are, one frame apart.
+    if (!sameContacts || b.mode == Mode::Free) {
+      // A grasp change, or a fall's frames: keep the postures as they are, one frame apart.
       if (frames.back().contacts != a.contacts || maxJointDisplacement(frames.back().pose, a.pose) > 1e-9)
         frames.push_back(a);
       frames.push_back(b);

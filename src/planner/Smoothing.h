@@ -7,6 +7,8 @@
 // its next hold. A replacement is kept only when every interpolated posture is valid.
 // Resampling then places frames at an even speed of the fastest-moving joint, which fixes
 // the uneven playback speed the paper names as a limitation.
+// Nodes of mode free (a fall: no contact, one node per frame at its physical timing) are
+// left as they are by both passes and by resampling.
 
 #include <functional>
 #include <random>
@@ -27,7 +29,8 @@ void smoothPath(Path& path, const ContactKinematics& kinematics, const Smoothing
                 std::mt19937_64& random, const std::function<bool()>& outOfTime);
 
 // Frames at `frameStep` metres of fastest-joint travel apart. Never interpolates across a
-// change of contacts (both postures are kept as consecutive frames).
+// change of contacts (both postures are kept as consecutive frames); free nodes are frames
+// as they are.
 Path resampleEvenly(const Path& path, const ContactKinematics& kinematics, double frameStep);
 
 }  // namespace clamber
