@@ -172,4 +172,33 @@ TEST(Locomotion2d, StepsOverARoundedBoulderHandsFree) {
   });
 }
 
+// A 1.3 m ledge, deeper than a leg (a walking step reaches about 0.9 m down): stepped off
+// from the rim. The last frame on the top has one foot on the rim (y = 1.3), then frames of
+// mode free with no contact fall under gravity at the frame rate (each frame's drop grows by
+// g/fps^2, 1.09 cm at 30 fps) for at most 0.45 m, and a foot lands on the ground (y = 0).
+// Main's rules found no path in 15 s (seed 1).
+TEST(Locomotion2d, StepsOffALedgeDeeperThanALegAndDrops) {
+  planEachSeed("lowerdown2d", [](const json& motion, int seed) {
+    const json& frames = motion["frames"];
+    const double fps = motion["fps"].get<double>();
+    std::size_t first = 0, last = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      if (frames[i]["mode"] != "free") continue;
+      EXPECT_TRUE(frames[i]["contacts"].empty()) << "seed " << seed;
+      if (first == 0) first = i;
+      last = i;
+    }
+    ASSERT_GT(first, 0u) << "seed " << seed << ": no fall";
+    EXPECT_TRUE(allAt(holdsOf(motion, frames[first - 1]).feet, 1.3)) << "seed " << seed << ": the fall does not start on the top";
+    EXPECT_TRUE(allAt(holdsOf(motion, frames[last + 1]).feet, 0.0)) << "seed " << seed << ": the fall does not land on the ground";
+    const auto pelvisY = [&](std::size_t i) { return frames[i]["joints_world"][0][1].get<double>(); };
+    // Every frame of the fall is one frame of a free fall: the drop per frame grows by g/fps^2.
+    for (std::size_t i = first + 1; i <= last; ++i)
+      EXPECT_NEAR((pelvisY(i - 1) - pelvisY(i)) - (pelvisY(i - 2) - pelvisY(i - 1)), 9.81 / (fps * fps), 1e-3)
+          << "seed " << seed << " frame " << i;
+    EXPECT_LT(pelvisY(first - 1) - pelvisY(last + 1), 0.46) << "seed " << seed;
+    EXPECT_TRUE(allAt(holdsOf(motion, frames.back()).feet, 0.0)) << "seed " << seed << ": not standing on the ground";
+  });
+}
+
 }  // namespace
