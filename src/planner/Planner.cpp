@@ -697,20 +697,33 @@ bool Search::lowerOff(State& s, const Move& move) {
   const int swing = stance == kLeftFoot ? kRightFoot : kLeftFoot;
   Contacts onRim = s.contacts;
   onRim.grasp[std::size_t(swing)] = -1;
+  int failures[4] = {};  // why tries failed (trace)
   for (std::size_t i = 0; i < move.footholds.size() && i < 3; ++i) {
     const GraspPoint& landing = kin_.grasp(move.footholds[i]);
     // The shortest fall first: the swing foot as low as the crouch on the rim lets it go.
-    for (double fall : {0.2, 0.3, 0.4}) {
+    for (double fall : {0.1, 0.2, 0.3, 0.4}) {
       const glm::dvec3 hang = landing.p + fall * up;
       auto reachDown = [&](Config& q) { return character_.reach(q, swing, hang); };
       for (int k = 0; k < 12 && !outOfTime(); ++k) {
         PathNode low{s.q, s.pose, onRim, Mode::Walk, false};
-        if (!moves_.sample(s.q, onRim, rim + 0.15 * over + 0.25 * up, 0.3, 0.4, low.q, low.pose, reachDown)) continue;
+        if (!moves_.sample(s.q, onRim, rim + 0.1 * over + 0.15 * up, 0.35, 0.4, low.q, low.pose, reachDown)) {
+          ++failures[0];
+          continue;
+        }
         PathNode previous{s.q, s.pose, s.contacts, s.mode, false}, lifted;
-        if (!liftOff(previous, onRim, lifted) || !validLift(previous, lifted)) continue;
+        if (!liftOff(previous, onRim, lifted) || !validLift(previous, lifted)) {
+          ++failures[1];
+          continue;
+        }
         std::vector<PathNode> nodes{lifted};
-        if (!carryFeet(lifted, low.q, onRim, rim + 0.15 * over + 0.1 * up, nodes)) continue;
-        if (!dropFrom(nodes, stance, swing, move.footholds[i], rim + 0.12 * over + 0.08 * up)) continue;
+        if (!carryFeet(lifted, low.q, onRim, rim + 0.15 * over + 0.1 * up, nodes)) {
+          ++failures[2];
+          continue;
+        }
+        if (!dropFrom(nodes, stance, swing, move.footholds[i], rim + 0.12 * over + 0.08 * up)) {
+          ++failures[3];
+          continue;
+        }
         if (trace) std::fprintf(stderr, "  lower-off: dropped %.2f m onto g%d\n", fall, move.footholds[i]);
         path_.insert(path_.end(), nodes.begin(), nodes.end());
         s.q = nodes.back().q;
@@ -721,7 +734,9 @@ bool Search::lowerOff(State& s, const Move& move) {
       }
     }
   }
-  if (trace) std::fprintf(stderr, "  lower-off: no way down\n");
+  if (trace)
+    std::fprintf(stderr, "  lower-off: no way down (no crouch %d, no lift-off %d, foot not carried %d, fall %d)\n",
+                 failures[0], failures[1], failures[2], failures[3]);
   return false;
 }
 
