@@ -201,4 +201,26 @@ TEST(Locomotion2d, StepsOffALedgeDeeperThanALegAndDrops) {
   });
 }
 
+// A rounded rock 1.16 m high whose undercut flanks give no foothold and whose rim is too
+// round for a hand hold: both hands press on load points of its top (y > 0.85, well above its
+// widest point at 0.56 m) while both feet
+// still stand on the ground (y = 0), in crawl, and the motion ends standing on the top (the
+// top-out of a crawler whose hands are more than stepRise above its feet; main's rules found no
+// path in 30 s on seed 1).
+TEST(Locomotion2d, PressesUpOntoARoundedRockTopFromTheGround) {
+  planEachSeed("rocktop2d", [](const json& motion, int seed) {
+    bool pressUp = false;
+    for (const json& f : motion["frames"]) {
+      const Holds h = holdsOf(motion, f);
+      bool handsOnTop = h.hands.size() == 2;
+      for (double y : h.hands) handsOnTop &= y > 0.85;
+      if (handsOnTop && allAt(h.feet, 0.0) && h.feet.size() == 2 && f["mode"] == "crawl") pressUp = true;
+    }
+    EXPECT_TRUE(pressUp) << "seed " << seed << ": no press-up from the ground with both hands on the top";
+    const json& last = motion["frames"].back();
+    EXPECT_EQ(last["mode"], "walk") << "seed " << seed;
+    for (double y : holdsOf(motion, last).feet) EXPECT_GT(y, 1.05) << "seed " << seed << ": not standing on the top";
+  });
+}
+
 }  // namespace

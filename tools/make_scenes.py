@@ -983,6 +983,16 @@ def lowerdown2d():
                       (0.6, 1.3), (4.0, 0.0))
 
 
+def rocktop2d():
+    """A rounded rock 1.16 m high (an ellipse 1.7 m across and 1.2 m high in 24 facets, sunk
+    4 cm into the ground, its lower half undercut): no edge sharp enough for a hand hold and no
+    foothold on its flanks, so the hands go on its rounded top and the walker presses up onto it."""
+    outline = [(3.0 + 0.85 * math.cos(2 * math.pi * k / 24), 0.56 + 0.6 * math.sin(2 * math.pi * k / 24)) for k in range(24)]
+    return walk_scene("rocktop2d", "rocktop.obj", "rocktop2d: stand on top of a rounded 1.16 m rock",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), Prism("rock", outline)],
+                      (0.3, 0.0), (3.0, 1.16))
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -1001,7 +1011,7 @@ def main():
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
-                  lowerdown2d()):
+                  lowerdown2d(), rocktop2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -365,10 +365,20 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
   // Topping out (climb -> walk through a mantle): a hand at a top edge, the top within reach.
   // So does a scrambler whose hands reached the top of its slope with a foot still on the
   // slope's friction holds (crawl -> walk): the same press-up onto the top.
+  // And so does a crawler whose hands reached a top higher than a step above its feet (a
+  // rounded top gives load points only, so the hands there make a crawl, not a climb).
   bool scrambling = false;
-  for (int e = kLeftFoot; e <= kRightFoot; ++e)
-    scrambling |= mode == Mode::Crawl && contacts.holds(e) && frictionHold(grasps[std::size_t(contacts.grasp[std::size_t(e)])], params_);
-  if (mode == Mode::Climb || scrambling) {
+  double highestFoot = -std::numeric_limits<double>::infinity();
+  for (int e = kLeftFoot; e <= kRightFoot; ++e) {
+    if (!contacts.holds(e)) continue;
+    const GraspPoint& foot = grasps[std::size_t(contacts.grasp[std::size_t(e)])];
+    scrambling |= mode == Mode::Crawl && frictionHold(foot, params_);
+    highestFoot = std::max(highestFoot, glm::dot(foot.p, kinematics_.up()));
+  }
+  const int top = topEdge(contacts);
+  const bool handsOnTop = mode == Mode::Crawl && top >= 0 &&
+                          glm::dot(grasps[std::size_t(top)].p, kinematics_.up()) - highestFoot > params_.stepRise;
+  if (mode == Mode::Climb || scrambling || handsOnTop) {
     Move mantle;
     mantle.mantle = true;
     mantle.resultMode = Mode::Walk;
