@@ -203,10 +203,9 @@ TEST(Locomotion2d, StepsOffALedgeDeeperThanALegAndDrops) {
 
 // A rounded rock 1.16 m high whose undercut flanks give no foothold and whose rim is too
 // round for a hand hold: both hands press on load points of its top (y > 0.85, well above its
-// widest point at 0.56 m) while both feet
-// still stand on the ground (y = 0), in crawl, and the motion ends standing on the top (the
-// top-out of a crawler whose hands are more than stepRise above its feet; main's rules found no
-// path in 30 s on seed 1).
+// widest point at 0.56 m) while both feet still stand on the ground (y = 0), in crawl, and the
+// motion ends standing on the top (the top-out of a crawler whose hands are more than stepRise
+// above its feet; main's rules found no path in 30 s on seed 1).
 TEST(Locomotion2d, PressesUpOntoARoundedRockTopFromTheGround) {
   planEachSeed("rocktop2d", [](const json& motion, int seed) {
     bool pressUp = false;
