@@ -176,7 +176,8 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
       if (!after.holds(e) || after.grasp[std::size_t(e)] == before.grasp[std::size_t(e)] || !after.holds(other)) continue;
       glm::dvec3 d = held(after, e).p - held(after, other).p;
       d -= glm::dot(d, up) * up;
-      if (glm::length(d) > params_.stepLength) return false;
+      const double longest = params_.stepLength + (acrossGap(held(after, other).p, held(after, e).p) ? params_.gapStride : 0.0);
+      if (glm::length(d) > longest) return false;
     }
     return true;
   }
@@ -261,6 +262,17 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
   return false;
 }
 
+bool Locomotion::acrossGap(const glm::dvec3& from, const glm::dvec3& to) const {
+  const glm::dvec3 up = kinematics_.up();
+  const double rise = glm::dot(to - from, up);
+  glm::dvec3 along = to - from - rise * up;
+  if (std::abs(rise) > params_.highStep || glm::length(along) < 0.3) return false;
+  const glm::dvec3 middle = 0.5 * (from + to);
+  const double low = std::min(glm::dot(from, up), glm::dot(to, up)) - glm::dot(middle, up);
+  return !kinematics_.environment().collision->segmentHits(glm::vec3(middle + 0.05 * up),
+                                                           glm::vec3(middle + (low - 0.3) * up));
+}
+
 // How far `p` lies out from `from` towards the foot's own side, horizontally across the body;
 // NaN for a planar character (one hip point: there is no across).
 double Locomotion::outwardOf(const Pose& pose, int foot, const glm::dvec3& from, const glm::dvec3& p) const {
@@ -328,6 +340,10 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
       for (int f = kLeftFoot; f <= kRightFoot && mode == Mode::Walk && !isHand(e); ++f)
         highStep = highStep || (contacts.holds(f) && std::abs(glm::dot(grasps[g].p - grasps[std::size_t(contacts.grasp[std::size_t(f)])].p,
                                                                         kinematics_.up())) > params_.highStep);
+      // So may a stride over a gap: the body moves over the stance foot first.
+      for (int f = kLeftFoot; f <= kRightFoot && mode == Mode::Walk && !isHand(e); ++f)
+        highStep = highStep || (f != e && contacts.holds(f) &&
+                                acrossGap(grasps[std::size_t(contacts.grasp[std::size_t(f)])].p, grasps[g].p));
       const bool bigChange = move.resultMode != mode || mode == Mode::Swing || highStep;
       if (distance > reach + (bigChange ? params_.transitionReachSlack : params_.reachSlack)) continue;
       if (!canUse(move.resultMode, e, grasps[g], params_)) continue;

@@ -43,6 +43,9 @@ struct LocomotionParams {
   // A drop deeper than a leg's length (a walking step down) and at most this deep below a rim
   // the walker stands at is lowered off: sit on the rim, slide off on the hands, feet down [m]
   double lowerDepth = 1.7;
+  // A stride over a gap (no floor between the feet) may be this much longer than stepLength,
+  // and like a high step the body moves over the stance foot before the leg reaches [m]
+  double gapStride = 0.1;
 };
 
 // A foot alone may stand on g: a foothold or hybrid that faces up enough, and no friction
@@ -104,6 +107,9 @@ class Locomotion {
   // Wavefront distance near grasp g, just off its surface: how far it is from the goal.
   double graspPotential(int g) const { return graspPotential_[std::size_t(g)]; }
   const LocomotionParams& params() const { return params_; }
+  // A walking step from a foot at `from` to a hold at `to` crosses a gap: the two are level
+  // within highStep and there is no floor within 0.3 m below the point halfway between them.
+  bool acrossGap(const glm::dvec3& from, const glm::dvec3& to) const;
   // A foothold on the foot's own side of the pelvis, across the body (always in 2D).
   bool footOnItsSide(const Pose& pose, int foot, const glm::dvec3& p) const;
 

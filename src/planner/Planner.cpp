@@ -94,7 +94,8 @@ class Search {
   bool correctPosture(State& s, Mode mode, const Contacts& evaluateWith, int steps, double targetDiscomfort,
                       double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget, bool recordSteps);
   bool tryMove(const Move& move);
-  // A walking step onto a hold more than LocomotionParams::highStep above or below a foot's hold.
+  // A walking step onto a hold more than LocomotionParams::highStep above or below a foot's hold,
+  // or a stride over a gap (Locomotion::acrossGap).
   bool highStep(const Contacts& contacts, const Move& move) const;
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
   // `spread`: how far around the hint task-space samples place the pelvis [m]; `shape`: puts
@@ -868,10 +869,13 @@ bool Search::highStep(const Contacts& contacts, const Move& move) const {
   const double limit = params_.locomotion.highStep;
   if (move.target < 0 || isHand(move.effector)) return false;
   const glm::dvec3 up = kin_.up();
-  for (int e = kLeftFoot; e <= kRightFoot; ++e)  // from the stance foot or from the swinging foot's old hold
-    if (contacts.holds(e) &&
-        std::abs(glm::dot(kin_.grasp(move.target).p - kin_.grasp(contacts.grasp[std::size_t(e)]).p, up)) > limit)
-      return true;
+  for (int e = kLeftFoot; e <= kRightFoot; ++e) {  // from the stance foot or from the swinging foot's old hold
+    if (!contacts.holds(e)) continue;
+    const glm::dvec3 held = kin_.grasp(contacts.grasp[std::size_t(e)]).p;
+    if (std::abs(glm::dot(kin_.grasp(move.target).p - held, up)) > limit) return true;
+    // A stride over a gap is made the same way (the body moves over the stance foot).
+    if (e != move.effector && fsm_.acrossGap(held, kin_.grasp(move.target).p)) return true;
+  }
   return false;
 }
 
