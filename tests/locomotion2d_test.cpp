@@ -222,4 +222,28 @@ TEST(Locomotion2d, PressesUpOntoARoundedRockTopFromTheGround) {
   });
 }
 
+// A trench 0.85 m wide and 2 m deep: strided over, walking, hands free, with a frame whose feet
+// stand on both rims (x <= 3.0 and x >= 3.85, both at y = 2.0). The step is longer than
+// stepLength (0.8 m) and the far rim beyond a standing leg's reach; main's rules found no path
+// in 30 s (seed 1).
+TEST(Locomotion2d, StridesOverAGapLongerThanAStep) {
+  planEachSeed("gap2d", [](const json& motion, int seed) {
+    bool stride = false, handUsed = false;
+    for (const json& f : motion["frames"]) {
+      EXPECT_EQ(f["mode"], "walk") << "seed " << seed;
+      bool nearRim = false, farRim = false;
+      for (const json& c : f["contacts"]) {
+        const json& p = motion["grasps"][c["grasp"].get<std::size_t>()]["p"];
+        if (c["effector"].get<std::string>().find("hand") != std::string::npos) handUsed = true;
+        if (std::abs(p[1].get<double>() - 2.0) > 0.02) continue;
+        nearRim |= p[0].get<double>() <= 3.0 + 1e-6;
+        farRim |= p[0].get<double>() >= 3.85 - 1e-6;
+      }
+      stride |= nearRim && farRim;
+    }
+    EXPECT_TRUE(stride) << "seed " << seed << ": no frame with a foot on each side of the gap";
+    EXPECT_FALSE(handUsed) << "seed " << seed;
+  });
+}
+
 }  // namespace

@@ -993,6 +993,16 @@ def rocktop2d():
                       (0.3, 0.0), (3.0, 1.16))
 
 
+def gap2d():
+    """A trench 0.85 m wide and 2 m deep (too deep to step or drop into): a stride across it,
+    longer than a walking step on flat ground (stepLength 0.8 m) and beyond a standing leg's
+    reach from the near rim."""
+    return walk_scene("gap2d", "gap.obj", "gap2d: stride over a 0.85 m gap",
+                      [box2d("ground", -1.0, 8.0, -0.5, 0.0), box2d("near", -1.0, 3.0, 0.0, 2.0),
+                       box2d("far", 3.85, 8.0, 0.0, 2.0)],
+                      (0.6, 2.0), (6.0, 2.0))
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -1011,7 +1021,7 @@ def main():
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
-                  lowerdown2d(), rocktop2d()):
+                  lowerdown2d(), rocktop2d(), gap2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
