@@ -402,7 +402,7 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     mantle.score = 10.0;
     if (mantle.footholds.size() >= 2) moves.push_back(mantle);
   }
-  // Lowering off a drop too deep to step down (walk -> walk through a seated slide).
+  // Stepping off a drop too deep to step down (walk -> walk through a short fall).
   if (mode == Mode::Walk && contacts.footCount() == 2 && contacts.handCount() == 0) {
     Move lower = lowerOffMove(pose, contacts);
     if (!lower.footholds.empty()) moves.push_back(lower);
@@ -465,10 +465,11 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
   double feetPotential = std::numeric_limits<double>::infinity();
   for (int e = kLeftFoot; e <= kRightFoot; ++e)
     feetPotential = std::min(feetPotential, graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])]);
-  // A walking step reaches down about a leg's length; deeper drops are lowered off.
+  // A walking step reaches down about a leg's length; deeper drops are stepped off.
   const double shallowest = kinematics_.character().limbLength(kLeftFoot);
-  // The rim: the hold level with the feet farthest out towards the lower ground, within a
-  // step of the pelvis; the drop below it: no surface between the rim and the landing.
+  // Per landing (a standable hold with headroom that deep below, nearer the goal): the rim is
+  // the hold level with the feet farthest out towards it, within a stride of the front foot,
+  // and nothing lies just beyond the rim down to the landing's level.
   std::vector<std::pair<double, int>> landings;
   for (std::size_t l = 0; l < grasps.size(); ++l) {
     const double drop = feet - glm::dot(grasps[l].p, up);
@@ -477,7 +478,6 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
     const glm::dvec3 toLanding = horizontal(grasps[l].p - pose[0]);
     if (glm::length(toLanding) < 1e-6) continue;
     const glm::dvec3 over = glm::normalize(toLanding);
-    // The walker stands on the rim itself, the hold level with the feet farthest out.
     double front = -std::numeric_limits<double>::infinity();
     for (int e = kLeftFoot; e <= kRightFoot; ++e)
       front = std::max(front, glm::dot(grasps[std::size_t(contacts.grasp[std::size_t(e)])].p - pose[0], over));
@@ -490,7 +490,6 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
         rimOut = out, rim = int(g);
     }
     if (rim < 0 || !contacts.holdsGrasp(rim)) continue;  // the walker stands on the rim
-    if (rim < 0) continue;
     const double beyond = glm::dot(grasps[l].p - grasps[std::size_t(rim)].p, over);
     if (beyond < 0.1 || beyond > 1.2) continue;
     // Free fall line just beyond the rim down to the landing's level: a drop, not a wall.

@@ -40,8 +40,8 @@ struct LocomotionParams {
   // candidates may lie beyond the leg's reach (the body crouches first) and, when its swing
   // arc fails, posture synthesis makes it. Lower steps (a kerb, a hill) keep the arc [m]
   double highStep = 0.3;
-  // A drop deeper than a leg's length (a walking step down) and at most this deep below a rim
-  // the walker stands at is lowered off: sit on the rim, slide off on the hands, feet down [m]
+  // A drop deeper than a leg's length (a walking step down) and at most this deep below the rim
+  // the walker stands on is offered as a step-off (a crouch on the rim, a short fall) [m]
   double lowerDepth = 1.7;
   // A stride over a gap (no floor between the feet) may be this much longer than stepLength,
   // and like a high step the body moves over the stance foot before the leg reaches [m]
@@ -73,9 +73,9 @@ struct Move {
   // onto `footholds` (the top's holds, nearest the edge first), stand up.
   bool mantle = false;
   std::vector<int> footholds;
-  // The walk -> walk action of lowering off a drop (docs/locomotion.md): sit on the rim
-  // `target`, hands on the top behind it, slide off, feet onto `footholds` (the ground below,
-  // nearest the face first), let go of the top.
+  // The walk -> walk action of stepping off a drop (docs/locomotion.md): crouch on the rim
+  // `target` (held by one foot), the other foot down the face above one of `footholds` (the
+  // ground below, nearest the face first), a short free fall onto it.
   bool lowerOff = false;
   bool isRelease() const { return target < 0 && !mantle; }
 };
@@ -100,7 +100,7 @@ class Locomotion {
   // headroom, level with the edge, up to 1.6 m beyond it, nearest the edge first (empty
   // when that hand is not at a top edge).
   std::vector<int> topFootholds(const Pose& pose, const Contacts& contacts) const;
-  // A walker standing on both feet within a step of a drop edge: the lower-off move (rim in
+  // A walker standing on both feet, one on the rim of a drop: the step-off move (rim in
   // `target`, landing holds in `footholds`), or a move with no footholds when there is none.
   Move lowerOffMove(const Pose& pose, const Contacts& contacts) const;
 

@@ -98,13 +98,8 @@ class Search {
   // or a stride over a gap (Locomotion::acrossGap).
   bool highStep(const Contacts& contacts, const Move& move) const;
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
-  // `spread`: how far around the hint task-space samples place the pelvis [m]; `shape`: puts
-  // the free limbs of a sampled posture where a stage wants them (legs over a rim) and says
-  // whether the result is what it wants, collision-free; none by default.
-  using Shape = PostureMoves::Shape;
   bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
-                    const glm::dvec3* rootHint = nullptr, int samples = 0, double spread = 0.8,
-                    const Shape& shape = {});
+                    const glm::dvec3* rootHint = nullptr, int samples = 0);
   struct MantleSearch {
     int edge = -1;                 // the hold on the edge
     std::vector<int> top;          // the edge, then the top's holds nearest first
@@ -445,7 +440,7 @@ bool Search::makeLiftRoom(const PathNode& from, const Contacts& during, std::vec
 // moving limb free, touching down last. For a release (target -1) `during` is already the
 // contact set after it.
 bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
-                          const glm::dvec3* rootHint, int samples, double spread, const Shape& shape) {
+                          const glm::dvec3* rootHint, int samples) {
   if (samples <= 0) samples = params_.postureSynthesisSamples;
   static constexpr int kModeIndex[] = {0, 1, 2, 3, 0};
   Config bases[4];
@@ -475,9 +470,8 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
         if (!character_.isRootTranslation(j)) q[j] += noise(random_);
       character_.clamp(q);
       if (!kin_.satisfy(q, after, pose) || !std::isfinite(kin_.potential(pose))) continue;
-      if (shape && (!shape(q) || !kin_.satisfy(q, after, pose))) continue;
       if (!kin_.collisionFree(pose, after, kRoom)) continue;
-    } else if (!moves_.sample(base, after, hint, spread, 0.5, q, pose, shape)) {
+    } else if (!moves_.sample(base, after, hint, 0.8, 0.5, q, pose)) {
       continue;
     }
     options.push_back({kin_.discomfort(to, pose, after), q});
@@ -742,6 +736,7 @@ bool Search::lowerOff(State& s, const Move& move) {
 }
 
 bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim) {
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
   const glm::dvec3 up = kin_.up();
   const GraspPoint& land = kin_.grasp(landing);
   const PathNode release = nodes.back();
@@ -763,10 +758,10 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
     PathNode node = previous;
     node.q = release.q;
     const bool touch = fallen >= height;
-    character_.anchorAt(node.q, low, (touch ? land.p : lowStart - fallen * up));
+    const glm::dvec3 lowNow = touch ? land.p : lowStart - fallen * up;
+    character_.anchorAt(node.q, low, lowNow);
     // The rear foot comes up off the rim and over its edge, then hangs beside the low foot; it
     // moves towards each aim by at most 9 cm a frame.
-    const glm::dvec3 lowNow = touch ? land.p : lowStart - fallen * up;
     const glm::dvec3 rearNow = kin_.effectorPosition(previous.pose, rear);
     if (!overTheRim && glm::length(rearNow - overRim) < 0.02) overTheRim = true;
     const glm::dvec3 aim = overTheRim ? lowNow + 0.15 * up - 0.1 * overDir : overRim;
@@ -782,7 +777,6 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
     if (!character_.withinLimits(node.q) || !kin_.collisionFree(node.pose, node.contacts) ||
         !kin_.pathClear(previous.pose, previous.contacts, node.pose, node.contacts) ||
         maxJointDisplacement(previous.pose, node.pose) > kMaxFallFrameMotion) {
-      static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
       if (trace) std::fprintf(stderr, "    drop: frame %d of a %.2f m fall invalid\n", k, height);
       return false;
     }
@@ -797,8 +791,6 @@ bool Search::carryFeet(const PathNode& from, const Config& to, const Contacts& d
                        std::vector<PathNode>& nodes) {
   Pose toPose;
   character_.forwardKinematics(to, toPose);
-  // Each free foot's way: from where it is to `via` (the same offset for both feet, kept from
-  // the front foot), then to where `to` puts it.
   // Each free foot's way: straight up off its hold (by a hand's breadth, clear of the top),
   // to `via`, to where `to` puts it; walked at an even pace along its length.
   constexpr double kRise = 0.15;
@@ -836,15 +828,9 @@ bool Search::carryFeet(const PathNode& from, const Config& to, const Contacts& d
     node.fromRandomWalk = false;
     // The held limbs first (satisfy places the body on its anchor hold), then the free feet.
     bool ok = kin_.satisfy(node.q, during, node.pose);
+    // A foot out of reach of its way keeps the interpolated leg (the checks below judge it).
     for (int e = kLeftFoot; e <= kRightFoot && ok; ++e)
-      if (!during.holds(e) && !character_.reach(node.q, e, along(e, t)) && trace) {
-        Pose p;
-        character_.forwardKinematics(node.q, p);
-        std::fprintf(stderr, "      carry: foot %d cannot reach (%.2f,%.2f) from pelvis (%.2f,%.2f), q", e, along(e, t).x,
-                     along(e, t).y, p[0].x, p[0].y);
-        for (int j = 0; j < character_.dof(); ++j) std::fprintf(stderr, " %.2f", node.q[j]);
-        std::fprintf(stderr, "\n");
-      }
+      if (!during.holds(e)) character_.reach(node.q, e, along(e, t));
     character_.forwardKinematics(node.q, node.pose);
     const char* why = !ok || !character_.withinLimits(node.q)                                 ? "ik"
                       : !kin_.collisionFree(node.pose, during)                               ? "hit"
