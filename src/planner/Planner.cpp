@@ -693,15 +693,29 @@ bool Search::lowerOff(State& s, const Move& move) {
   Contacts onRim = s.contacts;
   onRim.grasp[std::size_t(swing)] = -1;
   int failures[4] = {};  // why tries failed (trace)
+  const PostureMoves::Stats before = moves_.stats();
   for (std::size_t i = 0; i < move.footholds.size() && i < 3; ++i) {
     const GraspPoint& landing = kin_.grasp(move.footholds[i]);
     // The shortest fall first: the swing foot as low as the crouch on the rim lets it go.
     for (double fall : {0.1, 0.2, 0.3, 0.4}) {
       const glm::dvec3 hang = landing.p + fall * up;
       auto reachDown = [&](Config& q) { return character_.reach(q, swing, hang); };
-      for (int k = 0; k < 12 && !outOfTime(); ++k) {
+      // Where the pelvis can be: a deep crouch's hip-to-foot distance from the rim (the knee's
+      // fold limits it to about a third of the leg) and within the other leg's reach of the
+      // hanging foot: the upper crossing of those two circles in the plane of the drop.
+      const double leg = character_.limbLength(swing), crouch = 0.36 * leg, stretch = 0.93 * leg;
+      const glm::dvec2 toHang(glm::dot(hang - rim, over), glm::dot(hang - rim, up));
+      const double apart = glm::length(toHang);
+      if (apart > crouch + stretch || apart < stretch - crouch) continue;
+      const double along = (crouch * crouch - stretch * stretch + apart * apart) / (2 * apart);
+      const double aside = std::sqrt(std::max(0.0, crouch * crouch - along * along));
+      const glm::dvec2 axis = toHang / apart, normal(-axis.y, axis.x);
+      glm::dvec2 seat = along * axis + aside * normal;
+      if ((along * axis - aside * normal).y > seat.y) seat = along * axis - aside * normal;
+      const glm::dvec3 hint = rim + seat.x * over + seat.y * up;
+      for (int k = 0; k < 40 && !outOfTime(); ++k) {
         PathNode low{s.q, s.pose, onRim, Mode::Walk, false};
-        if (!moves_.sample(s.q, onRim, rim + 0.1 * over + 0.15 * up, 0.35, 0.4, low.q, low.pose, reachDown)) {
+        if (!moves_.sample(s.q, onRim, hint, 0.25, 0.6, low.q, low.pose, reachDown)) {
           ++failures[0];
           continue;
         }
@@ -730,8 +744,10 @@ bool Search::lowerOff(State& s, const Move& move) {
     }
   }
   if (trace)
-    std::fprintf(stderr, "  lower-off: no way down (no crouch %d, no lift-off %d, foot not carried %d, fall %d)\n",
-                 failures[0], failures[1], failures[2], failures[3]);
+    std::fprintf(stderr, "  lower-off: no way down (no crouch %d [unplaced %ld, unreachable %ld, colliding %ld], no lift-off %d, "
+                 "foot not carried %d, fall %d)\n", failures[0], moves_.stats().unplaced - before.unplaced,
+                 moves_.stats().unreachable - before.unreachable, moves_.stats().colliding - before.colliding, failures[1],
+                 failures[2], failures[3]);
   return false;
 }
 
