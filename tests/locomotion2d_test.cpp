@@ -172,4 +172,78 @@ TEST(Locomotion2d, StepsOverARoundedBoulderHandsFree) {
   });
 }
 
+// A 1.3 m ledge, deeper than a leg (a walking step reaches about 0.9 m down): stepped off
+// from the rim. The last frame on the top has one foot on the rim (y = 1.3), then frames of
+// mode free with no contact fall under gravity at the frame rate (each frame's drop grows by
+// g/fps^2, 1.09 cm at 30 fps) for at most 0.45 m, and a foot lands on the ground (y = 0).
+// Main's rules found no path in 15 s (seed 1).
+TEST(Locomotion2d, StepsOffALedgeDeeperThanALegAndDrops) {
+  planEachSeed("lowerdown2d", [](const json& motion, int seed) {
+    const json& frames = motion["frames"];
+    const double fps = motion["fps"].get<double>();
+    std::size_t first = 0, last = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      if (frames[i]["mode"] != "free") continue;
+      EXPECT_TRUE(frames[i]["contacts"].empty()) << "seed " << seed;
+      if (first == 0) first = i;
+      last = i;
+    }
+    ASSERT_GT(first, 0u) << "seed " << seed << ": no fall";
+    EXPECT_TRUE(allAt(holdsOf(motion, frames[first - 1]).feet, 1.3)) << "seed " << seed << ": the fall does not start on the top";
+    EXPECT_TRUE(allAt(holdsOf(motion, frames[last + 1]).feet, 0.0)) << "seed " << seed << ": the fall does not land on the ground";
+    const auto pelvisY = [&](std::size_t i) { return frames[i]["joints_world"][0][1].get<double>(); };
+    // Every frame of the fall is one frame of a free fall: the drop per frame grows by g/fps^2.
+    for (std::size_t i = first + 1; i <= last; ++i)
+      EXPECT_NEAR((pelvisY(i - 1) - pelvisY(i)) - (pelvisY(i - 2) - pelvisY(i - 1)), 9.81 / (fps * fps), 1e-3)
+          << "seed " << seed << " frame " << i;
+    EXPECT_LT(pelvisY(first - 1) - pelvisY(last + 1), 0.46) << "seed " << seed;
+    EXPECT_TRUE(allAt(holdsOf(motion, frames.back()).feet, 0.0)) << "seed " << seed << ": not standing on the ground";
+  });
+}
+
+// A rounded rock 1.16 m high whose undercut flanks give no foothold and whose rim is too
+// round for a hand hold: both hands press on load points of its top (y > 0.85, well above its
+// widest point at 0.56 m) while both feet still stand on the ground (y = 0), in crawl, and the
+// motion ends standing on the top (the top-out of a crawler whose hands are more than stepRise
+// above its feet; main's rules found no path in 30 s on seed 1).
+TEST(Locomotion2d, PressesUpOntoARoundedRockTopFromTheGround) {
+  planEachSeed("rocktop2d", [](const json& motion, int seed) {
+    bool pressUp = false;
+    for (const json& f : motion["frames"]) {
+      const Holds h = holdsOf(motion, f);
+      bool handsOnTop = h.hands.size() == 2;
+      for (double y : h.hands) handsOnTop &= y > 0.85;
+      if (handsOnTop && allAt(h.feet, 0.0) && h.feet.size() == 2 && f["mode"] == "crawl") pressUp = true;
+    }
+    EXPECT_TRUE(pressUp) << "seed " << seed << ": no press-up from the ground with both hands on the top";
+    const json& last = motion["frames"].back();
+    EXPECT_EQ(last["mode"], "walk") << "seed " << seed;
+    for (double y : holdsOf(motion, last).feet) EXPECT_GT(y, 1.05) << "seed " << seed << ": not standing on the top";
+  });
+}
+
+// A trench 0.85 m wide and 2 m deep: strided over, walking, hands free, with a frame whose feet
+// stand on both rims (x <= 3.0 and x >= 3.85, both at y = 2.0). The step is longer than
+// stepLength (0.8 m) and the far rim beyond a standing leg's reach; main's rules found no path
+// in 30 s (seed 1).
+TEST(Locomotion2d, StridesOverAGapLongerThanAStep) {
+  planEachSeed("gap2d", [](const json& motion, int seed) {
+    bool stride = false, handUsed = false;
+    for (const json& f : motion["frames"]) {
+      EXPECT_EQ(f["mode"], "walk") << "seed " << seed;
+      bool nearRim = false, farRim = false;
+      for (const json& c : f["contacts"]) {
+        const json& p = motion["grasps"][c["grasp"].get<std::size_t>()]["p"];
+        if (c["effector"].get<std::string>().find("hand") != std::string::npos) handUsed = true;
+        if (std::abs(p[1].get<double>() - 2.0) > 0.02) continue;
+        nearRim |= p[0].get<double>() <= 3.0 + 1e-6;
+        farRim |= p[0].get<double>() >= 3.85 - 1e-6;
+      }
+      stride |= nearRim && farRim;
+    }
+    EXPECT_TRUE(stride) << "seed " << seed << ": no frame with a foot on each side of the gap";
+    EXPECT_FALSE(handUsed) << "seed " << seed;
+  });
+}
+
 }  // namespace

@@ -975,6 +975,34 @@ def boulder2d():
                       (0.3, 0.0), (5.2, 0.0))
 
 
+def lowerdown2d():
+    """A 1.3 m ledge with a smooth face, deeper than a walking step down: sit on its edge, hands
+    on the top beside the hips, slide off and lower onto the ground below."""
+    return walk_scene("lowerdown2d", "lowerdown.obj", "lowerdown2d: lower off a 1.3 m ledge",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), box2d("ledge", -1.0, 2.0, 0.0, 1.3)],
+                      (0.6, 1.3), (4.0, 0.0))
+
+
+def rocktop2d():
+    """A rounded rock 1.16 m high (an ellipse 1.7 m across and 1.2 m high in 24 facets, sunk
+    4 cm into the ground, its lower half undercut): no edge sharp enough for a hand hold and no
+    foothold on its flanks, so the hands go on its rounded top and the walker presses up onto it."""
+    outline = [(3.0 + 0.85 * math.cos(2 * math.pi * k / 24), 0.56 + 0.6 * math.sin(2 * math.pi * k / 24)) for k in range(24)]
+    return walk_scene("rocktop2d", "rocktop.obj", "rocktop2d: stand on top of a rounded 1.16 m rock",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), Prism("rock", outline)],
+                      (0.3, 0.0), (3.0, 1.16))
+
+
+def gap2d():
+    """A trench 0.85 m wide and 2 m deep (too deep to step or drop into): a stride across it,
+    longer than a walking step on flat ground (stepLength 0.8 m) and beyond a standing leg's
+    reach from the near rim."""
+    return walk_scene("gap2d", "gap.obj", "gap2d: stride over a 0.85 m gap",
+                      [box2d("ground", -1.0, 8.0, -0.5, 0.0), box2d("near", -1.0, 3.0, 0.0, 2.0),
+                       box2d("far", 3.85, 8.0, 0.0, 2.0)],
+                      (0.6, 2.0), (6.0, 2.0))
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -992,7 +1020,8 @@ def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
-                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d()):
+                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
+                  lowerdown2d(), rocktop2d(), gap2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

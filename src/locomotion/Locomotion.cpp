@@ -157,7 +157,7 @@ Contacts Locomotion::apply(const Contacts& contacts, const Move& move, long orde
   }
   // Topping out has no single effector (effector -1): the mantle's own search changes the
   // contacts step by step. Indexing with it wrote before the arrays (UBSan finding).
-  if (move.mantle) return after;
+  if (move.mantle || move.lowerOff) return after;
   after.grasp[std::size_t(move.effector)] = move.target;
   after.since[std::size_t(move.effector)] = order;
   return after;
@@ -176,7 +176,8 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
       if (!after.holds(e) || after.grasp[std::size_t(e)] == before.grasp[std::size_t(e)] || !after.holds(other)) continue;
       glm::dvec3 d = held(after, e).p - held(after, other).p;
       d -= glm::dot(d, up) * up;
-      if (glm::length(d) > params_.stepLength) return false;
+      const double longest = params_.stepLength + (acrossGap(held(after, other).p, held(after, e).p) ? params_.gapStride : 0.0);
+      if (glm::length(d) > longest) return false;
     }
     return true;
   }
@@ -261,6 +262,17 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
   return false;
 }
 
+bool Locomotion::acrossGap(const glm::dvec3& from, const glm::dvec3& to) const {
+  const glm::dvec3 up = kinematics_.up();
+  const double rise = glm::dot(to - from, up);
+  glm::dvec3 along = to - from - rise * up;
+  if (std::abs(rise) > params_.highStep || glm::length(along) < 0.3) return false;
+  const glm::dvec3 middle = 0.5 * (from + to);
+  const double low = std::min(glm::dot(from, up), glm::dot(to, up)) - glm::dot(middle, up);
+  return !kinematics_.environment().collision->segmentHits(glm::vec3(middle + 0.05 * up),
+                                                           glm::vec3(middle + (low - 0.3) * up));
+}
+
 // How far `p` lies out from `from` towards the foot's own side, horizontally across the body;
 // NaN for a planar character (one hip point: there is no across).
 double Locomotion::outwardOf(const Pose& pose, int foot, const glm::dvec3& from, const glm::dvec3& p) const {
@@ -328,6 +340,10 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
       for (int f = kLeftFoot; f <= kRightFoot && mode == Mode::Walk && !isHand(e); ++f)
         highStep = highStep || (contacts.holds(f) && std::abs(glm::dot(grasps[g].p - grasps[std::size_t(contacts.grasp[std::size_t(f)])].p,
                                                                         kinematics_.up())) > params_.highStep);
+      // So may a stride over a gap: the body moves over the stance foot first.
+      for (int f = kLeftFoot; f <= kRightFoot && mode == Mode::Walk && !isHand(e); ++f)
+        highStep = highStep || (f != e && contacts.holds(f) &&
+                                acrossGap(grasps[std::size_t(contacts.grasp[std::size_t(f)])].p, grasps[g].p));
       const bool bigChange = move.resultMode != mode || mode == Mode::Swing || highStep;
       if (distance > reach + (bigChange ? params_.transitionReachSlack : params_.reachSlack)) continue;
       if (!canUse(move.resultMode, e, grasps[g], params_)) continue;
@@ -365,16 +381,31 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
   // Topping out (climb -> walk through a mantle): a hand at a top edge, the top within reach.
   // So does a scrambler whose hands reached the top of its slope with a foot still on the
   // slope's friction holds (crawl -> walk): the same press-up onto the top.
+  // And so does a crawler whose hands reached a top higher than a step above its feet (a
+  // rounded top gives load points only, so the hands there make a crawl, not a climb).
   bool scrambling = false;
-  for (int e = kLeftFoot; e <= kRightFoot; ++e)
-    scrambling |= mode == Mode::Crawl && contacts.holds(e) && frictionHold(grasps[std::size_t(contacts.grasp[std::size_t(e)])], params_);
-  if (mode == Mode::Climb || scrambling) {
+  double highestFoot = -std::numeric_limits<double>::infinity();
+  for (int e = kLeftFoot; e <= kRightFoot; ++e) {
+    if (!contacts.holds(e)) continue;
+    const GraspPoint& foot = grasps[std::size_t(contacts.grasp[std::size_t(e)])];
+    scrambling |= mode == Mode::Crawl && frictionHold(foot, params_);
+    highestFoot = std::max(highestFoot, glm::dot(foot.p, kinematics_.up()));
+  }
+  const int top = topEdge(contacts);
+  const bool handsOnTop = mode == Mode::Crawl && top >= 0 &&
+                          glm::dot(grasps[std::size_t(top)].p, kinematics_.up()) - highestFoot > params_.stepRise;
+  if (mode == Mode::Climb || scrambling || handsOnTop) {
     Move mantle;
     mantle.mantle = true;
     mantle.resultMode = Mode::Walk;
     mantle.footholds = topFootholds(pose, contacts);
     mantle.score = 10.0;
     if (mantle.footholds.size() >= 2) moves.push_back(mantle);
+  }
+  // Stepping off a drop too deep to step down (walk -> walk through a short fall).
+  if (mode == Mode::Walk && contacts.footCount() == 2 && contacts.handCount() == 0) {
+    Move lower = lowerOffMove(pose, contacts);
+    if (!lower.footholds.empty()) moves.push_back(lower);
   }
   std::stable_sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) { return a.score > b.score; });
   return moves;
@@ -419,6 +450,58 @@ std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& cont
   std::vector<int> out;
   for (const auto& f : found) out.push_back(f.second);
   return out;
+}
+
+Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  const CollisionWorld& world = *kinematics_.environment().collision;
+  const glm::dvec3 up = kinematics_.up();
+  auto horizontal = [&](glm::dvec3 d) { return d - glm::dot(d, up) * up; };
+  Move lower;
+  lower.lowerOff = true;
+  lower.resultMode = Mode::Walk;
+  lower.score = 10.0;
+  const double feet = higherFoot(contacts);
+  double feetPotential = std::numeric_limits<double>::infinity();
+  for (int e = kLeftFoot; e <= kRightFoot; ++e)
+    feetPotential = std::min(feetPotential, graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])]);
+  // A walking step reaches down about a leg's length; deeper drops are stepped off.
+  const double shallowest = kinematics_.character().limbLength(kLeftFoot);
+  // Per landing (a standable hold with headroom that deep below, nearer the goal): the rim is
+  // the hold level with the feet farthest out towards it, within a stride of the front foot,
+  // and nothing lies just beyond the rim down to the landing's level.
+  std::vector<std::pair<double, int>> landings;
+  for (std::size_t l = 0; l < grasps.size(); ++l) {
+    const double drop = feet - glm::dot(grasps[l].p, up);
+    if (drop <= shallowest || drop > params_.lowerDepth || !standable(grasps[l], params_) || !headroom_[l]) continue;
+    if (!(graspPotential_[l] < feetPotential - params_.minProgress)) continue;
+    const glm::dvec3 toLanding = horizontal(grasps[l].p - pose[0]);
+    if (glm::length(toLanding) < 1e-6) continue;
+    const glm::dvec3 over = glm::normalize(toLanding);
+    double front = -std::numeric_limits<double>::infinity();
+    for (int e = kLeftFoot; e <= kRightFoot; ++e)
+      front = std::max(front, glm::dot(grasps[std::size_t(contacts.grasp[std::size_t(e)])].p - pose[0], over));
+    int rim = -1;
+    double rimOut = -std::numeric_limits<double>::infinity();
+    for (std::size_t g = 0; g < grasps.size(); ++g) {
+      if (grasps[g].type == GraspType::Pendent || std::abs(glm::dot(grasps[g].p, up) - feet) > 0.05) continue;
+      const double out = glm::dot(grasps[g].p - pose[0], over);
+      if (out > rimOut && out < front + params_.stride[0] && glm::length(horizontal(grasps[g].p - pose[0])) < 1.2)
+        rimOut = out, rim = int(g);
+    }
+    if (rim < 0 || !contacts.holdsGrasp(rim)) continue;  // the walker stands on the rim
+    const double beyond = glm::dot(grasps[l].p - grasps[std::size_t(rim)].p, over);
+    if (beyond < 0.1 || beyond > 1.2) continue;
+    // Free fall line just beyond the rim down to the landing's level: a drop, not a wall.
+    const glm::dvec3 edge = grasps[std::size_t(rim)].p + 0.1 * over;
+    if (world.segmentHits(glm::vec3(edge + 0.05 * up), glm::vec3(edge - (drop - 0.1) * up))) continue;
+    if (lower.target >= 0 && lower.target != rim) continue;  // one rim per move
+    lower.target = rim;
+    landings.push_back({beyond, int(l)});
+  }
+  std::sort(landings.begin(), landings.end());
+  for (const auto& l : landings) lower.footholds.push_back(l.second);
+  return lower;
 }
 
 }  // namespace clamber

@@ -40,6 +40,12 @@ struct LocomotionParams {
   // candidates may lie beyond the leg's reach (the body crouches first) and, when its swing
   // arc fails, posture synthesis makes it. Lower steps (a kerb, a hill) keep the arc [m]
   double highStep = 0.3;
+  // A drop deeper than a leg's length (a walking step down) and at most this deep below the rim
+  // the walker stands on is offered as a step-off (a crouch on the rim, a short fall) [m]
+  double lowerDepth = 1.7;
+  // A stride over a gap (no floor between the feet) may be this much longer than stepLength,
+  // and like a high step the body moves over the stance foot before the leg reaches [m]
+  double gapStride = 0.1;
 };
 
 // A foot alone may stand on g: a foothold or hybrid that faces up enough, and no friction
@@ -67,6 +73,10 @@ struct Move {
   // onto `footholds` (the top's holds, nearest the edge first), stand up.
   bool mantle = false;
   std::vector<int> footholds;
+  // The walk -> walk action of stepping off a drop (docs/locomotion.md): crouch on the rim
+  // `target` (held by one foot), the other foot down the face above one of `footholds` (the
+  // ground below, nearest the face first), a short free fall onto it.
+  bool lowerOff = false;
   bool isRelease() const { return target < 0 && !mantle; }
 };
 
@@ -90,10 +100,16 @@ class Locomotion {
   // headroom, level with the edge, up to 1.6 m beyond it, nearest the edge first (empty
   // when that hand is not at a top edge).
   std::vector<int> topFootholds(const Pose& pose, const Contacts& contacts) const;
+  // A walker standing on both feet, one on the rim of a drop: the step-off move (rim in
+  // `target`, landing holds in `footholds`), or a move with no footholds when there is none.
+  Move lowerOffMove(const Pose& pose, const Contacts& contacts) const;
 
   // Wavefront distance near grasp g, just off its surface: how far it is from the goal.
   double graspPotential(int g) const { return graspPotential_[std::size_t(g)]; }
   const LocomotionParams& params() const { return params_; }
+  // A walking step from a foot at `from` to a hold at `to` crosses a gap: the two are level
+  // within highStep and there is no floor within 0.3 m below the point halfway between them.
+  bool acrossGap(const glm::dvec3& from, const glm::dvec3& to) const;
   // A foothold on the foot's own side of the pelvis, across the body (always in 2D).
   bool footOnItsSide(const Pose& pose, int foot, const glm::dvec3& p) const;
 

@@ -26,6 +26,8 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Largest joint motion between two postures that stay consecutive frames (a grasp change):
 // below the 0.10 m continuity check of `verify`.
 constexpr double kMaxFrameMotion = 0.09;
+// A free fall's frames are kept as they are (never resampled), so they may come closer to it.
+constexpr double kMaxFallFrameMotion = 0.099;
 // Room kept between the body and the world in the postures the search moves to (descent,
 // random walks, synthesised postures): from a posture that touches, every move touches.
 constexpr double kRoom = 0.01;
@@ -93,7 +95,8 @@ class Search {
   bool correctPosture(State& s, Mode mode, const Contacts& evaluateWith, int steps, double targetDiscomfort,
                       double potentialCeiling, int reachEffector, const glm::dvec3& reachTarget, bool recordSteps);
   bool tryMove(const Move& move);
-  // A walking step onto a hold more than LocomotionParams::highStep above or below a foot's hold.
+  // A walking step onto a hold more than LocomotionParams::highStep above or below a foot's hold,
+  // or a stride over a gap (Locomotion::acrossGap).
   bool highStep(const Contacts& contacts, const Move& move) const;
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
   bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
@@ -117,6 +120,16 @@ class Search {
   bool makeLiftRoom(const PathNode& from, const Contacts& during, std::vector<PathNode>& nodes, PathNode& lifted);
   bool mantle(State& s, const Move& move);
   bool mantleStep(State& s, MantleSearch& m, int depth);
+  bool lowerOff(State& s, const Move& move);
+  // The free fall from the last of `nodes` (the `low` foot hanging above hold `landing`, the
+  // `rear` foot on the rim, lifted over `overRim`): appends a frame per 1/fps until the low
+  // foot lands; false when a frame is invalid.
+  bool dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim);
+  // Moves the body from `from` to `to` holding `during`, the free feet carried on straight
+  // up off their holds, through `via` (over a rim) and on; appends the postures to `nodes`, false at the first
+  // invalid one.
+  bool carryFeet(const PathNode& from, const Config& to, const Contacts& during, const glm::dvec3& via,
+                 std::vector<PathNode>& nodes);
   void randomWalk();
   void backtrack();
   void startPosture();
@@ -666,14 +679,206 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   return false;
 }
 
+// Stepping off a drop (walk -> walk, docs/locomotion.md): a person standing on the rim crouches
+// on that leg and reaches down beyond the face with the other foot until it hangs a short fall
+// above the ground, then lets go: both feet leave (the rear foot lifted over the rim), the body
+// falls under gravity at the frame rate, and the low foot lands on its hold.
+bool Search::lowerOff(State& s, const Move& move) {
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+  const glm::dvec3 up = kin_.up();
+  auto horizontal = [&](glm::dvec3 d) { return d - glm::dot(d, up) * up; };
+  const glm::dvec3 rim = kin_.grasp(move.target).p;
+  const glm::dvec3 over = glm::normalize(horizontal(kin_.grasp(move.footholds.front()).p - rim));
+  const int stance = s.contacts.grasp[kLeftFoot] == move.target ? kLeftFoot : kRightFoot;
+  const int swing = stance == kLeftFoot ? kRightFoot : kLeftFoot;
+  Contacts onRim = s.contacts;
+  onRim.grasp[std::size_t(swing)] = -1;
+  int failures[4] = {};  // why tries failed (trace)
+  const PostureMoves::Stats before = moves_.stats();
+  for (std::size_t i = 0; i < move.footholds.size() && i < 3; ++i) {
+    const GraspPoint& landing = kin_.grasp(move.footholds[i]);
+    // The shortest fall first: the swing foot as low as the crouch on the rim lets it go.
+    for (double fall : {0.1, 0.2, 0.3, 0.4}) {
+      const glm::dvec3 hang = landing.p + fall * up;
+      auto reachDown = [&](Config& q) { return character_.reach(q, swing, hang); };
+      // Where the pelvis can be: a deep crouch's hip-to-foot distance from the rim (the knee's
+      // fold limits it to about a third of the leg) and within the other leg's reach of the
+      // hanging foot: the upper crossing of those two circles in the plane of the drop.
+      const double leg = character_.limbLength(swing), crouch = 0.36 * leg, stretch = 0.93 * leg;
+      const glm::dvec2 toHang(glm::dot(hang - rim, over), glm::dot(hang - rim, up));
+      const double apart = glm::length(toHang);
+      if (apart > crouch + stretch || apart < stretch - crouch) continue;
+      const double along = (crouch * crouch - stretch * stretch + apart * apart) / (2 * apart);
+      const double aside = std::sqrt(std::max(0.0, crouch * crouch - along * along));
+      const glm::dvec2 axis = toHang / apart, normal(-axis.y, axis.x);
+      glm::dvec2 seat = along * axis + aside * normal;
+      if ((along * axis - aside * normal).y > seat.y) seat = along * axis - aside * normal;
+      const glm::dvec3 hint = rim + seat.x * over + seat.y * up;
+      for (int k = 0; k < 40 && !outOfTime(); ++k) {
+        PathNode low{s.q, s.pose, onRim, Mode::Walk, false};
+        if (!moves_.sample(s.q, onRim, hint, 0.25, 0.6, low.q, low.pose, reachDown)) {
+          ++failures[0];
+          continue;
+        }
+        PathNode previous{s.q, s.pose, s.contacts, s.mode, false}, lifted;
+        if (!liftOff(previous, onRim, lifted) || !validLift(previous, lifted)) {
+          ++failures[1];
+          continue;
+        }
+        std::vector<PathNode> nodes{lifted};
+        if (!carryFeet(lifted, low.q, onRim, rim + 0.15 * over + 0.1 * up, nodes)) {
+          ++failures[2];
+          continue;
+        }
+        if (!dropFrom(nodes, stance, swing, move.footholds[i], rim + 0.12 * over + 0.08 * up)) {
+          ++failures[3];
+          continue;
+        }
+        if (trace) std::fprintf(stderr, "  lower-off: dropped %.2f m onto g%d\n", fall, move.footholds[i]);
+        path_.insert(path_.end(), nodes.begin(), nodes.end());
+        s.q = nodes.back().q;
+        s.pose = nodes.back().pose;
+        s.contacts = nodes.back().contacts;
+        s.mode = Mode::Walk;
+        return true;
+      }
+    }
+  }
+  if (trace)
+    std::fprintf(stderr, "  lower-off: no way down (no crouch %d [unplaced %ld, unreachable %ld, colliding %ld], no lift-off %d, "
+                 "foot not carried %d, fall %d)\n", failures[0], moves_.stats().unplaced - before.unplaced,
+                 moves_.stats().unreachable - before.unreachable, moves_.stats().colliding - before.colliding, failures[1],
+                 failures[2], failures[3]);
+  return false;
+}
+
+bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim) {
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+  const glm::dvec3 up = kin_.up();
+  const GraspPoint& land = kin_.grasp(landing);
+  const PathNode release = nodes.back();
+  const glm::dvec3 lowStart = kin_.effectorPosition(release.pose, low);
+  const double height = glm::dot(lowStart - land.p, up);
+  // The free fall, sampled at the frame rate (these frames are kept as they are: the fall's
+  // timing is physical, and at 30 fps a fall of up to about 0.45 m keeps every joint within
+  // 0.10 m a frame).
+  const double dt = 1.0 / params_.fps, gravity = 9.81;
+  const glm::dvec3 rearStart = kin_.effectorPosition(release.pose, rear);
+  glm::dvec3 overDir = overRim - rearStart;
+  overDir -= glm::dot(overDir, up) * up;
+  overDir = glm::length(overDir) > 1e-9 ? glm::normalize(overDir) : glm::dvec3(0.0);
+  PathNode previous = release;
+  bool overTheRim = false;
+  const Contacts none;
+  for (int k = 1; k < 200; ++k) {
+    const double fallen = 0.5 * gravity * (k * dt) * (k * dt);
+    PathNode node = previous;
+    node.q = release.q;
+    const bool touch = fallen >= height;
+    const glm::dvec3 lowNow = touch ? land.p : lowStart - fallen * up;
+    character_.anchorAt(node.q, low, lowNow);
+    // The rear foot comes up off the rim and over its edge, then hangs beside the low foot; it
+    // moves towards each aim by at most 9 cm a frame.
+    const glm::dvec3 rearNow = kin_.effectorPosition(previous.pose, rear);
+    if (!overTheRim && glm::length(rearNow - overRim) < 0.02) overTheRim = true;
+    const glm::dvec3 aim = overTheRim ? lowNow + 0.15 * up - 0.1 * overDir : overRim;
+    glm::dvec3 towards = aim - rearNow;
+    if (glm::length(towards) > 0.09) towards *= 0.09 / glm::length(towards);
+    if (!character_.reach(node.q, rear, rearNow + towards))
+      for (int c : character_.limbCoordinates(rear)) node.q[c] = previous.q[c];  // the leg as it was
+    node.contacts = none;
+    if (touch) node.contacts.grasp[std::size_t(low)] = landing;
+    node.mode = touch ? Mode::Walk : Mode::Free;
+    node.fromRandomWalk = false;
+    character_.forwardKinematics(node.q, node.pose);
+    if (!character_.withinLimits(node.q) || !kin_.collisionFree(node.pose, node.contacts) ||
+        !kin_.pathClear(previous.pose, previous.contacts, node.pose, node.contacts) ||
+        maxJointDisplacement(previous.pose, node.pose) > kMaxFallFrameMotion) {
+      if (trace) std::fprintf(stderr, "    drop: frame %d of a %.2f m fall invalid\n", k, height);
+      return false;
+    }
+    nodes.push_back(node);
+    previous = node;
+    if (touch) return true;
+  }
+  return false;
+}
+
+bool Search::carryFeet(const PathNode& from, const Config& to, const Contacts& during, const glm::dvec3& via,
+                       std::vector<PathNode>& nodes) {
+  Pose toPose;
+  character_.forwardKinematics(to, toPose);
+  // Each free foot's way: straight up off its hold (by a hand's breadth, clear of the top),
+  // to `via`, to where `to` puts it; walked at an even pace along its length.
+  constexpr double kRise = 0.15;
+  std::vector<glm::dvec3> way[kEffectorCount];
+  double length[kEffectorCount] = {};
+  double travel = maxJointDisplacement(from.pose, toPose);
+  const glm::dvec3 up = kin_.up();
+  for (int e = kLeftFoot; e <= kRightFoot; ++e) {
+    const glm::dvec3 start = kin_.effectorPosition(from.pose, e);
+    way[e] = {start, start + kRise * up, via, kin_.effectorPosition(toPose, e)};
+    for (std::size_t i = 1; i < way[e].size(); ++i) length[e] += glm::length(way[e][i] - way[e][i - 1]);
+    travel = std::max(travel, length[e]);
+  }
+  auto along = [&](int e, double t) {
+    double d = t * length[e];
+    for (std::size_t i = 1; i < way[e].size(); ++i) {
+      const double piece = glm::length(way[e][i] - way[e][i - 1]);
+      if (d <= piece || i + 1 == way[e].size()) return glm::mix(way[e][i - 1], way[e][i], piece > 0 ? std::min(1.0, d / piece) : 1.0);
+      d -= piece;
+    }
+    return way[e].back();
+  };
+  const int steps = std::max(1, int(std::ceil(travel / params_.transferStep)));
+  PathNode previous = from;
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+  for (int k = 1; k <= steps; ++k) {
+    const double t = double(k) / steps;
+    PathNode node = previous;
+    // The body follows late (t squared): the feet are over the edge before it moves far.
+    for (int j = 0; j < character_.dof(); ++j) {
+      const double w = character_.isRootTranslation(j) ? t * t : t;
+      node.q[j] = (1 - w) * from.q[j] + w * to[j];
+    }
+    node.contacts = during;
+    node.fromRandomWalk = false;
+    // The held limbs first (satisfy places the body on its anchor hold), then the free feet.
+    bool ok = kin_.satisfy(node.q, during, node.pose);
+    // A foot out of reach of its way keeps the interpolated leg (the checks below judge it).
+    for (int e = kLeftFoot; e <= kRightFoot && ok; ++e)
+      if (!during.holds(e)) character_.reach(node.q, e, along(e, t));
+    character_.forwardKinematics(node.q, node.pose);
+    const char* why = !ok || !character_.withinLimits(node.q)                                 ? "ik"
+                      : !kin_.collisionFree(node.pose, during)                               ? "hit"
+                      : !kin_.pathClear(previous.pose, previous.contacts, node.pose, during) ? "tunnel"
+                      : maxJointDisplacement(previous.pose, node.pose) > kMaxFrameMotion     ? "jump"
+                                                                                             : nullptr;
+    if (why) {
+      if (trace)
+        std::fprintf(stderr, "      carry: %s at step %d/%d, pelvis (%.2f,%.2f) feet (%.2f,%.2f) (%.2f,%.2f)\n", why, k,
+                     steps, node.pose[0].x, node.pose[0].y, kin_.effectorPosition(node.pose, 0).x,
+                     kin_.effectorPosition(node.pose, 0).y, kin_.effectorPosition(node.pose, 1).x,
+                     kin_.effectorPosition(node.pose, 1).y);
+      return false;
+    }
+    nodes.push_back(node);
+    previous = node;
+  }
+  return true;
+}
+
 bool Search::highStep(const Contacts& contacts, const Move& move) const {
   const double limit = params_.locomotion.highStep;
   if (move.target < 0 || isHand(move.effector)) return false;
   const glm::dvec3 up = kin_.up();
-  for (int e = kLeftFoot; e <= kRightFoot; ++e)  // from the stance foot or from the swinging foot's old hold
-    if (contacts.holds(e) &&
-        std::abs(glm::dot(kin_.grasp(move.target).p - kin_.grasp(contacts.grasp[std::size_t(e)]).p, up)) > limit)
-      return true;
+  for (int e = kLeftFoot; e <= kRightFoot; ++e) {  // from the stance foot or from the swinging foot's old hold
+    if (!contacts.holds(e)) continue;
+    const glm::dvec3 held = kin_.grasp(contacts.grasp[std::size_t(e)]).p;
+    if (std::abs(glm::dot(kin_.grasp(move.target).p - held, up)) > limit) return true;
+    // A stride over a gap is made the same way (the body moves over the stance foot).
+    if (e != move.effector && fsm_.acrossGap(held, kin_.grasp(move.target).p)) return true;
+  }
   return false;
 }
 
@@ -716,6 +921,11 @@ bool Search::tryMove(const Move& move) {
   ++moveStats_.tried;
   if (move.mantle) {
     if (!mantle(s, move)) return fail();
+    return commit(s);
+  }
+  if (move.lowerOff) {
+    if (!lowerOff(s, move)) return fail();
+    for (std::size_t i = rollback; i < path_.size(); ++i) path_[i].mode = classify(path_[i].contacts, env_.grasps);
     return commit(s);
   }
   if (move.isRelease()) {
@@ -936,7 +1146,7 @@ bool Search::run() {
     for (const Move& m : moves) {
       // No move back to a contact set of the last few moves (a foot put on a hold and let go
       // of again, round and round, now with one foot, now with the other).
-      if (!m.mantle && recentlyHeld(fsm_.apply(state_.contacts, m, 0))) continue;
+      if (!m.mantle && !m.lowerOff && recentlyHeld(fsm_.apply(state_.contacts, m, 0))) continue;
       if (tried++ >= params_.movesPerRound || outOfTime()) break;
       if (tryMove(m)) {
         moved = true;
