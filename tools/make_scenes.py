@@ -975,6 +975,52 @@ def boulder2d():
                       (0.3, 0.0), (5.2, 0.0))
 
 
+# bars3d's monkey bars: rungs across the way (along z), between two side rails, at a height the
+# humanoid reaches standing (its straight arm reaches 2.0 m with the pelvis 0.9 m up).
+BARS3D_RUNG_Y = 1.955          # rung axis; its underside, where a hand hangs, is 1.93 m up
+BARS3D_RUNG_RADIUS = 0.025
+BARS3D_RUNG_SPACING = 0.375
+
+
+def bars3d():
+    """Monkey bars in 3D (issue 11, swinging): a platform, a 2.5 m pit no one steps across, monkey
+    bars over it (round rungs 0.375 m apart, 1.93 m up, the first over the platform where the
+    walker stands, the last over the landing) and a landing 0.4 m lower than the platform, to
+    drop onto and walk on."""
+    pit_x0, pit_x1, pit_floor, landing_top = 1.0, 3.5, -1.8, -0.4
+    first_rung, rungs = 0.55, 11
+    rail_x0 = first_rung - 0.25
+    rail_x1 = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + 0.25
+    rail_z, rail_half = 0.45, 0.025
+    post_half = 0.03
+    solids = [
+        box3d("platform", -1.5, pit_x0, pit_floor - 0.2, 0.0, -1.5, 1.5),
+        box3d("pit_floor", pit_x0 - EMBED_3D, pit_x1 + EMBED_3D, pit_floor - 0.2, pit_floor, -1.5, 1.5),
+        box3d("landing", pit_x1, 7.0, pit_floor - 0.2, landing_top, -1.5, 1.5),
+    ]
+    y0, y1 = BARS3D_RUNG_Y - rail_half, BARS3D_RUNG_Y + rail_half
+    for side, z in (("left", -rail_z), ("right", rail_z)):
+        solids.append(box3d("rail_%s" % side, rail_x0, rail_x1, y0, y1, z - rail_half, z + rail_half))
+        # Posts from the floors up into the rails (embedded, so no two solids share a face).
+        for end, x, floor in (("start", rail_x0 + post_half, 0.0), ("end", rail_x1 - post_half, landing_top)):
+            solids.append(box3d("post_%s_%s" % (end, side), x - post_half, x + post_half, floor - EMBED_3D,
+                                y0 + EMBED_3D, z - post_half, z + post_half))
+    # Rungs: 12-sided prisms along z whose ends sit inside the rails.
+    for i in range(rungs):
+        x = first_rung + BARS3D_RUNG_SPACING * i
+        section = [(x + BARS3D_RUNG_RADIUS * math.cos(2 * math.pi * (k + 0.5) / 12),
+                    BARS3D_RUNG_Y + BARS3D_RUNG_RADIUS * math.sin(2 * math.pi * (k + 0.5) / 12)) for k in range(12)]
+        solids.append(Prism("rung_%02d" % (i + 1), section, -rail_z, rail_z))
+    return {
+        "dir": "bars3d", "mesh": "bars3d.obj", "space": "3d", "character": "humanoid",
+        "title": "bars3d: monkey bars over a 2.5 m pit, from a platform to a lower landing",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [first_rung - 0.1, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [5.6, landing_top + PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -992,7 +1038,8 @@ def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
-                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d()):
+                  ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
+                  bars3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
