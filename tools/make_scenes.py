@@ -977,20 +977,20 @@ def boulder2d():
 
 # bars3d's monkey bars: rungs across the way (along z), between two side rails, at a height the
 # humanoid reaches standing (its straight arm reaches 2.0 m with the pelvis 0.9 m up).
-BARS3D_RUNG_Y = 1.955          # rung axis; its underside, where a hand hangs, is 1.93 m up
+BARS3D_RUNG_Y = 2.005          # rung axis; its underside, where a hand hangs, is 1.98 m up
 BARS3D_RUNG_RADIUS = 0.025
 BARS3D_RUNG_SPACING = 0.375
 
 
 def bars3d():
     """Monkey bars in 3D (issue 11, swinging): a platform, a 2.5 m pit no one steps across, monkey
-    bars over it (round rungs 0.375 m apart, 1.93 m up, the first over the platform where the
+    bars over it (round rungs 0.375 m apart, 1.98 m up, the first over the platform where the
     walker stands, the last over the landing) and a landing 0.4 m lower than the platform, to
     drop onto and walk on."""
     pit_x0, pit_x1, pit_floor, landing_top = 1.0, 3.5, -1.8, -0.4
     first_rung, rungs = 0.55, 11
     rail_x0 = first_rung - 0.25
-    rail_x1 = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + 0.25
+    rail_x1 = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + 0.6  # the posts clear of the arms after the drop
     rail_z, rail_half = 0.45, 0.025
     post_half = 0.03
     solids = [

@@ -1165,8 +1165,9 @@ class StepPlanner {
   long order_ = 2;
 };
 
-// Frames at `frameStep` of fastest-joint travel apart, picked from the dense postures
-// (each exact: no interpolation, so contacts hold exactly); contact changes are kept.
+}  // namespace
+
+// Path.h. Frames picked, not blended: each dense posture is exact, so contacts hold exactly.
 Path evenFrames(const Path& dense, double frameStep) {
   Path frames{dense.front()};
   for (std::size_t i = 1; i < dense.size(); ++i) {
@@ -1179,14 +1180,19 @@ Path evenFrames(const Path& dense, double frameStep) {
   return frames;
 }
 
-}  // namespace
-
 PlanResult planAlongGuide(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                           unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                           const ProgressSink& progress) {
+  return planAlongGuideFrom(env, character, params, seed, env.scene.startRoot, searchEnd, finishEnd, progress);
+}
+
+PlanResult planAlongGuideFrom(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+                              unsigned long long seed, const glm::dvec3& startRoot, Clock::time_point searchEnd,
+                              Clock::time_point finishEnd, const ProgressSink& progress) {
   const auto started = Clock::now();
   const GuideParams& p = params.guide;
-  const Scene& scene = env.scene;
+  Scene scene = env.scene;
+  scene.startRoot = startRoot;
   const CrawlShape crawl = crawlShape(character);
   Walkable walk(*env.collision, p, crawl);
   if (std::getenv("CLAMBER_TRACE"))

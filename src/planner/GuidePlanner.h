@@ -37,4 +37,11 @@ PlanResult planAlongGuide(const Environment& environment, const CharacterModel& 
                           std::chrono::steady_clock::time_point searchEnd,
                           std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress);
 
+// The same walk from another standing place than the scene's start: the pelvis at
+// `startRoot` (a landing after swinging, SwingPlanner.h). Its errors name start.root.
+PlanResult planAlongGuideFrom(const Environment& environment, const CharacterModel& character,
+                              const PlannerParams& params, unsigned long long seed, const glm::dvec3& startRoot,
+                              std::chrono::steady_clock::time_point searchEnd,
+                              std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress);
+
 }  // namespace clamber

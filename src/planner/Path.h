@@ -21,4 +21,8 @@ using Path = std::vector<PathNode>;
 // Largest displacement of any joint between two poses [m].
 double maxJointDisplacement(const Pose& a, const Pose& b);
 
+// Frames at `frameStep` of fastest-joint travel apart, picked from dense postures (a few
+// centimetres apart); every contact change is kept, with the posture before it.
+Path evenFrames(const Path& dense, double frameStep);
+
 }  // namespace clamber

@@ -13,6 +13,7 @@
 
 #include "geometry/Error.h"
 #include "src/planner/GuidePlanner.h"
+#include "src/planner/SwingPlanner.h"
 #include "src/planner/Path.h"
 #include "src/planner/PostureMoves.h"
 #include "src/planner/StartCheck.h"
@@ -1024,8 +1025,16 @@ void summarise(const Path& frames, PlanReport& report) {
 PlanResult planMotion(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
                       unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                       const ProgressSink& progress) {
-  if (character.planningStrategy() == PlanningStrategy::GuideThenContacts)
-    return planAlongGuide(environment, character, params, seed, searchEnd, finishEnd, progress);
+  if (character.planningStrategy() == PlanningStrategy::GuideThenContacts) {
+    try {
+      return planAlongGuide(environment, character, params, seed, searchEnd, finishEnd, progress);
+    } catch (const PlanningFailure&) {
+      // No walking route: monkey bars overhead may span the gap (SwingPlanner.h).
+      const std::optional<MonkeyBars> bars = findMonkeyBars(environment);
+      if (!bars) throw;
+      return planSwing(environment, character, params, *bars, seed, searchEnd, finishEnd, progress);
+    }
+  }
   const auto started = Clock::now();
   PlanResult result;
   Search search(environment, character, params, seed, searchEnd, progress);

@@ -1,0 +1,595 @@
+#include "src/planner/SwingPlanner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <initializer_list>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "geometry/Error.h"
+#include "src/planner/Contacts.h"
+#include "src/planner/GuidePlanner.h"
+#include "src/planner/Path.h"
+
+namespace clamber {
+
+std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const SwingParams& params) {
+  const Scene& scene = environment.scene;
+  glm::dvec3 forward = scene.goalRoot - scene.startRoot;
+  forward.y = 0.0;
+  if (glm::length(forward) < 1e-6) return std::nullopt;
+  forward = glm::normalize(forward);
+  const glm::dvec3 right = glm::cross(forward, glm::dvec3(0.0, 1.0, 0.0));
+  struct Candidate {
+    double along, across;
+    int index;
+  };
+  // Undersides of bars within a standing reach, near the way.
+  std::vector<Candidate> candidates;
+  for (std::size_t i = 0; i < environment.grasps.size(); ++i) {
+    const GraspPoint& g = environment.grasps[i];
+    if (g.type == GraspType::Load || g.n.y > -0.7) continue;
+    const double rise = g.p.y - scene.startRoot.y;
+    if (rise < params.reachAbovePelvis[0] || rise > params.reachAbovePelvis[1]) continue;
+    const glm::dvec3 offset = g.p - scene.startRoot;
+    const double across = glm::dot(offset, right), along = glm::dot(offset, forward);
+    if (std::fabs(across) > params.maxRungLateral || along < -0.4) continue;
+    candidates.push_back({along, across, int(i)});
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.along < b.along || (a.along == b.along && a.index < b.index); });
+  MonkeyBars bars;
+  bars.forward = forward;
+  std::vector<double> alongs;
+  for (std::size_t first = 0; first < candidates.size();) {
+    std::size_t last = first;
+    while (last + 1 < candidates.size() && candidates[last + 1].along - candidates[first].along < params.rungTolerance) ++last;
+    // The hold nearest gripHalfWidth on each side of the way.
+    std::array<int, 2> hands{-1, -1};
+    std::array<double, 2> best{HUGE_VAL, HUGE_VAL};
+    for (std::size_t k = first; k <= last; ++k) {
+      const int side = candidates[k].across < 0.0 ? 0 : 1;
+      if (std::fabs(candidates[k].across) < 0.05) continue;
+      const double miss = std::fabs(std::fabs(candidates[k].across) - params.gripHalfWidth);
+      if (miss < best[std::size_t(side)]) best[std::size_t(side)] = miss, hands[std::size_t(side)] = candidates[k].index;
+    }
+    const double along = candidates[first].along;
+    first = last + 1;
+    if (hands[0] < 0 || hands[1] < 0) continue;
+    // The first rung within reach of the standing pelvis; then each within a move of the last.
+    if (alongs.empty() ? along > 0.35 : along - alongs.back() > params.maxRungGap) break;
+    if (!alongs.empty() && along - alongs.back() < 0.2) continue;
+    alongs.push_back(along);
+    bars.rungs.push_back(hands);
+  }
+  if (bars.rungs.size() < 3 || alongs.back() - alongs.front() < 1.0) return std::nullopt;
+  return bars;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+const glm::dvec3 kUp(0.0, 1.0, 0.0);
+const double kPi = 3.14159265358979323846;
+const double kGravity = 9.81;
+const int kSwingMode = 3;          // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
+const double kMaxDenseJump = 0.08; // joint travel between built postures at most [m]
+const double kHandOff = 0.05;      // a free hand or foot next to a surface: a forearm's radius and 1 cm [m]
+const double kMaxFallJump = 0.09;  // in the drop's frames (verify allows 0.10) [m]
+// Hanging legs: knees bent so the feet clear a platform below the first and last rungs.
+const double kHangHipFlexion = 0.35, kHangKnee = 1.7, kHangAnkle = 0.05;
+const double kBehindGrips = 0.05;  // the hanging pelvis behind the middle of the grips [m]
+const int kYawCoordinate = 3;      // the humanoid's q: x, y, z, yaw, ... (Humanoid.h)
+
+double smoothstep(double t) { return t * t * (3.0 - 2.0 * t); }
+
+bool tracing() { return std::getenv("CLAMBER_TRACE") != nullptr; }
+
+class SwingBuilder {
+ public:
+  SwingBuilder(const Environment& env, const CharacterModel& character, const SwingParams& params,
+               const MonkeyBars& bars, std::mt19937_64& random)
+      : env_(env), character_(character), p_(params), bars_(bars), kin_(character, env), grasps_(env.grasps) {
+    right_ = glm::cross(bars.forward, kUp);
+    std::uniform_real_distribution<double> sway(params.swayAcross[0], params.swayAcross[1]);
+    sway_ = sway(random);
+    lead_ = (random() & 1) ? kRightHand : kLeftHand;
+    limbs_ = limbsCoordinates({kLeftFoot, kRightFoot, kLeftHand, kRightHand});
+    Pose pose;
+    character.forwardKinematics(hangingBody(glm::dvec3(0.0)), pose);
+    for (int hand : {kLeftHand, kRightHand})
+      shoulder_[std::size_t(hand - kLeftHand)] = pose[character.limbRootJoint(hand)] - pose[character.landmarks().pelvis];
+  }
+
+  const Path& dense() const { return dense_; }
+  std::vector<GraspPoint>& grasps() { return grasps_; }
+  const std::string& failure() const { return failure_; }
+  double maxSwingDiscomfort() const { return maxDiscomfort_; }
+
+  // Phase 1: the standing start, then each hand up onto the first rung.
+  bool reachUp() {
+    Config q = character_.standingPose(env_.scene.startRoot, bars_.forward);
+    Contacts feet;
+    for (int foot : {kLeftFoot, kRightFoot}) {
+      Pose pose;
+      character_.forwardKinematics(q, pose);
+      const std::optional<glm::dvec3> ground = groundUnder(kin_.effectorPosition(pose, foot));
+      if (!ground) return fail("no ground under the standing feet at the start");
+      GraspPoint g;
+      g.p = *ground;
+      g.n = kUp;
+      g.type = GraspType::Load;
+      feet.grasp[std::size_t(foot)] = int(grasps_.size());
+      grasps_.push_back(g);
+      if (!character_.reachHold(q, foot, Hold{g.p, g.n}, env_.collision.get()))
+        return fail("the start's feet cannot stand on the ground");
+    }
+    if (!append(q, feet, Mode::Walk)) return fail("the standing start posture is not valid");
+    Contacts held = feet;
+    for (int hand : {lead_, other(lead_)}) {
+      const GraspPoint& grip = grasps_[std::size_t(bars_.rungs[0][std::size_t(hand - kLeftHand)])];
+      // Up in front of the body to 7 cm below the grip, then straight up onto it.
+      Config below = dense_.back().q;
+      if (!character_.reachHoldNear(below, hand, Hold{grip.p + 0.07 * grip.n, glm::dvec3(0.0)}, env_.collision.get(),
+                                    dense_.back().q))
+        return fail("a hand cannot reach under the first rung");
+      if (!interpolate(below, character_.limbCoordinates(hand), held, Mode::Walk)) return fail("reaching up is blocked");
+      // A hand in the air stays a forearm's radius and a centimetre off the bar.
+      for (int k = 1; k <= 2; ++k) {
+        Config up = dense_.back().q;
+        const bool last = k == 2;
+        const Hold target = last ? Hold{grip.p, grip.n} : Hold{grip.p + kHandOff * grip.n, glm::dvec3(0.0)};
+        if (last) held.grasp[std::size_t(hand)] = gripIndex(0, hand);
+        if (!character_.reachHoldNear(up, hand, target, env_.collision.get(), dense_.back().q) ||
+            !append(up, held, Mode::Walk))
+          return fail("a hand cannot take the first rung");
+      }
+    }
+    return true;
+  }
+
+  // Phase 2: the pelvis under the rung (feet still down), then the feet up: hanging.
+  bool hangOn() {
+    rungs_ = {0, 0};
+    const Config start = dense_.back().q;
+    const Contacts held = dense_.back().contacts;
+    const glm::dvec3 from = glm::dvec3(start[0], start[1], start[2]);
+    const glm::dvec3 to = hangPelvis(rungs_);
+    const int samples = std::max(2, int(std::ceil(glm::length(to - from) / p_.denseStep)));
+    for (int i = 1; i <= samples; ++i) {
+      Config q = dense_.back().q;
+      const glm::dvec3 at = glm::mix(from, to, smoothstep(double(i) / samples));
+      q[0] = at.x, q[1] = at.y, q[2] = at.z;
+      if (!holdAll(q, held) || !append(q, held, Mode::Walk)) return fail("moving under the first rung is blocked");
+    }
+    Contacts hands = held;
+    hands.grasp[kLeftFoot] = hands.grasp[kRightFoot] = -1;
+    // The soles leave the ground straight up, clear of it by a foot's radius and more.
+    Config off = dense_.back().q;
+    for (int foot : {kLeftFoot, kRightFoot}) {
+      const GraspPoint& g = grasps_[std::size_t(held.grasp[std::size_t(foot)])];
+      if (!character_.reachHoldNear(off, foot, Hold{g.p + kHandOff * g.n, g.n}, env_.collision.get(), dense_.back().q))
+        return fail("the feet cannot leave the ground under the first rung");
+    }
+    // (From nearly straight legs the knees move more than the soles: allowed as in the drop.)
+    if (!append(off, hands, Mode::Swing, kMaxFallJump)) return fail("the feet cannot leave the ground under the first rung");
+    // Legs and trunk into the hanging posture.
+    const Config hanging = hangingBody(to);
+    std::vector<int> body = limbsCoordinates({kLeftFoot, kRightFoot});
+    for (int c = 0; c < character_.dof(); ++c)
+      if (!character_.isRootTranslation(c) && std::find(limbs_.begin(), limbs_.end(), c) == limbs_.end()) body.push_back(c);
+    if (!interpolate(hanging, body, hands, Mode::Swing)) return fail("lifting the feet off the ground is blocked");
+    return true;
+  }
+
+  // Phase 3: hand over hand to the last rung.
+  bool handOverHand() {
+    const int last = int(bars_.rungs.size()) - 1;
+    int mover = lead_;
+    while (std::max(rungs_[0], rungs_[1]) < last) {
+      const int holder = other(mover);
+      std::array<int, 2> next = rungs_;
+      next[std::size_t(mover - kLeftHand)] = std::max(rungs_[0], rungs_[1]) + 1;
+      if (!moveHand(mover, holder, next)) return false;
+      rungs_ = next;
+      mover = holder;
+    }
+    // The trailing hand joins the other on the last rung: the body under it, facing ahead.
+    std::array<int, 2> matched{last, last};
+    if (!moveHand(mover, other(mover), matched)) return false;
+    rungs_ = matched;
+    return true;
+  }
+
+  // Phase 4 up to the landing: the legs straighten under the hang, both hands let go, the
+  // body falls (gravity's timing) onto `landing`, the walker's first posture, with the arms
+  // still up; then the arms come down to it.
+  bool drop(const PathNode& landing) {
+    Config hang = dense_.back().q;
+    const Contacts hands = dense_.back().contacts;
+    // The walker's legs and trunk, the hanging arms.
+    Config touch = landing.q;
+    for (int hand : {kLeftHand, kRightHand})
+      for (int c : character_.limbCoordinates(hand)) touch[c] = hang[c];
+    Config straight = hang;
+    const std::vector<int> legs = limbsCoordinates({kLeftFoot, kRightFoot});
+    for (int c : legs) straight[c] = landing.q[c];
+    if (!interpolate(straight, legs, hands, Mode::Swing)) return fail("the legs cannot straighten under the last rungs");
+    hang = dense_.back().q;
+    const double fall = hang[1] - touch[1];
+    if (fall < 0.0 || fall > p_.maxDrop) return fail("the drop from the last rungs is not 0-" + std::to_string(p_.maxDrop) + " m");
+    if (fall < kHandOff) return fail("no room below the last rung to drop");
+    fallFrom_ = dense_.size();
+    // The first frame lets go: everything a hand's clearance lower, the hands off the rung.
+    // Then the fall from rest, y = y0 - g t^2 / 2 (more frames if a joint would move more
+    // than 9 cm in one), the last frame on the landing's footholds.
+    const int gravityFrames = 1 + std::max(2, int(std::ceil(std::sqrt(2.0 * fall / kGravity) * fps_)));
+    for (int frames = gravityFrames; frames < gravityFrames + 8; ++frames) {
+      bool ok = true;
+      for (int i = 1; i <= frames && ok; ++i) {
+        const double t = double(i) / frames, fallen = double(i - 1) / (frames - 1);
+        Config q = hang;
+        for (int c = 0; c < character_.dof(); ++c) q[c] = (1.0 - t) * hang[c] + t * touch[c];
+        q[1] = hang[1] - kHandOff - (fall - kHandOff) * fallen * fallen;
+        ok = append(q, i == frames ? landing.contacts : Contacts{}, i == frames ? Mode::Walk : Mode::Free, kMaxFallJump);
+      }
+      if (ok) break;
+      dense_.resize(fallFrom_);
+    }
+    if (dense_.size() == fallFrom_) return fail("the drop is blocked");
+    fallTo_ = dense_.size();
+    if (!interpolate(landing.q, limbsCoordinates({kLeftHand, kRightHand}), landing.contacts, Mode::Walk)) return fail("the arms cannot come down after the drop");
+    return true;
+  }
+
+  // Where the walk starts after the drop: the pelvis over the landing ground straight
+  // below the last hang, at the walking height.
+  std::optional<glm::dvec3> landingRoot(double pelvisHeight) const {
+    const glm::dvec3 above = hangPelvis({int(bars_.rungs.size()) - 1, int(bars_.rungs.size()) - 1});
+    const std::optional<glm::dvec3> ground = groundUnder(above - glm::dvec3(0.0, 0.5, 0.0), p_.maxDrop + 1.5);
+    if (!ground) return std::nullopt;
+    return glm::dvec3(above.x, ground->y + pelvisHeight, above.z);
+  }
+
+  // The frames of the built postures: picked at `frameStep` (exact postures, so contacts
+  // hold), except the drop's, which keep gravity's timing.
+  Path frames(double frameStep) const {
+    const Path before(dense_.begin(), dense_.begin() + long(fallFrom_));
+    const Path after(dense_.begin() + long(fallTo_) - 1, dense_.end());
+    Path out = evenFrames(before, frameStep);
+    out.insert(out.end(), dense_.begin() + long(fallFrom_), dense_.begin() + long(fallTo_) - 1);
+    const Path landed = evenFrames(after, frameStep);
+    out.insert(out.end(), landed.begin(), landed.end());
+    return out;
+  }
+
+  void setFps(double fps) { fps_ = fps; }
+
+ private:
+  // The coordinates of the listed limbs.
+  std::vector<int> limbsCoordinates(std::initializer_list<int> effectors) const {
+    std::vector<int> out;
+    for (int e : effectors)
+      for (int c : character_.limbCoordinates(e)) out.push_back(c);
+    return out;
+  }
+
+  static int other(int hand) { return hand == kLeftHand ? kRightHand : kLeftHand; }
+  int gripIndex(int rung, int hand) const { return bars_.rungs[std::size_t(rung)][std::size_t(hand - kLeftHand)]; }
+  const GraspPoint& grip(int rung, int hand) const { return grasps_[std::size_t(gripIndex(rung, hand))]; }
+
+  bool fail(const std::string& why) {
+    if (failure_.empty()) failure_ = why;
+    return false;
+  }
+
+  // The first surface straight below p (within `depth`), by bisection of a vertical probe
+  // from 0.2 m above it.
+  std::optional<glm::dvec3> groundUnder(const glm::dvec3& p, double depth = 0.5) const {
+    const glm::dvec3 top = p + 0.2 * kUp, bottom = p - depth * kUp;
+    auto hits = [&](double t) { return env_.collision->segmentHits(glm::vec3(top), glm::vec3(glm::mix(top, bottom, t))); };
+    if (!hits(1.0)) return std::nullopt;
+    double lo = 0.0, hi = 1.0;
+    for (int k = 0; k < 40; ++k) {
+      const double middle = 0.5 * (lo + hi);
+      (hits(middle) ? hi : lo) = middle;
+    }
+    return glm::mix(top, bottom, hi);
+  }
+
+  // The hanging body at `pelvis`, facing along the bars: the swing template, legs hanging.
+  // `turn` [rad] turns it about up (positive: the right shoulder forward).
+  Config hangingBody(const glm::dvec3& pelvis, double turn = 0.0) const {
+    Config q = character_.modePosture(kSwingMode, character_.standingPose(pelvis, bars_.forward));
+    q[kYawCoordinate] += turn;
+    setHangingLegs(q);
+    return q;
+  }
+  // The body faces square to the line between its hands (both arms overhead in its frontal
+  // plane: a hand behind the chest's plane would need a shoulder flexed past its 180
+  // degrees), the way round nearest the way ahead; the turn [rad] from facing ahead.
+  double stanceTurn(const std::array<int, 2>& rungs) const {
+    glm::dvec3 between = grip(rungs[1], kRightHand).p - grip(rungs[0], kLeftHand).p;
+    between.y = 0.0;
+    glm::dvec3 facing = glm::cross(between, kUp);
+    if (glm::dot(facing, bars_.forward) < 0.0) facing = -facing;
+    return std::atan2(-glm::dot(facing, right_), glm::dot(facing, bars_.forward));
+  }
+  // The body's facing after `turn`.
+  glm::dvec3 facingAfter(double turn) const { return std::cos(turn) * bars_.forward - std::sin(turn) * right_; }
+
+  void setHangingLegs(Config& q) const {
+    for (int foot : {kLeftFoot, kRightFoot}) {
+      const std::vector<int> leg = character_.limbCoordinates(foot);  // hip flexion, abduction, rotation, knee, ankle, inversion
+      q[leg[0]] = kHangHipFlexion, q[leg[1]] = 0.05, q[leg[2]] = 0.0, q[leg[3]] = kHangKnee, q[leg[4]] = kHangAnkle,
+      q[leg[5]] = 0.0;
+    }
+  }
+
+  // The pelvis below the hands on `rungs` (left, right): under the middle of the grips, as
+  // high as lets each arm span hangArmFraction of its length.
+  glm::dvec3 hangPelvis(const std::array<int, 2>& rungs) const {
+    // A little behind the grips, so that both hands are in front of the chest.
+    glm::dvec3 pelvis = 0.5 * (grip(rungs[0], kLeftHand).p + grip(rungs[1], kRightHand).p) -
+                        kBehindGrips * facingAfter(stanceTurn(rungs));
+    double height = HUGE_VAL;
+    for (int hand : {kLeftHand, kRightHand}) {
+      const glm::dvec3& g = grip(rungs[std::size_t(hand - kLeftHand)], hand).p;
+      const glm::dvec3 offset = turned(shoulder_[std::size_t(hand - kLeftHand)], stanceTurn(rungs));
+      const double reach = p_.hangArmFraction * character_.limbLength(hand);
+      const glm::dvec3 shoulder = pelvis + offset;
+      const double horizontal = std::hypot(g.x - shoulder.x, g.z - shoulder.z);
+      height = std::min(height, g.y - offset.y - std::sqrt(std::max(0.0, reach * reach - horizontal * horizontal)));
+    }
+    pelvis.y = height;
+    return pelvis;
+  }
+
+  // v turned by `angle` about up (as a yaw turns the body).
+  static glm::dvec3 turned(const glm::dvec3& v, double angle) {
+    const double c = std::cos(angle), s = std::sin(angle);
+    return glm::dvec3(c * v.x + s * v.z, v.y, -s * v.x + c * v.z);
+  }
+
+  // Every held limb of `contacts` back on its hold with the body as q has it.
+  bool holdAll(Config& q, const Contacts& contacts) const {
+    const Config near = dense_.back().q;
+    for (int e = 0; e < kEffectorCount; ++e) {
+      if (!contacts.holds(e)) continue;
+      const GraspPoint& g = grasps_[std::size_t(contacts.grasp[std::size_t(e)])];
+      if (!character_.reachHoldNear(q, e, Hold{g.p, g.n}, env_.collision.get(), near)) return false;
+    }
+    return true;
+  }
+
+  // From the last posture to `target` in the coordinates listed (the rest kept), in joint
+  // space, the held limbs kept on their holds; more samples when a joint jumps.
+  bool interpolate(const Config& target, const std::vector<int>& coordinates, const Contacts& contacts, Mode mode) {
+    const PathNode from = dense_.back();
+    const std::size_t before = dense_.size();
+    Pose end;
+    character_.forwardKinematics(target, end);
+    int samples = std::max(2, int(std::ceil(maxJointDisplacement(from.pose, end) / p_.denseStep)));
+    for (int attempt = 0; attempt < 3; ++attempt, samples *= 2) {
+      bool ok = true;
+      for (int i = 1; i <= samples && ok; ++i) {
+        const double t = smoothstep(double(i) / samples);
+        Config q = dense_.back().q;
+        for (int c : coordinates) q[c] = (1.0 - t) * from.q[c] + t * target[c];
+        ok = holdAll(q, contacts) && append(q, contacts, mode);
+      }
+      if (ok) return true;
+      dense_.resize(before);
+    }
+    return false;
+  }
+
+  // One hand-over-hand move: `mover` lets go, travels below the bars to its rung in `next`
+  // and takes it, while the body swings under `holder`'s hand.
+  bool moveHand(int mover, int holder, const std::array<int, 2>& next) {
+    const glm::dvec3 fromPelvis(dense_.back().q[0], dense_.back().q[1], dense_.back().q[2]);
+    const glm::dvec3 toPelvis = hangPelvis(next);
+    const GraspPoint& leave = grip(rungs_[std::size_t(mover - kLeftHand)], mover);
+    const GraspPoint& take = grip(next[std::size_t(mover - kLeftHand)], mover);
+    const GraspPoint& hold = grip(rungs_[std::size_t(holder - kLeftHand)], holder);
+    Contacts one;
+    one.grasp[std::size_t(holder)] = gripIndex(rungs_[std::size_t(holder - kLeftHand)], holder);
+    Contacts both = one;
+    both.grasp[std::size_t(mover)] = gripIndex(next[std::size_t(mover - kLeftHand)], mover);
+    const double across = holder == kRightHand ? 1.0 : -1.0;
+    const double handPath = glm::length(take.p - leave.p) + 2.0 * p_.handDip;
+    const std::size_t before = dense_.size();
+    for (int samples = std::max(8, int(std::ceil(handPath / p_.denseStep))), attempt = 0; attempt < 3; ++attempt, samples *= 2) {
+      bool ok = true;
+      for (int i = 1; i <= samples && ok; ++i) {
+        const double t = double(i) / samples, s = smoothstep(t);
+        // The body swings under the holding hand, towards its side a little.
+        const glm::dvec3 pelvis = glm::mix(fromPelvis, toPelvis, s) + right_ * (across * sway_ * std::sin(kPi * t));
+        Config q = hangingBody(pelvis, (1.0 - s) * stanceTurn(rungs_) + s * stanceTurn(next));
+        const Config& near = dense_.back().q;
+        ok = character_.reachHoldNear(q, holder, Hold{hold.p, hold.n}, env_.collision.get(), near);
+        if (!ok && tracing()) std::fprintf(stderr, "swing: holding hand IK fails\n");
+        if (ok && i == samples) {
+          ok = character_.reachHoldNear(q, mover, Hold{take.p, take.n}, env_.collision.get(), near);
+        } else if (ok) {
+          // Down off the rung, forward below the others, up onto the next.
+          // In the air the hand is at least a forearm's radius and a centimetre off the bars.
+          const double depth = kHandOff + (p_.handDip - kHandOff) * std::sin(kPi * t);
+          const glm::dvec3 point = glm::mix(leave.p, take.p, s) - kUp * depth;
+          ok = character_.reachHoldNear(q, mover, Hold{point, glm::dvec3(0.0)}, env_.collision.get(), near);
+        }
+        if (!ok && tracing()) {
+          Pose pose;
+          character_.forwardKinematics(q, pose);
+          const glm::dvec3 shoulder = pose[character_.limbRootJoint(mover)];
+          std::fprintf(stderr, "swing: hand IK fails at t %.3f of the move to rung %d: %.3f m from the shoulder (%.3f %.3f %.3f), turn %.2f\n", t,
+                       next[std::size_t(mover - kLeftHand)] + 1, glm::length(take.p - shoulder), take.p.x - shoulder.x,
+                       take.p.y - shoulder.y, take.p.z - shoulder.z, q[kYawCoordinate]);
+        }
+        ok = ok && append(q, i == samples ? both : one, Mode::Swing);
+      }
+      if (ok) return true;
+      dense_.resize(before);
+    }
+    return fail("a hand-over-hand move to rung " + std::to_string(next[std::size_t(mover - kLeftHand)] + 1) +
+                " is blocked");
+  }
+
+  // Appends a posture when it is valid: within limits, collision-free (contacting ends
+  // trimmed), no more than maxJump of joint travel from the last and not tunnelling.
+  bool append(const Config& q, const Contacts& contacts, Mode mode, double maxJump = kMaxDenseJump) {
+    PathNode node;
+    node.q = q;
+    node.contacts = contacts;
+    node.mode = mode;
+    character_.forwardKinematics(q, node.pose);
+    const char* refusal = nullptr;
+    if (!character_.withinLimits(q)) refusal = "limits";
+    else if (!kin_.collisionFree(node.pose, contacts)) refusal = "collision";
+    else if (!dense_.empty() && maxJointDisplacement(dense_.back().pose, node.pose) > maxJump) refusal = "jump";
+    else if (!dense_.empty() && !kin_.pathClear(dense_.back().pose, dense_.back().contacts, node.pose, contacts))
+      refusal = "tunnel";
+    if (refusal) {
+      if (tracing() && !dense_.empty())
+        for (int j = 0; j < node.pose.size; ++j)
+          if (glm::length(node.pose[j] - dense_.back().pose[j]) > 0.03)
+            std::fprintf(stderr, "swing:   joint %s moves %.3f m\n", character_.skeleton().joints[std::size_t(j)].name.c_str(),
+                         glm::length(node.pose[j] - dense_.back().pose[j]));
+      if (tracing() && refusal[0] == 'c') {
+        const std::vector<glm::dvec3> joints(node.pose.joints.begin(), node.pose.joints.begin() + node.pose.size);
+        std::vector<Capsule> capsules;
+        frameCapsules(character_.skeleton(), joints, contacts.list(), capsules);
+        for (std::size_t l = 0; l < capsules.size(); ++l)
+          if (env_.collision->capsuleIntersects(capsules[l]))
+            std::fprintf(stderr, "swing:   link %s collides\n", character_.skeleton().links[l].name.c_str());
+      }
+      if (tracing())
+        std::fprintf(stderr, "swing: posture refused (%s) at pelvis (%.3f %.3f %.3f), %d built\n", refusal, q[0], q[1],
+                     q[2], int(dense_.size()));
+      return false;
+    }
+    if (mode == Mode::Swing) {
+      Contacts hands;
+      for (int hand : {kLeftHand, kRightHand}) hands.grasp[std::size_t(hand)] = contacts.grasp[std::size_t(hand)];
+      if (hands.count() > 0) maxDiscomfort_ = std::max(maxDiscomfort_, kin_.discomfort(Mode::Swing, node.pose, hands));
+    }
+    dense_.push_back(node);
+    return true;
+  }
+
+  const Environment& env_;
+  const CharacterModel& character_;
+  const SwingParams& p_;
+  const MonkeyBars& bars_;
+  ContactKinematics kin_;
+  std::vector<GraspPoint> grasps_;
+  glm::dvec3 right_{0.0};
+  std::array<glm::dvec3, 2> shoulder_{};
+  double sway_ = 0.0, fps_ = 30.0, maxDiscomfort_ = 0.0;
+  int lead_ = kLeftHand;
+  std::array<int, 2> rungs_{0, 0};
+  std::vector<int> limbs_;  // every limb's coordinates
+  Path dense_;
+  std::size_t fallFrom_ = 0, fallTo_ = 0;
+  std::string failure_;
+};
+
+MotionFrame motionFrame(const PathNode& node, const CharacterModel& character) {
+  MotionFrame frame;
+  frame.q.assign(node.q.values.begin(), node.q.values.begin() + character.dof());
+  frame.mode = node.mode;
+  frame.jointsWorld.assign(node.pose.joints.begin(), node.pose.joints.begin() + node.pose.size);
+  frame.contacts = node.contacts.list();
+  return frame;
+}
+
+// report.json's counts over the whole motion.
+void summarise(const Motion& motion, PlanReport& report) {
+  report.frames = motion.frames.size();
+  report.modesUsed.clear();
+  report.modeChanges = report.graspChanges = 0;
+  report.pathLengthMetres = 0.0;
+  auto held = [](const MotionFrame& f, int effector) {
+    for (const Contact& c : f.contacts)
+      if (c.effector == effector) return c.grasp;
+    return -1;
+  };
+  for (std::size_t i = 0; i < motion.frames.size(); ++i) {
+    const MotionFrame& frame = motion.frames[i];
+    if (std::find(report.modesUsed.begin(), report.modesUsed.end(), modeName(frame.mode)) == report.modesUsed.end())
+      report.modesUsed.push_back(modeName(frame.mode));
+    if (i == 0) continue;
+    const MotionFrame& previous = motion.frames[i - 1];
+    report.modeChanges += frame.mode != previous.mode;
+    report.pathLengthMetres += glm::length(frame.jointsWorld[0] - previous.jointsWorld[0]);
+    for (int e = 0; e < kEffectorCount; ++e)
+      report.graspChanges += held(frame, e) >= 0 && held(frame, e) != held(previous, e);
+  }
+}
+
+}  // namespace
+
+PlanResult planSwing(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
+                     const MonkeyBars& bars, unsigned long long seed, Clock::time_point searchEnd,
+                     Clock::time_point finishEnd, const ProgressSink& progress, const SwingParams& swing) {
+  const auto started = Clock::now();
+  PlanResult result;
+  result.report.seed = seed;
+  std::mt19937_64 random(seed);
+  SwingBuilder builder(environment, character, swing, bars, random);
+  builder.setFps(params.fps);
+  auto unsolved = [&](const std::string& why) {
+    result.report.failureReason = "swinging: " + why;
+    result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+    return result;
+  };
+  // The walk after the landing first: its first posture is where the drop must end.
+  const std::optional<glm::dvec3> landing = builder.landingRoot(params.guide.walkPelvisHeight);
+  if (!landing) return unsolved("no ground below the last rungs to drop onto");
+  PlanResult walk;
+  try {
+    walk = planAlongGuideFrom(environment, character, params, seed, *landing, searchEnd, finishEnd, progress);
+  } catch (const InputError& e) {
+    return unsolved(std::string("no standing place to land on below the last rungs (") + e.what() + ")");
+  } catch (const PlanningFailure& e) {
+    return unsolved(std::string("no walk from the landing to the goal (") + e.what() + ")");
+  }
+  if (!walk.report.solved || walk.motion.frames.empty())
+    return unsolved("no walk from the landing to the goal (" + walk.report.failureReason + ")");
+  // The walker's grasps start with the environment's: its footholds and the bars' indices stay.
+  builder.grasps() = walk.motion.grasps;
+  PathNode landed;
+  {
+    const MotionFrame& first = walk.motion.frames.front();
+    landed.q.size = character.dof();
+    for (int c = 0; c < character.dof(); ++c) landed.q[c] = first.q[std::size_t(c)];
+    character.forwardKinematics(landed.q, landed.pose);
+    for (const Contact& c : first.contacts) landed.contacts.grasp[std::size_t(c.effector)] = c.grasp;
+    landed.mode = Mode::Walk;
+  }
+  const bool built = builder.reachUp() && builder.hangOn() && builder.handOverHand() && builder.drop(landed);
+  if (!built) return unsolved(builder.failure());
+  if (progress)
+    progress("swing: " + std::to_string(bars.rungs.size()) + " rungs, " + std::to_string(builder.dense().size()) +
+             " postures, largest swing discomfort " + std::to_string(builder.maxSwingDiscomfort()));
+
+  Motion& motion = result.motion;
+  motion.fps = params.fps;
+  motion.skeleton = character.skeleton();
+  motion.grasps = builder.grasps();
+  for (const PathNode& node : builder.frames(params.playbackSpeed / params.fps))
+    motion.frames.push_back(motionFrame(node, character));
+  // The walker's first frame is the landing posture the arms came down to.
+  motion.frames.insert(motion.frames.end(), walk.motion.frames.begin() + 1, walk.motion.frames.end());
+  summarise(motion, result.report);
+  result.report.solved = true;
+  result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+}  // namespace clamber

@@ -1,0 +1,66 @@
+#pragma once
+// Swinging in 3D (docs/planner.md, "3D swinging"): monkey bars for the humanoid. Where the
+// walking guide finds no route (a pit), a run of rungs overhead — pendent holds on their
+// undersides, across the way from start to goal, each within a hand-over-hand move of the
+// last — may span the gap. The motion is built move by move, no search:
+//   1. standing under the first rung (walk), each hand reaches up onto it in turn;
+//   2. the pelvis goes under the rung, the feet leave the ground, knees bent (swing);
+//   3. hand over hand: one hand at a time travels below the bars from its rung to the one
+//      beyond the other hand's, the body hanging below and swinging under the holding hand
+//      (a small sway towards it), legs hanging;
+//   4. from the last two rungs, over ground the walker can start from, both hands let go: a
+//      drop of the pelvis of at most `maxDrop` (free frames, timed by gravity, no joint more
+//      than 9 cm a frame), the feet land on the walker's first footholds, the arms come down;
+//   5. the walking planner (GuidePlanner.h) from there to the goal.
+// Every posture is exact (contacts by the limb IK), collision-free with contacting ends
+// trimmed as verify trims them, within limits, and no joint's path tunnels; consecutive
+// postures are at most 8 cm of joint travel apart. Modes follow from contacts: walk while a
+// foot is down, swing while only hands hold, free in the drop.
+//
+// Units: metres, radians. Nothing here throws for a scene without bars: findMonkeyBars
+// returns nothing, planSwing a report with solved = false and the reason.
+
+#include <chrono>
+#include <optional>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "src/planner/Planner.h"
+
+namespace clamber {
+
+struct SwingParams {
+  double rungTolerance = 0.06;   // pendent points this close along the way are one rung [m] > 0
+  double maxRungGap = 0.5;       // consecutive rungs at most this far apart along the way [m] > 0
+  double maxRungLateral = 0.38;  // hand holds at most this far across from the way [m] > 0
+  double gripHalfWidth = 0.22;   // hands hold the points nearest this far to either side [m] > 0
+  double reachAbovePelvis[2] = {0.85, 1.15};  // rung underside above the standing pelvis [m]
+  double hangArmFraction = 0.92; // a hanging arm spans this share of its length at most (0, 1]
+  double swayAcross[2] = {0.03, 0.08};  // the body sways this far towards the holding hand
+                                        // (the seed picks within the range) [m] >= 0
+  double handDip = 0.14;         // a moving hand passes this far below the bars [m] > 0
+  double maxDrop = 1.0;          // the pelvis falls at most this far when letting go [m] > 0
+  double denseStep = 0.02;       // joint travel between built postures, about [m] > 0
+};
+
+// A run of rungs from the start towards the goal: for each rung, the hold each hand takes
+// (indices into the environment's grasps: left, right of the way).
+struct MonkeyBars {
+  std::vector<std::array<int, 2>> rungs;
+  glm::dvec3 forward{1.0, 0.0, 0.0};  // horizontal unit, start to goal
+};
+
+// The rungs overhead from the scene's start (the first within arm's reach of the standing
+// pelvis) towards its goal, while each is within maxRungGap of the last; nothing when fewer
+// than three rungs, or when the last is not beyond the first by at least a metre.
+std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const SwingParams& params = {});
+
+// Plans start -> goal over the bars and then walking (the humanoid). searchEnd bounds the
+// walk after the landing as it bounds planAlongGuide.
+PlanResult planSwing(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
+                     const MonkeyBars& bars, unsigned long long seed, std::chrono::steady_clock::time_point searchEnd,
+                     std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
+                     const SwingParams& swing = {});
+
+}  // namespace clamber
