@@ -574,6 +574,8 @@ PlanResult planSwing(const Environment& environment, const CharacterModel& chara
   }
   const bool built = builder.reachUp() && builder.hangOn() && builder.handOverHand() && builder.drop(landed);
   if (!built) return unsolved(builder.failure());
+  // The construction is short (a tenth of a second on bars3d) and bounded; the limit still holds.
+  if (Clock::now() > finishEnd) return unsolved("no path found within the time limit");
   if (progress)
     progress("swing: " + std::to_string(bars.rungs.size()) + " rungs, " + std::to_string(builder.dense().size()) +
              " postures, largest swing discomfort " + std::to_string(builder.maxSwingDiscomfort()));
