@@ -143,6 +143,9 @@ TEST(Swing3d, NoDropOfMoreThanAMetre) {
   EXPECT_NE(plan.err.find("the drop from the last rungs"), std::string::npos) << plan.err;
 }
 
+// The ground's height under x: the platform, the pit, the landing (tools/make_scenes.py).
+double groundAt(double x) { return x < 1.0 ? 0.0 : x < 3.5 ? -1.8 : -0.4; }
+
 int jointIndex(const json& motion, const std::string& name) {
   const json& joints = motion["skeleton"]["joints"];
   for (std::size_t i = 0; i < joints.size(); ++i)
@@ -153,7 +156,7 @@ int jointIndex(const json& motion, const std::string& name) {
 
 // bars3d end to end, two seeds: segments walk (reach up), swing, free (the drop), walk; while
 // swinging only hands hold, pendent holds on the rungs, at least one at every frame and never
-// both changing at once, the hands above the head and the feet clear of the ground; the
+// both changing at once, the hands above the head and the toes clear of the ground below; the
 // drop is at most 1 m and lands on both feet on the landing; the goal is reached.
 TEST(Swing3d, MonkeyBarsCrossedHandOverHandThenDropAndWalk) {
   const fs::path folder = scratchFolder("swing3d_plan");
@@ -198,7 +201,10 @@ TEST(Swing3d, MonkeyBarsCrossedHandOverHandThenDropAndWalk) {
         EXPECT_GT(double(joints[std::size_t(leftHand)][1]), headY) << "frame " << f;
         EXPECT_GT(double(joints[std::size_t(rightHand)][1]), headY) << "frame " << f;
         EXPECT_LT(headY, kRungUnderside - 0.05) << "frame " << f;
-        for (int toe : {leftToe, rightToe}) EXPECT_GT(double(joints[std::size_t(toe)][1]), 0.05) << "frame " << f;
+        for (int toe : {leftToe, rightToe}) {
+          const double x = double(joints[std::size_t(toe)][0]);
+          EXPECT_GT(double(joints[std::size_t(toe)][1]), groundAt(x) + 0.03) << "frame " << f;
+        }
         // One hand changes its hold at a time.
         int changed = 0;
         for (const char* hand : {"l_hand", "r_hand"})

@@ -81,8 +81,13 @@ const int kSwingMode = 3;          // CharacterModel::modePosture: 0 walk, 1 cra
 const double kMaxDenseJump = 0.08; // joint travel between built postures at most [m]
 const double kHandOff = 0.05;      // a free hand or foot next to a surface: a forearm's radius and 1 cm [m]
 const double kMaxFallJump = 0.09;  // in the drop's frames (verify allows 0.10) [m]
-// Hanging legs: knees bent so the feet clear a platform below the first and last rungs.
-const double kHangHipFlexion = 0.35, kHangKnee = 1.7, kHangAnkle = 0.05;
+// Hanging legs: knees bent so the feet clear a platform below the rungs; over a pit nearly
+// straight (0.55 rad of knee: comfy limbs count a leg at more than 97 % of its length), toes down.
+const double kBentHip = 0.35, kBentKnee = 1.7, kBentAnkle = 0.05;
+const double kStraightHip = 0.15, kStraightKnee = 0.55, kStraightAnkle = -0.4;
+// The legs straighten where the ground is this far below the pelvis, under it and 0.45 m
+// ahead and behind (a straight leg is 0.93 m; the feet clear the ground by 0.25 m at least).
+const double kStraightLegRoom = 1.25, kStraightLegReachAlong = 0.45;
 const double kBehindGrips = 0.05;  // the hanging pelvis behind the middle of the grips [m]
 const int kYawCoordinate = 3;      // the humanoid's q: x, y, z, yaw, ... (Humanoid.h)
 
@@ -304,11 +309,21 @@ class SwingBuilder {
 
   // The hanging body at `pelvis`, facing along the bars: the swing template, legs hanging.
   // `turn` [rad] turns it about up (positive: the right shoulder forward).
-  Config hangingBody(const glm::dvec3& pelvis, double turn = 0.0) const {
+  // `straight` in [0, 1] blends the legs from bent to straight.
+  Config hangingBody(const glm::dvec3& pelvis, double turn = 0.0, double straight = 0.0) const {
     Config q = character_.modePosture(kSwingMode, character_.standingPose(pelvis, bars_.forward));
     q[kYawCoordinate] += turn;
-    setHangingLegs(q);
+    setHangingLegs(q, straight);
     return q;
+  }
+  // 1 where straight hanging legs have room below `pelvis`, else 0.
+  double legRoom(const glm::dvec3& pelvis) const {
+    for (double along : {-kStraightLegReachAlong, 0.0, kStraightLegReachAlong}) {
+      const glm::dvec3 at = pelvis + along * bars_.forward;
+      const std::optional<glm::dvec3> ground = groundUnder(at, kStraightLegRoom);
+      if (ground) return 0.0;
+    }
+    return 1.0;
   }
   // The body faces square to the line between its hands (both arms overhead in its frontal
   // plane: a hand behind the chest's plane would need a shoulder flexed past its 180
@@ -323,11 +338,12 @@ class SwingBuilder {
   // The body's facing after `turn`.
   glm::dvec3 facingAfter(double turn) const { return std::cos(turn) * bars_.forward - std::sin(turn) * right_; }
 
-  void setHangingLegs(Config& q) const {
+  void setHangingLegs(Config& q, double straight = 0.0) const {
+    auto blend = [&](double bent, double straightened) { return (1.0 - straight) * bent + straight * straightened; };
     for (int foot : {kLeftFoot, kRightFoot}) {
       const std::vector<int> leg = character_.limbCoordinates(foot);  // hip flexion, abduction, rotation, knee, ankle, inversion
-      q[leg[0]] = kHangHipFlexion, q[leg[1]] = 0.05, q[leg[2]] = 0.0, q[leg[3]] = kHangKnee, q[leg[4]] = kHangAnkle,
-      q[leg[5]] = 0.0;
+      q[leg[0]] = blend(kBentHip, kStraightHip), q[leg[1]] = 0.05, q[leg[2]] = 0.0;
+      q[leg[3]] = blend(kBentKnee, kStraightKnee), q[leg[4]] = blend(kBentAnkle, kStraightAnkle), q[leg[5]] = 0.0;
     }
   }
 
@@ -394,6 +410,19 @@ class SwingBuilder {
   bool moveHand(int mover, int holder, const std::array<int, 2>& next) {
     const glm::dvec3 fromPelvis(dense_.back().q[0], dense_.back().q[1], dense_.back().q[2]);
     const glm::dvec3 toPelvis = hangPelvis(next);
+    // The legs straighten (or bend) during the move when both ends agree; they are kept as
+    // they are when that is blocked.
+    const double legsWanted = std::min(legRoom(fromPelvis), legRoom(toPelvis));
+    if (tryMoveHand(mover, holder, next, fromPelvis, toPelvis, legsWanted) ||
+        (legsWanted != legs_ && tryMoveHand(mover, holder, next, fromPelvis, toPelvis, legs_)))
+      return true;
+    return fail("a hand-over-hand move to rung " + std::to_string(next[std::size_t(mover - kLeftHand)] + 1) +
+                " is blocked");
+  }
+
+  // moveHand with the legs going from legs_ to `legsTo`; more postures when a joint jumps.
+  bool tryMoveHand(int mover, int holder, const std::array<int, 2>& next, const glm::dvec3& fromPelvis,
+                   const glm::dvec3& toPelvis, double legsTo) {
     const GraspPoint& leave = grip(rungs_[std::size_t(mover - kLeftHand)], mover);
     const GraspPoint& take = grip(next[std::size_t(mover - kLeftHand)], mover);
     const GraspPoint& hold = grip(rungs_[std::size_t(holder - kLeftHand)], holder);
@@ -410,15 +439,14 @@ class SwingBuilder {
         const double t = double(i) / samples, s = smoothstep(t);
         // The body swings under the holding hand, towards its side a little.
         const glm::dvec3 pelvis = glm::mix(fromPelvis, toPelvis, s) + right_ * (across * sway_ * std::sin(kPi * t));
-        Config q = hangingBody(pelvis, (1.0 - s) * stanceTurn(rungs_) + s * stanceTurn(next));
+        Config q = hangingBody(pelvis, (1.0 - s) * stanceTurn(rungs_) + s * stanceTurn(next), (1.0 - s) * legs_ + s * legsTo);
         const Config& near = dense_.back().q;
         ok = character_.reachHoldNear(q, holder, Hold{hold.p, hold.n}, env_.collision.get(), near);
-        if (!ok && tracing()) std::fprintf(stderr, "swing: holding hand IK fails\n");
         if (ok && i == samples) {
           ok = character_.reachHoldNear(q, mover, Hold{take.p, take.n}, env_.collision.get(), near);
         } else if (ok) {
-          // Down off the rung, forward below the others, up onto the next.
-          // In the air the hand is at least a forearm's radius and a centimetre off the bars.
+          // Down off the rung, forward below the others, up onto the next; in the air the
+          // hand is at least a forearm's radius and a centimetre off the bars.
           const double depth = kHandOff + (p_.handDip - kHandOff) * std::sin(kPi * t);
           const glm::dvec3 point = glm::mix(leave.p, take.p, s) - kUp * depth;
           ok = character_.reachHoldNear(q, mover, Hold{point, glm::dvec3(0.0)}, env_.collision.get(), near);
@@ -427,17 +455,18 @@ class SwingBuilder {
           Pose pose;
           character_.forwardKinematics(q, pose);
           const glm::dvec3 shoulder = pose[character_.limbRootJoint(mover)];
-          std::fprintf(stderr, "swing: hand IK fails at t %.3f of the move to rung %d: %.3f m from the shoulder (%.3f %.3f %.3f), turn %.2f\n", t,
-                       next[std::size_t(mover - kLeftHand)] + 1, glm::length(take.p - shoulder), take.p.x - shoulder.x,
-                       take.p.y - shoulder.y, take.p.z - shoulder.z, q[kYawCoordinate]);
+          std::fprintf(stderr, "swing: hand IK fails at t %.3f of the move to rung %d (grip %.3f m from the shoulder)\n", t,
+                       next[std::size_t(mover - kLeftHand)] + 1, glm::length(take.p - shoulder));
         }
         ok = ok && append(q, i == samples ? both : one, Mode::Swing);
       }
-      if (ok) return true;
+      if (ok) {
+        legs_ = legsTo;
+        return true;
+      }
       dense_.resize(before);
     }
-    return fail("a hand-over-hand move to rung " + std::to_string(next[std::size_t(mover - kLeftHand)] + 1) +
-                " is blocked");
+    return false;
   }
 
   // Appends a posture when it is valid: within limits, collision-free (contacting ends
@@ -491,6 +520,7 @@ class SwingBuilder {
   glm::dvec3 right_{0.0};
   std::array<glm::dvec3, 2> shoulder_{};
   double sway_ = 0.0, fps_ = 30.0, maxDiscomfort_ = 0.0;
+  double legs_ = 0.0;  // how straight the hanging legs are now, 0 bent .. 1 straight
   int lead_ = kLeftHand;
   std::array<int, 2> rungs_{0, 0};
   std::vector<int> limbs_;  // every limb's coordinates
