@@ -137,10 +137,10 @@ class SwingBuilder {
     if (!append(q, feet, Mode::Walk)) return fail("the standing start posture is not valid");
     Contacts held = feet;
     for (int hand : {lead_, other(lead_)}) {
-      const GraspPoint& grip = grasps_[std::size_t(bars_.rungs[0][std::size_t(hand - kLeftHand)])];
+      const GraspPoint& bar = grip(0, hand);
       // Up in front of the body to 7 cm below the grip, then straight up onto it.
       Config below = dense_.back().q;
-      if (!character_.reachHoldNear(below, hand, Hold{grip.p + 0.07 * grip.n, glm::dvec3(0.0)}, env_.collision.get(),
+      if (!character_.reachHoldNear(below, hand, Hold{bar.p + 0.07 * bar.n, glm::dvec3(0.0)}, env_.collision.get(),
                                     dense_.back().q))
         return fail("a hand cannot reach under the first rung");
       if (!interpolate(below, character_.limbCoordinates(hand), held, Mode::Walk)) return fail("reaching up is blocked");
@@ -148,7 +148,7 @@ class SwingBuilder {
       for (int k = 1; k <= 2; ++k) {
         Config up = dense_.back().q;
         const bool last = k == 2;
-        const Hold target = last ? Hold{grip.p, grip.n} : Hold{grip.p + kHandOff * grip.n, glm::dvec3(0.0)};
+        const Hold target = last ? Hold{bar.p, bar.n} : Hold{bar.p + kHandOff * bar.n, glm::dvec3(0.0)};
         if (last) held.grasp[std::size_t(hand)] = gripIndex(0, hand);
         if (!character_.reachHoldNear(up, hand, target, env_.collision.get(), dense_.back().q) ||
             !append(up, held, Mode::Walk))
@@ -227,7 +227,11 @@ class SwingBuilder {
     if (!interpolate(straight, legs, hands, Mode::Swing)) return fail("the legs cannot straighten under the last rungs");
     hang = dense_.back().q;
     const double fall = hang[1] - touch[1];
-    if (fall < 0.0 || fall > p_.maxDrop) return fail("the drop from the last rungs is not 0-" + std::to_string(p_.maxDrop) + " m");
+    if (fall > p_.maxDrop) {
+      char line[96];
+      std::snprintf(line, sizeof line, "the drop from the last rungs would be %.2f m (at most %g m)", fall, p_.maxDrop);
+      return fail(line);
+    }
     if (fall < kHandOff) return fail("no room below the last rung to drop");
     fallFrom_ = dense_.size();
     // The first frame lets go: everything a hand's clearance lower, the hands off the rung.
@@ -248,7 +252,8 @@ class SwingBuilder {
     }
     if (dense_.size() == fallFrom_) return fail("the drop is blocked");
     fallTo_ = dense_.size();
-    if (!interpolate(landing.q, limbsCoordinates({kLeftHand, kRightHand}), landing.contacts, Mode::Walk)) return fail("the arms cannot come down after the drop");
+    if (!interpolate(landing.q, limbsCoordinates({kLeftHand, kRightHand}), landing.contacts, Mode::Walk))
+      return fail("the arms cannot come down after the drop");
     return true;
   }
 

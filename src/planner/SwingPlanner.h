@@ -7,7 +7,8 @@
 //   2. the pelvis goes under the rung, the feet leave the ground, knees bent (swing);
 //   3. hand over hand: one hand at a time travels below the bars from its rung to the one
 //      beyond the other hand's, the body hanging below and swinging under the holding hand
-//      (a small sway towards it), legs hanging;
+//      (a small sway towards it), legs hanging (knees bent over a platform, nearly straight
+//      over a pit);
 //   4. from the last two rungs, over ground the walker can start from, both hands let go: a
 //      drop of the pelvis of at most `maxDrop` (free frames, timed by gravity, no joint more
 //      than 9 cm a frame), the feet land on the walker's first footholds, the arms come down;
