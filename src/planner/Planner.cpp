@@ -14,6 +14,7 @@
 #include "geometry/Error.h"
 #include "src/planner/ClimbRoute.h"
 #include "src/planner/GuidePlanner.h"
+#include "src/planner/SwingPlanner.h"
 #include "src/planner/Path.h"
 #include "src/planner/PostureMoves.h"
 #include "src/planner/StartCheck.h"
@@ -1236,10 +1237,14 @@ PlanResult planMotion(const Environment& environment, const CharacterModel& char
                       unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                       const ProgressSink& progress) {
   if (character.planningStrategy() == PlanningStrategy::GuideThenContacts) {
-    // No walkable route: a wall to climb between start and goal, if there is one.
+    // No walkable route: monkey bars overhead that span the gap (SwingPlanner.h), else a wall
+    // to climb between start and goal (ClimbRoute.h), which rethrows walking's reason when
+    // there is none.
     try {
       return planAlongGuide(environment, character, params, seed, searchEnd, finishEnd, progress);
     } catch (const PlanningFailure& walking) {
+      if (const std::optional<MonkeyBars> bars = findMonkeyBars(environment))
+        return planSwing(environment, character, params, *bars, seed, searchEnd, finishEnd, progress);
       return planClimbRoute(environment, character, params, seed, searchEnd, finishEnd, progress, walking.what());
     }
   }
