@@ -934,7 +934,21 @@ def climbwall3d():
     solids = [
         box3d("ground", -2.0, 5.0, -0.5, 0.0, -2.0, 2.0),
         box3d("wall", face_x, 3.5, 0.0, wall_top, -2.0, 2.0),
-    ]
+    ] + climbwall3d_jugs(face_x)
+    return {
+        "dir": "climbwall3d", "mesh": "climbwall3d.obj", "space": "3d", "character": "humanoid",
+        "title": "climbwall3d: a climbing wall of modelled jugs and a top-out onto a ledge",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.2, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [2.4, wall_top + PELVIS_3D, 0.3], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
+def climbwall3d_jugs(face_x):
+    """climbwall3d's jugs on a face x = face_x standing on ground at y = 0: the route's (rows
+    0.35 m apart from 0.35 m up, drifting to +z) and other routes' to its sides."""
+    solids = []
     profiles = ("box", "wedge")
     for i, top in enumerate((0.35, 0.70, 1.05, 1.40, 1.75, 2.10)):
         centre = 0.06 * i
@@ -955,14 +969,7 @@ def climbwall3d():
               (1.60, -0.95, -0.65, "wedge"), (1.95, 0.85, 1.15, "wedge"), (2.20, -1.30, -1.00, "box")]
     for i, (top, z0, z1, profile) in enumerate(others):
         solids.append(jug("other_jug_%d" % (i + 1), face_x, top, z0, z1, profile, CLIMB3D_JUG_DEPTH))
-    return {
-        "dir": "climbwall3d", "mesh": "climbwall3d.obj", "space": "3d", "character": "humanoid",
-        "title": "climbwall3d: a climbing wall of modelled jugs and a top-out onto a ledge",
-        "solids": solids, "grasps": "auto",
-        "start": {"root": [0.2, PELVIS_3D, 0.0], "mode": "walk"},
-        "goal": {"root": [2.4, wall_top + PELVIS_3D, 0.3], "tolerance": 0.3},
-        "voxel": 0.05,
-    }
+    return solids
 
 
 def boulder2d():
@@ -1017,34 +1024,73 @@ def bars3d():
     drop onto and walk on."""
     pit_x0, pit_x1, pit_floor, landing_top = 1.0, 3.5, -1.8, -0.4
     first_rung, rungs = 0.55, 11
-    rail_x0 = first_rung - 0.25
-    rail_x1 = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + 0.6  # the posts clear of the arms after the drop
-    rail_z, rail_half = 0.45, 0.025
-    post_half = 0.03
     solids = [
         box3d("platform", -1.5, pit_x0, pit_floor - 0.2, 0.0, -1.5, 1.5),
         box3d("pit_floor", pit_x0 - EMBED_3D, pit_x1 + EMBED_3D, pit_floor - 0.2, pit_floor, -1.5, 1.5),
         box3d("landing", pit_x1, 7.0, pit_floor - 0.2, landing_top, -1.5, 1.5),
-    ]
-    y0, y1 = BARS3D_RUNG_Y - rail_half, BARS3D_RUNG_Y + rail_half
-    for side, z in (("left", -rail_z), ("right", rail_z)):
-        solids.append(box3d("rail_%s" % side, rail_x0, rail_x1, y0, y1, z - rail_half, z + rail_half))
-        # Posts from the floors up into the rails (embedded, so no two solids share a face).
-        for end, x, floor in (("start", rail_x0 + post_half, 0.0), ("end", rail_x1 - post_half, landing_top)):
-            solids.append(box3d("post_%s_%s" % (end, side), x - post_half, x + post_half, floor - EMBED_3D,
-                                y0 + EMBED_3D, z - post_half, z + post_half))
-    # Rungs: 12-sided prisms along z whose ends sit inside the rails.
-    for i in range(rungs):
-        x = first_rung + BARS3D_RUNG_SPACING * i
-        section = [(x + BARS3D_RUNG_RADIUS * math.cos(2 * math.pi * (k + 0.5) / 12),
-                    BARS3D_RUNG_Y + BARS3D_RUNG_RADIUS * math.sin(2 * math.pi * (k + 0.5) / 12)) for k in range(12)]
-        solids.append(Prism("rung_%02d" % (i + 1), section, -rail_z, rail_z))
+    ] + monkey_bars(first_rung, rungs, 0.0, landing_top)
     return {
         "dir": "bars3d", "mesh": "bars3d.obj", "space": "3d", "character": "humanoid",
         "title": "bars3d: monkey bars over a 2.5 m pit, from a platform to a lower landing",
         "solids": solids, "grasps": "auto",
         "start": {"root": [first_rung - 0.1, PELVIS_3D, 0.0], "mode": "walk"},
         "goal": {"root": [5.6, landing_top + PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
+def monkey_bars(first_rung, rungs, start_floor, end_floor):
+    """bars3d's monkey bars along +x: `rungs` round rungs BARS3D_RUNG_SPACING apart from x =
+    first_rung, their axes BARS3D_RUNG_Y above the floor at the start (y = start_floor), between
+    two side rails on posts standing on the floors at either end (end_floor at the far one)."""
+    rail_x0 = first_rung - 0.25
+    rail_x1 = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + 0.6  # the posts clear of the arms after the drop
+    rail_z, rail_half = 0.45, 0.025
+    post_half = 0.03
+    rung_y = start_floor + BARS3D_RUNG_Y
+    solids = []
+    y0, y1 = rung_y - rail_half, rung_y + rail_half
+    for side, z in (("left", -rail_z), ("right", rail_z)):
+        solids.append(box3d("rail_%s" % side, rail_x0, rail_x1, y0, y1, z - rail_half, z + rail_half))
+        # Posts from the floors up into the rails (embedded, so no two solids share a face).
+        for end, x, floor in (("start", rail_x0 + post_half, start_floor), ("end", rail_x1 - post_half, end_floor)):
+            solids.append(box3d("post_%s_%s" % (end, side), x - post_half, x + post_half, floor - EMBED_3D,
+                                y0 + EMBED_3D, z - post_half, z + post_half))
+    # Rungs: 12-sided prisms along z whose ends sit inside the rails.
+    for i in range(rungs):
+        x = first_rung + BARS3D_RUNG_SPACING * i
+        section = [(x + BARS3D_RUNG_RADIUS * math.cos(2 * math.pi * (k + 0.5) / 12),
+                    rung_y + BARS3D_RUNG_RADIUS * math.sin(2 * math.pi * (k + 0.5) / 12)) for k in range(12)]
+        solids.append(Prism("rung_%02d" % (i + 1), section, -rail_z, rail_z))
+    return solids
+
+
+def course3d():
+    """The paper's Figure 1 course given depth (issue 11): along +x in a corridor 3 m wide, a
+    0.4 m hill, a tunnel 0.9 m high to crawl through, climbwall3d's wall of jugs and its 2.45 m
+    top-out onto a ledge, bars3d's monkey bars from the ledge over a 2.5 m pit, and a landing
+    0.4 m lower than the ledge where the goal is."""
+    half, wall_height, side = 1.5, 2.4, 0.2
+    hill_x0, hill_x1, hill_top = 2.5, 5.5, 0.4
+    tunnel_x0, tunnel_x1, tunnel_roof = 6.5, 9.5, 0.9
+    face_x, wall_top, ledge_x1 = 12.0, 2.45, 14.5
+    pit_x1, landing_top = 17.0, 2.05
+    solids = [
+        box3d("ground", -1.0, 22.0, -0.5, 0.0, -half - side, half + side),
+        box3d("wall_south", -1.0, face_x + EMBED_3D, 0.0, wall_height, -half - side, -half),
+        box3d("wall_north", -1.0, face_x + EMBED_3D, 0.0, wall_height, half, half + side),
+        Prism("hill", [(hill_x0, -EMBED_3D), (hill_x1, -EMBED_3D), (hill_x1 - 1.0, hill_top),
+                       (hill_x0 + 1.0, hill_top)], -half, half),
+        box3d("tunnel_block", tunnel_x0, tunnel_x1, tunnel_roof, wall_height, -half, half),
+        box3d("climbing_wall", face_x, ledge_x1, 0.0, wall_top, -half - side, half + side),
+        box3d("landing", pit_x1, 22.0, 0.0, landing_top, -half - side, half + side),
+    ] + climbwall3d_jugs(face_x) + monkey_bars(ledge_x1 - 0.45, 11, wall_top, landing_top)
+    return {
+        "dir": "course3d", "mesh": "course3d.obj", "space": "3d", "character": "humanoid",
+        "title": "course3d: the Figure 1 course in 3D (hill, tunnel, climbing wall, monkey bars, landing)",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.5, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [20.0, landing_top + PELVIS_3D, 0.0], "tolerance": 0.3},
         "voxel": 0.05,
     }
 
@@ -1067,7 +1113,7 @@ def main():
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
-                  lowerdown2d(), rocktop2d(), gap2d(), bars3d()):
+                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
