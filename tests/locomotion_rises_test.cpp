@@ -118,8 +118,11 @@ TEST(LocomotionRises, SteepFlanksGiveFrictionHoldsAndOpenTheCrawl) {
   const Scene narrow = sceneFromJson(json.dump(), ridge.scene.path);
   EXPECT_EQ(narrow.graspParams.frictionConeDeg, 35);
   const std::unique_ptr<Environment> bare = buildEnvironment(narrow, false);
-  for (const GraspPoint& g : bare->grasps)  // the ground's end corners stay hybrid rims
-    if (g.type == GraspType::Load) EXPECT_GT(g.n.y, 0.81) << g.p.x << " " << g.p.y;
+  for (const GraspPoint& g : bare->grasps) {  // the ground's end corners stay hybrid rims
+    if (g.type == GraspType::Load) {
+      EXPECT_GT(g.n.y, 0.81) << g.p.x << " " << g.p.y;
+    }
+  }
   EXPECT_LT(bare->grasps.size(), ridge.environment->grasps.size());
 }
 

@@ -195,7 +195,7 @@ TEST(Gltf, AZUpSceneStillGivesAYUpFile) {
   EXPECT_NEAR(pelvis[0].get<double>(), 0.5, 1e-3);
   EXPECT_NEAR(pelvis[1].get<double>(), 0.9, 1e-3);  // up is +Y
   EXPECT_NEAR(pelvis[2].get<double>(), 0.0, 1e-3);
-  for (const std::string frame : {std::string("0"), std::to_string(joints.size() - 1)})
+  for (const std::string& frame : {std::string("0"), std::to_string(joints.size() - 1)})
     for (std::size_t j = 0; j < joints[0].size(); ++j)
       EXPECT_LT(distance(result["positions"][frame][j], joints[std::stoul(frame)][j]), 1e-3) << frame << " " << j;
 }

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/MotionJson.h"
 #include "tests/support/RunClamber.h"
 
 namespace {
@@ -41,13 +42,7 @@ json planAndVerify(const std::string& scene, int seed, const fs::path& out) {
   return readJson(out / "motion.json");
 }
 
-int jointIndex(const json& motion, const std::string& name) {
-  const json& joints = motion["skeleton"]["joints"];
-  for (std::size_t i = 0; i < joints.size(); ++i)
-    if (joints[i]["name"] == name) return int(i);
-  ADD_FAILURE() << "no joint " << name;
-  return 0;
-}
+using clamber::testing::jointIndex;
 
 // The share of moving stretches (pelvis travelling over 10 frames) in which the body faces
 // within 45 degrees of where it goes: its forward is up x (left hip - right hip).

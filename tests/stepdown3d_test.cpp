@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "src/character/Character.h"
+#include "tests/support/MotionJson.h"
 #include "tests/support/RunClamber.h"
 
 namespace clamber {
@@ -23,13 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-int jointIndex(const json& motion, const std::string& name) {
-  const json& joints = motion["skeleton"]["joints"];
-  for (std::size_t i = 0; i < joints.size(); ++i)
-    if (joints[i]["name"] == name) return int(i);
-  ADD_FAILURE() << "no joint " << name;
-  return 0;
-}
+using testing::jointIndex;
 
 TEST(StepDown3d, CentreOfMassOverTheStanceFootAtEachLanding) {
   const fs::path out = testing::scratchFolder("stepdown3d") / "1";

@@ -18,6 +18,7 @@
 #include "src/planner/SwingPlanner.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
+#include "tests/support/MotionJson.h"
 #include "tests/support/RunClamber.h"
 
 namespace clamber {
@@ -146,13 +147,7 @@ TEST(Swing3d, NoDropOfMoreThanAMetre) {
 // The ground's height under x: the platform, the pit, the landing (tools/make_scenes.py).
 double groundAt(double x) { return x < 1.0 ? 0.0 : x < 3.5 ? -1.8 : -0.4; }
 
-int jointIndex(const json& motion, const std::string& name) {
-  const json& joints = motion["skeleton"]["joints"];
-  for (std::size_t i = 0; i < joints.size(); ++i)
-    if (joints[i]["name"] == name) return int(i);
-  ADD_FAILURE() << "no joint " << name;
-  return 0;
-}
+using testing::jointIndex;
 
 // bars3d end to end, two seeds: segments walk (reach up), swing, free (the drop), walk; while
 // swinging only hands hold, pendent holds on the rungs, at least one at every frame and never

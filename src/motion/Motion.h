@@ -66,6 +66,11 @@ struct PlanReport {
   std::vector<MotionSegment> segments;   // of the motion written (empty when unsolved)
 };
 
+// Fills report's counts from the motion's frames: frames, modes used (in order of first use),
+// mode changes, grasp changes (an effector taking a grasp it did not hold the frame before)
+// and the pelvis' path length. The other fields are left as they are.
+void summariseMotion(const Motion& motion, PlanReport& report);
+
 // JSON text in the scene's frame (sceneFrame.toFile on every point).
 std::string motionToJson(const Motion& motion, const WorldFrame& sceneFrame);
 // Parses motion.json back into the internal frame; throws InputError naming `path` and element.

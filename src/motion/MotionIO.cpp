@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "geometry/Error.h"
@@ -309,6 +310,29 @@ Motion motionFromJson(const std::string& text, const std::string& path, const Wo
     motion.frames.push_back(std::move(frame));
   }
   return motion;
+}
+
+void summariseMotion(const Motion& motion, PlanReport& report) {
+  report.frames = motion.frames.size();
+  report.modesUsed.clear();
+  report.modeChanges = report.graspChanges = 0;
+  report.pathLengthMetres = 0.0;
+  auto held = [](const MotionFrame& f, int effector) {
+    for (const Contact& c : f.contacts)
+      if (c.effector == effector) return c.grasp;
+    return -1;
+  };
+  for (std::size_t i = 0; i < motion.frames.size(); ++i) {
+    const MotionFrame& frame = motion.frames[i];
+    if (std::find(report.modesUsed.begin(), report.modesUsed.end(), modeName(frame.mode)) == report.modesUsed.end())
+      report.modesUsed.push_back(modeName(frame.mode));
+    if (i == 0) continue;
+    const MotionFrame& previous = motion.frames[i - 1];
+    report.modeChanges += frame.mode != previous.mode;
+    report.pathLengthMetres += glm::length(frame.jointsWorld[0] - previous.jointsWorld[0]);
+    for (int e = 0; e < kEffectorCount; ++e)
+      report.graspChanges += held(frame, e) >= 0 && held(frame, e) != held(previous, e);
+  }
 }
 
 std::vector<MotionSegment> motionSegments(const Motion& motion) {

@@ -64,29 +64,6 @@ int groundPoint(const std::vector<GraspPoint>& grasps, const glm::dvec3& p, doub
   return best;
 }
 
-// The report's counts from the frames (as planAlongGuide makes them).
-void summarise(const Motion& motion, PlanReport& report) {
-  report.frames = motion.frames.size();
-  report.modesUsed.clear();
-  report.modeChanges = report.graspChanges = 0;
-  report.pathLengthMetres = 0.0;
-  for (std::size_t i = 0; i < motion.frames.size(); ++i) {
-    const MotionFrame& frame = motion.frames[i];
-    const std::string name = modeName(frame.mode);
-    if (std::find(report.modesUsed.begin(), report.modesUsed.end(), name) == report.modesUsed.end())
-      report.modesUsed.push_back(name);
-    if (i == 0) continue;
-    const MotionFrame& before = motion.frames[i - 1];
-    report.modeChanges += frame.mode != before.mode;
-    report.pathLengthMetres += glm::length(frame.jointsWorld[0] - before.jointsWorld[0]);
-    for (const Contact& c : frame.contacts) {
-      bool held = false;
-      for (const Contact& b : before.contacts) held |= b.effector == c.effector && b.grasp == c.grasp;
-      report.graspChanges += !held;
-    }
-  }
-}
-
 // CLAMBER_TRACE=1: why a top-out try stopped (as GuidePlanner's trace lines).
 bool traceFailure(const char* what, int firstFoot, double lean) {
   if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "top-out (foot %d first, lean %.2f): %s\n", firstFoot, lean, what);
@@ -562,7 +539,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   motion.frames.insert(motion.frames.end(), toppingOut.begin(), toppingOut.end());
   motion.frames.insert(motion.frames.end(), walkOn.motion.frames.begin() + 1, walkOn.motion.frames.end());
   PlanReport& report = result.report;
-  summarise(motion, report);
+  summariseMotion(motion, report);
   report.seed = seed;
   report.solved = glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot) <= scene.goalTolerance;
   if (!report.solved) report.failureReason = "the walk on from the top ended outside the goal tolerance";

@@ -543,30 +543,6 @@ MotionFrame motionFrame(const PathNode& node, const CharacterModel& character) {
   return frame;
 }
 
-// report.json's counts over the whole motion.
-void summarise(const Motion& motion, PlanReport& report) {
-  report.frames = motion.frames.size();
-  report.modesUsed.clear();
-  report.modeChanges = report.graspChanges = 0;
-  report.pathLengthMetres = 0.0;
-  auto held = [](const MotionFrame& f, int effector) {
-    for (const Contact& c : f.contacts)
-      if (c.effector == effector) return c.grasp;
-    return -1;
-  };
-  for (std::size_t i = 0; i < motion.frames.size(); ++i) {
-    const MotionFrame& frame = motion.frames[i];
-    if (std::find(report.modesUsed.begin(), report.modesUsed.end(), modeName(frame.mode)) == report.modesUsed.end())
-      report.modesUsed.push_back(modeName(frame.mode));
-    if (i == 0) continue;
-    const MotionFrame& previous = motion.frames[i - 1];
-    report.modeChanges += frame.mode != previous.mode;
-    report.pathLengthMetres += glm::length(frame.jointsWorld[0] - previous.jointsWorld[0]);
-    for (int e = 0; e < kEffectorCount; ++e)
-      report.graspChanges += held(frame, e) >= 0 && held(frame, e) != held(previous, e);
-  }
-}
-
 }  // namespace
 
 PlanResult planSwing(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
@@ -623,7 +599,7 @@ PlanResult planSwing(const Environment& environment, const CharacterModel& chara
     motion.frames.push_back(motionFrame(node, character));
   // The walker's first frame is the landing posture the arms came down to.
   motion.frames.insert(motion.frames.end(), walk.motion.frames.begin() + 1, walk.motion.frames.end());
-  summarise(motion, result.report);
+  summariseMotion(motion, result.report);
   result.report.solved = true;
   result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
   return result;
