@@ -17,6 +17,7 @@
 #include "src/planner/PlanScene.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
+#include "tests/support/Meshes.h"
 #include "tests/support/RunClamber.h"
 
 namespace clamber {
@@ -91,18 +92,7 @@ TEST(ClimbRoute, ClimbWall3dPlansWalkClimbWalkAndVerifies) {
 // with no holds but its top edge.
 fs::path blockScene(const std::string& name, double height, double startX) {
   const fs::path folder = scratchFolder(name);
-  auto box = [](double x0, double y0, double z0, double x1, double y1, double z1, int base) {
-    std::string text;
-    for (int n = 0; n < 8; ++n)
-      text += "v " + std::to_string(n & 1 ? x1 : x0) + " " + std::to_string(n & 2 ? y1 : y0) + " " +
-              std::to_string(n & 4 ? z1 : z0) + "\n";
-    const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-    for (const auto& q : quads)
-      text += "f " + std::to_string(base + q[0] + 1) + " " + std::to_string(base + q[1] + 1) + " " +
-              std::to_string(base + q[2] + 1) + " " + std::to_string(base + q[3] + 1) + "\n";
-    return text;
-  };
-  std::ofstream(folder / "block.obj") << box(-3, -0.2, -2, 8, 0, 2, 0) + box(2, 0, -2, 5, height, 2, 8);
+  std::ofstream(folder / "block.obj") << testing::boxObj(-3, -0.2, -2, 8, 0, 2, 0) + testing::boxObj(2, 0, -2, 5, height, 2, 8);
   const json scene = {{"format", "clamber.scene/1"},
                       {"space", "3d"},
                       {"environment", {{"mesh", "block.obj"}, {"up", "+y"}, {"scale", 1.0}}},

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/Meshes.h"
 #include "tests/support/RunClamber.h"
 
 namespace {
@@ -21,21 +22,7 @@ using clamber::testing::shellQuote;
 using clamber::testing::slurpFile;
 using nlohmann::json;
 
-// A closed box [lo, hi] as OBJ text, vertex indices starting at `base` + 1.
-std::string boxObj(double x0, double y0, double z0, double x1, double y1, double z1, int base) {
-  std::string text;
-  for (int n = 0; n < 8; ++n)
-    text += "v " + std::to_string(n & 1 ? x1 : x0) + " " + std::to_string(n & 2 ? y1 : y0) + " " +
-            std::to_string(n & 4 ? z1 : z0) + "\n";
-  const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-  for (const auto& q : quads) {
-    text += "f " + std::to_string(base + q[0] + 1) + " " + std::to_string(base + q[1] + 1) + " " +
-            std::to_string(base + q[2] + 1) + "\n";
-    text += "f " + std::to_string(base + q[0] + 1) + " " + std::to_string(base + q[2] + 1) + " " +
-            std::to_string(base + q[3] + 1) + "\n";
-  }
-  return text;
-}
+using clamber::testing::boxObj;
 
 // Flat ground x in [-1, 8] (top at y = 0), footholds every 0.2 m; optionally a sealed
 // hollow box (an air pocket no wavefront from outside reaches) around (6, 1.5).

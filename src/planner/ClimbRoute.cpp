@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -334,6 +335,19 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
+  // A leg by the walking planner (to the wall's foot, on from the top); on failure `legFailure`
+  // says `what` failed and why, and the result is empty.
+  std::string legFailure;
+  auto walkLeg = [&](const Environment& leg, const std::string& what) -> std::optional<PlanResult> {
+    try {
+      PlanResult walked = planAlongGuide(leg, character, params, seed, searchEnd, finishEnd, progress);
+      if (walked.report.solved && !walked.motion.frames.empty()) return walked;
+      legFailure = what + ": " + walked.report.failureReason;
+    } catch (const std::exception& e) {
+      legFailure = what + ": " + e.what();
+    }
+    return std::nullopt;
+  };
 
   // The climb's first stance for a pelvis standing at the wall's foot: both feet on the
   // ground's load points standOff nearer the wall (as placePelvis places the pelvis).
@@ -370,13 +384,9 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
     std::unique_ptr<Environment> toFoot = withStart(env, scene.startRoot);
     toFoot->scene.goalRoot = *place;
     toFoot->scene.goalTolerance = 0.1;
-    try {
-      walkTo = planAlongGuide(*toFoot, character, params, seed, searchEnd, finishEnd, progress);
-    } catch (const std::exception& e) {
-      return unsolved(seed, why + std::string("the walk to the wall's foot: ") + e.what(), started);
-    }
-    if (!walkTo.report.solved || walkTo.motion.frames.empty())
-      return unsolved(seed, why + "the walk to the wall's foot: " + walkTo.report.failureReason, started);
+    std::optional<PlanResult> walked = walkLeg(*toFoot, "the walk to the wall's foot");
+    if (!walked) return unsolved(seed, why + legFailure, started);
+    walkTo = std::move(*walked);
     grasps = walkTo.motion.grasps;
     standPelvis = walkTo.motion.frames.back().jointsWorld[0];
     say("walk to the wall: " + std::to_string(walkTo.motion.frames.size()) + " frames");
@@ -401,14 +411,9 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
                           wall.outward * 0.30;
   standPlace.y = found->topGround + params.guide.walkPelvisHeight;
   const std::unique_ptr<Environment> onTop = withStart(env, standPlace);
-  PlanResult walkOn;
-  try {
-    walkOn = planAlongGuide(*onTop, character, params, seed, searchEnd, finishEnd, progress);
-  } catch (const std::exception& e) {
-    return unsolved(seed, why + std::string("the walk on from the top: ") + e.what(), started);
-  }
-  if (!walkOn.report.solved || walkOn.motion.frames.empty())
-    return unsolved(seed, why + "the walk on from the top: " + walkOn.report.failureReason, started);
+  std::optional<PlanResult> walkedOn = walkLeg(*onTop, "the walk on from the top");
+  if (!walkedOn) return unsolved(seed, why + legFailure, started);
+  PlanResult& walkOn = *walkedOn;
   // Its footholds join the list after the walk there's: its contacts renumbered.
   const std::size_t walkOnBase = grasps.size();
   grasps.insert(grasps.end(), walkOn.motion.grasps.begin() + std::ptrdiff_t(env.grasps.size()), walkOn.motion.grasps.end());
