@@ -13,10 +13,16 @@
 namespace clamber {
 namespace {
 
+// planar10 in the x-y plane, standing at x = 0 facing +x. Built in a function rather than in a
+// default member initialiser: GCC 12 warned about a dangling temporary there (-Wdangling-pointer).
+std::unique_ptr<CharacterModel> planarCharacter() {
+  const PlaneFrame plane{glm::dvec3(0.0), glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0)};
+  return makePlanar10(plane, 1.0);
+}
+
 struct Posed {
-  std::unique_ptr<CharacterModel> character = makePlanar10(
-      PlaneFrame{glm::dvec3(0.0), glm::dvec3(0, 0, 1), glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0)}, 1.0);
-  Config q = character->standingPose({0, 0.9, 0}, {1, 0, 0});
+  std::unique_ptr<CharacterModel> character = planarCharacter();
+  Config q = character->standingPose(glm::dvec3(0, 0.9, 0), glm::dvec3(1, 0, 0));
   Pose pose;
   PostureInput input(const std::vector<glm::dvec3>& supports = {}) {
     character->forwardKinematics(q, pose);

@@ -71,7 +71,9 @@ void expectSegmentsMatchMotion(const json& report, const json& motion, const std
     ASSERT_LT(last, frames.size()) << what;
     for (std::size_t f = first; f <= last; ++f)
       ASSERT_EQ(frames[f].at("mode"), segment.at("mode")) << what << ": frame " << f;
-    if (s > 0) EXPECT_NE(segments[s - 1].at("mode"), segment.at("mode")) << what << ": segment " << s;
+    if (s > 0) {
+      EXPECT_NE(segments[s - 1].at("mode"), segment.at("mode")) << what << ": segment " << s;
+    }
     EXPECT_EQ(segment.at("root_first"), frames[first].at("joints_world")[0]) << what;
     EXPECT_EQ(segment.at("root_last"), frames[last].at("joints_world")[0]) << what;
     next = last + 1;
