@@ -11,6 +11,7 @@
 
 #include "geometry/Error.h"
 #include "src/planner/GuidePlanner.h"
+#include "src/planner/LegEnvironment.h"
 
 namespace clamber {
 namespace {
@@ -18,18 +19,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 const glm::dvec3 kUp(0.0, 1.0, 0.0);
 const double kPi = 3.14159265358979323846;
-
-// Height of the first surface below p within `depth`, by bisection on segment hits.
-std::optional<double> groundBelow(const CollisionWorld& world, const glm::dvec3& p, double depth) {
-  auto hits = [&](double d) { return world.segmentHits(glm::vec3(p), glm::vec3(p - kUp * d)); };
-  if (!hits(depth)) return std::nullopt;
-  double lo = 0.0, hi = depth;
-  for (int i = 0; i < 30; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (hits(mid) ? hi : lo) = mid;
-  }
-  return p.y - hi;
-}
+const double kWallAheadLateral = 1.0;  // a wall ahead's top edge at most this far from the way [m]
 
 glm::dvec3 horizontal(const glm::dvec3& v) { return glm::dvec3(v.x, 0.0, v.z); }
 
@@ -273,18 +263,6 @@ class TopOut {
   const int pitch_, yaw_, lumbar_;
 };
 
-// A copy of the environment's world with another start (the walk on from the top).
-std::unique_ptr<Environment> withStart(const Environment& env, const glm::dvec3& start) {
-  auto out = std::make_unique<Environment>();
-  out->scene = env.scene;
-  out->scene.startRoot = start;
-  out->mesh = env.mesh;
-  out->collision = std::make_unique<CollisionWorld>(out->mesh);
-  out->solidsClosed = env.solidsClosed;
-  out->grasps = env.grasps;
-  return out;
-}
-
 PlanResult unsolved(unsigned long long seed, const std::string& reason, Clock::time_point started) {
   PlanResult result;
   result.report.seed = seed;
@@ -297,8 +275,8 @@ PlanResult unsolved(unsigned long long seed, const std::string& reason, Clock::t
 
 std::optional<FoundWall> findClimbWall(const Environment& env) {
   const Scene& scene = env.scene;
-  const std::optional<double> startGround = groundBelow(*env.collision, scene.startRoot, 3.0);
-  const std::optional<double> topGround = groundBelow(*env.collision, scene.goalRoot, 3.0);
+  const std::optional<double> startGround = surfaceBelow(*env.collision, scene.startRoot, 3.0);
+  const std::optional<double> topGround = surfaceBelow(*env.collision, scene.goalRoot, 3.0);
   if (!startGround || !topGround || *topGround < *startGround + 1.0) return std::nullopt;
   const glm::dvec3 a = horizontal(scene.startRoot), b = horizontal(scene.goalRoot);
   std::optional<FoundWall> found;
@@ -316,22 +294,95 @@ std::optional<FoundWall> findClimbWall(const Environment& env) {
   return found;
 }
 
+std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dvec3& from, const glm::dvec3& to) {
+  glm::dvec3 forward = horizontal(to - from);
+  if (glm::length(forward) < 1e-6) return {};
+  forward = glm::normalize(forward);
+  const double reach = glm::length(horizontal(to - from));
+  std::vector<std::pair<double, FoundWall>> edges;  // (along the way, wall), the nearest the way per wall
+  std::vector<double> lateral;
+  for (const GraspPoint& g : env.grasps) {
+    const glm::dvec3 across = horizontal(g.n);
+    if (g.type == GraspType::Load || g.n.y <= 0.0 || glm::length(across) < 0.3) continue;
+    const glm::dvec3 outward = glm::normalize(across);
+    if (glm::dot(outward, -forward) < 0.5) continue;  // an edge facing back along the way
+    const glm::dvec3 offset = horizontal(g.p - from);
+    const double along = glm::dot(offset, forward), side = glm::length(offset - along * forward);
+    if (along < 0.4 || along > reach + 0.5 || side > kWallAheadLateral) continue;
+    // A top to stand on behind the edge, and ground out in front of it 1 m or more lower.
+    const std::optional<double> top = surfaceBelow(*env.collision, g.p - outward * 0.3 + kUp * 0.3, 0.6);
+    const std::optional<double> foot = surfaceBelow(*env.collision, g.p + outward * 0.8, 4.0);
+    if (!top || std::abs(*top - g.p.y) > 0.03 || !foot || g.p.y < *foot + 1.0) continue;
+    const FoundWall wall{ClimbWall{outward, g.p.y}, g.p, *foot, *top};
+    // One entry per wall: edges within 0.3 m along and of the same height are the same wall.
+    std::size_t k = 0;
+    while (k < edges.size() && !(std::abs(edges[k].first - along) < 0.3 && std::abs(edges[k].second.topGround - *top) < 0.05)) ++k;
+    if (k == edges.size()) edges.push_back({along, wall}), lateral.push_back(side);
+    else if (side < lateral[k]) edges[k] = {along, wall}, lateral[k] = side;
+  }
+  std::stable_sort(edges.begin(), edges.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<FoundWall> out;
+  for (const auto& e : edges) out.push_back(e.second);
+  return out;
+}
+
+namespace {
+
+// The climb's first stance for a pelvis standing at the wall's foot: both feet on the
+// ground's load points standOff nearer the wall (as placePelvis places the pelvis).
+ClimbStance climbStart(const Environment& env, const FoundWall& found, const ClimbParams& climb, const glm::dvec3& pelvis) {
+  const glm::dvec3 right = glm::cross(-found.wall.outward, kUp);
+  ClimbStance stance;
+  glm::dvec3 feet = pelvis - found.wall.outward * climb.standOff;
+  feet.y = found.startGround;
+  stance.hold[kLeftFoot] = groundPoint(env.grasps, feet - right * 0.1, found.startGround);
+  stance.hold[kRightFoot] = groundPoint(env.grasps, feet + right * 0.1, found.startGround);
+  return stance;
+}
+
+}  // namespace
+
+std::optional<glm::dvec3> wallFoot(const Environment& env, const CharacterModel& character, const FoundWall& found,
+                                   const PlannerParams& params, Clock::time_point searchEnd) {
+  const ClimbParams climb;
+  const glm::dvec3 right = glm::cross(-found.wall.outward, kUp);
+  for (double along : {0.0, 0.2, -0.2, 0.4, -0.4, 0.6, -0.6}) {
+    glm::dvec3 p = horizontal(found.edge) + found.wall.outward * 0.8 + right * along;
+    p.y = found.startGround + params.guide.walkPelvisHeight;
+    const ClimbStance stance = climbStart(env, found, climb, p);
+    const auto budget = std::min(searchEnd, Clock::now() + std::chrono::milliseconds(500));
+    if (stance.hold[kLeftFoot] >= 0 && stance.hold[kRightFoot] >= 0 &&
+        !planHoldSequence(env.grasps, character, found.wall, stance, climb, budget).empty())
+      return p;
+  }
+  return std::nullopt;
+}
+
 PlanResult planClimbRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                           unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                           const ProgressSink& progress, const std::string& walkingFailure) {
-  const auto started = Clock::now();
   const std::optional<FoundWall> found = findClimbWall(env);
   if (!found) throw PlanningFailure(walkingFailure);
+  const double out = glm::dot(horizontal(env.scene.startRoot - found->edge), found->wall.outward);
+  if (out < 0.4)
+    throw PlanningFailure(walkingFailure + "; a wall to climb is only " + std::to_string(out) +
+                          " m from the start: too near to stand at its foot (0.4 m)");
+  return planClimbLeg(env, character, params, *found, nullptr, seed, searchEnd, finishEnd, progress,
+                      walkingFailure + "; climbing the wall: ");
+}
+
+PlanResult planClimbLeg(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+                        const FoundWall& foundWall, const Motion* arrived, unsigned long long seed,
+                        Clock::time_point searchEnd, Clock::time_point finishEnd, const ProgressSink& progress,
+                        const std::string& why) {
+  const auto started = Clock::now();
+  const FoundWall* const found = &foundWall;
   const Scene& scene = env.scene;
   const ClimbWall& wall = found->wall;
   const glm::dvec3 right = glm::cross(-wall.outward, kUp);
   const double out = glm::dot(horizontal(scene.startRoot - found->edge), wall.outward);
-  if (out < 0.4)
-    throw PlanningFailure(walkingFailure + "; a wall to climb is only " + std::to_string(out) +
-                          " m from the start: too near to stand at its foot (0.4 m)");
+  if (!arrived && out < 0.4) return unsolved(seed, why + "the start is too near the wall to stand at its foot", started);
   const ClimbParams climb;
-  // A climb that fails says why walking did too.
-  const std::string why = walkingFailure + "; climbing the wall: ";
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
@@ -349,41 +400,23 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
     return std::nullopt;
   };
 
-  // The climb's first stance for a pelvis standing at the wall's foot: both feet on the
-  // ground's load points standOff nearer the wall (as placePelvis places the pelvis).
-  auto climbStart = [&](const glm::dvec3& pelvis) {
-    ClimbStance stance;
-    glm::dvec3 feet = pelvis - wall.outward * climb.standOff;
-    feet.y = found->startGround;
-    stance.hold[kLeftFoot] = groundPoint(env.grasps, feet - right * 0.1, found->startGround);
-    stance.hold[kRightFoot] = groundPoint(env.grasps, feet + right * 0.1, found->startGround);
-    return stance;
-  };
-
   // Further out than the wall's foot: the walking planner first, to a standing place 0.8 m out
   // from the face (as the start of a climb from its foot stands) in front of the top edge's
-  // hold or beside it: the first from which a hold sequence up the wall exists by reach
-  // (planHoldSequence without the world: a tenth of a second).
+  // hold or beside it (wallFoot). A leg that arrived from another one stands there already:
+  // its last frame is the walk there's.
   std::vector<GraspPoint> grasps = env.grasps;  // env's, the walks' footholds appended
   PlanResult walkTo;
   glm::dvec3 standPelvis = scene.startRoot;
-  const bool walkFirst = out > 1.2;
-  if (walkFirst) {
-    std::optional<glm::dvec3> place;
-    for (double along : {0.0, 0.2, -0.2, 0.4, -0.4, 0.6, -0.6}) {
-      if (place) break;
-      glm::dvec3 p = horizontal(found->edge) + wall.outward * 0.8 + right * along;
-      p.y = found->startGround + params.guide.walkPelvisHeight;
-      const ClimbStance stance = climbStart(p);
-      const auto budget = std::min(searchEnd, Clock::now() + std::chrono::milliseconds(500));
-      if (stance.hold[kLeftFoot] >= 0 && stance.hold[kRightFoot] >= 0 &&
-          !planHoldSequence(env.grasps, character, wall, stance, climb, budget).empty())
-        place = p;
-    }
+  const bool walkFirst = arrived || out > 1.2;
+  if (arrived) {
+    walkTo.motion.grasps = arrived->grasps;
+    walkTo.motion.frames = {arrived->frames.back()};
+    grasps = arrived->grasps;
+    standPelvis = arrived->frames.back().jointsWorld[0];
+  } else if (walkFirst) {
+    const std::optional<glm::dvec3> place = wallFoot(env, character, *found, params, searchEnd);
     if (!place) return unsolved(seed, why + "no standing place at the wall's foot with its holds in reach", started);
-    std::unique_ptr<Environment> toFoot = withStart(env, scene.startRoot);
-    toFoot->scene.goalRoot = *place;
-    toFoot->scene.goalTolerance = 0.1;
+    std::unique_ptr<Environment> toFoot = legEnvironment(env, scene.startRoot, *place, 0.1);
     std::optional<PlanResult> walked = walkLeg(*toFoot, "the walk to the wall's foot");
     if (!walked) return unsolved(seed, why + legFailure, started);
     walkTo = std::move(*walked);
@@ -391,7 +424,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
     standPelvis = walkTo.motion.frames.back().jointsWorld[0];
     say("walk to the wall: " + std::to_string(walkTo.motion.frames.size()) + " frames");
   }
-  const ClimbStance start = climbStart(standPelvis);
+  const ClimbStance start = climbStart(env, *found, climb, standPelvis);
   if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
     return unsolved(seed, why + "the climb does not start on both feet at the wall's foot", started);
   const std::vector<ClimbStance> stances =
@@ -410,7 +443,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
   glm::dvec3 standPlace = 0.5 * (grasps[std::size_t(top.hold[kLeftHand])].p + grasps[std::size_t(top.hold[kRightHand])].p) -
                           wall.outward * 0.30;
   standPlace.y = found->topGround + params.guide.walkPelvisHeight;
-  const std::unique_ptr<Environment> onTop = withStart(env, standPlace);
+  const std::unique_ptr<Environment> onTop = legEnvironment(env, standPlace, scene.goalRoot, scene.goalTolerance);
   std::optional<PlanResult> walkedOn = walkLeg(*onTop, "the walk on from the top");
   if (!walkedOn) return unsolved(seed, why + legFailure, started);
   PlanResult& walkOn = *walkedOn;

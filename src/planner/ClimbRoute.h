@@ -29,6 +29,7 @@
 #include <chrono>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "src/planner/ClimbPlanner.h"
 #include "src/planner/Planner.h"
@@ -45,6 +46,31 @@ struct FoundWall {
 // The wall a climb from scene start to goal would go up, or none: the ground under the goal
 // at least 1 m above the ground under the start, and a top edge as above.
 std::optional<FoundWall> findClimbWall(const Environment& environment);
+
+// The walls a route from `from` towards `to` meets, nearest first along the way: top edges
+// (hand holds on an edge facing back along the way, within 1 m of the straight line) with a
+// top to stand on behind them and ground 1 m or more lower 0.8 m out in front (the foot's
+// ground, startGround); one per wall, its edge hold the nearest the line.
+std::vector<FoundWall> findClimbWallsAhead(const Environment& environment, const glm::dvec3& from,
+                                           const glm::dvec3& to);
+
+// Where a climb of `found` starts standing: the pelvis at the walking height 0.8 m out from
+// the face, in front of the top edge's hold or up to 0.6 m beside it, the first from which a
+// hold sequence up the wall exists by reach alone (a tenth of a second each); none when no
+// such place has one.
+std::optional<glm::dvec3> wallFoot(const Environment& environment, const CharacterModel& character,
+                                   const FoundWall& found, const PlannerParams& params,
+                                   std::chrono::steady_clock::time_point searchEnd);
+
+// One climbing leg up `found` and on from its top to the scene's goal (steps 2-4 above),
+// starting from `arrived`'s last frame when given — a route's motion so far, standing at the
+// wall's foot (wallFoot); its grasps are the start of the leg's — else from the scene's start.
+// The leg's motion begins with that frame. `why` prefixes every failure reason.
+PlanResult planClimbLeg(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
+                        const FoundWall& found, const Motion* arrived, unsigned long long seed,
+                        std::chrono::steady_clock::time_point searchEnd,
+                        std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
+                        const std::string& why);
 
 // Plans start -> goal over a wall for the humanoid (the steps above). `walkingFailure` is
 // the walking guide's reason, thrown again (PlanningFailure) when there is no wall.
