@@ -1067,11 +1067,12 @@ def monkey_bars(first_rung, rungs, start_floor, end_floor):
 
 def course3d():
     """The paper's Figure 1 course given depth (issue 11): along +x in a corridor 3 m wide, a
-    0.4 m hill, a tunnel 0.9 m high to crawl through, climbwall3d's wall of jugs and its 2.45 m
+    0.4 m hill (12 degree flanks), a tunnel 0.9 m high to crawl through, climbwall3d's wall of jugs and its 2.45 m
     top-out onto a ledge, bars3d's monkey bars from the ledge over a 2.5 m pit, and a landing
     0.4 m lower than the ledge where the goal is."""
     half, wall_height, side = 1.5, 2.4, 0.2
-    hill_x0, hill_x1, hill_top = 2.5, 5.5, 0.4
+    # The hill's flanks rise 0.4 m over 1.9 m (12 degrees: the walker's slopes, docs/planner.md).
+    hill_x0, hill_x1, hill_top, hill_flank = 1.1, 5.1, 0.4, 1.9
     tunnel_x0, tunnel_x1, tunnel_roof = 6.5, 9.5, 0.9
     face_x, wall_top, ledge_x1 = 12.0, 2.45, 14.5
     pit_x1, landing_top = 17.0, 2.05
@@ -1079,8 +1080,8 @@ def course3d():
         box3d("ground", -1.0, 22.0, -0.5, 0.0, -half - side, half + side),
         box3d("wall_south", -1.0, face_x + EMBED_3D, 0.0, wall_height, -half - side, -half),
         box3d("wall_north", -1.0, face_x + EMBED_3D, 0.0, wall_height, half, half + side),
-        Prism("hill", [(hill_x0, -EMBED_3D), (hill_x1, -EMBED_3D), (hill_x1 - 1.0, hill_top),
-                       (hill_x0 + 1.0, hill_top)], -half, half),
+        Prism("hill", [(hill_x0, -EMBED_3D), (hill_x1, -EMBED_3D), (hill_x1 - hill_flank, hill_top),
+                       (hill_x0 + hill_flank, hill_top)], -half, half),
         box3d("tunnel_block", tunnel_x0, tunnel_x1, tunnel_roof, wall_height, -half, half),
         box3d("climbing_wall", face_x, ledge_x1, 0.0, wall_top, -half - side, half + side),
         box3d("landing", pit_x1, 22.0, 0.0, landing_top, -half - side, half + side),

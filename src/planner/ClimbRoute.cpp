@@ -19,6 +19,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 const glm::dvec3 kUp(0.0, 1.0, 0.0);
 const double kPi = 3.14159265358979323846;
+const double kTopFootDepth = 0.315;    // a foot comes onto a top at most this far in from its edge [m]
 const double kWallAheadLateral = 1.0;  // a wall ahead's top edge at most this far from the way [m]
 
 glm::dvec3 horizontal(const glm::dvec3& v) { return glm::dvec3(v.x, 0.0, v.z); }
@@ -438,13 +439,27 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   if (late()) return unsolved(seed, why + outOfTime, started);
   say("climb: " + std::to_string(stances.size()) + " stances, " + std::to_string(climbing.size()) + " frames");
 
-  // The walk on from the top: from a standing place on the top behind the hands.
+  // The walk on from the top: from a standing place on the top behind the hands. The feet
+  // come onto the top no further than kTopFootDepth from the edge (the hip's flexion): a walk
+  // that sets off at an angle to the edge has one foot ahead of the other, so its start moves
+  // nearer the edge by what that foot is beyond it.
   const ClimbStance& top = stances.back();
-  glm::dvec3 standPlace = 0.5 * (grasps[std::size_t(top.hold[kLeftHand])].p + grasps[std::size_t(top.hold[kRightHand])].p) -
-                          wall.outward * 0.30;
-  standPlace.y = found->topGround + params.guide.walkPelvisHeight;
-  const std::unique_ptr<Environment> onTop = legEnvironment(env, standPlace, scene.goalRoot, scene.goalTolerance);
-  std::optional<PlanResult> walkedOn = walkLeg(*onTop, "the walk on from the top");
+  const glm::dvec3 topHands = 0.5 * (grasps[std::size_t(top.hold[kLeftHand])].p + grasps[std::size_t(top.hold[kRightHand])].p);
+  std::optional<PlanResult> walkedOn;
+  for (double back = 0.30; back > 0.2;) {
+    glm::dvec3 standPlace = topHands - wall.outward * back;
+    standPlace.y = found->topGround + params.guide.walkPelvisHeight;
+    const std::unique_ptr<Environment> onTop = legEnvironment(env, standPlace, scene.goalRoot, scene.goalTolerance);
+    std::optional<PlanResult> tried = walkLeg(*onTop, "the walk on from the top");
+    if (!tried) break;
+    double deepest = 0.0;
+    for (const Contact& c : tried->motion.frames.front().contacts)
+      deepest = std::max(deepest, glm::dot(horizontal(topHands - tried->motion.grasps[std::size_t(c.grasp)].p), wall.outward));
+    const bool first = !walkedOn;
+    if (first || deepest <= kTopFootDepth) walkedOn = std::move(tried);
+    if (deepest <= kTopFootDepth || !first) break;
+    back -= deepest - kTopFootDepth + 0.005;
+  }
   if (!walkedOn) return unsolved(seed, why + legFailure, started);
   PlanResult& walkOn = *walkedOn;
   // Its footholds join the list after the walk there's: its contacts renumbered.

@@ -12,9 +12,8 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
-#include "src/planner/ClimbRoute.h"
 #include "src/planner/GuidePlanner.h"
-#include "src/planner/SwingPlanner.h"
+#include "src/planner/RoutePlanner.h"
 #include "src/planner/Path.h"
 #include "src/planner/PostureMoves.h"
 #include "src/planner/StartCheck.h"
@@ -1236,18 +1235,9 @@ void summarise(const Path& frames, PlanReport& report) {
 PlanResult planMotion(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
                       unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                       const ProgressSink& progress) {
-  if (character.planningStrategy() == PlanningStrategy::GuideThenContacts) {
-    // No walkable route: monkey bars overhead that span the gap (SwingPlanner.h), else a wall
-    // to climb between start and goal (ClimbRoute.h), which rethrows walking's reason when
-    // there is none.
-    try {
-      return planAlongGuide(environment, character, params, seed, searchEnd, finishEnd, progress);
-    } catch (const PlanningFailure& walking) {
-      if (const std::optional<MonkeyBars> bars = findMonkeyBars(environment))
-        return planSwing(environment, character, params, *bars, seed, searchEnd, finishEnd, progress);
-      return planClimbRoute(environment, character, params, seed, searchEnd, finishEnd, progress, walking.what());
-    }
-  }
+  // The humanoid: walking, or legs of walking, climbing and swinging chained (RoutePlanner.h).
+  if (character.planningStrategy() == PlanningStrategy::GuideThenContacts)
+    return planRoute(environment, character, params, seed, searchEnd, finishEnd, progress);
   const auto started = Clock::now();
   PlanResult result;
   Search search(environment, character, params, seed, searchEnd, progress);

@@ -14,13 +14,21 @@
 #include "geometry/Error.h"
 #include "src/planner/Contacts.h"
 #include "src/planner/GuidePlanner.h"
+#include "src/planner/LegEnvironment.h"
 #include "src/planner/Path.h"
 
 namespace clamber {
+namespace {
+const double kEntryBeforeRung = 0.1;  // a swing from a walk starts standing this far before the first rung [m]
+}  // namespace
 
 std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const SwingParams& params) {
-  const Scene& scene = environment.scene;
-  glm::dvec3 forward = scene.goalRoot - scene.startRoot;
+  return findMonkeyBars(environment, environment.scene.startRoot, environment.scene.goalRoot, params);
+}
+
+std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const glm::dvec3& startRoot,
+                                         const glm::dvec3& goalRoot, const SwingParams& params) {
+  glm::dvec3 forward = goalRoot - startRoot;
   forward.y = 0.0;
   if (glm::length(forward) < 1e-6) return std::nullopt;
   forward = glm::normalize(forward);
@@ -34,9 +42,9 @@ std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const S
   for (std::size_t i = 0; i < environment.grasps.size(); ++i) {
     const GraspPoint& g = environment.grasps[i];
     if (g.type == GraspType::Load || g.n.y > -0.7) continue;
-    const double rise = g.p.y - scene.startRoot.y;
+    const double rise = g.p.y - startRoot.y;
     if (rise < params.reachAbovePelvis[0] || rise > params.reachAbovePelvis[1]) continue;
-    const glm::dvec3 offset = g.p - scene.startRoot;
+    const glm::dvec3 offset = g.p - startRoot;
     const double across = glm::dot(offset, right), along = glm::dot(offset, forward);
     if (std::fabs(across) > params.maxRungLateral || along < -0.4) continue;
     candidates.push_back({along, across, int(i)});
@@ -69,6 +77,37 @@ std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const S
   }
   if (bars.rungs.size() < 3 || alongs.back() - alongs.front() < 1.0) return std::nullopt;
   return bars;
+}
+
+std::optional<BarsAhead> findMonkeyBarsAhead(const Environment& environment, const glm::dvec3& from,
+                                             const glm::dvec3& to, double pelvisHeight, const SwingParams& params) {
+  glm::dvec3 forward = to - from;
+  forward.y = 0.0;
+  const double reach = glm::length(forward);
+  if (reach < 1e-6) return std::nullopt;
+  forward /= reach;
+  const glm::dvec3 right = glm::cross(forward, glm::dvec3(0.0, 1.0, 0.0));
+  // The nearest underside of a bar ahead near the way, within a standing reach of the ground
+  // under it.
+  std::optional<BarsAhead> nearest;
+  for (const GraspPoint& g : environment.grasps) {
+    if (g.type == GraspType::Load || g.n.y > -0.7) continue;
+    const glm::dvec3 offset = g.p - from;
+    const double along = glm::dot(offset, forward);
+    if (std::fabs(glm::dot(offset, right)) > params.maxRungLateral || along < 0.4 || along > reach ||
+        (nearest && along >= nearest->along))
+      continue;
+    glm::dvec3 entry = from + forward * (along - kEntryBeforeRung);
+    entry.y = g.p.y - 0.1;
+    const std::optional<double> ground = surfaceBelow(*environment.collision, entry, 4.0);
+    if (!ground) continue;
+    const double rise = g.p.y - (*ground + pelvisHeight);
+    if (rise < params.reachAbovePelvis[0] || rise > params.reachAbovePelvis[1]) continue;
+    entry.y = *ground + pelvisHeight;
+    if (std::optional<MonkeyBars> bars = findMonkeyBars(environment, entry, to, params))
+      nearest = BarsAhead{entry, along, *bars};
+  }
+  return nearest;
 }
 
 namespace {
@@ -117,10 +156,18 @@ class SwingBuilder {
   double maxSwingDiscomfort() const { return maxDiscomfort_; }
 
   // Phase 1: the standing start, then each hand up onto the first rung.
-  bool reachUp() {
+  bool reachUp(const MotionFrame* from) {
     Config q = character_.standingPose(env_.scene.startRoot, bars_.forward);
     Contacts feet;
+    if (from) {
+      // From a route's last frame, standing there on its own footholds (grasps_ holds them).
+      for (int c = 0; c < character_.dof(); ++c) q[c] = from->q[std::size_t(c)];
+      for (const Contact& c : from->contacts) feet.grasp[std::size_t(c.effector)] = c.grasp;
+      if (!feet.holds(kLeftFoot) || !feet.holds(kRightFoot) || feet.holds(kLeftHand) || feet.holds(kRightHand))
+        return fail("the route does not arrive standing on both feet under the first rung");
+    }
     for (int foot : {kLeftFoot, kRightFoot}) {
+      if (from) break;
       Pose pose;
       character_.forwardKinematics(q, pose);
       const std::optional<glm::dvec3> ground = groundUnder(kin_.effectorPosition(pose, foot));
@@ -545,9 +592,24 @@ MotionFrame motionFrame(const PathNode& node, const CharacterModel& character) {
 
 }  // namespace
 
+std::optional<glm::dvec3> swingLandingRoot(const Environment& environment, const CharacterModel& character,
+                                           const PlannerParams& params, const MonkeyBars& bars,
+                                           const SwingParams& swing) {
+  std::mt19937_64 random(0);  // (the sway and the lead hand do not move the landing)
+  const SwingBuilder builder(environment, character, swing, bars, random);
+  return builder.landingRoot(params.guide.walkPelvisHeight);
+}
+
 PlanResult planSwing(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
                      const MonkeyBars& bars, unsigned long long seed, Clock::time_point searchEnd,
                      Clock::time_point finishEnd, const ProgressSink& progress, const SwingParams& swing) {
+  return planSwingLeg(environment, character, params, bars, nullptr, seed, searchEnd, finishEnd, progress, swing);
+}
+
+PlanResult planSwingLeg(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
+                        const MonkeyBars& bars, const Motion* arrived, unsigned long long seed,
+                        Clock::time_point searchEnd, Clock::time_point finishEnd, const ProgressSink& progress,
+                        const SwingParams& swing) {
   const auto started = Clock::now();
   PlanResult result;
   result.report.seed = seed;
@@ -572,8 +634,18 @@ PlanResult planSwing(const Environment& environment, const CharacterModel& chara
   }
   if (!walk.report.solved || walk.motion.frames.empty())
     return unsolved("no walk from the landing to the goal (" + walk.report.failureReason + ")");
-  // The walker's grasps start with the environment's: its footholds and the bars' indices stay.
-  builder.grasps() = walk.motion.grasps;
+  // The walker's grasps start with the environment's: its footholds and the bars' indices
+  // stay. After a route's motion so far, the walker's own footholds follow the route's.
+  if (arrived) {
+    const std::size_t own = environment.grasps.size(), base = arrived->grasps.size();
+    builder.grasps() = arrived->grasps;
+    builder.grasps().insert(builder.grasps().end(), walk.motion.grasps.begin() + std::ptrdiff_t(own), walk.motion.grasps.end());
+    for (MotionFrame& frame : walk.motion.frames)
+      for (Contact& c : frame.contacts)
+        if (std::size_t(c.grasp) >= own) c.grasp += int(base - own);
+  } else {
+    builder.grasps() = walk.motion.grasps;
+  }
   PathNode landed;
   {
     const MotionFrame& first = walk.motion.frames.front();
@@ -583,7 +655,7 @@ PlanResult planSwing(const Environment& environment, const CharacterModel& chara
     for (const Contact& c : first.contacts) landed.contacts.grasp[std::size_t(c.effector)] = c.grasp;
     landed.mode = Mode::Walk;
   }
-  const bool built = builder.reachUp() && builder.hangOn() && builder.handOverHand() && builder.drop(landed);
+  const bool built = builder.reachUp(arrived ? &arrived->frames.back() : nullptr) && builder.hangOn() && builder.handOverHand() && builder.drop(landed);
   if (!built) return unsolved(builder.failure());
   // The construction is short (a tenth of a second on bars3d) and bounded; the limit still holds.
   if (Clock::now() > finishEnd) return unsolved("no path found within the time limit");

@@ -57,6 +57,39 @@ struct MonkeyBars {
 // than three rungs, or when the last is not beyond the first by at least a metre.
 std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const SwingParams& params = {});
 
+// The same from another standing place towards another goal than the scene's.
+std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const glm::dvec3& startRoot,
+                                         const glm::dvec3& goalRoot, const SwingParams& params = {});
+
+// Monkey bars a route from `from` towards `to` meets: the nearest rung ahead (0.4 m or more,
+// near the way) within a standing reach of the ground under it, and `entry`, the standing
+// place 0.1 m before it (the pelvis `pelvisHeight` above that ground) from which
+// findMonkeyBars finds a run of them. `along` is the rung's distance ahead of `from`.
+struct BarsAhead {
+  glm::dvec3 entry{0.0};
+  double along = 0.0;
+  MonkeyBars bars;
+};
+std::optional<BarsAhead> findMonkeyBarsAhead(const Environment& environment, const glm::dvec3& from,
+                                             const glm::dvec3& to, double pelvisHeight,
+                                             const SwingParams& params = {});
+
+// Where the walk after the bars' drop starts: the pelvis at the walking height over the
+// ground below the last hang; none when there is no ground within reach of a drop.
+std::optional<glm::dvec3> swingLandingRoot(const Environment& environment, const CharacterModel& character,
+                                           const PlannerParams& params, const MonkeyBars& bars,
+                                           const SwingParams& swing = {});
+
+// One swinging leg: the steps above from `arrived`'s last frame when given (a route's motion
+// so far, standing under the first rung on both feet; its grasps are the start of the leg's,
+// and the leg's motion begins with that frame), else from the scene's start; then the walk
+// to the scene's goal.
+PlanResult planSwingLeg(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
+                        const MonkeyBars& bars, const Motion* arrived, unsigned long long seed,
+                        std::chrono::steady_clock::time_point searchEnd,
+                        std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
+                        const SwingParams& swing = {});
+
 // Plans start -> goal over the bars and then walking (the humanoid). searchEnd bounds the
 // walk after the landing as it bounds planAlongGuide.
 PlanResult planSwing(const Environment& environment, const CharacterModel& character, const PlannerParams& params,

@@ -1,0 +1,190 @@
+#include "src/planner/RoutePlanner.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "geometry/Error.h"
+#include "src/planner/ClimbRoute.h"
+#include "src/planner/GuidePlanner.h"
+#include "src/planner/LegEnvironment.h"
+#include "src/planner/SwingPlanner.h"
+
+namespace clamber {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+const int kMaxLegs = 8;              // obstacles looked for along one route, at most
+const double kLegGoalTolerance = 0.1;  // a walk to the next obstacle's start ends this near it [m]
+
+// One obstacle of the route and the leg over it.
+struct Leg {
+  enum class Kind { Climb, Swing } kind = Kind::Climb;
+  FoundWall wall;     // Climb
+  MonkeyBars bars;    // Swing (found from `entry`)
+  glm::dvec3 entry{0.0};  // where the leg starts standing (the wall's foot, under the first rung)
+  glm::dvec3 exit{0.0};   // where its walk on starts (the top behind the edge, the landing)
+  double along = 0.0;     // how far ahead of the place it was looked for from [m]
+
+  std::string describe() const {
+    char line[120];
+    if (kind == Kind::Climb)
+      std::snprintf(line, sizeof line, "climbing the wall %.1f m ahead, %.2f m high", along, wall.topGround - wall.startGround);
+    else
+      std::snprintf(line, sizeof line, "swinging along the monkey bars %.1f m ahead (%zu rungs)", along, bars.rungs.size());
+    return line;
+  }
+};
+
+double horizontalDistance(const glm::dvec3& a, const glm::dvec3& b) { return std::hypot(a.x - b.x, a.z - b.z); }
+
+// The nearest obstacle ahead of `at` on the way to `goal` that has a leg, or none.
+std::optional<Leg> nextLeg(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+                           const glm::dvec3& at, Clock::time_point searchEnd) {
+  const glm::dvec3& goal = env.scene.goalRoot;
+  std::optional<Leg> best;
+  const double pelvisHeight = params.guide.walkPelvisHeight;
+  auto swingFrom = [&](const glm::dvec3& entry, const MonkeyBars& bars, double along) {
+    if (best && best->along <= along) return;
+    const std::optional<glm::dvec3> landing = swingLandingRoot(env, character, params, bars);
+    if (!landing) return;
+    Leg leg;
+    leg.kind = Leg::Kind::Swing, leg.bars = bars, leg.entry = entry, leg.exit = *landing, leg.along = along;
+    best = leg;
+  };
+  if (const std::optional<MonkeyBars> here = findMonkeyBars(env, at, goal)) swingFrom(at, *here, 0.0);
+  if (const std::optional<BarsAhead> ahead = findMonkeyBarsAhead(env, at, goal, pelvisHeight))
+    swingFrom(ahead->entry, ahead->bars, ahead->along);
+  for (const FoundWall& wall : findClimbWallsAhead(env, at, goal)) {
+    const double along = horizontalDistance(wall.edge, at);
+    if (best && best->along <= along) break;
+    const std::optional<glm::dvec3> foot = wallFoot(env, character, wall, params, searchEnd);
+    if (!foot) continue;
+    Leg leg;
+    leg.kind = Leg::Kind::Climb, leg.wall = wall, leg.entry = *foot, leg.along = along;
+    leg.exit = wall.edge - wall.wall.outward * 0.3;
+    leg.exit.y = wall.topGround + pelvisHeight;
+    best = leg;
+    break;
+  }
+  return best;
+}
+
+PlanResult unsolved(const std::string& reason, Clock::time_point started, unsigned long long seed) {
+  PlanResult result;
+  result.report.seed = seed;
+  result.report.failureReason = reason;
+  result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+}  // namespace
+
+PlanResult planRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+                     unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
+                     const ProgressSink& progress) {
+  const auto started = Clock::now();
+  std::string walkingFailure;
+  try {
+    return planAlongGuide(env, character, params, seed, searchEnd, finishEnd, progress);
+  } catch (const PlanningFailure& walking) {
+    walkingFailure = walking.what();
+  }
+  auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  const Scene& scene = env.scene;
+  std::vector<Leg> legs;
+  for (glm::dvec3 at = scene.startRoot; int(legs.size()) < kMaxLegs;) {
+    const std::optional<Leg> leg = nextLeg(env, character, params, at, searchEnd);
+    if (!leg) break;
+    legs.push_back(*leg);
+    at = leg->exit;
+  }
+  // No obstacle with a leg: the climbing route's own answer (the walking guide's reason, or why
+  // the wall there is not climbed from this start). A single climb from the start is the
+  // climbing route itself (its wall found from the goal's ground, as before the chain).
+  if (legs.empty() || (legs.size() == 1 && legs[0].kind == Leg::Kind::Climb))
+    return planClimbRoute(env, character, params, seed, searchEnd, finishEnd, progress, walkingFailure);
+  const int count = int(legs.size());
+  {
+    std::string line = "route: " + std::to_string(count) + " leg(s)";
+    for (const Leg& leg : legs) line += "; " + leg.describe();
+    say(line);
+  }
+
+  Motion route;
+  auto failLeg = [&](int k, const std::string& why) {
+    PlanResult out = unsolved(walkingFailure + "; leg " + std::to_string(k + 1) + " of " + std::to_string(count) + " (" +
+                                  legs[std::size_t(k)].describe() + "): " + why,
+                              started, seed);
+    out.motion = route;  // the legs that were planned
+    out.motion.fps = params.fps;
+    out.motion.skeleton = character.skeleton();
+    return out;
+  };
+  for (int k = 0; k < count; ++k) {
+    const Leg& leg = legs[std::size_t(k)];
+    const bool last = k + 1 == count;
+    const glm::dvec3 from = route.frames.empty() ? scene.startRoot : route.frames.back().jointsWorld[0];
+    // The leg's scene: from where the route stands to the next leg's start, or to the goal.
+    std::unique_ptr<Environment> own;
+    const Environment* legEnv = &env;
+    if (k > 0 || !last)
+      own = legEnvironment(env, from, last ? scene.goalRoot : legs[std::size_t(k) + 1].entry,
+                           last ? scene.goalTolerance : kLegGoalTolerance),
+      legEnv = own.get();
+    const Motion* arrived = route.frames.empty() ? nullptr : &route;
+    PlanResult planned;
+    if (leg.kind == Leg::Kind::Climb) {
+      planned = planClimbLeg(*legEnv, character, params, leg.wall, arrived, seed, searchEnd, finishEnd, progress, "");
+    } else {
+      std::optional<MonkeyBars> bars = findMonkeyBars(*legEnv);
+      if (!bars && !arrived) {
+        // The bars start further on: a walk to under the first rung first.
+        const std::unique_ptr<Environment> toBars = legEnvironment(env, from, leg.entry, kLegGoalTolerance);
+        try {
+          PlanResult walked = planAlongGuide(*toBars, character, params, seed, searchEnd, finishEnd, progress);
+          if (!walked.report.solved || walked.motion.frames.empty())
+            return failLeg(k, "the walk to under the first rung: " + walked.report.failureReason);
+          route = std::move(walked.motion);
+        } catch (const std::exception& e) {
+          return failLeg(k, std::string("the walk to under the first rung: ") + e.what());
+        }
+        const glm::dvec3 under = route.frames.back().jointsWorld[0];
+        own = legEnvironment(env, under, own ? own->scene.goalRoot : scene.goalRoot,
+                             own ? own->scene.goalTolerance : scene.goalTolerance);
+        legEnv = own.get();
+        arrived = &route;
+        bars = findMonkeyBars(*legEnv);
+      }
+      if (!bars) return failLeg(k, "no run of rungs within reach from where the walk to them ended");
+      planned = planSwingLeg(*legEnv, character, params, *bars, arrived, seed, searchEnd, finishEnd, progress);
+    }
+    if (!planned.report.solved) return failLeg(k, planned.report.failureReason);
+    if (route.frames.empty()) route = std::move(planned.motion);
+    else if (!appendLeg(route, planned.motion))
+      return failLeg(k, "its first frame is not the last of the leg before (a broken seam)");
+    route.fps = params.fps;
+    route.skeleton = character.skeleton();
+    say("route: leg " + std::to_string(k + 1) + " of " + std::to_string(count) + " planned, " +
+        std::to_string(route.frames.size()) + " frames so far");
+    if (Clock::now() > finishEnd && !last) return failLeg(k + 1, "no path found within the time limit");
+  }
+  PlanResult result;
+  result.motion = std::move(route);
+  summariseMotion(result.motion, result.report);
+  result.report.seed = seed;
+  result.report.solved =
+      glm::length(result.motion.frames.back().jointsWorld[0] - scene.goalRoot) <= scene.goalTolerance;
+  if (!result.report.solved) result.report.failureReason = walkingFailure + "; the route's last leg ended outside the goal tolerance";
+  result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
+}
+
+}  // namespace clamber
