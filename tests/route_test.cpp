@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -98,6 +99,24 @@ TEST(Route, Course3dPlansWalkCrawlClimbSwingAndVerifies) {
   EXPECT_GT(report.segments[5].rootFirst.x, kFaceX);
   const Motion& motion = plan.result.motion;
   EXPECT_LE(glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot), scene.goalTolerance);
+}
+
+// A swing, then a climb (tests/route_scenes.py: bars3d's monkey bars over a pit, then
+// climbwall3d's wall): the climb starts from the last frame of the walk after the drop, at
+// the wall's foot; solved and verified.
+TEST(Route, BarsThenWallPlansSwingThenClimbAndVerifies) {
+  const auto folder = scratchFolder("route_barsthenwall");
+  const std::string make = "python3 -B " + shellQuote(std::string(CLAMBER_SOURCE_DIR) + "/tests/route_scenes.py") + " " +
+                           shellQuote(folder.string());
+  ASSERT_EQ(std::system(make.c_str()), 0) << make;
+  Scene scene = loadScene((folder / "barsthenwall" / "scene.json").string());
+  const ScenePlan plan = planScene(scene, std::chrono::steady_clock::now(), nullptr);
+  const PlanReport& report = plan.result.report;
+  ASSERT_TRUE(report.solved) << report.failureReason;
+  EXPECT_TRUE(plan.check.passed) << (plan.check.failures.empty() ? "" : plan.check.failures[0]);
+  const std::vector<Mode> expected{Mode::Walk, Mode::Swing, Mode::Free, Mode::Walk, Mode::Climb, Mode::Walk};
+  EXPECT_EQ(segmentModes(report), expected);
+  EXPECT_LE(glm::length(plan.result.motion.frames.back().jointsWorld[0] - scene.goalRoot), scene.goalTolerance);
 }
 
 // A time limit too short for the whole chain: no path (exit 1), within the limit, and the
