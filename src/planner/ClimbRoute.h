@@ -15,8 +15,13 @@
 //    top at the waist, the feet hanging), each foot in turn up in front of the face and over
 //    the edge onto the top beside the hands, the hands off, the pelvis forward over the feet
 //    (a crouch), stand: keyed postures joined by keyedFrames, tried with either foot first.
-// 4. The walk on from the top to the goal (planAlongGuide from a standing place on the top);
-//    the top-out ends in that walk's first posture, on its footholds.
+// 4. The walk on from the top to the goal (planAlongGuide from a standing place on the top,
+//    0.3 m in from the edge, nearer when its first foothold would be more than 0.315 m in:
+//    a foot comes up over the edge no further); the top-out ends in that walk's first
+//    posture, on its footholds.
+// In a route of several legs (RoutePlanner.h) the wall is one found ahead (findClimbWallsAhead,
+// wallFoot) and the climb a leg (planClimbLeg): from the route's last frame at the wall's
+// foot, its walk on to the next leg's start.
 // Modes follow from the contacts: walk while only the feet hold, climb while a hand does;
 // report.json's segments read walk, climb, walk.
 //
