@@ -114,7 +114,12 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
   const int count = int(legs.size());
   {
     std::string line = "route: " + std::to_string(count) + " leg(s)";
-    for (const Leg& leg : legs) line += "; " + leg.describe();
+    for (const Leg& leg : legs) {
+      char ends[96];
+      std::snprintf(ends, sizeof ends, " from (%.2f, %.2f, %.2f) to (%.2f, %.2f, %.2f)", leg.entry.x, leg.entry.y,
+                    leg.entry.z, leg.exit.x, leg.exit.y, leg.exit.z);
+      line += "; " + leg.describe() + ends;
+    }
     say(line);
   }
 
@@ -135,10 +140,11 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
     // The leg's scene: from where the route stands to the next leg's start, or to the goal.
     std::unique_ptr<Environment> own;
     const Environment* legEnv = &env;
-    if (k > 0 || !last)
+    if (k > 0 || !last) {
       own = legEnvironment(env, from, last ? scene.goalRoot : legs[std::size_t(k) + 1].entry,
-                           last ? scene.goalTolerance : kLegGoalTolerance),
+                           last ? scene.goalTolerance : kLegGoalTolerance);
       legEnv = own.get();
+    }
     const Motion* arrived = route.frames.empty() ? nullptr : &route;
     PlanResult planned;
     if (leg.kind == Leg::Kind::Climb) {
@@ -157,6 +163,10 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
           return failLeg(k, std::string("the walk to under the first rung: ") + e.what());
         }
         const glm::dvec3 under = route.frames.back().jointsWorld[0];
+        char line[96];
+        std::snprintf(line, sizeof line, "walk to the bars: %zu frames, ends at (%.3f, %.3f, %.3f)", route.frames.size(),
+                      under.x, under.y, under.z);
+        say(line);
         own = legEnvironment(env, under, own ? own->scene.goalRoot : scene.goalRoot,
                              own ? own->scene.goalTolerance : scene.goalTolerance);
         legEnv = own.get();
