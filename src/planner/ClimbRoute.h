@@ -15,8 +15,13 @@
 //    top at the waist, the feet hanging), each foot in turn up in front of the face and over
 //    the edge onto the top beside the hands, the hands off, the pelvis forward over the feet
 //    (a crouch), stand: keyed postures joined by keyedFrames, tried with either foot first.
-// 4. The walk on from the top to the goal (planAlongGuide from a standing place on the top);
-//    the top-out ends in that walk's first posture, on its footholds.
+// 4. The walk on from the top to the goal (planAlongGuide from a standing place on the top,
+//    0.3 m in from the edge, nearer when its first foothold would be more than 0.315 m in:
+//    a foot comes up over the edge no further); the top-out ends in that walk's first
+//    posture, on its footholds.
+// In a route of several legs (RoutePlanner.h) the wall is one found ahead (findClimbWallsAhead,
+// wallFoot) and the climb a leg (planClimbLeg): from the route's last frame at the wall's
+// foot, its walk on to the next leg's start.
 // Modes follow from the contacts: walk while only the feet hold, climb while a hand does;
 // report.json's segments read walk, climb, walk.
 //
@@ -29,6 +34,7 @@
 #include <chrono>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "src/planner/ClimbPlanner.h"
 #include "src/planner/Planner.h"
@@ -45,6 +51,31 @@ struct FoundWall {
 // The wall a climb from scene start to goal would go up, or none: the ground under the goal
 // at least 1 m above the ground under the start, and a top edge as above.
 std::optional<FoundWall> findClimbWall(const Environment& environment);
+
+// The walls a route from `from` towards `to` meets, nearest first along the way: top edges
+// (hand holds on an edge facing back along the way, within 1 m of the straight line) with a
+// top to stand on behind them and ground 1 m or more lower 0.8 m out in front (the foot's
+// ground, startGround); one per wall, its edge hold the nearest the line.
+std::vector<FoundWall> findClimbWallsAhead(const Environment& environment, const glm::dvec3& from,
+                                           const glm::dvec3& to);
+
+// Where a climb of `found` starts standing: the pelvis at the walking height 0.8 m out from
+// the face, in front of the top edge's hold or up to 0.6 m beside it, the first from which a
+// hold sequence up the wall exists by reach alone (a tenth of a second each); none when no
+// such place has one.
+std::optional<glm::dvec3> wallFoot(const Environment& environment, const CharacterModel& character,
+                                   const FoundWall& found, const PlannerParams& params,
+                                   std::chrono::steady_clock::time_point searchEnd);
+
+// One climbing leg up `found` and on from its top to the scene's goal (steps 2-4 above),
+// starting from `arrived`'s last frame when given — a route's motion so far, standing at the
+// wall's foot (wallFoot); its grasps are the start of the leg's — else from the scene's start.
+// The leg's motion begins with that frame. `why` prefixes every failure reason.
+PlanResult planClimbLeg(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
+                        const FoundWall& found, const Motion* arrived, unsigned long long seed,
+                        std::chrono::steady_clock::time_point searchEnd,
+                        std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
+                        const std::string& why);
 
 // Plans start -> goal over a wall for the humanoid (the steps above). `walkingFailure` is
 // the walking guide's reason, thrown again (PlanningFailure) when there is no wall.
