@@ -509,6 +509,12 @@ class Guide {
     const double t = (s - s_[i - 1]) / (s_[i] - s_[i - 1]);
     return points_[i - 1] + t * (points_[i] - points_[i - 1]);
   }
+  // The same, continued straight on past the end along the last direction: a rolled step up a
+  // slope, short, lands past the goal rather than short of it (StepPlanner::run).
+  glm::dvec3 along(double s) const {
+    if (s <= length()) return flat(s);
+    return flat(length()) + (s - length()) * direction(length());
+  }
   double ground(double s) const {
     const double u = std::clamp(s, 0.0, length()) / kSample;
     const std::size_t i = std::min(ground_.size() - 2, std::size_t(u));
@@ -532,6 +538,55 @@ class Guide {
 
 // ---------------------------------------------------------------------------------------
 // Phase 2: footsteps and postures.
+
+// A trailing foot rolled onto its toe (a rolled step: the heel lifted, as people walk up a
+// steep slope). Out of contact, so it bears no weight (the stance foot is the support); it
+// pitches toe-down by `pitch` about the surface point under its flat toe joint, the toe
+// joint sinking from its flat height as the heel rises, so that the heel's and the toe's
+// capsules stay kClearance above the surface: the toe rests on the ground, and the ankle
+// needs `pitch` less dorsiflexion than the flat foot (both feet flat on a 25 degree slope
+// need about 46 degrees, the humanoid has 38). Sizes from the flat foot's own posture.
+class RolledFoot {
+ public:
+  RolledFoot(const CharacterModel& character, const Pose& flat, int side, const glm::dvec3& normal) : n_(glm::normalize(normal)) {
+    const Skeleton& skeleton = character.skeleton();
+    const SkeletonEffector& foot = skeleton.effectors[std::size_t(side)];
+    const int toe = foot.joint + 1, ankle = skeleton.joints[std::size_t(foot.joint)].parent;
+    ankleHeight_ = glm::length(flat[ankle] - flat[foot.joint]);
+    toeLength_ = glm::length(flat[toe] - flat[ankle]);
+    heelRadius_ = skeleton.links[std::size_t(foot.link)].radius;
+    for (const SkeletonLink& link : skeleton.links)
+      if (link.to == toe) toeRadius_ = link.radius;
+    const glm::dvec3 along = flat[toe] - flat[ankle];
+    forward_ = glm::normalize(along - glm::dot(along, n_) * n_);
+    pivot = flat[toe] - glm::dot(flat[toe] - flat[foot.joint], n_) * n_;
+  }
+  // The sole point and normal (the IK's hold) of the foot pitched by `pitch` [rad].
+  Hold sole(double pitch) const {
+    const double toeHeight = std::clamp(heelRadius_ + kClearance + ankleHeight_ * std::cos(pitch) - toeLength_ * std::sin(pitch),
+                                        toeRadius_ + kToeClearance, ankleHeight_);
+    const glm::dvec3 footForward = std::cos(pitch) * forward_ - std::sin(pitch) * n_;
+    const glm::dvec3 footUp = std::cos(pitch) * n_ + std::sin(pitch) * forward_;
+    return Hold{pivot + toeHeight * n_ - toeLength_ * footForward - ankleHeight_ * footUp, footUp};
+  }
+  // Pitches to try after `pitch` (0: the foot still flat), nearest first, rising before
+  // falling: the heel lifts in steps of at most 0.05 rad (under 1 cm of heel travel).
+  static std::vector<double> pitchesNear(double pitch) {
+    if (pitch == 0.0) return {kLeast, kLeast + 0.05, kLeast + 0.1};
+    std::vector<double> out;
+    for (double d : {0.0, 0.05, -0.05, 0.1, 0.15, 0.2})
+      if (pitch + d >= kLeast && pitch + d <= kMost) out.push_back(pitch + d);
+    return out;
+  }
+  glm::dvec3 pivot{0.0};  // on the surface under the flat foot's toe joint
+
+ private:
+  // [m] capsules' clearance; [rad] the least pitch that lifts the heel clear (heel-off's),
+  // the most the ankle's plantarflexion allows with the shin upright.
+  static constexpr double kClearance = 0.005, kToeClearance = 0.015, kLeast = 0.15, kMost = 0.85;
+  glm::dvec3 n_, forward_{1.0, 0.0, 0.0};
+  double ankleHeight_ = 0.08, toeLength_ = 0.17, heelRadius_ = 0.02, toeRadius_ = 0.03;
+};
 
 struct Foothold {
   int grasp = -1;  // index into the motion's grasps
@@ -607,10 +662,22 @@ class StepPlanner {
       bool done = false;
       const double wanted = closeUpAtDrop(stance, stance.s + p_.stepLength + jitter(random_));
       // Shorter steps first fall back, then longer ones (over a gap); the last step closes
-      // the feet at the end.
-      for (double shrink : highDropAhead(stance, wanted, swing) ? kShortFirst : kLongFirst) {
-        const double target = std::min(total, std::max(stance.s, stance.s + shrink * (wanted - stance.s)));
-        const double lastLeg = total - target < 0.15 ? total : target;
+      // the feet at the end. Only when no step keeps both feet flat does the trailing heel
+      // lift (takeStep's `roll`), shortest steps first, as people climb a steep slope.
+      // Passes: flat-footed steps up to the wanted length, rolled ones, then the longer ones
+      // (over a gap) flat and rolled: a long step is for a gap, not for a steep slope.
+      const bool shortFirst = highDropAhead(stance, wanted, swing);
+      for (const auto& [roll, longer] : {std::pair{false, false}, {true, false}, {false, true}, {true, true}}) {
+      if (done) break;
+      if (!roll && rolledTrailing_) continue;  // the trailing foot is on its toe: it swings from there
+      for (double shrink : roll ? kShortFirst : shortFirst ? kShortFirst : kLongFirst) {
+        if ((shrink > 1.0) != longer) continue;
+        // A rolled step near the end may land past it (Guide::along), the walk's end being the
+        // guide's: a step of at least a short step's length is what the slope allows.
+        const bool past = roll && nextCrawl == crawlRanges_.size();
+        const double target = std::min(past ? total + p_.stepLength : total, std::max(stance.s, stance.s + shrink * (wanted - stance.s)));
+        // (A rolled step, short, ends at the end only when within a short step of it.)
+        const double lastLeg = target > total || total - target >= (roll ? 0.05 : 0.15) ? target : total;
         for (const Foothold& next : footholds(lastLeg, swing, stance.s, 3)) {
           // One stair at a time: a step rises or drops at most kMaxFootRise from the stance foot,
           // or a high step's riser and 2 cm where the guide crosses one.
@@ -626,10 +693,11 @@ class StepPlanner {
           // Down a high riser the squat goes deeper the further back the pelvis (squatStepDownS).
           const bool highDrop = stance.hold.point.y - next.hold.point.y > p_.maxStepRise;
           for (double squatBack : highDrop ? kSquatBacks : kNoSquat)
-            if ((done = takeStep(feet, swing, next, pelvisS, squatBack))) break;
+            if ((done = takeStep(feet, swing, next, pelvisS, squatBack, roll))) break;
           if (done) break;
         }
         if (done) break;
+      }
       }
       if (!done) {
         failure = "no valid step from " + point(stance.hold.point) + " (step " + std::to_string(step) + "; " + statsLine() + ")";
@@ -742,7 +810,7 @@ class StepPlanner {
     for (double shift : shifts) {
       const double at = s + shift;
       if (notBefore >= 0.0 && at < notBefore + 0.05 && at < sectionEnd_ - 1e-6) continue;
-      const glm::dvec3 c = guide_.flat(at) + p_.stepWidth * across;
+      const glm::dvec3 c = guide_.along(at) + p_.stepWidth * across;
       // Near a high step's riser the smoothed ground lies up to half the riser below a tread.
       const double reachUp = guide_.largestRise(at - 0.5, at + 0.5) > p_.maxStepRise ? p_.maxHighStep : p_.maxStepRise;
       const std::optional<double> ground = walk_.groundBelow(c.x, c.z, guide_.ground(at) + reachUp + 0.05, 2 * reachUp + 0.1);
@@ -795,7 +863,7 @@ class StepPlanner {
   // reference (its old hold blending into its new one over the step), so the height is
   // continuous across contact changes.
   glm::dvec3 pelvisAt(double s) const {
-    const glm::dvec3 g = guide_.flat(s);
+    const glm::dvec3 g = guide_.along(s);
     glm::dvec3 pelvis(g.x, pelvisHeight(s), g.z);
     if (!step_.active) return pelvis;
     // The swing's progress; a high step down's pelvis may travel back (squatStepDownS), so
@@ -808,12 +876,18 @@ class StepPlanner {
     // straightens under the reach caps below), as a person climbs.
     pelvis.y = std::max(pelvis.y, std::max(step_.stance.y, swingRef.y) + p_.walkPelvisHeight);
     for (int side = 0; side < 2; ++side) {
-      const glm::dvec3 sole = side == step_.swing ? swingRef : step_.stance;
+      // A rolled step's trailing foot reaches from its toe until it lifts (RolledFoot), then
+      // from its new hold: the heel up, the hip can pass over the stance foot.
+      const bool rolledFoot = side == step_.swing && step_.toePivot;
+      const glm::dvec3 sole = !rolledFoot ? (side == step_.swing ? swingRef : step_.stance)
+                                          : (t > 0.0 ? step_.swingTo : *step_.toePivot);
+      const double reach = rolledFoot && t == 0.0 ? kToeReach : kReach;
       const glm::dvec3 hip = pelvis + (side == 0 ? 0.09 : -0.09) * left;
       const double across = glm::length(horizontal(hip - sole));
-      const double cap = sole.y + std::sqrt(std::max(0.0, kReach * kReach - across * across));
+      const double cap = sole.y + std::sqrt(std::max(0.0, reach * reach - across * across));
       pelvis.y = std::min(pelvis.y, cap);
     }
+    pelvis.y -= step_.landingDrop * ease;
     return pelvis;
   }
   static constexpr double kReach = 0.91;
@@ -825,7 +899,19 @@ class StepPlanner {
     double swingStart = 0.0, swingEnd = 0.0;
     glm::dvec3 forward{1.0, 0.0, 0.0};              // horizontal travel direction at the step's end
     double pelvisFrom = 0.0, pelvisTo = 0.0;         // pelvis heights at the step's start and end
+    std::optional<glm::dvec3> toePivot;              // a rolled step's trailing toe (RolledFoot::pivot)
+    double landingDrop = 0.0;                        // [m] a rolled step's pelvis sinks by this to land
   } step_;
+  // Rolled steps (takeStep's `roll`): the pelvis lands kRollLanding of the step beyond the
+  // stance foot, the weight shift takes kRollShift of the pelvis' travel, the landing pelvis
+  // sinks by one of kRollLandingDrops (the first that poses), and the hip reaches at most
+  // kToeReach to the rolled foot's toe.
+  static constexpr double kRollLanding = 0.05, kRollShift = 0.2, kToeReach = 0.95;
+  inline static const std::vector<double> kRollLandingDrops{0.0, 0.02, 0.04, 0.06, 0.08}, kNoDrop{0.0};
+  inline static const std::vector<double> kRollLandingRises{0.0, 0.01, 0.02, 0.03};
+  // The trailing foot rolled onto its toe at the last landing (and its pitch), if it was.
+  std::optional<RolledFoot> rolledTrailing_;
+  double rolledPitch_ = 0.0;
 
   // Down a high riser the trunk leans forward over the squatting stance leg, as a person's
   // does: with the pelvis 0.2-0.3 m behind the stance foot and the trunk upright, the body's
@@ -1015,7 +1101,13 @@ class StepPlanner {
 
   // One step: weight shift with both feet down, lift-off, swing, touchdown. The pelvis
   // moves from the middle of the old stance to the middle of the new one.
-  bool takeStep(std::array<Foothold, 2>& feet, int swing, const Foothold& next, double& pelvisS, double squatBack) {
+  // With `roll` (the trailing heel lifted, tried when no flat-footed step exists) the step
+  // lands with the pelvis low and just ahead of the stance foot, and its weight shift
+  // carries the pelvis on over the stance foot with the trailing foot rolled onto its toe
+  // once it can no longer stand flat (rolledFoot): out of contact, the stance foot the one
+  // support.
+  bool takeStep(std::array<Foothold, 2>& feet, int swing, const Foothold& next, double& pelvisS, double squatBack,
+                bool roll = false) {
     const Foothold stance = feet[std::size_t(1 - swing)], old = feet[std::size_t(swing)];
     // The pelvis ends the step between the feet; stepping up it stays nearer the lower foot,
     // so the leading knee can stand over its foot instead of far ahead of the ankle.
@@ -1026,17 +1118,23 @@ class StepPlanner {
     const double highRise = std::clamp((next.hold.point.y - stance.hold.point.y - p_.maxStepRise) / 0.18, 0.0, 1.0);
     const double startS = pelvisS;
     const bool highDrop = stance.hold.point.y - next.hold.point.y > p_.maxStepRise;
+    const double landAt = roll ? kRollLanding : 0.5 - 0.2 * rise - 0.15 * highRise;
     const double endS = highDrop ? squatStepDownS(stance, startS, squatBack)
-                                 : std::min(guide_.length(), stance.s + (0.5 - 0.2 * rise - 0.15 * highRise) * (next.s - stance.s));
+                                 : std::min(guide_.length(), stance.s + landAt * (next.s - stance.s));
     // The rear foot of a high step down lifts at once: its leg squats at the limit of the
     // ankle's dorsiflexion (squatStepDownS), and a weight shift forward would pass it.
     const bool fromHighDrop = old.hold.point.y - stance.hold.point.y > p_.maxStepRise;
-    const double shiftEnd = fromHighDrop ? startS : startS + 0.15 * (endS - startS);
+    const double shiftEnd = fromHighDrop ? startS : startS + (roll ? kRollShift : 0.15) * (endS - startS);
     if (std::getenv("CLAMBER_TRACE"))
       std::fprintf(stderr, "step swing %d from %s to %s, stance %s, pelvis s %.3f -> %.3f\n", swing, point(old.hold.point).c_str(),
                    point(next.hold.point).c_str(), point(stance.hold.point).c_str(), startS, endS);
     step_ = StepContext{true, swing, stance.hold.point, old.hold.point, next.hold.point, shiftEnd, endS,
-                        glm::normalize(horizontal(guide_.direction(endS))), dense_.back().pose[0].y, 0.0};
+                        glm::normalize(horizontal(guide_.direction(endS))), dense_.back().pose[0].y, 0.0, std::nullopt, 0.0};
+    // The trailing foot: rolled already (the last step landed so), or flat, to roll if it must.
+    std::optional<RolledFoot> rolled = rolledTrailing_;
+    double pitch = rolledTrailing_ ? rolledPitch_ : 0.0;  // the rolled foot's, 0 while it stands flat
+    if (roll && !rolled) rolled = RolledFoot(character_, dense_.back().pose, swing, old.hold.normal);
+    step_.toePivot = rolled ? std::optional<glm::dvec3>(rolled->pivot) : std::nullopt;
     step_.pelvisTo = pelvisAt(endS).y;
     Contacts both = dense_.back().contacts, single = both;
     single.grasp[std::size_t(swing)] = -1;
@@ -1049,14 +1147,44 @@ class StepPlanner {
     auto headingAt = [&](double s) { return guide_.direction(s); };
 
     std::vector<PathNode> stepNodes{dense_.back()};
-    // Weight shift.
+    // Weight shift: both feet flat while they can be; with `roll`, then the trailing foot on
+    // its toe (its pitch the nearest to the last one that poses: the heel rises smoothly).
     const int shiftSamples = std::max(1, int(std::ceil((shiftEnd - startS) / 0.01)));
     for (int i = 1; i <= shiftSamples; ++i) {
       const double s = startS + (shiftEnd - startS) * i / shiftSamples;
       PathNode node;
-      if (!posture(pelvisAt(s), headingAt(s), armFrom, feet, both, -1, glm::dvec3(0.0), node, &stepNodes.back().q))
-        return false;
-      if (!append(stepNodes, node)) return false;
+      const Config& last = stepNodes.back().q;
+      if (pitch == 0.0 && posture(pelvisAt(s), headingAt(s), armFrom, feet, both, -1, glm::dvec3(0.0), node, &last) &&
+          append(stepNodes, node))
+        continue;
+      if (!rolled) return false;
+      // Of the pitches near the last, the one whose posture keeps the pelvis nearest the
+      // guide's height (the heel rises as the hip does), then the least change.
+      const double wantedY = pelvisAt(s).y;
+      bool posed = false;
+      double best = kInfinity, bestPitch = pitch;
+      PathNode bestNode;
+      for (double candidate : RolledFoot::pitchesNear(pitch)) {
+        const Hold sole = rolled->sole(candidate);
+        std::vector<PathNode> trial{stepNodes.back()};
+        if (!posture(pelvisAt(s), headingAt(s), armFrom, feet, single, swing, sole.point, node, &last, sole.normal) ||
+            !append(trial, node))
+          continue;
+        // Below the guide's height the heel rises further (the ankle, and so the hip, rises
+        // with it); at it, the least change.
+        const double below = wantedY - node.pose[0].y;
+        const double score = std::fabs(below) + (below > 0.005 ? -0.001 * candidate : 0.001 * std::fabs(candidate - pitch));
+        if (score < best) {
+          best = score, bestPitch = candidate, bestNode = node;
+          posed = true;
+        }
+      }
+      if (std::getenv("CLAMBER_TRACE"))
+        std::fprintf(stderr, "roll s %.3f pitch %.2f posed %d pelvis %.3f wanted %.3f\n", s, bestPitch, int(posed),
+                     posed ? bestNode.pose[0].y : 0.0, wantedY);
+      if (!posed) return false;
+      pitch = bestPitch;
+      stepNodes.push_back(bestNode);
     }
     // Swing: the foot lifts along the old hold's normal by the heel's radius + 1.5 cm (IK),
     // the leg swings through in joint space with hip and knee flexed by a bump (as a person's
@@ -1083,15 +1211,50 @@ class StepPlanner {
     // onto level ground (within kLevelFoot) it stays level in the air.
     const glm::dvec3 aboveNormal = glm::dot(nb, kUp) < std::cos(kLevelFoot) ? nb : glm::dvec3(0.0);
     PathNode landing, above;
-    const bool landingPosed = posture(pelvisAt(endS), headingAt(endS), armAt(endS), holdsAfter, after, -1, glm::dvec3(0.0), landing);
+    // The lead foot lands flat. A rolled step lands with the pelvis as high as the lead foot,
+    // flat on the slope, allows (the pelvis moves to it over the swing: pelvisAt's
+    // landingDrop); where both feet cannot then stand flat, the stance foot rolls onto its
+    // toe as the lead foot lands (out of contact: the lead foot takes the support).
+    const RolledFoot stanceRoll(character_, dense_.back().pose, 1 - swing, stance.hold.normal);
+    Contacts leadOnly = after;
+    leadOnly.grasp[std::size_t(1 - swing)] = -1;
+    double landedPitch = 0.0;  // the stance foot's roll at landing, 0: flat
+    // The stance foot rolling, the pelvis may rise by `landingRise` as the lead foot lands:
+    // flat on a 25 degree slope, that foot needs its leg nearly straight above it, higher
+    // than the flat stance foot reaches in the last posture of the swing.
+    double landingRise = 0.0;
+    auto land = [&](double s, const Config* previous, PathNode& out) {
+      if (landedPitch == 0.0)
+        return posture(pelvisAt(s), headingAt(s), armAt(s), holdsAfter, after, -1, glm::dvec3(0.0), out, previous);
+      const Hold sole = stanceRoll.sole(landedPitch);
+      return posture(pelvisAt(s) + glm::dvec3(0.0, landingRise, 0.0), headingAt(s), armAt(s), holdsAfter, leadOnly, 1 - swing,
+                     sole.point, out, previous, sole.normal);
+    };
+    bool landingPosed = false;
+    std::vector<double> landingPitches{0.0};
+    if (roll)
+      for (double p : RolledFoot::pitchesNear(0.0)) landingPitches.push_back(p);
+    for (double p : landingPitches) {
+      landedPitch = p;
+      for (double drop : roll ? kRollLandingDrops : kNoDrop) {
+        for (double rise : p > 0.0 ? kRollLandingRises : kNoDrop) {
+          step_.landingDrop = drop;
+          landingRise = rise;
+          // The posture just above the new hold, where the swing in joint space ends.
+          if ((landingPosed = land(endS, nullptr, landing) &&
+                              posture(pelvisAt(sDown), headingAt(sDown), armAt(sDown), feet, single, swing, b + kLift * nb,
+                                      above, &landing.q, aboveNormal)))
+            break;
+        }
+        if (landingPosed) break;
+      }
+      if (landingPosed) break;
+    }
     if (landingPosed && std::getenv("CLAMBER_TRACE"))
       std::fprintf(stderr, "landing: centre of mass %.3f m ahead of the stance sole, pelvis %.3f m\n",
                    glm::dot(character_.centreOfMass(landing.pose) - stance.hold.point, step_.forward),
                    glm::dot(landing.pose[0] - stance.hold.point, step_.forward));
-    if (!landingPosed ||
-        !posture(pelvisAt(sDown), headingAt(sDown), armAt(sDown), feet, single, swing, b + kLift * nb, above, &landing.q,
-                 aboveNormal))
-      return false;
+    if (!landingPosed) return false;
     const double hipRange = character_.upper(leg[0]), kneeRange = character_.upper(leg[3]);
     // A high step's swing lifts the foot higher still (the toe must clear a 0.4 m riser).
     std::vector<double> bumps{0.5, 0.8, 1.1, 1.4, 1.8};
@@ -1103,7 +1266,8 @@ class StepPlanner {
       // Lift-off: the heel rises as the foot pitches toe-down about its toe (heel-off), far
       // enough that the heel clears the floor; the trailing ankle then needs less
       // dorsiflexion than with the foot kept level.
-      {
+      // A foot already rolled onto its toe in the weight shift swings from there.
+      if (pitch == 0.0) {
         PathNode node;
         const double s0 = shiftEnd;
         ok = posture(pelvisAt(s0), headingAt(s0), armAt(s0), feet, both, -1, glm::dvec3(0.0), node, &swingNodes.back().q) &&
@@ -1164,7 +1328,7 @@ class StepPlanner {
         const double s = sDown + (endS - sDown) * i / kEndSamples;
         PathNode node;
         if (i == kEndSamples)
-          ok = posture(pelvisAt(s), headingAt(s), armAt(s), holdsAfter, after, -1, glm::dvec3(0.0), node, &landing.q);
+          ok = land(s, &landing.q, node);
         else
           ok = posture(pelvisAt(s), headingAt(s), armAt(s), feet, single, swing, b + (kLift * (kEndSamples - i) / kEndSamples) * nb,
                        node, &swingNodes.back().q);
@@ -1175,6 +1339,9 @@ class StepPlanner {
       commit(next);
       feet[std::size_t(swing)] = next;
       pelvisS = endS;
+      if (landedPitch > 0.0) rolledTrailing_ = stanceRoll;
+      else rolledTrailing_.reset();
+      rolledPitch_ = landedPitch;
       return true;
     }
     return false;
