@@ -6,7 +6,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 seeds=${1:-10}
 limit=${2:-120}
-for scene in rooms3d stairs3d spiral3d crawl3d risers3d; do
+for scene in rooms3d stairs3d spiral3d crawl3d risers3d slope3d; do
   echo "== $scene ($seeds seeds, $limit s)"
   bench/plan_seeds.sh "meshes/$scene/scene.json" "$seeds" "$limit"
 done

@@ -1095,6 +1095,35 @@ def course3d():
     }
 
 
+def slope3d():
+    """A 25 degree ramp 1.4 m high off a floor, 2 m wide (issue 10, item 3), the goal on the
+    ramp 1 m short of its crest: both feet flat on it need about 46 degrees of ankle
+    dorsiflexion where the humanoid has 38, so it is walked up with the trailing heel lifted
+    (docs/planner.md, "Up a steep slope"). The crest onto the landing is not yet walked on
+    every seed (docs/planner.md), so the goal stops short of it."""
+    slope, top, width = math.radians(25.0), 1.4, 2.0
+    foot_x = 2.0                                   # where the ramp leaves the floor
+    crest_x = foot_x + top / math.tan(slope)       # 5.0
+    end_x = crest_x + 1.6
+    goal_x = crest_x - 1.0                         # on the ramp, 0.93 m up it
+    solids = [
+        box3d("floor", 0.0, end_x, -0.2, 0.0, 0.0, width),
+        # The ramp: its slope rises from inside the floor (EMBED_3D below it), its far end and
+        # top are the landing.
+        Prism("ramp", [(foot_x - EMBED_3D / math.tan(slope), -EMBED_3D), (end_x, -EMBED_3D), (end_x, top),
+                       (crest_x, top)], 0.0, width),
+    ]
+    middle = 0.5 * width
+    return {
+        "dir": "slope3d", "mesh": "slope3d.obj", "space": "3d", "character": "humanoid",
+        "title": "slope3d: a 25 degree ramp 1.4 m high, walked up",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.8, PELVIS_3D, middle], "mode": "walk"},
+        "goal": {"root": [goal_x, (goal_x - foot_x) * math.tan(slope) + PELVIS_3D, middle], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -1113,7 +1142,7 @@ def main():
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
-                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d()):
+                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

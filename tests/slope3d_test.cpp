@@ -1,0 +1,88 @@
+// meshes/slope3d: a 25 degree ramp walked up with the trailing heel lifted (docs/planner.md,
+// "Up a steep slope"). Both feet flat on it need about 46 degrees of ankle dorsiflexion where
+// the humanoid has 38, so without the rolled trailing foot the walk stops at the ramp's foot.
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/MotionJson.h"
+#include "tests/support/RunClamber.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using clamber::testing::jointIndex;
+using clamber::testing::runClamber;
+using clamber::testing::scratchFolder;
+using clamber::testing::shellQuote;
+using nlohmann::json;
+
+// The ramp of tools/make_scenes.py's slope3d: its surface rises at 25 degrees along +x from
+// (2.0, 0) (+y up) to its crest at x = 5.0.
+constexpr double kFootX = 2.0, kCrestX = 5.0;
+const double kSlope = 25.0 * 3.14159265358979 / 180.0;
+
+// Distance of a point above the ramp's plane (along its normal); over the ramp only.
+double aboveRamp(const json& p) {
+  return (double(p[1]) - (double(p[0]) - kFootX) * std::tan(kSlope)) * std::cos(kSlope);
+}
+
+struct Rolled {
+  int frames = 0;          // frames with a foot out of contact, its toe within 2 cm of the ramp
+  double highestHeel = 0;  // [m] that foot's sole point above the ramp, the most in those frames
+};
+
+// Frames where the trailing foot is rolled onto its toe: out of contact while the other foot
+// holds, the toe capsule (radius 0.03 m) within 2 cm of the ramp, the heel behind the toe.
+Rolled rolledFrames(const json& motion) {
+  Rolled out;
+  for (const json& frame : motion["frames"]) {
+    bool held[2] = {false, false};
+    for (const json& c : frame["contacts"]) {
+      if (c["effector"] == "l_foot") held[0] = true;
+      if (c["effector"] == "r_foot") held[1] = true;
+    }
+    for (int side = 0; side < 2; ++side) {
+      if (held[side] || !held[1 - side]) continue;
+      const std::string prefix = side == 0 ? "l_" : "r_";
+      const json& toe = frame["joints_world"][jointIndex(motion, prefix + "toe")];
+      const json& sole = frame["joints_world"][jointIndex(motion, prefix + "foot")];
+      const json& other = frame["joints_world"][jointIndex(motion, (side == 0 ? "r_" : "l_") + std::string("foot"))];
+      const bool onRamp = double(toe[0]) > kFootX + 0.2 && double(toe[0]) < kCrestX - 0.2;
+      const bool trailing = double(sole[0]) < double(other[0]);
+      if (!onRamp || !trailing || aboveRamp(toe) - 0.03 > 0.02) continue;
+      EXPECT_LT(double(sole[0]), double(toe[0]));  // the heel behind its toe, up the slope
+      ++out.frames;
+      out.highestHeel = std::max(out.highestHeel, aboveRamp(sole));
+    }
+  }
+  return out;
+}
+
+TEST(Slope3d, WalkedUpWithTheTrailingHeelLifted) {
+  const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/slope3d/scene.json";
+  for (int seed : {1, 2}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = scratchFolder("slope3d_" + std::to_string(seed)) / "out";
+    const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out.string()) + " --seed " +
+                                 std::to_string(seed) + " --quiet --no-viewer");
+    ASSERT_EQ(plan.exitCode, 0) << plan.err;
+    const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote((out / "motion.json").string()));
+    EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
+    std::ifstream in(out / "motion.json");
+    const json motion = json::parse(in);
+    // The walk ends up the ramp, 0.93 m above the floor (the goal's pelvis 1.83 m).
+    EXPECT_GT(double(motion["frames"].back()["joints_world"][0][1]), 1.6);
+    const Rolled rolled = rolledFrames(motion);
+    EXPECT_GT(rolled.frames, 10);
+    // The heel is up: its sole point well clear of the ramp (flat, it would lie on it).
+    EXPECT_GT(rolled.highestHeel, 0.05);
+  }
+}
+
+}  // namespace
