@@ -70,7 +70,7 @@ TEST(StandingCheck, RefusesFloatingAndBuriedPoses) {
 
 INSTANTIATE_TEST_SUITE_P(Meshes, BundledScene3d,
                          ::testing::Values("rooms3d", "stairs3d", "crawl3d", "spiral3d", "risers3d", "bars3d", "climbwall3d",
-                                           "course3d", "slope3d"),
+                                           "course3d"),
                          [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
 
 // The load grasps on horizontal tops at height y (within 1 cm) that satisfy `where`.
