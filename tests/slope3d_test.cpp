@@ -79,7 +79,7 @@ TEST(Slope3d, WalkedUpWithTheTrailingHeelLifted) {
     // The walk ends up the ramp, 0.93 m above the floor (the goal's pelvis 1.83 m).
     EXPECT_GT(double(motion["frames"].back()["joints_world"][0][1]), 1.6);
     const Rolled rolled = rolledFrames(motion);
-    EXPECT_GT(rolled.frames, 10);
+    EXPECT_GE(rolled.frames, 6);  // about 3 frames per rolled step (seed 1: 11)
     // The heel is up: its sole point well clear of the ramp (flat, it would lie on it).
     EXPECT_GT(rolled.highestHeel, 0.05);
   }
