@@ -1067,12 +1067,13 @@ def monkey_bars(first_rung, rungs, start_floor, end_floor):
 
 def course3d():
     """The paper's Figure 1 course given depth (issue 11): along +x in a corridor 3 m wide, a
-    0.4 m hill (12 degree flanks), a tunnel 0.9 m high to crawl through, climbwall3d's wall of jugs and its 2.45 m
+    0.4 m hill (22 degree flanks), a tunnel 0.9 m high to crawl through, climbwall3d's wall of jugs and its 2.45 m
     top-out onto a ledge, bars3d's monkey bars from the ledge over a 2.5 m pit, and a landing
     0.4 m lower than the ledge where the goal is."""
     half, wall_height, side = 1.5, 2.4, 0.2
-    # The hill's flanks rise 0.4 m over 1.9 m (12 degrees: the walker's slopes, docs/planner.md).
-    hill_x0, hill_x1, hill_top, hill_flank = 1.1, 5.1, 0.4, 1.9
+    # The hill's flanks rise 0.4 m over 1.0 m (22 degrees, as course2d's: walked up with the
+    # trailing heel lifted, docs/planner.md "Up a steep slope").
+    hill_x0, hill_x1, hill_top, hill_flank = 1.1, 5.1, 0.4, 1.0
     tunnel_x0, tunnel_x1, tunnel_roof = 6.5, 9.5, 0.9
     face_x, wall_top, ledge_x1 = 12.0, 2.45, 14.5
     pit_x1, landing_top = 17.0, 2.05
