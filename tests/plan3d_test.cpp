@@ -282,6 +282,50 @@ TEST(Plan3d, SmallSceneWalksToItsGoal) {
   planAndVerify((folder / "scene.json").string(), 1, folder / "out");
 }
 
+// A pocket open behind the start (walls on both sides, a wall ahead), the goal straight ahead
+// beyond it; round the pocket's end an outer corridor 0.8 m wide leads back. The way is a
+// hairpin: out of the pocket, round the wall's end, back past the start. The walker faces its
+// way throughout (it starts facing out of the pocket, not the goal) and turns right round in
+// the 0.8 m gap.
+TEST(Plan3d, HairpinOutOfAPocketFacingTheWay) {
+  const fs::path folder = scratchFolder("plan3d_hairpin");
+  using clamber::testing::boxObj;
+  std::ofstream(folder / "pocket.obj") << boxObj(-4, -0.2, -4, 6, 0, 4, 0) + boxObj(1.0, 0, -0.9, 1.2, 2.2, 0.9, 8) +
+                                              boxObj(-2.5, 0, 0.7, 1.2, 2.2, 0.9, 16) +
+                                              boxObj(-2.5, 0, -0.9, 1.2, 2.2, -0.7, 24) +
+                                              boxObj(-3.5, 0, -0.9, -3.3, 2.2, 1.9, 32) +
+                                              boxObj(-3.5, 0, 1.7, 1.2, 2.2, 1.9, 40);
+  const json scene = {{"format", "clamber.scene/1"},
+                      {"space", "3d"},
+                      {"environment", {{"mesh", "pocket.obj"}, {"up", "+y"}, {"scale", 1.0}}},
+                      {"character", "humanoid"},
+                      {"start", {{"root", {0.0, 0.9, 0.0}}, {"mode", "walk"}}},
+                      {"goal", {{"root", {3.0, 0.9, 0.0}}, {"tolerance", 0.3}}},
+                      {"grasps", "auto"},
+                      {"planner", {{"seed", 1}, {"time_limit_s", 30}, {"voxel", 0.05}}}};
+  std::ofstream(folder / "scene.json") << scene.dump(2);
+  for (const int seed : {1, 2}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const json motion = planAndVerify((folder / "scene.json").string(), seed, folder / std::to_string(seed));
+    EXPECT_GT(shareFacingTheWay(motion), 0.9);
+    // The heading (forward = up x (l_hip - r_hip)) unwrapped over the frames turns by more than
+    // 170 degrees in all: out of the pocket facing -x, back along the corridor facing +x.
+    const int leftHip = jointIndex(motion, "l_hip"), rightHip = jointIndex(motion, "r_hip");
+    double turned = 0.0, previous = 0.0;
+    bool first = true;
+    for (const json& frame : motion["frames"]) {
+      const json& j = frame["joints_world"];
+      const double lx = double(j[leftHip][0]) - double(j[rightHip][0]), lz = double(j[leftHip][2]) - double(j[rightHip][2]);
+      const double heading = std::atan2(lx, -lz);
+      if (!first) turned += std::remainder(heading - previous, 2.0 * M_PI);
+      previous = heading, first = false;
+    }
+    EXPECT_GT(std::abs(turned), 170.0 * M_PI / 180.0);
+    const json& last = motion["frames"].back()["joints_world"][0];
+    EXPECT_LT(std::hypot(double(last[0]) - 3.0, double(last[2])), 0.3);
+  }
+}
+
 struct BadScene3d {
   const char* name;
   std::function<void(json&)> change;
