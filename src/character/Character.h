@@ -76,6 +76,10 @@ class CharacterModel {
   virtual bool isRootTranslation(int j) const = 0;
 
   virtual void forwardKinematics(const Config& q, Pose& pose) const = 0;
+  // Only the joints posture sampling needs before it places the body: pose[0] and every
+  // limbRootJoint, bit for bit as forwardKinematics gives them; the other joints are left
+  // unspecified. By default the full forwardKinematics.
+  virtual void limbRoots(const Config& q, Pose& pose) const { forwardKinematics(q, pose); }
   virtual glm::dvec3 centreOfMass(const Pose& pose) const = 0;
 
   // Re-rooting (paper 3.2): translates the root so that `effector` lies exactly at `target`.
@@ -113,9 +117,10 @@ class CharacterModel {
   // 2 climb, 3 swing), root unchanged: where the planner starts looking for the posture of a
   // new mode (docs/planner.md).
   virtual Config modePosture(int mode, const Config& q) const = 0;
-  // Clamps every bounded coordinate into its range.
-  void clamp(Config& q) const;
-  bool withinLimits(const Config& q) const;
+  // Clamps every bounded coordinate into its range. Virtual so that a character can do it
+  // without a virtual call per coordinate (both run on every sampled posture).
+  virtual void clamp(Config& q) const;
+  virtual bool withinLimits(const Config& q) const;
 };
 
 // The character a scene names ("planar10" in its plane, "humanoid"); throws InputError.

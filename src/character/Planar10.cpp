@@ -79,21 +79,33 @@ class Planar10 final : public CharacterModel {
     const glm::dvec2 pelvis(q[kX], q[kY]);
     const glm::dvec2 neck = pelvis + d_.torso * dir(torsoAngle);
     const double down = torsoAngle + kPi;  // along the torso, from neck towards pelvis
-    const double lUpper = down + q[kLShoulder], rUpper = down + q[kRShoulder];
-    const double lThigh = down + q[kLHip], rThigh = down + q[kRHip];
     glm::dvec2 p[kJoints];
     p[jPelvis] = pelvis;
     p[jNeck] = neck;
     p[jHead] = neck + d_.head * dir(torsoAngle + q[kNeck]);
-    p[jLElbow] = neck + d_.upperArm * dir(lUpper);
-    p[jLHand] = p[jLElbow] + d_.forearm * dir(lUpper + q[kLElbow]);
-    p[jRElbow] = neck + d_.upperArm * dir(rUpper);
-    p[jRHand] = p[jRElbow] + d_.forearm * dir(rUpper + q[kRElbow]);
-    p[jLKnee] = pelvis + d_.thigh * dir(lThigh);
-    p[jLFoot] = p[jLKnee] + d_.shin * dir(lThigh - q[kLKnee]);
-    p[jRKnee] = pelvis + d_.thigh * dir(rThigh);
-    p[jRFoot] = p[jRKnee] + d_.shin * dir(rThigh - q[kRKnee]);
+    p[jLHand] = limbEnd(q, kLeftHand, neck, down, p[jLElbow]);
+    p[jRHand] = limbEnd(q, kRightHand, neck, down, p[jRElbow]);
+    p[jLFoot] = limbEnd(q, kLeftFoot, pelvis, down, p[jLKnee]);
+    p[jRFoot] = limbEnd(q, kRightFoot, pelvis, down, p[jRKnee]);
     for (int i = 0; i < kJoints; ++i) pose.joints[std::size_t(i)] = toWorld(p[i]);
+  }
+
+  // Pelvis and neck (the limbs' roots): one sine and cosine instead of the full pose's ten.
+  void limbRoots(const Config& q, Pose& pose) const override {
+    pose.size = kJoints;
+    const double torsoAngle = kPi / 2 - q[kLean];
+    const glm::dvec2 pelvis(q[kX], q[kY]);
+    pose.joints[jPelvis] = toWorld(pelvis);
+    pose.joints[jNeck] = toWorld(pelvis + d_.torso * dir(torsoAngle));
+  }
+
+  void clamp(Config& q) const override {
+    for (int j = 0; j < kDof; ++j) q[j] = std::clamp(q[j], kRanges[j].lo, kRanges[j].hi);
+  }
+  bool withinLimits(const Config& q) const override {
+    for (int j = 0; j < kDof; ++j)
+      if (q[j] < kRanges[j].lo || q[j] > kRanges[j].hi) return false;
+    return true;
   }
 
   glm::dvec3 centreOfMass(const Pose& pose) const override {
@@ -108,9 +120,13 @@ class Planar10 final : public CharacterModel {
   }
 
   void anchorAt(Config& q, int effector, const glm::dvec3& target) const override {
-    Pose pose;
-    forwardKinematics(q, pose);
-    const glm::dvec2 offset = toPlane(target) - toPlane(pose[effectorJoint(effector)]);
+    // Only the effector's chain (forwardKinematics' arithmetic, so the same bits).
+    const double torsoAngle = kPi / 2 - q[kLean];
+    const glm::dvec2 pelvis(q[kX], q[kY]);
+    const glm::dvec2 root = isHand(effector) ? pelvis + d_.torso * dir(torsoAngle) : pelvis;
+    glm::dvec2 middle;
+    const glm::dvec2 end = limbEnd(q, effector, root, torsoAngle + kPi, middle);
+    const glm::dvec2 offset = toPlane(target) - toPlane(toWorld(end));
     q[kX] += offset.x;
     q[kY] += offset.y;
   }
@@ -194,14 +210,25 @@ class Planar10 final : public CharacterModel {
 
  private:
   static glm::dvec2 dir(double angle) { return {std::cos(angle), std::sin(angle)}; }
+  // A limb from its root (neck or pelvis, `down` the torso's direction towards the pelvis):
+  // its end, and its middle joint (elbow or knee) in `middle`. Elbows bend one way, knees
+  // the other (see the header).
+  glm::dvec2 limbEnd(const Config& q, int effector, const glm::dvec2& root, double down, glm::dvec2& middle) const {
+    const bool hand = isHand(effector);
+    const int upper = limbCoordinate(effector), bend = upper + 1;
+    const double upperAngle = down + q[upper];
+    middle = root + (hand ? d_.upperArm : d_.thigh) * dir(upperAngle);
+    return middle + (hand ? d_.forearm : d_.shin) * dir(hand ? upperAngle + q[bend] : upperAngle - q[bend]);
+  }
+  // The limb's first coordinate (shoulder or hip); the next one bends its middle joint.
+  static int limbCoordinate(int effector) {
+    static constexpr int first[kEffectorCount] = {kLHip, kRHip, kLShoulder, kRShoulder};
+    return first[effector];
+  }
   glm::dvec3 toWorld(const glm::dvec2& p) const { return origin_ + p.x * forward_ + p.y * up_; }
   glm::dvec2 toPlane(const glm::dvec3& w) const {
     const glm::dvec3 d = w - origin_;
     return {glm::dot(d, forward_), glm::dot(d, up_)};
-  }
-  int effectorJoint(int effector) const {
-    static constexpr int joints[kEffectorCount] = {jLFoot, jRFoot, jLHand, jRHand};
-    return joints[effector];
   }
 
   void buildSkeleton() {

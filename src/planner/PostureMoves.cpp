@@ -46,11 +46,10 @@ bool PostureMoves::sample(const Config& base, const Contacts& after, const glm::
   // body's place again until every held limb is on its hold, then test collision once.
   for (int attempt = 0; attempt < 30; ++attempt) {
     q = base;
-    for (int j = 0; j < character_.dof(); ++j)
-      if (!character_.isRootTranslation(j)) q[j] += noise(random_);
+    for (int j : jointCoordinates_) q[j] += noise(random_);
     character_.clamp(q);
-    Pose shaped;
-    character_.forwardKinematics(q, shaped);
+    Pose shaped;  // only the pelvis and the limbs' roots are read
+    character_.limbRoots(q, shaped);
     // Where the pelvis may be: the box around the hint, cut down to the boxes that bound
     // each held limb's reach; then drawn there until every held limb's root lies within
     // the limb's reach of its hold.
@@ -206,21 +205,29 @@ bool PostureMoves::rrtConnect(const PathNode& from, const Config& to, const Cont
     lo[j] = std::max(character_.lower(j), std::min(from.q[j], to[j]) - 0.8);
     hi[j] = std::min(character_.upper(j), std::max(from.q[j], to[j]) + 0.8);
   }
-  auto distance = [&](const Config& a, const Config& b) {
-    double d = 0.0;
-    for (int j = 0; j < dof; ++j)
-      if (!character_.isRootTranslation(j)) d = std::max(d, std::abs(a[j] - b[j]));
-    return d;
+  // The nearest-node scan reads each tree's joint angles from a dense copy (`angles`, one
+  // row of jointCoordinates_ per node): the nodes themselves are a kilobyte apart.
+  const std::size_t width = jointCoordinates_.size();
+  std::vector<double> angles[2];
+  auto addAngles = [&](int tree, const Config& q) {
+    for (int j : jointCoordinates_) angles[tree].push_back(q[j]);
   };
+  addAngles(0, trees[0][0].q);
+  addAngles(1, trees[1][0].q);
   constexpr double kStep = 0.1;  // largest joint change per tree edge [rad]
   long why[4] = {0, 0, 0, 0};
   // Grows `tree` one step from its node nearest `target`: -1 trapped, else the new node, which
   // is `target` itself when `reached`.
-  auto extend = [&](std::vector<TreeNode>& tree, const Config& target, bool& reached) {
+  auto extend = [&](int which, const Config& target, bool& reached) {
+    std::vector<TreeNode>& tree = trees[which];
+    double wanted[kMaxDof];
+    for (std::size_t k = 0; k < width; ++k) wanted[k] = target[jointCoordinates_[k]];
     std::size_t nearest = 0;
     double best = kInfinity;
-    for (std::size_t i = 0; i < tree.size(); ++i) {
-      const double d = distance(tree[i].q, target);
+    const double* row = angles[which].data();
+    for (std::size_t i = 0; i < tree.size(); ++i, row += width) {
+      double d = 0.0;  // largest joint angle difference
+      for (std::size_t k = 0; k < width; ++k) d = std::max(d, std::abs(row[k] - wanted[k]));
       if (d < best) best = d, nearest = i;
     }
     double t = best <= kStep ? 1.0 : kStep / best;
@@ -228,8 +235,7 @@ bool PostureMoves::rrtConnect(const PathNode& from, const Config& to, const Cont
     // Shorter steps where a small change of angle moves a limb's end a lot.
     for (int halving = 0;; ++halving, t *= 0.5) {
       node.q = tree[nearest].q;
-      for (int j = 0; j < dof; ++j)
-        if (!character_.isRootTranslation(j)) node.q[j] += t * (target[j] - node.q[j]);
+      for (int j : jointCoordinates_) node.q[j] += t * (target[j] - node.q[j]);
       if (!kin_.satisfy(node.q, during, node.pose)) return ++why[0], -1;
       if (maxJointDisplacement(tree[nearest].pose, node.pose) < 2.0 * params_.transferStep) break;
       if (halving == 3) return ++why[1], -1;
@@ -238,6 +244,7 @@ bool PostureMoves::rrtConnect(const PathNode& from, const Config& to, const Cont
     if (!kin_.collisionFree(node.pose, during)) return ++why[2], -1;
     if (!kin_.pathClear(tree[nearest].pose, during, node.pose, during)) return ++why[3], -1;
     tree.push_back(node);
+    addAngles(which, node.q);
     return int(tree.size()) - 1;
   };
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -246,16 +253,15 @@ bool PostureMoves::rrtConnect(const PathNode& from, const Config& to, const Cont
                          trees[0].size() + trees[1].size() < 3000;
        ++iteration, a = 1 - a) {
     Config sample = from.q;
-    for (int j = 0; j < dof; ++j)
-      if (!character_.isRootTranslation(j)) sample[j] = lo[j] + (hi[j] - lo[j]) * unit(random_);
+    for (int j : jointCoordinates_) sample[j] = lo[j] + (hi[j] - lo[j]) * unit(random_);
     bool reached = false;
-    const int grown = extend(trees[a], sample, reached);
+    const int grown = extend(a, sample, reached);
     if (grown < 0) continue;
     // Greedily grow the other tree towards the new node.
     const Config meet = trees[a][std::size_t(grown)].q;
     int other = -1;
     for (int k = 0; k < 40; ++k) {
-      const int next = extend(trees[1 - a], meet, reached);
+      const int next = extend(1 - a, meet, reached);
       if (next < 0) break;
       other = next;
       if (reached) break;

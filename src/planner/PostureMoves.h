@@ -33,7 +33,10 @@ class PostureMoves {
 
   PostureMoves(const ContactKinematics& kinematics, const Params& params, std::mt19937_64& random,
                std::chrono::steady_clock::time_point end)
-      : kin_(kinematics), character_(kinematics.character()), params_(params), random_(random), end_(end) {}
+      : kin_(kinematics), character_(kinematics.character()), params_(params), random_(random), end_(end) {
+    for (int j = 0; j < character_.dof(); ++j)
+      if (!character_.isRootTranslation(j)) jointCoordinates_.push_back(j);
+  }
 
   // A posture holding `after`: the joints of `base` with noise, the pelvis within `spread` of
   // `rootHint` and where every held limb reaches its hold, collision-free with room.
@@ -62,6 +65,7 @@ class PostureMoves {
   std::chrono::steady_clock::time_point end_;
   std::vector<glm::dvec3> rootAxes_;  // per entry of rootCoordinates_: how it moves the body
   std::vector<int> rootCoordinates_;
+  std::vector<int> jointCoordinates_;  // every coordinate but the root's translation, in order
   Stats stats_;
 };
 
