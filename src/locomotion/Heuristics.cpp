@@ -25,7 +25,10 @@ double horizontalDistanceToHull(const glm::dvec3& p, const std::vector<glm::dvec
                                              : glm::normalize(glm::cross(up, glm::dvec3(0, 0, 1)));
   const glm::dvec3 b = glm::cross(up, a);
   auto flat = [&](const glm::dvec3& x) { return glm::dvec2(glm::dot(x, a), glm::dot(x, b)); };
-  std::vector<glm::dvec2> hull;
+  // Scratch kept per thread: this runs for every posture the planner scores, and two fresh
+  // vectors per call were 2.5 % of a course2d run (callgrind, docs/planner.md).
+  thread_local std::vector<glm::dvec2> hull, chain;
+  hull.clear();
   for (const glm::dvec3& x : points) hull.push_back(flat(x));
   std::sort(hull.begin(), hull.end(), [](const glm::dvec2& l, const glm::dvec2& r) {
     return l.x < r.x || (l.x == r.x && l.y < r.y);
@@ -34,7 +37,7 @@ double horizontalDistanceToHull(const glm::dvec3& p, const std::vector<glm::dvec
   auto crossZ = [](const glm::dvec2& o, const glm::dvec2& u, const glm::dvec2& v) {
     return (u.x - o.x) * (v.y - o.y) - (u.y - o.y) * (v.x - o.x);
   };
-  std::vector<glm::dvec2> chain(2 * hull.size());
+  chain.assign(2 * hull.size(), glm::dvec2(0.0));
   std::size_t k = 0;
   for (std::size_t i = 0; i < hull.size(); ++i) {
     while (k >= 2 && crossZ(chain[k - 2], chain[k - 1], hull[i]) <= 1e-12) --k;

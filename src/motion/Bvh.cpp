@@ -14,6 +14,7 @@
 //   then twists about its own axis until their rest directions best match where they go,
 //   which is how the spine's twist shows;
 // - a BVH joint's channels hold parent^-1 * world.
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -36,7 +37,11 @@ constexpr double kDegreesPerRadian = 57.29577951308232;
 std::string number(double x) {
   if (!std::isfinite(x)) x = 0.0;
   if (std::fabs(x) < 5e-7) x = 0.0;  // no "-0.000000"
+  // to_chars prints what printf's "%.6f" prints (C locale), without printf's cost (a third
+  // of writing course2d's motion.bvh); printf stays for what does not fit.
   char buffer[48];
+  const std::to_chars_result printed = std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::fixed, 6);
+  if (printed.ec == std::errc()) return std::string(buffer, printed.ptr);
   std::snprintf(buffer, sizeof buffer, "%.6f", x);
   return buffer;
 }

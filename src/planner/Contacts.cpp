@@ -147,6 +147,7 @@ double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts
   in.up = up();
   in.contactCount = c.count();
   const bool crawling = mode == Mode::Crawl;
+  in.supports.reserve(std::size_t(c.count()));  // one allocation, not one per support
   for (int e = 0; e < kEffectorCount; ++e) {
     in.inContact[std::size_t(e)] = c.holds(e);
     if (!c.holds(e)) continue;

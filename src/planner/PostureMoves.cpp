@@ -226,8 +226,8 @@ bool PostureMoves::rrtConnect(const PathNode& from, const Config& to, const Cont
     double best = kInfinity;
     const double* row = angles[which].data();
     for (std::size_t i = 0; i < tree.size(); ++i, row += width) {
-      double d = 0.0;  // largest joint angle difference
-      for (std::size_t k = 0; k < width; ++k) d = std::max(d, std::abs(row[k] - wanted[k]));
+      double d = 0.0;  // largest joint angle difference; a node as far as the best is out
+      for (std::size_t k = 0; k < width && d < best; ++k) d = std::max(d, std::abs(row[k] - wanted[k]));
       if (d < best) best = d, nearest = i;
     }
     double t = best <= kStep ? 1.0 : kStep / best;
