@@ -187,21 +187,27 @@ bool Search::descentStep(State& s, const Objective& objective, double& value, in
   };
   std::vector<Candidate> candidates;
   candidates.reserve(std::size_t(samples));
+  Candidate trial{0.0, s.q, {}};  // reused: satisfy writes its pose anew (no 800-byte zeroing per sample)
   for (int k = 0; k < samples; ++k) {
-    Candidate c{0.0, s.q, {}};
-    perturb(c.q, s.contacts, 1.0);
-    if (!kin_.satisfy(c.q, s.contacts, c.pose)) {
+    trial.q = s.q;
+    perturb(trial.q, s.contacts, 1.0);
+    if (!kin_.satisfy(trial.q, s.contacts, trial.pose)) {
       ++descentStats_.infeasible;
       continue;
     }
-    if (aimEffector >= 0 && !s.contacts.holds(aimEffector)) aim(c.q, c.pose, aimEffector, aimTarget);
-    c.value = objective(c.q, c.pose);
-    if (c.value < value - minDecrease) candidates.push_back(c);
+    if (aimEffector >= 0 && !s.contacts.holds(aimEffector)) aim(trial.q, trial.pose, aimEffector, aimTarget);
+    trial.value = objective(trial.q, trial.pose);
+    if (trial.value < value - minDecrease) candidates.push_back(trial);
     else ++descentStats_.worse;
   }
-  // Collision checks are the dearest part: test the best candidates first, lazily.
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) { return a.value < b.value; });
-  for (const Candidate& c : candidates) {
+  // Collision checks are the dearest part: test the best candidates first, lazily. Sorted
+  // by index (the same order: std::sort moves by comparisons alone), not 1.2 kB records.
+  std::vector<std::size_t> order(candidates.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return candidates[a].value < candidates[b].value; });
+  for (std::size_t i : order) {
+    const Candidate& c = candidates[i];
     if (!kin_.collisionFree(c.pose, s.contacts, kRoom)) {
       ++descentStats_.colliding;
       continue;

@@ -44,11 +44,11 @@ bool PostureMoves::sample(const Config& base, const Contacts& after, const glm::
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   // IK is cheap and fails often (a hip or shoulder at its limit): draw the joints and the
   // body's place again until every held limb is on its hold, then test collision once.
+  Pose shaped;  // only the pelvis and the limbs' roots are read (limbRoots sets them each attempt)
   for (int attempt = 0; attempt < 30; ++attempt) {
     q = base;
     for (int j : jointCoordinates_) q[j] += noise(random_);
     character_.clamp(q);
-    Pose shaped;  // only the pelvis and the limbs' roots are read
     character_.limbRoots(q, shaped);
     // Where the pelvis may be: the box around the hint, cut down to the boxes that bound
     // each held limb's reach; then drawn there until every held limb's root lies within
