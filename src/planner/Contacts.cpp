@@ -139,7 +139,7 @@ glm::dvec3 ContactKinematics::travelDirection(const glm::dvec3& p) const {
   return downhill / length;
 }
 
-double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts& c) const {
+double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts& c, double ceiling) const {
   PostureInput in;
   in.pose = &pose;
   in.centreOfMass = character_.centreOfMass(pose);
@@ -156,6 +156,10 @@ double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts
     else in.hangs.push_back(p);
   }
   if (mode == Mode::Climb) {
+    // With the torso clear (wall term exactly 1) the product is the other factors' own.
+    in.torsoClearance = std::numeric_limits<double>::infinity();
+    const double partial = clamber::discomfort(mode, in);
+    if (partial > ceiling) return partial;
     const SkeletonLink& torso = character_.skeleton().links[std::size_t(torsoLink_)];
     in.torsoClearance = environment_.collision->capsuleClearance(capsuleOf(torso, pose, false), 0.5f);
   }

@@ -7,6 +7,7 @@
 // validity (collision) and the potential and discomfort of a posture.
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "geometry/Collision.h"
@@ -66,7 +67,12 @@ class ContactKinematics {
   // Horizontal unit direction in which the potential falls fastest at p (central
   // differences 0.25 m apart, wider than a wavefront cell); zero where it is flat or unknown.
   glm::dvec3 travelDirection(const glm::dvec3& p) const;
-  double discomfort(Mode mode, const Pose& pose, const Contacts& c) const;
+  // The mode's discomfort (Heuristics.h). Every factor is at least 1, so once the product
+  // of the cheap ones exceeds `ceiling` that partial product (a lower bound, above the
+  // ceiling too) is returned without the dear ones (the torso's clearance query): a caller
+  // that rejects values above `ceiling` gets the same verdict.
+  double discomfort(Mode mode, const Pose& pose, const Contacts& c,
+                    double ceiling = std::numeric_limits<double>::infinity()) const;
   glm::dvec3 effectorPosition(const Pose& pose, int effector) const;
   // Mean position of the grasps c holds (the origin when it holds none).
   glm::dvec3 meanHold(const Contacts& c) const;

@@ -196,7 +196,7 @@ bool Search::descentStep(State& s, const Objective& objective, double& value, in
       continue;
     }
     if (aimEffector >= 0 && !s.contacts.holds(aimEffector)) aim(trial.q, trial.pose, aimEffector, aimTarget);
-    trial.value = objective(trial.q, trial.pose);
+    trial.value = objective(trial.q, trial.pose, value - minDecrease);
     if (trial.value < value - minDecrease) candidates.push_back(trial);
     else ++descentStats_.worse;
   }
@@ -234,8 +234,8 @@ int Search::gradientDescent() {
   const double modeCap = state_.mode == Mode::Walk ? params_.descentDiscomfortCap : params_.descentDiscomfortCapOnHolds;
   const double cap = std::max(modeCap, kin_.discomfort(state_.mode, state_.pose, state_.contacts));
   double value = kin_.potential(state_.pose);
-  auto objective = [&](const Config&, const Pose& pose) {
-    if (kin_.discomfort(state_.mode, pose, state_.contacts) > cap) return kInfinity;
+  auto objective = [&](const Config&, const Pose& pose, double) {
+    if (kin_.discomfort(state_.mode, pose, state_.contacts, cap) > cap) return kInfinity;
     return kin_.potential(pose);
   };
   int steps = 0, misses = 0;
@@ -260,13 +260,16 @@ bool Search::correctPosture(State& s, Mode mode, const Contacts& evaluateWith, i
   const double reach = reachEffector >= 0 ? 0.9 * character_.limbLength(reachEffector) : 0.0;
   Contacts placed = evaluateWith;  // the limb on its target, for the room-to-place term
   if (reachEffector >= 0) placed.grasp[std::size_t(reachEffector)] = 0;
-  auto objective = [&](const Config& q, const Pose& pose) {
+  // `rejectFrom`: the caller drops values at or above it; the factors below are all at
+  // least 1, so a value known to reach it is returned as it stands (the same verdict).
+  auto objective = [&](const Config& q, const Pose& pose, double rejectFrom) {
     if (kin_.potential(pose) > potentialCeiling) return kInfinity;
-    double value = kin_.discomfort(mode, pose, evaluateWith);
-    if (reachEffector >= 0) {
+    double value = kin_.discomfort(mode, pose, evaluateWith, std::nextafter(rejectFrom, -kInfinity));
+    if (reachEffector >= 0 && value < rejectFrom) {
       // Bring the limb's root within reach of the target, with room to place the limb there.
       const double d = glm::length(pose[character_.limbRootJoint(reachEffector)] - reachTarget);
       value *= 1.0 + std::pow(std::max(0.0, d - reach) / 0.05, 2.0);
+      if (value >= rejectFrom) return value;
       Config atTarget = q;
       if (character_.reach(atTarget, reachEffector, reachTarget)) {
         Pose placedPose;
@@ -279,7 +282,7 @@ bool Search::correctPosture(State& s, Mode mode, const Contacts& evaluateWith, i
     }
     return value;
   };
-  double value = objective(s.q, s.pose);
+  double value = objective(s.q, s.pose, kInfinity);
   int misses = 0;
   for (int i = 0; i < steps && value > targetDiscomfort && !outOfTime(); ++i) {
     if (!descentStep(s, objective, value, params_.postureSamples, 1e-4, reachEffector, reachTarget)) {
