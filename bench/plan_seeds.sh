@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Plans one scene over many seeds and reports the success rate (solved and passing verify),
 # the median and worst plan time and the median frame count.
-#   [JOBS=2] bench/plan_seeds.sh [SCENE.json] [SEEDS] [TIME_LIMIT_S]
-# defaults: meshes/course2d/scene.json, 20 seeds, the scene's own time limit.
+#   [JOBS=2] [CLAMBER=path] bench/plan_seeds.sh [SCENE.json] [SEEDS] [TIME_LIMIT_S]
+# defaults: meshes/course2d/scene.json, 20 seeds, the scene's own time limit, this tree's
+# build/tools/clamber (CLAMBER: another binary, e.g. a baseline to compare with).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 scene=${1:-meshes/course2d/scene.json}
 seeds=${2:-20}
 limit=${3:-}
-clamber=build/tools/clamber
+clamber=${CLAMBER:-build/tools/clamber}
 [ -x "$clamber" ] || { echo "build first: tools/test or cmake --build build" >&2; exit 2; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -146,16 +146,17 @@ class Planar10 final : public CharacterModel {
     const double beta = std::acos(std::clamp(cosBeta, -1.0, 1.0));
     // Knees fold the shin backwards, elbows fold the forearm forwards (see the header).
     const double upperAngle = hand ? base - beta : base + beta;
+    const double down = torsoAngle + kPi;
+    const double first = wrap(upperAngle - down);
+    const int c1 = hand ? (left ? kLShoulder : kRShoulder) : (left ? kLHip : kRHip);
+    const int c2 = c1 + 1;
+    // Most failed reaches fail here (a hip or shoulder past its limit): before the rest's trig.
+    if (first < kRanges[c1].lo || first > kRanges[c1].hi) return false;
     const glm::dvec2 middle = root + l1 * dir(upperAngle);
     const glm::dvec2 lower = toPlane(target) - middle;
     const double lowerAngle = std::atan2(lower.y, lower.x);
-    const double down = torsoAngle + kPi;
-    const double first = wrap(upperAngle - down);
     const double second = hand ? wrap(lowerAngle - upperAngle) : wrap(upperAngle - lowerAngle);
-    const int c1 = hand ? (left ? kLShoulder : kRShoulder) : (left ? kLHip : kRHip);
-    const int c2 = c1 + 1;
-    if (first < kRanges[c1].lo || first > kRanges[c1].hi || second < kRanges[c2].lo || second > kRanges[c2].hi)
-      return false;
+    if (second < kRanges[c2].lo || second > kRanges[c2].hi) return false;
     q[c1] = first;
     q[c2] = second;
     return true;
