@@ -305,6 +305,26 @@ TEST(MotionJson, RoundTripKeepsEverythingInBothSceneFrames) {
   }
 }
 
+// The frames are written as text, not as a document: the file must still be byte for byte
+// what nlohmann's dump() writes for its own content (numbers, separators, member order).
+TEST(MotionJson, TextIsTheDumpOfItsOwnDocument) {
+  Motion motion = branchingMotion(4, 2);
+  motion.frames[0].q[0] = 1.0;        // "1.0", not "1"
+  motion.frames[0].q[1] = -0.5;
+  motion.frames[1].q[0] = 1e-9;       // exponent form
+  motion.frames[1].q[1] = 12345.678901234;
+  motion.frames[2].q[0] = std::nan("");  // null
+  motion.frames[2].contacts.push_back({99, 1});  // an effector the skeleton lacks: its number
+  motion.frames[3].contacts.clear();
+  const std::string text = motionToJson(motion, WorldFrame{1.0, UpAxis::PlusZ});
+  EXPECT_EQ(Json::parse(text).dump() + "\n", text);
+  EXPECT_NE(text.find("\"q\":[1.0,-0.5,"), std::string::npos);
+  EXPECT_NE(text.find("\"q\":[1e-09,12345.678901234,"), std::string::npos);
+  EXPECT_NE(text.find("\"q\":[null,"), std::string::npos);
+  EXPECT_NE(text.find("{\"effector\":\"99\",\"grasp\":1}"), std::string::npos);
+  EXPECT_NE(text.find("\"contacts\":[]}]}"), std::string::npos);
+}
+
 TEST(MotionJson, FileFollowsTheContractLayout) {
   const Motion motion = branchingMotion(3, 2);
   const Json root = Json::parse(motionToJson(motion, WorldFrame{1.0, UpAxis::PlusZ}));

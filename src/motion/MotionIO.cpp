@@ -1,6 +1,7 @@
 // motion.json and report.json (CONTRACT.md). Points are written in the scene's frame and
 // read back into the internal one; reading is strict and names the element that is wrong.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -36,6 +37,18 @@ double roundedTo(double x, double stepsPerUnit) {
 double rounded(double x) { return roundedTo(x, 1e9); }
 
 Json vectorJson(const glm::dvec3& v) { return Json::array({rounded(v.x), rounded(v.y), rounded(v.z)}); }
+
+// Appends x as Json::dump writes a double: nlohmann's own shortest round-trip digits (its
+// serializer calls the same detail::to_chars), "null" when not finite.
+void appendNumber(std::string& out, double x) {
+  if (!std::isfinite(x)) {
+    out += "null";
+    return;
+  }
+  std::array<char, 64> buffer;  // the serializer's own number buffer size
+  const char* end = nlohmann::detail::to_chars(buffer.data(), buffer.data() + buffer.size(), x);
+  out.append(buffer.data(), std::size_t(end - buffer.data()));
+}
 
 // Reads typed values of one JSON document, naming the element in every error.
 class Reader {
@@ -217,23 +230,45 @@ std::string motionToJson(const Motion& motion, const WorldFrame& sceneFrame) {
   }
   root["grasps"] = grasps;
 
-  Json frames = Json::array();
-  for (const MotionFrame& frame : motion.frames) {
-    Json q = Json::array();
-    for (double value : frame.q) q.push_back(rounded(value));
-    Json points = Json::array();
-    for (const glm::dvec3& p : frame.jointsWorld) points.push_back(vectorJson(sceneFrame.toFile(p)));
-    Json contacts = Json::array();
-    for (const Contact& contact : frame.contacts) {
-      const bool known = contact.effector >= 0 && contact.effector < int(skeleton.effectors.size());
-      contacts.push_back({{"effector", known ? skeleton.effectors[std::size_t(contact.effector)].name
-                                             : std::to_string(contact.effector)},
-                          {"grasp", contact.grasp}});
+  // The frames (nearly all of the file) are written straight to text, the bytes root.dump()
+  // would give them as the last member: building them as a document first was two thirds
+  // of writing course2d's motion.json (docs/planner.md, "course2d speed, session perf2d").
+  std::string text = root.dump();
+  text.pop_back();  // the closing brace; "frames" follows
+  text += ",\"frames\":[";
+  std::vector<std::string> effectorNames;
+  for (const SkeletonEffector& effector : skeleton.effectors) effectorNames.push_back(Json(effector.name).dump());
+  for (std::size_t f = 0; f < motion.frames.size(); ++f) {
+    const MotionFrame& frame = motion.frames[f];
+    if (f > 0) text += ',';
+    text += "{\"q\":[";
+    for (std::size_t j = 0; j < frame.q.size(); ++j) {
+      if (j > 0) text += ',';
+      appendNumber(text, rounded(frame.q[j]));
     }
-    frames.push_back({{"q", q}, {"mode", modeName(frame.mode)}, {"joints_world", points}, {"contacts", contacts}});
+    text += "],\"mode\":" + Json(modeName(frame.mode)).dump() + ",\"joints_world\":[";
+    for (std::size_t i = 0; i < frame.jointsWorld.size(); ++i) {
+      const glm::dvec3 p = sceneFrame.toFile(frame.jointsWorld[i]);
+      text += i > 0 ? ",[" : "[";
+      appendNumber(text, rounded(p.x));
+      text += ',';
+      appendNumber(text, rounded(p.y));
+      text += ',';
+      appendNumber(text, rounded(p.z));
+      text += ']';
+    }
+    text += "],\"contacts\":[";
+    for (std::size_t c = 0; c < frame.contacts.size(); ++c) {
+      const Contact& contact = frame.contacts[c];
+      const bool known = contact.effector >= 0 && contact.effector < int(skeleton.effectors.size());
+      text += c > 0 ? ",{\"effector\":" : "{\"effector\":";
+      text += known ? effectorNames[std::size_t(contact.effector)] : Json(std::to_string(contact.effector)).dump();
+      text += ",\"grasp\":" + std::to_string(contact.grasp) + "}";
+    }
+    text += "]}";
   }
-  root["frames"] = frames;
-  return root.dump() + "\n";
+  text += "]}\n";
+  return text;
 }
 
 Motion motionFromJson(const std::string& text, const std::string& path, const WorldFrame& sceneFrame) {
