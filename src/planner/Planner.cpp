@@ -72,8 +72,9 @@ class Search {
   void perturb(Config& q, const Contacts& c, double scale) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     std::bernoulli_distribution moves(0.5);
+    const bool held = c.count() > 0;
     for (int j = 0; j < character_.dof(); ++j) {
-      if (c.count() > 0 && character_.isRootTranslation(j)) continue;
+      if (held && character_.isRootTranslation(j)) continue;
       if (!moves(random_)) continue;
       q[j] += scale * character_.stepBound(j) * unit(random_);
     }
