@@ -1011,6 +1011,15 @@ class StepPlanner {
     if (!character_.withinLimits(q)) return ++stats_.limits, false;
     out.q = q;
     character_.forwardKinematics(q, out.pose);
+    // In a step's weight shift and swing (continuousPostures_), a posture whose joints leave
+    // the previous one's by more than append allows (a held knee's swivel flipped where its
+    // branch ran out of range, crossing a ramp's crest) is refused here, so that
+    // atPelvisHeight tries the next pelvis height instead of the step failing.
+    if (previous && continuousPostures_) {
+      Pose before;
+      character_.forwardKinematics(*previous, before);
+      if (maxJointDisplacement(before, out.pose) > kAppendLimit) return ++stats_.jump, false;
+    }
     out.contacts = contacts;
     out.mode = Mode::Walk;
     // Exact contact: a held foot's sole on its hold (reachHold's fallback may miss).
@@ -1058,7 +1067,18 @@ class StepPlanner {
 
   // Appends node when it follows into.back() closely (at most `limit` of any joint's
   // travel: lift-off and touchdown are one short move) and no joint's path tunnels.
-  bool append(std::vector<PathNode>& into, const PathNode& node, double limit = 0.06) const {
+  static constexpr double kAppendLimit = 0.06;  // [m] a joint's travel between dense postures
+  // While set, finishPosture refuses a posture that append would refuse for its jump from
+  // `previous` (ContinuousPostures: a step's weight shift and swing samples).
+  bool continuousPostures_ = false;
+  struct ContinuousPostures {
+    explicit ContinuousPostures(bool& flag) : flag_(flag) { flag_ = true; }
+    ~ContinuousPostures() { flag_ = false; }
+    ContinuousPostures(const ContinuousPostures&) = delete;
+    ContinuousPostures& operator=(const ContinuousPostures&) = delete;
+    bool& flag_;
+  };
+  bool append(std::vector<PathNode>& into, const PathNode& node, double limit = kAppendLimit) const {
     const PathNode& previous = into.back();
     if (maxJointDisplacement(previous.pose, node.pose) > limit) {
       if (std::getenv("CLAMBER_TRACE"))
@@ -1151,6 +1171,7 @@ class StepPlanner {
     // its toe (its pitch the nearest to the last one that poses: the heel rises smoothly).
     const int shiftSamples = std::max(1, int(std::ceil((shiftEnd - startS) / 0.01)));
     for (int i = 1; i <= shiftSamples; ++i) {
+      const ContinuousPostures continuity(continuousPostures_);
       const double s = startS + (shiftEnd - startS) * i / shiftSamples;
       PathNode node;
       const Config& last = stepNodes.back().q;
@@ -1305,6 +1326,7 @@ class StepPlanner {
       // The high bumps move the leg faster: more samples, so no joint jumps (ordinary ones unchanged).
       const int samples = bump > 1.8 ? int(std::ceil(baseSamples * bump / 1.4)) : baseSamples;
       for (int i = 1; i <= samples && ok && bump > 0.0; ++i) {
+        const ContinuousPostures continuity(continuousPostures_);
         const double u = double(i) / samples;
         const double s = sLift + (sDown - sLift) * u;
         // The knee folds first (the foot rises and leaves the riser ahead), the hip follows.
