@@ -1,6 +1,7 @@
 // meshes/slope3d: a 25 degree ramp walked up with the trailing heel lifted (docs/planner.md,
 // "Up a steep slope"). Both feet flat on it need about 46 degrees of ankle dorsiflexion where
 // the humanoid has 38, so without the rolled trailing foot the walk stops at the ramp's foot.
+// The goal is on the ramp's level top: the walk goes on over the crest onto level ground.
 
 #include <cmath>
 #include <filesystem>
@@ -23,8 +24,8 @@ using clamber::testing::shellQuote;
 using nlohmann::json;
 
 // The ramp of tools/make_scenes.py's slope3d: its surface rises at 25 degrees along +x from
-// (2.0, 0) (+y up) to its crest at x = 5.0.
-constexpr double kFootX = 2.0, kCrestX = 5.0;
+// (2.0, 0) (+y up) to its crest at x = 5.0, 1.4 m up, then its level top to x = 6.6.
+constexpr double kFootX = 2.0, kCrestX = 5.0, kTop = 1.4;
 const double kSlope = 25.0 * 3.14159265358979 / 180.0;
 
 // Distance of a point above the ramp's plane (along its normal); over the ramp only.
@@ -76,8 +77,15 @@ TEST(Slope3d, WalkedUpWithTheTrailingHeelLifted) {
     EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
     std::ifstream in(out / "motion.json");
     const json motion = json::parse(in);
-    // The walk ends up the ramp, 0.93 m above the floor (the goal's pelvis 1.83 m).
-    EXPECT_GT(double(motion["frames"].back()["joints_world"][0][1]), 1.6);
+    // The walk ends on the level top, past the crest: the pelvis over it, both soles on it.
+    const json& last = motion["frames"].back()["joints_world"];
+    EXPECT_GT(double(last[0][0]), kCrestX + 0.3);
+    EXPECT_GT(double(last[0][1]), kTop + 0.7);
+    for (const char* sole : {"l_foot", "r_foot"}) {
+      SCOPED_TRACE(sole);
+      EXPECT_GT(double(last[jointIndex(motion, sole)][0]), kCrestX);
+      EXPECT_NEAR(double(last[jointIndex(motion, sole)][1]), kTop, 0.01);
+    }
     const Rolled rolled = rolledFrames(motion);
     EXPECT_GE(rolled.frames, 6);  // about 3 frames per rolled step (seed 1: 11)
     // The heel is up: its sole point well clear of the ramp (flat, it would lie on it).

@@ -1098,16 +1098,15 @@ def course3d():
 
 
 def slope3d():
-    """A 25 degree ramp 1.4 m high off a floor, 2 m wide (issue 10, item 3), the goal on the
-    ramp 1 m short of its crest: both feet flat on it need about 46 degrees of ankle
-    dorsiflexion where the humanoid has 38, so it is walked up with the trailing heel lifted
-    (docs/planner.md, "Up a steep slope"). The crest onto the landing is not yet walked on
-    every seed (docs/planner.md), so the goal stops short of it."""
+    """A 25 degree ramp 1.4 m high off a floor, 2 m wide (issue 10, item 3), the goal on its
+    level top 0.8 m past the crest: both feet flat on the ramp need about 46 degrees of ankle
+    dorsiflexion where the humanoid has 38, so it is walked up with the trailing heel lifted,
+    then over the crest onto level ground (docs/planner.md, "Up a steep slope")."""
     slope, top, width = math.radians(25.0), 1.4, 2.0
     foot_x = 2.0                                   # where the ramp leaves the floor
     crest_x = foot_x + top / math.tan(slope)       # 5.0
     end_x = crest_x + 1.6
-    goal_x = crest_x - 1.0                         # on the ramp, 0.93 m up it
+    goal_x = crest_x + 0.8                         # on the level top, halfway along it
     solids = [
         box3d("floor", 0.0, end_x, -0.2, 0.0, 0.0, width),
         # The ramp: its slope rises from inside the floor (EMBED_3D below it), its far end and
@@ -1121,7 +1120,7 @@ def slope3d():
         "title": "slope3d: a 25 degree ramp 1.4 m high, walked up",
         "solids": solids, "grasps": "auto",
         "start": {"root": [0.8, PELVIS_3D, middle], "mode": "walk"},
-        "goal": {"root": [goal_x, (goal_x - foot_x) * math.tan(slope) + PELVIS_3D, middle], "tolerance": 0.3},
+        "goal": {"root": [goal_x, top + PELVIS_3D, middle], "tolerance": 0.3},
         "voxel": 0.05,
     }
 
