@@ -11,12 +11,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/Meshes.h"
 #include "tests/support/MotionJson.h"
 #include "tests/support/RunClamber.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using clamber::testing::boxObj;
 using clamber::testing::jointIndex;
 using clamber::testing::runClamber;
 using clamber::testing::scratchFolder;
@@ -90,6 +92,53 @@ TEST(Slope3d, WalkedUpWithTheTrailingHeelLifted) {
     EXPECT_GE(rolled.frames, 6);  // about 3 frames per rolled step (seed 1: 11)
     // The heel is up: its sole point well clear of the ramp (flat, it would lie on it).
     EXPECT_GT(rolled.highestHeel, 0.05);
+  }
+}
+
+// The same 25 degree slope 1.0 m high (its crest at x = 2.0 + 1.0 / tan 25 = 4.145), then
+// 3 m level, on a floor: over this crest main's binary before the step's continuity rule
+// (docs/planner.md, "Over the crest onto level ground") stopped on seeds 3, 8, 9 and 10, a
+// stance knee's swivel flipping 3 cm below the crest.
+TEST(Slope3d, OverALowerRampsCrestOntoItsTop) {
+  const double top = 1.0, crest = kFootX + top / std::tan(kSlope), end = crest + 3.0, embed = 0.02;
+  const fs::path folder = scratchFolder("slope3d_crest");
+  {
+    // The ramp: a prism over its profile (x, y), from z = 0 to 2, outward-wound.
+    const double profile[4][2] = {{kFootX - embed / std::tan(kSlope), -embed}, {end, -embed}, {end, top}, {crest, top}};
+    std::ofstream obj(folder / "ramp.obj");
+    obj << boxObj(0.0, -0.2, 0.0, end, 0.0, 2.0, 0);
+    for (double z : {0.0, 2.0})
+      for (const auto& p : profile) obj << "v " << p[0] << " " << p[1] << " " << z << "\n";
+    obj << "f 13 14 15\nf 13 15 16\nf 9 11 10\nf 9 12 11\n";  // the caps at z = 2 and z = 0
+    for (int k = 0; k < 4; ++k) {
+      const int a = 9 + k, b = 9 + (k + 1) % 4;
+      obj << "f " << a << " " << b << " " << b + 4 << "\nf " << a << " " << b + 4 << " " << a + 4 << "\n";
+    }
+    std::ofstream scene(folder / "scene.json");
+    scene << json{{"format", "clamber.scene/1"}, {"space", "3d"},
+                  {"environment", {{"mesh", "ramp.obj"}, {"up", "+y"}, {"scale", 1.0}}}, {"character", "humanoid"},
+                  {"start", {{"root", {0.8, 0.9, 1.0}}, {"mode", "walk"}}},
+                  {"goal", {{"root", {crest + 1.0, top + 0.9, 1.0}}, {"tolerance", 0.3}}}, {"grasps", "auto"},
+                  {"planner", {{"seed", 1}, {"time_limit_s", 60}, {"voxel", 0.05}}}}
+                     .dump();
+  }
+  const std::string scene = (folder / "scene.json").string();
+  for (int seed : {3, 8}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = folder / ("out" + std::to_string(seed));
+    const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out.string()) + " --seed " +
+                                 std::to_string(seed) + " --quiet --no-viewer");
+    ASSERT_EQ(plan.exitCode, 0) << plan.err;
+    const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote((out / "motion.json").string()));
+    EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
+    std::ifstream in(out / "motion.json");
+    const json motion = json::parse(in);
+    const json& last = motion["frames"].back()["joints_world"];
+    for (const char* sole : {"l_foot", "r_foot"}) {
+      SCOPED_TRACE(sole);
+      EXPECT_GT(double(last[jointIndex(motion, sole)][0]), crest);
+      EXPECT_NEAR(double(last[jointIndex(motion, sole)][1]), top, 0.01);
+    }
   }
 }
 
