@@ -1011,10 +1011,11 @@ class StepPlanner {
     if (!character_.withinLimits(q)) return ++stats_.limits, false;
     out.q = q;
     character_.forwardKinematics(q, out.pose);
-    // In a step's weight shift and swing (continuousPostures_), a posture whose joints leave
-    // the previous one's by more than append allows (a held knee's swivel flipped where its
+    // In a step's swing samples (continuousPostures_), a posture whose joints leave the
+    // previous one's by more than append allows (the stance knee's swivel flipped where its
     // branch ran out of range, crossing a ramp's crest) is refused here, so that
-    // atPelvisHeight tries the next pelvis height instead of the step failing.
+    // atPelvisHeight tries the next pelvis height instead of the step failing. (In the weight
+    // shift too, it led other seeds into dead ends on the level top: docs/planner.md.)
     if (previous && continuousPostures_) {
       Pose before;
       character_.forwardKinematics(*previous, before);
@@ -1069,7 +1070,7 @@ class StepPlanner {
   // travel: lift-off and touchdown are one short move) and no joint's path tunnels.
   static constexpr double kAppendLimit = 0.06;  // [m] a joint's travel between dense postures
   // While set, finishPosture refuses a posture that append would refuse for its jump from
-  // `previous` (ContinuousPostures: a step's weight shift and swing samples).
+  // `previous` (ContinuousPostures: a step's swing samples).
   bool continuousPostures_ = false;
   struct ContinuousPostures {
     explicit ContinuousPostures(bool& flag) : flag_(flag) { flag_ = true; }
@@ -1171,7 +1172,6 @@ class StepPlanner {
     // its toe (its pitch the nearest to the last one that poses: the heel rises smoothly).
     const int shiftSamples = std::max(1, int(std::ceil((shiftEnd - startS) / 0.01)));
     for (int i = 1; i <= shiftSamples; ++i) {
-      const ContinuousPostures continuity(continuousPostures_);
       const double s = startS + (shiftEnd - startS) * i / shiftSamples;
       PathNode node;
       const Config& last = stepNodes.back().q;
