@@ -35,6 +35,19 @@ double aboveRamp(const json& p) {
   return (double(p[1]) - (double(p[0]) - kFootX) * std::tan(kSlope)) * std::cos(kSlope);
 }
 
+// Plans `scene` with `seed` into `out` and verifies it: the motion, or null (with the failure
+// recorded) when the plan did not exit 0.
+json planAndVerify(const std::string& scene, int seed, const fs::path& out) {
+  const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out.string()) + " --seed " +
+                               std::to_string(seed) + " --quiet --no-viewer");
+  EXPECT_EQ(plan.exitCode, 0) << plan.err;
+  if (plan.exitCode != 0) return json();
+  const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote((out / "motion.json").string()));
+  EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
+  std::ifstream in(out / "motion.json");
+  return json::parse(in);
+}
+
 struct Rolled {
   int frames = 0;          // frames with a foot out of contact, its toe within 2 cm of the ramp
   double highestHeel = 0;  // [m] that foot's sole point above the ramp, the most in those frames
@@ -71,14 +84,8 @@ TEST(Slope3d, WalkedUpWithTheTrailingHeelLifted) {
   const std::string scene = std::string(CLAMBER_SOURCE_DIR) + "/meshes/slope3d/scene.json";
   for (int seed : {1, 2}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const fs::path out = scratchFolder("slope3d_" + std::to_string(seed)) / "out";
-    const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out.string()) + " --seed " +
-                                 std::to_string(seed) + " --quiet --no-viewer");
-    ASSERT_EQ(plan.exitCode, 0) << plan.err;
-    const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote((out / "motion.json").string()));
-    EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
-    std::ifstream in(out / "motion.json");
-    const json motion = json::parse(in);
+    const json motion = planAndVerify(scene, seed, scratchFolder("slope3d_" + std::to_string(seed)) / "out");
+    ASSERT_FALSE(motion.is_null());
     // The walk ends on the level top, past the crest: the pelvis over it, both soles on it.
     const json& last = motion["frames"].back()["joints_world"];
     EXPECT_GT(double(last[0][0]), kCrestX + 0.3);
@@ -125,14 +132,8 @@ TEST(Slope3d, OverALowerRampsCrestOntoItsTop) {
   const std::string scene = (folder / "scene.json").string();
   for (int seed : {3, 8}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const fs::path out = folder / ("out" + std::to_string(seed));
-    const auto plan = runClamber("plan " + shellQuote(scene) + " -o " + shellQuote(out.string()) + " --seed " +
-                                 std::to_string(seed) + " --quiet --no-viewer");
-    ASSERT_EQ(plan.exitCode, 0) << plan.err;
-    const auto verify = runClamber("verify " + shellQuote(scene) + " " + shellQuote((out / "motion.json").string()));
-    EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
-    std::ifstream in(out / "motion.json");
-    const json motion = json::parse(in);
+    const json motion = planAndVerify(scene, seed, folder / ("out" + std::to_string(seed)));
+    ASSERT_FALSE(motion.is_null());
     const json& last = motion["frames"].back()["joints_world"];
     for (const char* sole : {"l_foot", "r_foot"}) {
       SCOPED_TRACE(sole);

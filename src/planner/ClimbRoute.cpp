@@ -264,14 +264,6 @@ class TopOut {
   const int pitch_, yaw_, lumbar_;
 };
 
-PlanResult unsolved(unsigned long long seed, const std::string& reason, Clock::time_point started) {
-  PlanResult result;
-  result.report.seed = seed;
-  result.report.failureReason = reason;
-  result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
-  return result;
-}
-
 }  // namespace
 
 std::optional<FoundWall> findClimbWall(const Environment& env) {
@@ -382,7 +374,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   const ClimbWall& wall = found->wall;
   const glm::dvec3 right = glm::cross(-wall.outward, kUp);
   const double out = glm::dot(horizontal(scene.startRoot - found->edge), wall.outward);
-  if (!arrived && out < 0.4) return unsolved(seed, why + "the start is too near the wall to stand at its foot", started);
+  if (!arrived && out < 0.4) return unsolvedLeg(seed, why + "the start is too near the wall to stand at its foot", started);
   const ClimbParams climb;
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
@@ -416,10 +408,10 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     standPelvis = arrived->frames.back().jointsWorld[0];
   } else if (walkFirst) {
     const std::optional<glm::dvec3> place = wallFoot(env, character, *found, params, searchEnd);
-    if (!place) return unsolved(seed, why + "no standing place at the wall's foot with its holds in reach", started);
+    if (!place) return unsolvedLeg(seed, why + "no standing place at the wall's foot with its holds in reach", started);
     std::unique_ptr<Environment> toFoot = legEnvironment(env, scene.startRoot, *place, 0.1);
     std::optional<PlanResult> walked = walkLeg(*toFoot, "the walk to the wall's foot");
-    if (!walked) return unsolved(seed, why + legFailure, started);
+    if (!walked) return unsolvedLeg(seed, why + legFailure, started);
     walkTo = std::move(*walked);
     grasps = walkTo.motion.grasps;
     standPelvis = walkTo.motion.frames.back().jointsWorld[0];
@@ -427,16 +419,16 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   }
   const ClimbStance start = climbStart(env, *found, climb, standPelvis);
   if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
-    return unsolved(seed, why + "the climb does not start on both feet at the wall's foot", started);
+    return unsolvedLeg(seed, why + "the climb does not start on both feet at the wall's foot", started);
   const std::vector<ClimbStance> stances =
       planHoldSequence(grasps, character, wall, start, climb, searchEnd, env.collision.get());
-  if (stances.empty()) return unsolved(seed, why + "no hold sequence up the wall within the time limit", started);
+  if (stances.empty()) return unsolvedLeg(seed, why + "no hold sequence up the wall within the time limit", started);
   std::vector<MotionFrame> climbing = climbFrames(grasps, character, wall, *env.collision, stances, climb.moveSteps);
-  if (climbing.empty()) return unsolved(seed, why + "the hold sequence's moves could not be made continuous", started);
+  if (climbing.empty()) return unsolvedLeg(seed, why + "the hold sequence's moves could not be made continuous", started);
   // (climbFrames has no deadline of its own: the limit is checked after it and each part.)
   auto late = [&] { return Clock::now() > finishEnd; };
   const std::string outOfTime = "no path found within the time limit (climbing)";
-  if (late()) return unsolved(seed, why + outOfTime, started);
+  if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   say("climb: " + std::to_string(stances.size()) + " stances, " + std::to_string(climbing.size()) + " frames");
 
   // The walk on from the top: from a standing place on the top behind the hands. The feet
@@ -460,7 +452,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     if (deepest <= kTopFootDepth || !first) break;
     back -= deepest - kTopFootDepth + 0.005;
   }
-  if (!walkedOn) return unsolved(seed, why + legFailure, started);
+  if (!walkedOn) return unsolvedLeg(seed, why + legFailure, started);
   PlanResult& walkOn = *walkedOn;
   // Its footholds join the list after the walk there's: its contacts renumbered.
   const std::size_t walkOnBase = grasps.size();
@@ -474,14 +466,14 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   ClimbKey stand{configOf(character, walkOn.motion.frames.front()), {-1, -1, -1, -1}};
   for (const Contact& c : walkOn.motion.frames.front().contacts) stand.hold[std::size_t(c.effector)] = c.grasp;
   if (stand.hold[kLeftFoot] < 0 || stand.hold[kRightFoot] < 0)
-    return unsolved(seed, why + "the walk on from the top does not start on both feet", started);
+    return unsolvedLeg(seed, why + "the walk on from the top does not start on both feet", started);
   const TopOut topOut(grasps, character, *env.collision, wall);
   std::vector<MotionFrame> toppingOut;
   for (int firstFoot : {kRightFoot, kLeftFoot})
     for (double lean : {0.9, 0.7, 1.1})
       if (toppingOut.empty() && Clock::now() < searchEnd) toppingOut = topOut.frames(hang, stand, firstFoot, lean);
-  if (late()) return unsolved(seed, why + outOfTime, started);
-  if (toppingOut.empty()) return unsolved(seed, why + "no clear top-out onto the top of the wall", started);
+  if (late()) return unsolvedLeg(seed, why + outOfTime, started);
+  if (toppingOut.empty()) return unsolvedLeg(seed, why + "no clear top-out onto the top of the wall", started);
   say("top-out: " + std::to_string(toppingOut.size()) + " frames");
 
   // The lead-in: from the walk there's last posture, or from the start itself (the scene's
@@ -506,7 +498,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   }
   if (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || standing.hold[kLeftHand] >= 0 ||
       standing.hold[kRightHand] >= 0 || !holdKey(grasps, character, *env.collision, standing))
-    return unsolved(seed, why + "the start's feet do not stand on the ground under it", started);
+    return unsolvedLeg(seed, why + "the start's feet do not stand on the ground under it", started);
   std::vector<ClimbKey> leadKeys{standing};
   if (walkFirst) {
     // The walk's hanging arms go up to the climbing body's, out to the sides and overhead on
@@ -530,7 +522,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
       const glm::dvec3 shoulder = pose[character.limbRootJoint(hand)];
       const Config near = overhead.q;
       if (!character.reachHoldNear(overhead.q, hand, Hold{shoulder + kUp * 0.6, glm::dvec3(0.0)}, env.collision.get(), near))
-        return unsolved(seed, why + "no way to raise the arms at the wall's foot", started);
+        return unsolvedLeg(seed, why + "no way to raise the arms at the wall's foot", started);
     }
     leadKeys.push_back(armsOut);
     leadKeys.push_back(armsHigh);
@@ -553,7 +545,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
         !holdKey(grasps, character, *env.collision, lifted, &near) ||
         (down.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.5)), false) ||
         !holdKey(grasps, character, *env.collision, down, &lifted.q))
-      return unsolved(seed, why + "no step from the start to the wall's foot", started);
+      return unsolvedLeg(seed, why + "no step from the start to the wall's foot", started);
     // The foot first straight up off the ground where it stands (a heel dragged along it
     // would graze it), the body as it was.
     ClimbKey off = leadKeys.back();
@@ -562,7 +554,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     if (!character.reachHoldNear(off.q, foot, Hold{grasps[std::size_t(standing.hold[std::size_t(foot)])].p + kUp * 0.08, glm::dvec3(0.0)},
                                  env.collision.get(), before) ||
         !holdKey(grasps, character, *env.collision, off, &before))
-      return unsolved(seed, why + "no step from the start to the wall's foot", started);
+      return unsolvedLeg(seed, why + "no step from the start to the wall's foot", started);
     leadKeys.push_back(off);
     leadKeys.push_back(lifted);
     leadKeys.push_back(down);
@@ -573,12 +565,12 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     std::vector<MotionFrame> part = keyedFrames(grasps, character, *env.collision, leadKeys[k - 1], leadKeys[k]);
     if (part.empty()) {
       if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "lead-in: no blend into key %zu of %zu\n", k, leadKeys.size());
-      return unsolved(seed, why + "no clear way from the start into the climb", started);
+      return unsolvedLeg(seed, why + "no clear way from the start into the climb", started);
     }
     leadIn.insert(leadIn.end(), part.begin(), part.end());
   }
 
-  if (late()) return unsolved(seed, why + outOfTime, started);
+  if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   PlanResult result;
   Motion& motion = result.motion;
   motion.fps = params.fps;

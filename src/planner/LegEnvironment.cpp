@@ -44,4 +44,13 @@ bool appendLeg(Motion& route, const Motion& leg) {
   return true;
 }
 
+PlanResult unsolvedLeg(unsigned long long seed, const std::string& reason,
+                       std::chrono::steady_clock::time_point started) {
+  PlanResult result;
+  result.report.seed = seed;
+  result.report.failureReason = reason;
+  result.report.planSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
 }  // namespace clamber

@@ -1,16 +1,19 @@
 #pragma once
 // Small shared pieces of the humanoid's route legs (RoutePlanner.h, ClimbRoute.h,
 // SwingPlanner.h): a copy of the environment with other ends for one leg, the ground under a
-// point, and joining one leg's motion onto the route's.
+// point, joining one leg's motion onto the route's, and the result of a leg that failed.
 //
 // Units: metres. Nothing here throws except Environment's own construction errors.
 
+#include <chrono>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include <glm/vec3.hpp>
 
 #include "src/motion/Motion.h"
+#include "src/planner/Planner.h"
 #include "src/scene/Environment.h"
 
 namespace clamber {
@@ -28,5 +31,9 @@ std::unique_ptr<Environment> legEnvironment(const Environment& environment, cons
 // all of route's (its own appended after them) and whose first frame is route's last (the
 // seam: the same configuration and contacts). Returns false, route unchanged, when not.
 bool appendLeg(Motion& route, const Motion& leg);
+
+// An unsolved result: `reason` as its failure reason, plan_seconds counted from `started`.
+PlanResult unsolvedLeg(unsigned long long seed, const std::string& reason,
+                       std::chrono::steady_clock::time_point started);
 
 }  // namespace clamber

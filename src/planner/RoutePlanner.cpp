@@ -75,14 +75,6 @@ std::optional<Leg> nextLeg(const Environment& env, const CharacterModel& charact
   return best;
 }
 
-PlanResult unsolved(const std::string& reason, Clock::time_point started, unsigned long long seed) {
-  PlanResult result;
-  result.report.seed = seed;
-  result.report.failureReason = reason;
-  result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
-  return result;
-}
-
 }  // namespace
 
 PlanResult planRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,
@@ -125,9 +117,10 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
 
   Motion route;
   auto failLeg = [&](int k, const std::string& why) {
-    PlanResult out = unsolved(walkingFailure + "; leg " + std::to_string(k + 1) + " of " + std::to_string(count) + " (" +
-                                  legs[std::size_t(k)].describe() + "): " + why,
-                              started, seed);
+    PlanResult out = unsolvedLeg(seed,
+                                 walkingFailure + "; leg " + std::to_string(k + 1) + " of " + std::to_string(count) +
+                                     " (" + legs[std::size_t(k)].describe() + "): " + why,
+                                 started);
     out.motion = route;  // the legs that were planned
     out.motion.fps = params.fps;
     out.motion.skeleton = character.skeleton();
