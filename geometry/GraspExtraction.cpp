@@ -14,6 +14,9 @@
 //  3. bars: connected closed parts thin across their long (PCA) axis give pendent points along
 //     their underside (round bars have no sharp edges).
 // Then points closer than mergeFraction * spacing are merged (hybrid > pendent > load).
+//  4. lips: convex roughly horizontal edges where, over a hand's neighbourhood walked across
+//     the surface, a slab's underside (facing down) meets its side, with lipHangRoom of free
+//     space below: pendent points to hang from, after all the others (their indices stay).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -60,6 +63,7 @@ void checkParams(const GraspParams& p) {
   require(p.barMaxThickness > 0 && std::isfinite(p.barMaxThickness), "barMaxThickness must be > 0");
   require(p.barMinLength >= 0 && std::isfinite(p.barMinLength), "barMinLength must be >= 0");
   require(p.mergeFraction > 0 && p.mergeFraction <= 1, "mergeFraction must be in (0, 1]");
+  require(p.lipHangRoom > 0 && std::isfinite(p.lipHangRoom), "lipHangRoom must be > 0");
 }
 
 // Score of an edge hold from the cosine between its faces' normals: 0.5 .. 0.9, highest
@@ -456,7 +460,8 @@ class Extractor {
     columns_ = std::make_unique<ColumnGrid>(faces_, 0.5 * params_.spacing);
     weldAndConnect();
     std::vector<Candidate> holds;  // edge and bar points, before their free-space probes
-    addEdgeCandidates(holds);
+    std::vector<Candidate> lips;   // lip points, likewise
+    addEdgeCandidates(holds, lips);
     addBarCandidates(holds);
     // By face, then position: the order (and so the merge) does not depend on how the
     // vertices are numbered or shared.
@@ -467,10 +472,19 @@ class Extractor {
       if (p.y != q.y) return p.y < q.y;
       return p.z < q.z;
     });
-    buildCollisionWorld(holds);
+    std::sort(lips.begin(), lips.end(), [](const Candidate& x, const Candidate& y) {
+      const glm::dvec3 &p = x.grasp.p, &q = y.grasp.p;
+      if (p.x != q.x) return p.x < q.x;
+      if (p.y != q.y) return p.y < q.y;
+      return p.z < q.z;
+    });
+    buildCollisionWorld(holds, lips);
     addLoadPoints(points);
     for (const Candidate& hold : holds) finishHold(hold, points);
-    return mergeClosePoints(points, params_.mergeFraction * params_.spacing);
+    const double mergeRadius = params_.mergeFraction * params_.spacing;
+    points = mergeClosePoints(points, mergeRadius);
+    appendLips(lips, mergeRadius, points);
+    return points;
   }
 
  private:
@@ -648,7 +662,7 @@ class Extractor {
     return corners[0];
   }
 
-  void addEdgeCandidates(std::vector<Candidate>& holds) {
+  void addEdgeCandidates(std::vector<Candidate>& holds, std::vector<Candidate>& lips) {
     struct HalfEdge {
       std::uint64_t key;  // (min welded vertex << 32) | max
       std::uint32_t face;
@@ -697,8 +711,10 @@ class Extractor {
           for (std::size_t j = i + 1; j < end; ++j)
             if (edges[i].forward != edges[j].forward)
               sampleEdge(edges[i].face, edges[j].face, a, b, cosEdge, holds);
-      if (end - begin == 2 && edges[begin].forward != edges[begin + 1].forward)
+      if (end - begin == 2 && edges[begin].forward != edges[begin + 1].forward) {
         sampleRoundedRim(edges[begin].face, edges[begin + 1].face, a, b, cosEdge, holds);
+        sampleLip(edges[begin].face, edges[begin + 1].face, a, b, lips);
+      }
       begin = end;
     }
   }
@@ -938,17 +954,150 @@ class Extractor {
     });
   }
 
+  // Lips (to hang from a slab's edge, hooked from below): from a convex, roughly horizontal
+  // edge the surface is walked across, as for a rounded rim, over a hand's neighbourhood
+  // (0.6 rimWidth each way: a hand's half-width and a little); it is a lip when the walk's
+  // end faces are an underside (facing down, within the slope limit) and a side (neither
+  // floor nor ceiling: so a slab or a jug thinner than that neighbourhood is held over its
+  // top edge instead) and the surface turns by more than edgeAngleDeg between them. The hold
+  // goes on the stretch's middle bend (sharp or blunt), only from the edge that is that bend,
+  // normal the bisector of the end faces. Room below for a hanging body is judged in
+  // appendLips.
+  void sampleLip(std::size_t t1, std::size_t t2, std::uint32_t a, std::uint32_t b, std::vector<Candidate>& lips) const {
+    const Face &f1 = faces_[t1], &f2 = faces_[t2];
+    if (glm::dot(f1.normal, f2.normal) > std::cos(1.0 * kDegree)) return;  // part of a smooth surface
+    if (f1.normal.y >= 0.0 && f2.normal.y >= 0.0) return;                 // nothing faces down here
+    const glm::dvec3 A(mesh_.vertices[a]), B(mesh_.vertices[b]);
+    const glm::dvec3 along = B - A;
+    const double length = glm::length(along);
+    if (length < 1e-9) return;
+    const glm::dvec3 direction = along / length;
+    if (std::abs(direction.y) >= params_.edgeMaxRise) return;
+    if (turnBetween(t1, t2, A + 0.5 * along) <= 0.0) return;  // concave
+    const int c1 = cornerOf(t1, a, b), c2 = cornerOf(t2, a, b);
+    if (c1 < 0 || c2 < 0) return;
+    const double reach = 0.6 * params_.rimWidth, threshold = params_.edgeAngleDeg * kDegree;
+    const int axis = std::abs(direction.x) >= std::abs(direction.z) ? 0 : 2;
+    const double lo = std::min(A[axis], B[axis]), hi = std::max(A[axis], B[axis]);
+    refuseTooManySamples(lips.size() + (hi - lo) / params_.spacing);
+    std::vector<Crossing> side1, side2, path;
+    forLatticeValues(lo, hi, params_.spacing, [&](double c) {
+      const double s = (c - A[axis]) / (B[axis] - A[axis]);
+      const glm::dvec3 p = A + s * along;
+      side1.clear();
+      side2.clear();
+      const int end1 = walkCrossSection(t1, c1, p, direction, reach, side1);
+      const int end2 = walkCrossSection(t2, c2, p, direction, reach, side2);
+      const Face &e1 = faces_[static_cast<std::size_t>(end1)], &e2 = faces_[static_cast<std::size_t>(end2)];
+      const Face& under = e1.normal.y <= e2.normal.y ? e1 : e2;
+      const Face& side = e1.normal.y <= e2.normal.y ? e2 : e1;
+      if (under.normal.y > -cosSlope_ || std::abs(side.normal.y) >= cosSlope_) return;
+      path.clear();
+      for (auto it = side1.rbegin(); it != side1.rend(); ++it) path.push_back(*it);
+      const std::size_t here = path.size();
+      Crossing middle;
+      middle.point = p;
+      middle.turn = turnBetween(t1, t2, p);
+      path.push_back(middle);
+      for (const Crossing& x : side2) path.push_back(x);
+      double total = 0.0;
+      for (const Crossing& x : path) total += x.turn;
+      if (total <= threshold) return;
+      // The middle bend: the one whose half-turn mark is nearest half the total (ties: the
+      // lower, nearer the underside a hand hooks).
+      std::size_t best = here;
+      double bestOffset = HUGE_VAL, before = 0.0;
+      for (std::size_t i = 0; i < path.size(); ++i) {
+        const double offset = std::abs(before + 0.5 * path[i].turn - 0.5 * total);
+        if (path[i].turn > 1e-6 &&
+            (offset < bestOffset - 1e-5 || (offset < bestOffset + 1e-5 && path[i].point.y < path[best].point.y))) {
+          best = i;
+          bestOffset = offset;
+        }
+        before += path[i].turn;
+      }
+      if (best != here) return;  // the edge that is the middle bend makes the point
+      Candidate lip;
+      lip.grasp.p = p;
+      lip.grasp.n = glm::normalize(e1.normal + e2.normal);
+      lip.grasp.type = GraspType::Pendent;
+      lip.grasp.score = edgeHoldScore(std::cos(std::min(total, kPi)));
+      lip.grasp.face = static_cast<int>(f1.normal.y >= f2.normal.y ? t1 : t2);
+      // Room for the hand: under the underside and against the side at a sharp lip (one
+      // bend); along the normal at a rounded one (off one face the probe would meet the
+      // rounding curving away). The last probe is the one out from the side.
+      int bends = 0;
+      for (const Crossing& x : path) bends += x.turn > 1e-6;
+      if (bends == 1) {
+        lip.probes = {p + under.normal * handProbe(), p + side.normal * handProbe()};
+        lip.probeCount = 2;
+      } else {
+        lip.probes = {p + lip.grasp.n * handProbe(), p + lip.grasp.n * handProbe()};
+        lip.probeCount = 1;
+      }
+      lips.push_back(lip);
+    });
+  }
+
+  // Keeps the lips whose hand probes are free and that have lipHangRoom of free space
+  // straight below the side's probe (a hanging body's column, out from the side) and a
+  // surface somewhere below it (the world's own underside is no lip); merged
+  // among themselves, and none within `radius` of a point already found (a bar's underside,
+  // a jug's top edge win).
+  void appendLips(const std::vector<Candidate>& lips, double radius, std::vector<GraspPoint>& points) const {
+    std::vector<GraspPoint> kept;
+    const float probe = static_cast<float>(handProbe());
+    for (const Candidate& lip : lips) {
+      bool free = true;
+      for (int k = 0; k < lip.probeCount; ++k)
+        free = free && world_->pointDistance(glm::vec3(lip.probes[static_cast<std::size_t>(k)]), probe) >= 0.9f * probe;
+      if (!free) continue;
+      const glm::dvec3& out = lip.probes[1];
+      bool over = false;  // over something (a floor, a pit's bottom): the mesh's own underside is no lip
+      columns_->forColumn(out.x, out.z, [&](std::uint32_t, double h) {
+        if (h < out.y) over = true;
+        if (h < out.y && h > out.y - params_.lipHangRoom) free = false;
+      });
+      if (free && over) kept.push_back(lip.grasp);
+    }
+    if (kept.empty()) return;
+    kept = mergeClosePoints(kept, radius);
+    // The points found before, bucketed by cell of `radius`, for the nearness test.
+    auto cellOf = [radius](double x) { return static_cast<std::int64_t>(std::floor(x / radius)); };
+    std::vector<std::uint64_t> cells;
+    cells.reserve(points.size());
+    for (const GraspPoint& g : points) cells.push_back(cellKey(cellOf(g.p.x), cellOf(g.p.y), cellOf(g.p.z)));
+    std::vector<std::size_t> order(points.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return cells[x] < cells[y]; });
+    std::vector<std::uint64_t> sortedCells;
+    for (std::size_t i : order) sortedCells.push_back(cells[i]);
+    for (const GraspPoint& g : kept) {
+      bool near = false;
+      for (std::int64_t i = cellOf(g.p.x) - 1; i <= cellOf(g.p.x) + 1 && !near; ++i)
+        for (std::int64_t j = cellOf(g.p.y) - 1; j <= cellOf(g.p.y) + 1 && !near; ++j)
+          for (std::int64_t k = cellOf(g.p.z) - 1; k <= cellOf(g.p.z) + 1 && !near; ++k) {
+            const std::uint64_t key = cellKey(i, j, k);
+            auto run = std::equal_range(sortedCells.begin(), sortedCells.end(), key);
+            for (auto it = run.first; it != run.second && !near; ++it)
+              near = glm::length(points[order[std::size_t(it - sortedCells.begin())]].p - g.p) < radius;
+          }
+      if (!near) points.push_back(g);  // (order indexes the points before these)
+    }
+  }
+
   // The collision world holds what the probes and foot-room segments can meet: every
   // triangle that is not load-bearing (walls, undersides), and load-bearing ones near a
-  // hand probe. Smooth terrain (most of a big mesh) stays out, which keeps the Embree build
-  // small.
-  void buildCollisionWorld(const std::vector<Candidate>& holds) {
+  // hand probe (of a hold or a lip). Smooth terrain (most of a big mesh) stays out, which
+  // keeps the Embree build small.
+  void buildCollisionWorld(const std::vector<Candidate>& holds, const std::vector<Candidate>& lips) {
     const double reach = handProbe() * 1.01;
     const double cell = 2.0 * reach;
     auto cellOf = [cell](double x) { return static_cast<std::int64_t>(std::floor(x / cell)); };
     std::vector<glm::dvec3> probes;
-    for (const Candidate& hold : holds)
-      for (int k = 0; k < hold.probeCount; ++k) probes.push_back(hold.probes[static_cast<std::size_t>(k)]);
+    for (const std::vector<Candidate>* group : {&holds, &lips})
+      for (const Candidate& hold : *group)
+        for (int k = 0; k < hold.probeCount; ++k) probes.push_back(hold.probes[static_cast<std::size_t>(k)]);
     std::vector<std::uint64_t> probeCells;
     for (const glm::dvec3& p : probes) probeCells.push_back(cellKey(cellOf(p.x), cellOf(p.y), cellOf(p.z)));
     std::sort(probeCells.begin(), probeCells.end());

@@ -9,7 +9,8 @@
 // (docs/grasps.md): footholds on a lattice over up-facing surfaces with room for a foot
 // and free space above (friction holds on slopes within the friction cone), handholds along
 // convex roughly horizontal edges, rounded or chamfered rims and thin bars, hybrids on the
-// top edges of ledges and jugs a toe fits on.
+// top edges of ledges and jugs a toe fits on, and lips to hang from: the edge where a
+// slab's underside meets its side, with room below for a hanging body.
 
 #include <string>
 #include <vector>
@@ -80,6 +81,9 @@ struct GraspParams {
   double barMaxThickness = 0.08;
   // ... and at least this long.  [m] >= 0
   double barMinLength = 0.18;
+  // Lips (a slab's edge hooked from below, for hanging): free space this deep below the
+  // lip, out from its side, for a hanging body (arms, trunk and bent legs).  [m] > 0
+  double lipHangRoom = 1.3;
   // Points closer than mergeFraction * spacing are merged, keeping the better type
   // (hybrid, then pendent, then load) and then the higher score. Just under 1/2, so that
   // lattice points half a spacing from an edge survive.  (0, 1]
@@ -88,7 +92,8 @@ struct GraspParams {
 
 // Grasp points of a mesh (internal frame), in a deterministic order that does not depend
 // on vertex numbering: load points by triangle, then edge and bar points by face and
-// position. Single-threaded; about 1.2 s for 1M triangles (docs/grasps.md).
+// position, then lip points (pendent, a slab's underside edge; none closer than the merge
+// radius to an earlier point). Single-threaded; about 1.2 s for 1M triangles (docs/grasps.md).
 // Throws InputError for non-finite vertices, out-of-range indices, bad params, or a
 // spacing so small that more than 5e7 samples would be made.
 // `face` is the triangle the point lies on (for an edge point: the upper of its two faces).

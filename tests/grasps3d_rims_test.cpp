@@ -190,5 +190,91 @@ TEST(Grasps3dFriction, SlopeWithinTheConeGetsFrictionHolds) {
   for (const GraspPoint& g : loads(wedge(20.0))) EXPECT_GT(g.score, 0.5 * (std::cos(20.0 * kPi / 180.0) - std::cos(35.0 * kPi / 180.0)) / (1.0 - std::cos(35.0 * kPi / 180.0)) - 1e-9);
 }
 
+// Lips (hanging from a slab's edge, hooked from below): the pendent points facing down and
+// out, away from the end caps, above 1.5 m (the slabs' undersides are 2 m up).
+std::vector<GraspPoint> lips(const TriangleMesh& m) {
+  std::vector<GraspPoint> out;
+  for (const GraspPoint& g : rimHolds(m))
+    if (g.n.y < -0.3 && g.p.y > 1.5) out.push_back(g);
+  return out;
+}
+
+// Six lips along each underside edge of a slab [0, 1] m wide in x, on the z lattice.
+void expectLipsOnBothEdges(const std::vector<GraspPoint>& found) {
+  std::map<int, std::vector<double>> bySide;
+  for (const GraspPoint& g : found) bySide[g.p.x > 0.5 ? 1 : -1].push_back(g.p.z);
+  ASSERT_EQ(bySide.size(), 2u);
+  for (auto& [side, zs] : bySide) {
+    std::sort(zs.begin(), zs.end());
+    ASSERT_EQ(zs.size(), 6u) << "side " << side;
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(zs[static_cast<std::size_t>(i)], 0.1 + 0.2 * i, 1e-9);
+  }
+}
+
+// Two meshes as one (the second's indices shifted).
+TriangleMesh together(TriangleMesh a, const TriangleMesh& b) {
+  const auto base = static_cast<unsigned>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (const glm::uvec3& t : b.triangles) a.triangles.emplace_back(t.x + base, t.y + base, t.z + base);
+  return a;
+}
+
+// A floor far below (3 m under the slabs): a lip must be over something.
+TriangleMesh overAFloor(const TriangleMesh& slab) {
+  return together(slab, extrude({{-1.0, -1.5}, {2.0, -1.5}, {2.0, -1.0}, {-1.0, -1.0}}));
+}
+
+// A slab 0.3 m thick with its underside 2 m up and 3 m of room below: both underside edges are
+// lips, on the lattice along them, normal the bisector of the underside and the side; they
+// come after every other point (the indices of the others stay as they were without lips).
+TEST(Grasps3dLips, SlabUndersideEdgesAreLipsToHangFrom) {
+  const TriangleMesh bare = extrude({{0.0, 2.0}, {1.0, 2.0}, {1.0, 2.3}, {0.0, 2.3}});
+  EXPECT_TRUE(lips(bare).empty());  // over nothing: the world's underside
+  const TriangleMesh slab = overAFloor(bare);
+  const std::vector<GraspPoint> found = lips(slab);
+  expectLipsOnBothEdges(found);
+  for (const GraspPoint& g : found) {
+    EXPECT_EQ(g.type, GraspType::Pendent);
+    EXPECT_NEAR(g.p.y, 2.0, 1e-6);
+    EXPECT_NEAR(g.p.x, g.p.x > 0.5 ? 1.0 : 0.0, 1e-6);
+    EXPECT_NEAR(glm::dot(g.n, glm::normalize(glm::dvec3(g.p.x > 0.5 ? 1.0 : -1.0, -1.0, 0.0))), 1.0, 1e-6);
+  }
+  const std::vector<GraspPoint> all = extractGrasps(slab);
+  bool lipSeen = false;
+  for (const GraspPoint& g : all) {
+    if (g.n.y < -0.3) lipSeen = true;
+    else EXPECT_FALSE(lipSeen) << "a point found before the lips comes after one";
+  }
+}
+
+// Judged over a hand's neighbourhood as rounded rims are: a 4 cm radius in 8 facets holds
+// at its middle (the 45-degree facet edge); a slab 4 cm thick has its top within the hand's
+// reach up the side (held over its top edge, no lip); a floor 0.9 m below leaves no room to
+// hang (a tunnel's roof is no lip).
+TEST(Grasps3dLips, RoundedLipsHoldThinSlabsAndLowRoofsDoNot) {
+  const double r = 0.04;
+  std::vector<glm::dvec2> rounded;
+  for (int k = 0; k <= 8; ++k) {
+    const double angle = kPi + 0.5 * kPi * k / 8;  // the lower left corner, from the side to the underside
+    rounded.emplace_back(r + r * std::cos(angle), 2.0 + r + r * std::sin(angle));
+  }
+  for (int k = 0; k <= 8; ++k) {
+    const double angle = 1.5 * kPi + 0.5 * kPi * k / 8;
+    rounded.emplace_back(1.0 - r + r * std::cos(angle), 2.0 + r + r * std::sin(angle));
+  }
+  rounded.emplace_back(1.0, 2.3);
+  rounded.emplace_back(0.0, 2.3);
+  const std::vector<GraspPoint> found = lips(overAFloor(extrude(rounded)));
+  expectLipsOnBothEdges(found);
+  for (const GraspPoint& g : found) {
+    EXPECT_NEAR(g.p.y, 2.0 + r - r * std::sin(0.25 * kPi), 1e-4);
+    EXPECT_NEAR(std::abs(g.n.x), std::sqrt(0.5), 1e-3);
+  }
+
+  EXPECT_TRUE(lips(overAFloor(extrude({{0.0, 2.0}, {1.0, 2.0}, {1.0, 2.04}, {0.0, 2.04}}))).empty());
+  const TriangleMesh floor = extrude({{-1.0, 0.6}, {2.0, 0.6}, {2.0, 1.1}, {-1.0, 1.1}});
+  EXPECT_TRUE(lips(together(extrude({{0.0, 2.0}, {1.0, 2.0}, {1.0, 2.3}, {0.0, 2.3}}), floor)).empty());
+}
+
 }  // namespace
 }  // namespace clamber

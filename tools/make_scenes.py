@@ -1125,6 +1125,33 @@ def slope3d():
     }
 
 
+def ledgehang3d():
+    """Hanging from a ledge's lip (issue 11, item 2): bars3d's platform, pit and landing, and
+    over them, along the way, a slab 0.3 m thick jutting 0.8 m out from a wall at the side, its
+    underside 1.98 m above the platform (a standing reach, as bars3d's rungs): no rung, no
+    foothold across the pit; the humanoid hangs from the slab's lip, the edge of its underside,
+    and traverses it hand beside hand, facing the slab, then drops onto the landing."""
+    pit_x0, pit_x1, pit_floor, landing_top = 1.0, 3.5, -1.8, -0.4
+    lip_z, wall_z, slab_bottom, slab_top = 0.2, 1.0, 1.98, 2.28
+    slab_x0, slab_x1 = -0.35, 4.35
+    solids = [
+        box3d("platform", -1.5, pit_x0, pit_floor - 0.2, 0.0, -1.5, wall_z + EMBED_3D),
+        box3d("pit_floor", pit_x0 - EMBED_3D, pit_x1 + EMBED_3D, pit_floor - 0.2, pit_floor, -1.5, wall_z + EMBED_3D),
+        box3d("landing", pit_x1, 7.0, pit_floor - 0.2, landing_top, -1.5, wall_z + EMBED_3D),
+        # The wall the slab juts from, standing at the scene's side on all three floors.
+        box3d("side_wall", -1.5, 7.0, pit_floor - 0.2, slab_top + 0.4, wall_z, wall_z + 0.3),
+        box3d("slab", slab_x0, slab_x1, slab_bottom, slab_top, lip_z, wall_z + EMBED_3D),
+    ]
+    return {
+        "dir": "ledgehang3d", "mesh": "ledgehang3d.obj", "space": "3d", "character": "humanoid",
+        "title": "ledgehang3d: a slab's lip over a 2.5 m pit, traversed hanging, to a lower landing",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.2, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [5.6, landing_top + PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -1143,7 +1170,8 @@ def main():
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
-                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d()):
+                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
+                  ledgehang3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -20,6 +20,73 @@
 namespace clamber {
 namespace {
 const double kEntryBeforeRung = 0.1;  // a swing from a walk starts standing this far before the first rung [m]
+const glm::dvec3 kUp(0.0, 1.0, 0.0);
+
+// A lip overhead along the way (see findMonkeyBars): its holds in a line, then stances along it.
+std::optional<MonkeyBars> findLip(const Environment& environment, const glm::dvec3& startRoot,
+                                  const glm::dvec3& forward, const SwingParams& params) {
+  const glm::dvec3 right = glm::cross(forward, kUp);
+  struct Candidate {
+    double along, across;
+    int index;
+  };
+  std::vector<Candidate> candidates;
+  for (std::size_t i = 0; i < environment.grasps.size(); ++i) {
+    const GraspPoint& g = environment.grasps[i];
+    const double out = std::hypot(g.n.x, g.n.z);
+    // A slab's underside edge: facing down and out (a bar's underside faces straight down).
+    if (g.type == GraspType::Load || g.n.y > -0.3 || g.n.y < -0.95 || out < 0.3) continue;
+    const double rise = g.p.y - startRoot.y;
+    if (rise < params.reachAbovePelvis[0] || rise > params.reachAbovePelvis[1]) continue;
+    const glm::dvec3 offset = g.p - startRoot;
+    const double across = glm::dot(offset, right), along = glm::dot(offset, forward);
+    // Along the way: its outward normal square to it.
+    if (std::fabs(across) > params.maxRungLateral || along < -0.4 || std::fabs(glm::dot(g.n, forward)) > 0.3 * out) continue;
+    candidates.push_back({along, across, int(i)});
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& a, const Candidate& b) { return a.along < b.along || (a.along == b.along && a.index < b.index); });
+  // The line from the first hold within reach ahead: each next one on it within 0.3 m.
+  std::vector<Candidate> line;
+  for (const Candidate& c : candidates) {
+    if (line.empty()) {
+      if (c.along <= 0.35) line = {c};
+      continue;
+    }
+    const GraspPoint &g = environment.grasps[std::size_t(c.index)], &first = environment.grasps[std::size_t(line[0].index)];
+    if (std::fabs(c.across - line[0].across) > 0.05 || std::fabs(g.p.y - first.p.y) > 0.05) continue;
+    if (c.along - line.back().along > 0.3) break;
+    if (c.along - line.back().along > 1e-6) line.push_back(c);
+  }
+  if (line.size() < 2) return std::nullopt;
+  MonkeyBars bars;
+  bars.forward = forward;
+  bars.lip = true;
+  const GraspPoint& first = environment.grasps[std::size_t(line[0].index)];
+  bars.facing = -glm::normalize(glm::dvec3(first.n.x, 0.0, first.n.z));
+  // The hand ahead along the way is the body's left when, facing the slab, left is ahead.
+  const bool leftAhead = glm::dot(glm::cross(kUp, bars.facing), forward) > 0.0;
+  auto nearest = [&](double along) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < line.size(); ++k)
+      if (std::fabs(line[k].along - along) < std::fabs(line[best].along - along)) best = k;
+    return best;
+  };
+  const double half = 0.5 * params.lipHandGap;
+  for (double middle = std::max(0.0, line.front().along + half); middle + half <= line.back().along + 0.05;
+       middle += params.lipStride) {
+    const std::size_t behind = nearest(middle - half), ahead = nearest(middle + half);
+    if (behind == ahead) break;
+    std::array<int, 2> hands{line[leftAhead ? ahead : behind].index, line[leftAhead ? behind : ahead].index};
+    bars.rungs.push_back(hands);
+  }
+  if (bars.rungs.size() < 3) return std::nullopt;
+  const auto alongOf = [&](const std::array<int, 2>& stance) {
+    return 0.5 * glm::dot(environment.grasps[std::size_t(stance[0])].p + environment.grasps[std::size_t(stance[1])].p, forward);
+  };
+  if (alongOf(bars.rungs.back()) - alongOf(bars.rungs.front()) < 1.0) return std::nullopt;
+  return bars;
+}
 }  // namespace
 
 std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const SwingParams& params) {
@@ -75,7 +142,7 @@ std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const g
     alongs.push_back(along);
     bars.rungs.push_back(hands);
   }
-  if (bars.rungs.size() < 3 || alongs.back() - alongs.front() < 1.0) return std::nullopt;
+  if (bars.rungs.size() < 3 || alongs.back() - alongs.front() < 1.0) return findLip(environment, startRoot, forward, params);
   return bars;
 }
 
@@ -113,7 +180,6 @@ std::optional<BarsAhead> findMonkeyBarsAhead(const Environment& environment, con
 namespace {
 
 using Clock = std::chrono::steady_clock;
-const glm::dvec3 kUp(0.0, 1.0, 0.0);
 const double kPi = 3.14159265358979323846;
 const double kGravity = 9.81;
 const int kSwingMode = 3;          // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
@@ -143,6 +209,13 @@ class SwingBuilder {
     std::uniform_real_distribution<double> sway(params.swayAcross[0], params.swayAcross[1]);
     sway_ = sway(random);
     lead_ = (random() & 1) ? kRightHand : kLeftHand;
+    // Along a lip the hand ahead leads, and the body sways along the lip towards the holding
+    // hand (on bars: across the way, towards it).
+    swayRight_ = right_;
+    if (bars.lip) {
+      lead_ = glm::dot(glm::cross(kUp, bars.facing), bars.forward) > 0.0 ? kLeftHand : kRightHand;
+      swayRight_ = glm::cross(bars.facing, kUp);
+    }
     limbs_ = limbsCoordinates({kLeftFoot, kRightFoot, kLeftHand, kRightHand});
     Pose pose;
     character.forwardKinematics(hangingBody(glm::dvec3(0.0)), pose);
@@ -157,7 +230,7 @@ class SwingBuilder {
 
   // Phase 1: the standing start, then each hand up onto the first rung.
   bool reachUp(const MotionFrame* from) {
-    Config q = character_.standingPose(env_.scene.startRoot, bars_.forward);
+    Config q = character_.standingPose(env_.scene.startRoot, bars_.lip ? bars_.facing : bars_.forward);
     Contacts feet;
     if (from) {
       // From a route's last frame, standing there on its own footholds (grasps_ holds them).
@@ -231,7 +304,7 @@ class SwingBuilder {
     // (From nearly straight legs the knees move more than the soles: allowed as in the drop.)
     if (!append(off, hands, Mode::Swing, kMaxFallJump)) return fail("the feet cannot leave the ground under the first rung");
     // Legs and trunk into the hanging posture.
-    const Config hanging = hangingBody(to);
+    const Config hanging = hangingBody(to, bars_.lip ? stanceTurn(rungs_) : 0.0);
     std::vector<int> body = limbsCoordinates({kLeftFoot, kRightFoot});
     for (int c = 0; c < character_.dof(); ++c)
       if (!character_.isRootTranslation(c) && std::find(limbs_.begin(), limbs_.end(), c) == limbs_.end()) body.push_back(c);
@@ -239,9 +312,20 @@ class SwingBuilder {
     return true;
   }
 
-  // Phase 3: hand over hand to the last rung.
+  // Phase 3: hand over hand to the last rung; along a lip, the hand ahead to the next
+  // stance's hold, then the other (hands never cross).
   bool handOverHand() {
     const int last = int(bars_.rungs.size()) - 1;
+    if (bars_.lip) {
+      for (int stance = 1; stance <= last; ++stance)
+        for (int mover : {lead_, other(lead_)}) {
+          std::array<int, 2> next = rungs_;
+          next[std::size_t(mover - kLeftHand)] = stance;
+          if (!moveHand(mover, other(mover), next)) return false;
+          rungs_ = next;
+        }
+      return true;
+    }
     int mover = lead_;
     while (std::max(rungs_[0], rungs_[1]) < last) {
       const int holder = other(mover);
@@ -380,7 +464,9 @@ class SwingBuilder {
   // The body faces square to the line between its hands (both arms overhead in its frontal
   // plane: a hand behind the chest's plane would need a shoulder flexed past its 180
   // degrees), the way round nearest the way ahead; the turn [rad] from facing ahead.
+  // Along a lip: facing the slab.
   double stanceTurn(const std::array<int, 2>& rungs) const {
+    if (bars_.lip) return std::atan2(-glm::dot(bars_.facing, right_), glm::dot(bars_.facing, bars_.forward));
     glm::dvec3 between = grip(rungs[1], kRightHand).p - grip(rungs[0], kLeftHand).p;
     between.y = 0.0;
     glm::dvec3 facing = glm::cross(between, kUp);
@@ -490,7 +576,7 @@ class SwingBuilder {
       for (int i = 1; i <= samples && ok; ++i) {
         const double t = double(i) / samples, s = smoothstep(t);
         // The body swings under the holding hand, towards its side a little.
-        const glm::dvec3 pelvis = glm::mix(fromPelvis, toPelvis, s) + right_ * (across * sway_ * std::sin(kPi * t));
+        const glm::dvec3 pelvis = glm::mix(fromPelvis, toPelvis, s) + swayRight_ * (across * sway_ * std::sin(kPi * t));
         Config q = hangingBody(pelvis, (1.0 - s) * stanceTurn(rungs_) + s * stanceTurn(next), (1.0 - s) * legs_ + s * legsTo);
         const Config& near = dense_.back().q;
         ok = character_.reachHoldNear(q, holder, Hold{hold.p, hold.n}, env_.collision.get(), near);
@@ -570,6 +656,7 @@ class SwingBuilder {
   ContactKinematics kin_;
   std::vector<GraspPoint> grasps_;
   glm::dvec3 right_{0.0};
+  glm::dvec3 swayRight_{0.0};  // the sway's direction towards the right hand
   std::array<glm::dvec3, 2> shoulder_{};
   double sway_ = 0.0, fps_ = 30.0, maxDiscomfort_ = 0.0;
   double legs_ = 0.0;  // how straight the hanging legs are now, 0 bent .. 1 straight

@@ -2,7 +2,10 @@
 // Swinging in 3D (docs/planner.md, "3D swinging"): monkey bars for the humanoid. Where the
 // walking guide finds no route (a pit), a run of rungs overhead — pendent holds on their
 // undersides, across the way from start to goal, each within a hand-over-hand move of the
-// last — may span the gap. The motion is built move by move, no search:
+// last — may span the gap; or a ledge's lip along the way (pendent holds on a slab's
+// underside edge, grasp extraction's lips), traversed hanging: the body faces the lip, the
+// hand ahead moves on along it, then the other follows (hands never cross). The motion is
+// built move by move, no search:
 //   1. standing under the first rung (walk), each hand reaches up onto it in turn;
 //   2. the pelvis goes under the rung, the feet leave the ground, knees bent (swing);
 //   3. hand over hand: one hand at a time travels below the bars from its rung to the one
@@ -43,18 +46,28 @@ struct SwingParams {
   double handDip = 0.14;         // a moving hand passes this far below the bars [m] > 0
   double maxDrop = 1.0;          // the pelvis falls at most this far when letting go [m] > 0
   double denseStep = 0.02;       // joint travel between built postures, about [m] > 0
+  // A lip traverse: the hands this far apart along the lip when both hold, and the stances
+  // (the middle between the hands) this far apart [m] > 0.
+  double lipHandGap = 0.2;
+  double lipStride = 0.4;
 };
 
 // A run of rungs from the start towards the goal: for each rung, the hold each hand takes
-// (indices into the environment's grasps: left, right of the way).
+// (indices into the environment's grasps: left, right hand). For a lip, each "rung" is a
+// stance along it: the hand ahead's hold and the one behind's, lipHandGap apart.
 struct MonkeyBars {
   std::vector<std::array<int, 2>> rungs;
   glm::dvec3 forward{1.0, 0.0, 0.0};  // horizontal unit, start to goal
+  bool lip = false;                   // a ledge's lip along the way (else rungs across it)
+  glm::dvec3 facing{1.0, 0.0, 0.0};   // a lip: horizontal unit, the hanging body faces the slab
 };
 
 // The rungs overhead from the scene's start (the first within arm's reach of the standing
 // pelvis) towards its goal, while each is within maxRungGap of the last; nothing when fewer
-// than three rungs, or when the last is not beyond the first by at least a metre.
+// than three rungs, or when the last is not beyond the first by at least a metre. Without
+// such rungs, a lip overhead along the way: pendent holds facing down and out (a slab's
+// underside edge) in a line from within reach of the start, each within 0.3 m of the last,
+// a metre and three stances at least.
 std::optional<MonkeyBars> findMonkeyBars(const Environment& environment, const SwingParams& params = {});
 
 // The same from another standing place towards another goal than the scene's.
