@@ -22,6 +22,12 @@ namespace {
 const double kEntryBeforeRung = 0.1;  // a swing from a walk starts standing this far before the first rung [m]
 const glm::dvec3 kUp(0.0, 1.0, 0.0);
 
+// A slab's underside edge (grasp extraction's lips): facing down and out; a bar's underside
+// faces straight down.
+bool isLipHold(const GraspPoint& g) {
+  return g.type != GraspType::Load && g.n.y <= -0.3 && g.n.y >= -0.95 && std::hypot(g.n.x, g.n.z) >= 0.3;
+}
+
 // A lip overhead along the way (see findMonkeyBars): its holds in a line, then stances along it.
 std::optional<MonkeyBars> findLip(const Environment& environment, const glm::dvec3& startRoot,
                                   const glm::dvec3& forward, const SwingParams& params) {
@@ -33,9 +39,8 @@ std::optional<MonkeyBars> findLip(const Environment& environment, const glm::dve
   std::vector<Candidate> candidates;
   for (std::size_t i = 0; i < environment.grasps.size(); ++i) {
     const GraspPoint& g = environment.grasps[i];
+    if (!isLipHold(g)) continue;
     const double out = std::hypot(g.n.x, g.n.z);
-    // A slab's underside edge: facing down and out (a bar's underside faces straight down).
-    if (g.type == GraspType::Load || g.n.y > -0.3 || g.n.y < -0.95 || out < 0.3) continue;
     const double rise = g.p.y - startRoot.y;
     if (rise < params.reachAbovePelvis[0] || rise > params.reachAbovePelvis[1]) continue;
     const glm::dvec3 offset = g.p - startRoot;
@@ -154,11 +159,11 @@ std::optional<BarsAhead> findMonkeyBarsAhead(const Environment& environment, con
   if (reach < 1e-6) return std::nullopt;
   forward /= reach;
   const glm::dvec3 right = glm::cross(forward, glm::dvec3(0.0, 1.0, 0.0));
-  // The nearest underside of a bar ahead near the way, within a standing reach of the ground
-  // under it.
+  // The nearest underside of a bar (or a lip) ahead near the way, within a standing reach of
+  // the ground under it.
   std::optional<BarsAhead> nearest;
   for (const GraspPoint& g : environment.grasps) {
-    if (g.type == GraspType::Load || g.n.y > -0.7) continue;
+    if (g.type == GraspType::Load || (g.n.y > -0.7 && !isLipHold(g))) continue;
     const glm::dvec3 offset = g.p - from;
     const double along = glm::dot(offset, forward);
     if (std::fabs(glm::dot(offset, right)) > params.maxRungLateral || along < 0.4 || along > reach ||
