@@ -35,6 +35,8 @@ struct Leg {
     char line[120];
     if (kind == Kind::Climb)
       std::snprintf(line, sizeof line, "climbing the wall %.1f m ahead, %.2f m high", along, wall.topGround - wall.startGround);
+    else if (bars.lip)
+      std::snprintf(line, sizeof line, "hanging along a ledge's lip %.1f m ahead (%zu stances)", along, bars.rungs.size());
     else
       std::snprintf(line, sizeof line, "swinging along the monkey bars %.1f m ahead (%zu rungs)", along, bars.rungs.size());
     return line;
