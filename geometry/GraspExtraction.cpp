@@ -14,9 +14,10 @@
 //  3. bars: connected closed parts thin across their long (PCA) axis give pendent points along
 //     their underside (round bars have no sharp edges).
 // Then points closer than mergeFraction * spacing are merged (hybrid > pendent > load).
-//  4. lips: convex roughly horizontal edges where, over a hand's neighbourhood walked across
-//     the surface, a slab's underside (facing down) meets its side, with lipHangRoom of free
-//     space below: pendent points to hang from, after all the others (their indices stay).
+// Last, lips (docs/grasps.md, pass 5): convex roughly horizontal edges where, over a hand's
+// neighbourhood walked across the surface, a slab's underside (facing down) meets its side,
+// with lipHangRoom of free space below: pendent points to hang from, after all the others
+// (so their indices stay).
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -28,6 +28,11 @@ bool isLipHold(const GraspPoint& g) {
   return g.type != GraspType::Load && g.n.y <= -0.3 && g.n.y >= -0.95 && std::hypot(g.n.x, g.n.z) >= 0.3;
 }
 
+// Along a lip, facing the slab: whether the body's left hand is the one ahead along the way.
+bool leftHandAhead(const glm::dvec3& facing, const glm::dvec3& forward) {
+  return glm::dot(glm::cross(kUp, facing), forward) > 0.0;
+}
+
 // A lip overhead along the way (see findMonkeyBars): its holds in a line, then stances along it.
 std::optional<MonkeyBars> findLip(const Environment& environment, const glm::dvec3& startRoot,
                                   const glm::dvec3& forward, const SwingParams& params) {
@@ -69,8 +74,7 @@ std::optional<MonkeyBars> findLip(const Environment& environment, const glm::dve
   bars.lip = true;
   const GraspPoint& first = environment.grasps[std::size_t(line[0].index)];
   bars.facing = -glm::normalize(glm::dvec3(first.n.x, 0.0, first.n.z));
-  // The hand ahead along the way is the body's left when, facing the slab, left is ahead.
-  const bool leftAhead = glm::dot(glm::cross(kUp, bars.facing), forward) > 0.0;
+  const bool leftAhead = leftHandAhead(bars.facing, forward);
   auto nearest = [&](double along) {
     std::size_t best = 0;
     for (std::size_t k = 1; k < line.size(); ++k)
@@ -218,7 +222,7 @@ class SwingBuilder {
     // hand (on bars: across the way, towards it).
     swayRight_ = right_;
     if (bars.lip) {
-      lead_ = glm::dot(glm::cross(kUp, bars.facing), bars.forward) > 0.0 ? kLeftHand : kRightHand;
+      lead_ = leftHandAhead(bars.facing, bars.forward) ? kLeftHand : kRightHand;
       swayRight_ = glm::cross(bars.facing, kUp);
     }
     limbs_ = limbsCoordinates({kLeftFoot, kRightFoot, kLeftHand, kRightHand});
