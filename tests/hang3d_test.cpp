@@ -2,12 +2,14 @@
 // docs/grasps.md): the bundled ledgehang3d's slab lip found from its automatic grasps as a
 // traverse along the way, and `clamber plan` crossing the pit on it end to end (walk, swing,
 // the drop, walk) with motions `clamber verify` accepts: hands only on the lip while
-// swinging, no foot contact, the hands never crossing, the body facing the slab.
+// swinging, no foot contact, the hands never crossing, the body facing the slab; mirrored,
+// the other hand leads.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -147,6 +149,58 @@ TEST(Hang3d, LipTraversedHangingThenDropAndWalk) {
       EXPECT_NEAR(double(grasps[std::size_t(c["grasp"])]["p"][1]), -0.4, 1e-3);
     }
   }
+}
+
+// The same scene mirrored across the way (z -> -z, the slab on the other side, faces wound
+// back): the body faces -z, so its right hand is the one ahead and leads; planned and
+// verified, the right hand never behind the left while hanging.
+TEST(Hang3d, MirroredLipIsLedByTheOtherHand) {
+  const fs::path folder = scratchFolder("hang3d_mirror");
+  {
+    std::ifstream in(kLedgeHang3d + "ledgehang3d.obj");
+    std::ofstream out(folder / "mirror.obj");
+    out.precision(12);
+    std::string line;
+    while (std::getline(in, line)) {
+      std::istringstream fields(line.substr(std::min<std::size_t>(2, line.size())));
+      if (line.rfind("v ", 0) == 0) {
+        double x, y, z;
+        fields >> x >> y >> z;
+        out << "v " << x << " " << y << " " << -z << "\n";
+      } else if (line.rfind("f ", 0) == 0) {
+        std::string a, b, c;
+        fields >> a >> b >> c;
+        out << "f " << a << " " << c << " " << b << "\n";
+      } else {
+        out << line << "\n";
+      }
+    }
+  }
+  json scene = readJson(kLedgeHang3d + "scene.json");
+  scene["environment"]["mesh"] = "mirror.obj";
+  std::ofstream(folder / "scene.json") << scene.dump(2);
+  const std::string scenePath = (folder / "scene.json").string();
+
+  const auto env = buildEnvironment(loadScene(scenePath), false);
+  const std::optional<MonkeyBars> lip = findMonkeyBars(*env);
+  ASSERT_TRUE(lip && lip->lip);
+  EXPECT_NEAR(lip->facing.z, -1.0, 1e-6);
+
+  const fs::path out = folder / "out";
+  const auto plan = runClamber("plan " + shellQuote(scenePath) + " -o " + shellQuote(out.string()) + " --seed 1 --quiet");
+  ASSERT_EQ(plan.exitCode, 0) << plan.err;
+  const auto verify = runClamber("verify " + shellQuote(scenePath) + " " + shellQuote((out / "motion.json").string()));
+  EXPECT_EQ(verify.exitCode, 0) << verify.out << verify.err;
+  const json motion = readJson(out / "motion.json");
+  const int leftHand = jointIndex(motion, "l_hand"), rightHand = jointIndex(motion, "r_hand");
+  long swingFrames = 0;
+  for (const json& frame : motion["frames"]) {
+    if (frame["mode"] != "swing") continue;
+    ++swingFrames;
+    const json& joints = frame["joints_world"];
+    EXPECT_GT(double(joints[std::size_t(rightHand)][0]), double(joints[std::size_t(leftHand)][0]));
+  }
+  EXPECT_GT(swingFrames, 100);
 }
 
 }  // namespace
