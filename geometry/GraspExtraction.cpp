@@ -965,9 +965,10 @@ class Extractor {
   // normal the bisector of the end faces. Room below for a hanging body is judged in
   // appendLips.
   void sampleLip(std::size_t t1, std::size_t t2, std::uint32_t a, std::uint32_t b, std::vector<Candidate>& lips) const {
+    // Nothing faces down here (most edges of a terrain): decided on the stored normals alone.
+    if (faces_.normal(t1).y >= 0.0 && faces_.normal(t2).y >= 0.0) return;
     const Face &f1 = faces_[t1], &f2 = faces_[t2];
     if (glm::dot(f1.normal, f2.normal) > std::cos(1.0 * kDegree)) return;  // part of a smooth surface
-    if (f1.normal.y >= 0.0 && f2.normal.y >= 0.0) return;                 // nothing faces down here
     const glm::dvec3 A(mesh_.vertices[a]), B(mesh_.vertices[b]);
     const glm::dvec3 along = B - A;
     const double length = glm::length(along);
