@@ -1125,6 +1125,74 @@ def slope3d():
     }
 
 
+def above_plane(vertices, face, other):
+    """How far vertex `other` lies above the plane of `face` (outward), corners as written."""
+    a, b, c = ([float(fmt(x)) for x in vertices[k]] for k in face)
+    normal = cross(sub(b, a), sub(c, a))
+    return dot(normal, sub([float(fmt(x)) for x in vertices[other]], a))
+
+
+class Ellipsoid:
+    """An ellipsoid centred at `centre` with semi-axes `radii` (x, y, z), cut flat at heights y0
+    and y1 (y0 < centre's y < y1), faceted in `rings` bands of `segments` facets around: a
+    rounded boulder, convex and closed, its flanks undercut below the centre's height."""
+
+    def __init__(self, name, centre, radii, y0, y1, rings=10, segments=16):
+        self.name, self.centre, self.radii = name, centre, radii
+        self.y0, self.y1, self.rings, self.segments = float(y0), float(y1), rings, segments
+        if not self.y0 < centre[1] < self.y1 < centre[1] + radii[1]:
+            raise ValueError("%s: cut heights must enclose the centre, within the ellipsoid" % name)
+
+    def triangles(self):
+        """Vertex list and outward-wound triangles (indices into that list)."""
+        cx, cy, cz = self.centre
+        rx, ry, rz = self.radii
+        n = self.segments
+        vertices = []
+        for k in range(self.rings + 1):
+            y = self.y0 + (self.y1 - self.y0) * k / self.rings
+            r = math.sqrt(max(0.0, 1.0 - ((y - cy) / ry) ** 2))
+            for i in range(n):
+                a = 2.0 * math.pi * i / n
+                vertices.append((cx + rx * r * math.cos(a), y, cz - rz * r * math.sin(a)))
+        faces = []
+        for k in range(self.rings):           # bands: counter-clockwise seen from outside
+            for i in range(n):
+                j = (i + 1) % n
+                a, b, c, d = k * n + i, k * n + j, (k + 1) * n + j, (k + 1) * n + i
+                # The quad is planar, but not once its corners are written rounded: split it
+                # along the diagonal that keeps the written solid convex.
+                split = [(a, b, c), (a, c, d)]
+                if above_plane(vertices, (a, b, c), d) > 0.0 or above_plane(vertices, (a, c, d), b) > 0.0:
+                    split = [(a, b, d), (b, c, d)]
+                faces.extend(split)
+        top = self.rings * n
+        for i in range(1, n - 1):              # top cap faces +y, bottom cap -y
+            faces.append((top, top + i, top + i + 1))
+            faces.append((0, i + 1, i))
+        return vertices, faces
+
+
+def boulder3d():
+    """A rounded boulder 1.4 m high in 3D (issue 11, item 3): a faceted ellipsoid 2.0 x 1.9 x
+    1.8 m, its top cut flat at 1.4 m and sunk 0.1 m into the ground, its flanks undercut below
+    0.55 m: no edge sharp enough for a hand hold and no foothold below its top, so it is
+    scrambled up on friction holds, hands on its top (docs/planner.md, "3D scrambling")."""
+    centre_x, top = 3.0, 1.4
+    solids = [
+        box3d("ground", -1.0, 7.0, -0.2, 0.0, -2.0, 2.0),
+        Ellipsoid("boulder", (centre_x, 0.55, 0.0), (1.0, 0.95, 0.9), -0.1, top, rings=10, segments=16),
+    ]
+    return {
+        "dir": "boulder3d", "mesh": "boulder3d.obj", "space": "3d", "character": "humanoid",
+        "title": "boulder3d: scramble onto a rounded boulder 1.4 m high",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.0, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [centre_x + 0.1, top + PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -1143,7 +1211,7 @@ def main():
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
-                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d()):
+                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(), boulder3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -13,6 +13,7 @@
 #include "src/planner/ClimbRoute.h"
 #include "src/planner/GuidePlanner.h"
 #include "src/planner/LegEnvironment.h"
+#include "src/planner/ScrambleRoute.h"
 #include "src/planner/SwingPlanner.h"
 
 namespace clamber {
@@ -101,6 +102,12 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
   // No obstacle with a leg: the climbing route's own answer (the walking guide's reason, or why
   // the wall there is not climbed from this start). A single climb from the start is the
   // climbing route itself (its wall found from the goal's ground, as before the chain).
+  // No wall with hand holds and no bars, but a top at chest height: scrambled up on its own
+  // surface (ScrambleRoute.h).
+  if (legs.empty() && !findClimbWall(env))
+    if (const std::optional<FoundScramble> rock = findScramble(env))
+      return planScrambleRoute(env, character, params, *rock, seed, searchEnd, finishEnd, progress,
+                               walkingFailure + "; scrambling up: ");
   if (legs.empty() || (legs.size() == 1 && legs[0].kind == Leg::Kind::Climb))
     return planClimbRoute(env, character, params, seed, searchEnd, finishEnd, progress, walkingFailure);
   const int count = int(legs.size());
