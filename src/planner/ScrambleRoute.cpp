@@ -23,9 +23,11 @@ using Clock = std::chrono::steady_clock;
 const glm::dvec3 kUp(0.0, 1.0, 0.0);
 const double kPi = 3.14159265358979323846;
 const double kFrictionCosine = 0.5;    // a hand or foot presses within 60 degrees of the normal (frictionConeDeg)
-const double kStandCosine = 0.94;      // the body stands up over feet on surfaces within 20 degrees of
-                                       // level (a crouch's shin over a foot flat on steeper ground
-                                       // needs more than the ankle's 38 degrees of dorsiflexion)
+const double kStandCosine = 0.906;     // the scramble ends with both feet within 25 degrees of level
+                                       // (the walker's steepest slope)
+const double kUprightCosine = 0.94;    // the body is placed upright over feet within 20 degrees (a
+                                       // crouch's shin over a foot flat on steeper ground needs more
+                                       // than the ankle's 38 degrees of dorsiflexion)
 const double kSpacing = 0.05;          // candidate holds along the way, this far apart [m]
 const double kHandSide = 0.22;         // hands this far to either side of the way [m]
 const double kFootSide = 0.11;         // feet too [m]
@@ -217,13 +219,19 @@ class Scramble {
       return false;
     };
     ClimbKey crouch = release, upright = release;
-    if (!over(crouch, {0.75, 0.8, 0.7}, {0.4, 0.6, 0.2}, false)) return why("no crouch over the feet"), false;
     if (!over(upright, {0.86, 0.83, 0.80}, {0.0, 0.1}, true)) return why("no standing posture over the feet"), false;
-    for (const auto& [a, b] : {std::pair<const ClimbKey*, const ClimbKey*>{&key, &release}, {&release, &crouch}, {&crouch, &upright}}) {
-      Frames part = keyedFrames(grasps_, character_, world_, *a, *b);
-      if (part.empty()) return why("no blend from the hands on the top to standing"), false;
-      frames.insert(frames.end(), part.begin(), part.end());
+    Frames lift = keyedFrames(grasps_, character_, world_, key, release);
+    if (lift.empty()) return why("no blend to the hands lifted off"), false;
+    frames = lift;
+    // Up through a crouch over the feet, or straight up.
+    Frames rise = keyedFrames(grasps_, character_, world_, release, upright);
+    if (rise.empty() && over(crouch, {0.75, 0.8, 0.7}, {0.4, 0.6, 0.2}, false)) {
+      Frames down = keyedFrames(grasps_, character_, world_, release, crouch);
+      Frames up = down.empty() ? Frames{} : keyedFrames(grasps_, character_, world_, crouch, upright);
+      if (!up.empty()) rise = down, rise.insert(rise.end(), up.begin(), up.end());
     }
+    if (rise.empty()) return why("no blend from the hands lifted off to standing"), false;
+    frames.insert(frames.end(), rise.begin(), rise.end());
     key = upright;
     // (The foot behind first.)
     const bool leftBehind = along(grasps_[std::size_t(key.hold[kLeftFoot])].p) < along(grasps_[std::size_t(key.hold[kRightFoot])].p);
@@ -423,7 +431,7 @@ class Scramble {
       const GraspPoint& g = grasps_[std::size_t(h)];
       normal += g.n;
       if (isHand(e)) hands += g.p, ++handCount;
-      else feet += g.p, ++footCount, standable = standable && g.n.y >= kStandCosine;
+      else feet += g.p, ++footCount, standable = standable && g.n.y >= kUprightCosine;
     }
     normal = glm::normalize(normal);
     std::vector<glm::dvec3> pelvises;
