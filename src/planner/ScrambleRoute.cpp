@@ -76,7 +76,7 @@ class Scramble {
 
   Scramble(const Environment& env, const CharacterModel& character, const FoundScramble& found,
            std::vector<GraspPoint>& grasps, Clock::time_point deadline)
-      : env_(env), world_(*env.collision), character_(character), found_(found), grasps_(grasps),
+      : world_(*env.collision), character_(character), found_(found), grasps_(grasps),
         deadline_(deadline), origin_(horizontal(env.scene.startRoot)), right_(glm::cross(found.forward, kUp)),
         wall_{-found.forward, found.top}, pitch_(coordinate(character, "pitch")),
         lumbar_(coordinate(character, "lumbar_flexion")) {}
@@ -91,7 +91,8 @@ class Scramble {
       std::fprintf(stderr, "scramble: from the pelvis at (%.2f, %.2f, %.2f), %s\n", key.q[0], key.q[1], key.q[2],
                    settle(check) ? "its holds held" : "its holds NOT held (holdKey)");
     }
-    for (int moves = 0; moves < kMaxMoves && Clock::now() < deadline_;) {
+    int moves = 0;
+    for (; moves < kMaxMoves && Clock::now() < deadline_;) {
       if (feetHigh(key) && stands(key)) return true;
       bool advanced = false;
       for (int e : {kLeftHand, kRightHand, kLeftFoot, kRightFoot}) {
@@ -101,9 +102,11 @@ class Scramble {
       // Hands on the top and no foothold in the feet's reach: a press-up on the hands, the feet
       // let go and hanging off the flank, until the feet reach holds higher up.
       if (!advanced && !pressed_ && pressUp(key, out)) pressed_ = advanced = true;
-      if (!advanced) return why("no limb can move further up"), false;
+      if (!advanced) break;
     }
-    return why("the scramble ran out of moves or time"), false;
+    if (Clock::now() >= deadline_) return why("no path found within the time limit (scrambling)"), false;
+    if (moves >= kMaxMoves) return why("no end on the top within " + std::to_string(kMaxMoves) + " limb moves"), false;
+    return why("no limb can move further up"), false;
   }
 
   // One move of `e` from `key` onto grasp `target` (lifted off the surface in the middle),
@@ -494,7 +497,6 @@ class Scramble {
     std::fprintf(stderr, "  (not clear:%s)\n", line.empty() ? " a limb out of reach" : line.c_str());
   }
 
-  const Environment& env_;
   const CollisionWorld& world_;
   const CharacterModel& character_;
   const FoundScramble found_;
