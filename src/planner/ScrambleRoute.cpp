@@ -465,6 +465,7 @@ class Scramble {
           for (int e = 0; e < kEffectorCount; ++e)
             if (key.hold[std::size_t(e)] < 0)
               for (int j : character_.limbCoordinates(e)) key.q[j] = near[j];
+          if (!inReach(key)) continue;  // (cheap: no limb IK can reach further than its length)
           if (holdKey(grasps_, character_, world_, key, &near) || (footCount < 2 && hangFeet(key))) return true;
         }
     if (trace()) {
@@ -472,6 +473,18 @@ class Scramble {
       traceCollisions(key);
     }
     return false;
+  }
+
+  // Every held limb's hold within the limb's length of its hip or shoulder.
+  bool inReach(const ClimbKey& key) const {
+    Pose pose;
+    character_.limbRoots(key.q, pose);
+    for (int e = 0; e < kEffectorCount; ++e) {
+      const int h = key.hold[std::size_t(e)];
+      if (h >= 0 && glm::length(grasps_[std::size_t(h)].p - pose[std::size_t(character_.limbRootJoint(e))]) > character_.limbLength(e))
+        return false;
+    }
+    return true;
   }
 
   bool settle(ClimbKey& key) const {
