@@ -5,19 +5,22 @@
 // scrambled up on its own surface. The parts, in order:
 // 1. The obstacle (findScramble): the ground under the goal 0.8-1.7 m above the ground under
 //    the start, and the surface along the straight way rising from the one to the other.
-// 2. The walk to its foot (planAlongGuide): a standing place before its face, the nearest
-//    from which the body stands clear of it.
+// 2. The walk to its foot (planAlongGuide): a standing place 0.35-0.7 m before its face, the
+//    nearest the walker reaches.
 // 3. The scramble: holds made from the surface itself along the way — surface points whose
 //    normal is within the friction cone (60 degrees of up, the grasp extraction's
 //    frictionConeDeg; the push of a hand or a foot lies inside it) — both hands onto the
 //    flank or the top, then a gait of one limb at a time (hands, then feet), each limb to the
-//    furthest point ahead it reaches with the body placed off the surface (pelvis along the
-//    holds' mean normal, trunk pitched and bent over them), each move lifted off the surface
-//    in the middle; feet stay behind the hands. It ends when both feet are on points a foot
-//    stands on (35 degrees of up) within 0.3 m of the top's height.
-// 4. Stand up: each foot onto the walk on's first footholds, the hands off, into the walk's
-//    first posture (ClimbPlanner.h's keyed postures, holdKey and keyedFrames); then the walk
-//    on to the goal.
+//    furthest point ahead it reaches with the body placed for its holds (upright over level
+//    feet, along the surface off it, pressed up over the hands, or near where it was), each
+//    move lifted off the surface; feet stay behind the hands. Where the feet find no hold in
+//    reach from the ground, a press-up on the hands (the climbing top-out's): the feet let go
+//    and hang, the pelvis rises above the hands, then the feet go onto the flank's holds.
+//    It ends when both feet are within 25 degrees of level and 0.3 m of the top's height and
+//    a walk on to the goal sets off just ahead of them.
+// 4. Stand up: the hands off, the body up over the feet (straight or through a crouch),
+//    each foot onto the walk on's first footholds, into the walk's first posture
+//    (ClimbPlanner.h's keyed postures: holdKey, keyedFrames); then the walk on to the goal.
 // Modes follow from the contacts: walk while only feet hold, climb while a hand does.
 //
 // Not yet: a scramble as a later leg of a route (only from the scene's start), and down.
