@@ -47,6 +47,26 @@ HEADROOM_3D = 0.85
 EMBED_3D = 0.02
 
 
+def downclimb3d():
+    """Down a climbing wall (issue 11, item 1): a platform 2.45 m up, 2 m deep, whose face
+    x = 1 carries climbwall3d's jugs, the start on the platform and the goal on the ground 2 m
+    out from the face: too high to step or drop off, so the way down is climbed, facing the
+    wall (docs/planner.md, "3D climbing: down")."""
+    face_x, top = 1.0, 2.45
+    solids = [
+        box3d("ground", -3.0, 4.0, -0.5, 0.0, -2.0, 2.0),
+        box3d("platform", face_x, 3.0, 0.0, top, -2.0, 2.0),
+    ] + climbwall3d_jugs(face_x)
+    return {
+        "dir": "downclimb3d", "mesh": "downclimb3d.obj", "space": "3d", "character": "humanoid",
+        "title": "downclimb3d: a platform 2.45 m up, climbed down its face of jugs",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [2.5, top + PELVIS_3D, 0.2], "mode": "walk"},
+        "goal": {"root": [face_x - 2.0, PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 # Number formatting: fixed decimals so output is byte-identical on every run and platform.
 
@@ -1143,7 +1163,8 @@ def main():
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
-                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d()):
+                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
+                  downclimb3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

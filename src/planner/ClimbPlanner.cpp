@@ -65,6 +65,19 @@ Hold climbContact(const GraspPoint& g, int effector) {
   return Hold{g.p, kUp};
 }
 
+int coordinateOf(const CharacterModel& character, const std::string& name) {
+  for (int j = 0; j < character.dof(); ++j)
+    if (character.coordinateName(j) == name) return j;
+  return -1;
+}
+
+Config configOf(const CharacterModel& character, const MotionFrame& frame) {
+  Config q;
+  q.size = character.dof();
+  for (int j = 0; j < q.size; ++j) q[j] = frame.q[std::size_t(j)];
+  return q;
+}
+
 int ClimbStance::heldCount() const {
   int n = 0;
   for (int h : hold) n += h >= 0;

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -136,6 +137,11 @@ std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const Chara
 std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                      const ClimbWall& wall, const CollisionWorld& world,
                                      const std::vector<ClimbStance>& stances, int steps);
+
+// The index of the character's coordinate `name` ("yaw", "pitch", ...), -1 when none.
+int coordinateOf(const CharacterModel& character, const std::string& name);
+// A motion frame's configuration as a Config of `character`.
+Config configOf(const CharacterModel& character, const MotionFrame& frame);
 
 // A frame of the humanoid at q holding the grasps of `hold` (-1 free): mode climb when a hand
 // holds, walk otherwise.

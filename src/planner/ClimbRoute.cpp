@@ -30,19 +30,6 @@ double distanceToSegment(const glm::dvec3& p, const glm::dvec3& a, const glm::dv
   return glm::length(p - (a + t * ab));
 }
 
-int coordinate(const CharacterModel& character, const std::string& name) {
-  for (int j = 0; j < character.dof(); ++j)
-    if (character.coordinateName(j) == name) return j;
-  return -1;
-}
-
-Config configOf(const CharacterModel& character, const MotionFrame& frame) {
-  Config q;
-  q.size = character.dof();
-  for (int j = 0; j < q.size; ++j) q[j] = frame.q[std::size_t(j)];
-  return q;
-}
-
 // The ground's load point nearest `p` (on the ground at height `ground`), within 0.15 m.
 int groundPoint(const std::vector<GraspPoint>& grasps, const glm::dvec3& p, double ground) {
   int best = -1;
@@ -69,8 +56,8 @@ class TopOut {
   TopOut(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
          const ClimbWall& wall)
       : grasps_(grasps), character_(character), world_(world), wall_(wall),
-        pitch_(coordinate(character, "pitch")), yaw_(coordinate(character, "yaw")),
-        lumbar_(coordinate(character, "lumbar_flexion")) {}
+        pitch_(coordinateOf(character, "pitch")), yaw_(coordinateOf(character, "yaw")),
+        lumbar_(coordinateOf(character, "lumbar_flexion")) {}
 
   // Frames after `hang` (both hands on the top edge) up to `stand` (the walk's first
   // posture, its feet on their footholds), or empty. `firstFoot` goes up first; in the
@@ -287,7 +274,14 @@ std::optional<FoundWall> findClimbWall(const Environment& env) {
   return found;
 }
 
-std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dvec3& from, const glm::dvec3& to) {
+namespace {
+
+// Walls whose top edge is ahead of `from` on the way to `to`: facing back along the way (a
+// climb up) or, `down`, facing along it with the ground under `from` as their top (a climb
+// down). The rest as findClimbWallsAhead says.
+std::vector<FoundWall> wallsAhead(const Environment& env, const glm::dvec3& from, const glm::dvec3& to, bool down) {
+  std::optional<double> here;
+  if (down && !(here = surfaceBelow(*env.collision, from, 3.0))) return {};
   glm::dvec3 forward = horizontal(to - from);
   if (glm::length(forward) < 1e-6) return {};
   forward = glm::normalize(forward);
@@ -298,7 +292,7 @@ std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dv
     const glm::dvec3 across = horizontal(g.n);
     if (g.type == GraspType::Load || g.n.y <= 0.0 || glm::length(across) < 0.3) continue;
     const glm::dvec3 outward = glm::normalize(across);
-    if (glm::dot(outward, -forward) < 0.5) continue;  // an edge facing back along the way
+    if (glm::dot(outward, down ? forward : -forward) < 0.5) continue;  // facing back along the way (or on)
     const glm::dvec3 offset = horizontal(g.p - from);
     const double along = glm::dot(offset, forward), side = glm::length(offset - along * forward);
     if (along < 0.4 || along > reach + 0.5 || side > kWallAheadLateral) continue;
@@ -306,6 +300,7 @@ std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dv
     const std::optional<double> top = surfaceBelow(*env.collision, g.p - outward * 0.3 + kUp * 0.3, 0.6);
     const std::optional<double> foot = surfaceBelow(*env.collision, g.p + outward * 0.8, 4.0);
     if (!top || std::abs(*top - g.p.y) > 0.03 || !foot || g.p.y < *foot + 1.0) continue;
+    if (down && std::abs(*top - *here) > 0.05) continue;  // the top is the ground the way stands on
     const FoundWall wall{ClimbWall{outward, g.p.y}, g.p, *foot, *top};
     // One entry per wall: edges within 0.3 m along and of the same height are the same wall.
     std::size_t k = 0;
@@ -317,6 +312,16 @@ std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dv
   std::vector<FoundWall> out;
   for (const auto& e : edges) out.push_back(e.second);
   return out;
+}
+
+}  // namespace
+
+std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dvec3& from, const glm::dvec3& to) {
+  return wallsAhead(env, from, to, false);
+}
+
+std::vector<FoundWall> findDownClimbsAhead(const Environment& env, const glm::dvec3& from, const glm::dvec3& to) {
+  return wallsAhead(env, from, to, true);
 }
 
 namespace {
@@ -367,7 +372,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
 PlanResult planClimbLeg(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                         const FoundWall& foundWall, const Motion* arrived, unsigned long long seed,
                         Clock::time_point searchEnd, Clock::time_point finishEnd, const ProgressSink& progress,
-                        const std::string& why) {
+                        const std::string& why, std::size_t* walkOnStart) {
   const auto started = Clock::now();
   const FoundWall* const found = &foundWall;
   const Scene& scene = env.scene;
@@ -487,7 +492,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     for (const Contact& c : walkTo.motion.frames.back().contacts) standing.hold[std::size_t(c.effector)] = c.grasp;
     // (Its yaw taken the short way round to the wall's: the same joints, a blend that turns
     // less than half a turn.)
-    const int yaw = coordinate(character, "yaw");
+    const int yaw = coordinateOf(character, "yaw");
     const double facing = climbingBody(character, wall, standPelvis)[yaw];
     standing.q[yaw] -= 2.0 * kPi * std::round((standing.q[yaw] - facing) / (2.0 * kPi));
   } else {
@@ -507,8 +512,8 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     const Config climbing = climbingBody(character, wall, standPelvis);
     for (const char* side : {"l_", "r_"}) {
       const std::string prefix(side);
-      const int flexion = coordinate(character, prefix + "shoulder_flexion"), abduction = coordinate(character, prefix + "shoulder_abduction");
-      const int rotation = coordinate(character, prefix + "shoulder_rotation"), elbow = coordinate(character, prefix + "elbow");
+      const int flexion = coordinateOf(character, prefix + "shoulder_flexion"), abduction = coordinateOf(character, prefix + "shoulder_abduction");
+      const int rotation = coordinateOf(character, prefix + "shoulder_rotation"), elbow = coordinateOf(character, prefix + "elbow");
       armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
       armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
       for (int j : {flexion, abduction, rotation, elbow}) armsUp.q[j] = climbing[j];
@@ -582,6 +587,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   // (The climb's first frame is the lead-in's last: the same posture, on the first stance.)
   motion.frames.insert(motion.frames.end(), climbing.begin() + 1, climbing.end());
   motion.frames.insert(motion.frames.end(), toppingOut.begin(), toppingOut.end());
+  if (walkOnStart) *walkOnStart = motion.frames.size() - 1;  // the top-out's last frame is the walk's first
   motion.frames.insert(motion.frames.end(), walkOn.motion.frames.begin() + 1, walkOn.motion.frames.end());
   PlanReport& report = result.report;
   summariseMotion(motion, report);

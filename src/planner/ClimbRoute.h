@@ -25,8 +25,9 @@
 // Modes follow from the contacts: walk while only the feet hold, climb while a hand does;
 // report.json's segments read walk, climb, walk.
 //
-// Not yet: a goal on the wall itself (a traverse: planHoldSequenceTo exists, unused here) and
-// down-climbing; a start nearer the face than 0.4 m is refused.
+// Down-climbing is this climb played backwards (DownClimb.h). Not yet: a goal on the wall
+// itself (a traverse: planHoldSequenceTo exists, unused here); a start nearer the face than
+// 0.4 m is refused.
 //
 // Units: metres. Errors as planMotion's: PlanningFailure when there is no wall to climb
 // (with the walking guide's reason), report.solved = false when a part finds nothing in time.
@@ -59,6 +60,13 @@ std::optional<FoundWall> findClimbWall(const Environment& environment);
 std::vector<FoundWall> findClimbWallsAhead(const Environment& environment, const glm::dvec3& from,
                                            const glm::dvec3& to);
 
+// The walls a route from `from` towards `to` climbs down, nearest first: as above, but top
+// edges facing along the way whose top is the ground under `from` (within 0.05 m), with ground
+// 1 m or more lower 0.8 m out in front (startGround: the foot of the wall, where the climb
+// down ends).
+std::vector<FoundWall> findDownClimbsAhead(const Environment& environment, const glm::dvec3& from,
+                                           const glm::dvec3& to);
+
 // Where a climb of `found` starts standing: the pelvis at the walking height 0.8 m out from
 // the face, in front of the top edge's hold or up to 0.6 m beside it, the first from which a
 // hold sequence up the wall exists by reach alone (a tenth of a second each); none when no
@@ -70,12 +78,14 @@ std::optional<glm::dvec3> wallFoot(const Environment& environment, const Charact
 // One climbing leg up `found` and on from its top to the scene's goal (steps 2-4 above),
 // starting from `arrived`'s last frame when given — a route's motion so far, standing at the
 // wall's foot (wallFoot); its grasps are the start of the leg's — else from the scene's start.
-// The leg's motion begins with that frame. `why` prefixes every failure reason.
+// The leg's motion begins with that frame. `why` prefixes every failure reason. Given
+// `walkOnStart`, a solved leg sets it to the index of the walk on's first frame (the
+// top-out's last: standing on the top; DownClimb.h climbs down by the frames before it).
 PlanResult planClimbLeg(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
                         const FoundWall& found, const Motion* arrived, unsigned long long seed,
                         std::chrono::steady_clock::time_point searchEnd,
                         std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
-                        const std::string& why);
+                        const std::string& why, std::size_t* walkOnStart = nullptr);
 
 // Plans start -> goal over a wall for the humanoid (the steps above). `walkingFailure` is
 // the walking guide's reason, thrown again (PlanningFailure) when there is no wall.

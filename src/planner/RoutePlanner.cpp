@@ -11,6 +11,7 @@
 
 #include "geometry/Error.h"
 #include "src/planner/ClimbRoute.h"
+#include "src/planner/DownClimb.h"
 #include "src/planner/GuidePlanner.h"
 #include "src/planner/LegEnvironment.h"
 #include "src/planner/SwingPlanner.h"
@@ -24,8 +25,8 @@ const double kLegGoalTolerance = 0.1;  // a walk to the next obstacle's start en
 
 // One obstacle of the route and the leg over it.
 struct Leg {
-  enum class Kind { Climb, Swing } kind = Kind::Climb;
-  FoundWall wall;     // Climb
+  enum class Kind { Climb, DownClimb, Swing } kind = Kind::Climb;
+  FoundWall wall;     // Climb, DownClimb
   MonkeyBars bars;    // Swing (found from `entry`)
   glm::dvec3 entry{0.0};  // where the leg starts standing (the wall's foot, under the first rung)
   glm::dvec3 exit{0.0};   // where its walk on starts (the top behind the edge, the landing)
@@ -35,6 +36,8 @@ struct Leg {
     char line[120];
     if (kind == Kind::Climb)
       std::snprintf(line, sizeof line, "climbing the wall %.1f m ahead, %.2f m high", along, wall.topGround - wall.startGround);
+    else if (kind == Kind::DownClimb)
+      std::snprintf(line, sizeof line, "climbing down the wall %.1f m ahead, %.2f m high", along, wall.topGround - wall.startGround);
     else
       std::snprintf(line, sizeof line, "swinging along the monkey bars %.1f m ahead (%zu rungs)", along, bars.rungs.size());
     return line;
@@ -69,6 +72,19 @@ std::optional<Leg> nextLeg(const Environment& env, const CharacterModel& charact
     leg.kind = Leg::Kind::Climb, leg.wall = wall, leg.entry = *foot, leg.along = along;
     leg.exit = wall.edge - wall.wall.outward * 0.3;
     leg.exit.y = wall.topGround + pelvisHeight;
+    best = leg;
+    break;
+  }
+  // An edge ahead on the ground the way stands on, with holds down its face: climbed down from
+  // a turning place behind the edge to the wall's foot below.
+  for (const FoundWall& wall : findDownClimbsAhead(env, at, goal)) {
+    const double along = horizontalDistance(wall.edge, at);
+    if (best && best->along <= along) break;
+    const std::optional<glm::dvec3> foot = wallFoot(env, character, wall, params, searchEnd);
+    if (!foot) continue;
+    Leg leg;
+    leg.kind = Leg::Kind::DownClimb, leg.wall = wall, leg.entry = downClimbEntry(wall, params), leg.exit = *foot;
+    leg.along = along;
     best = leg;
     break;
   }
@@ -142,6 +158,8 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
     PlanResult planned;
     if (leg.kind == Leg::Kind::Climb) {
       planned = planClimbLeg(*legEnv, character, params, leg.wall, arrived, seed, searchEnd, finishEnd, progress, "");
+    } else if (leg.kind == Leg::Kind::DownClimb) {
+      planned = planDownClimbLeg(*legEnv, character, params, leg.wall, arrived, seed, searchEnd, finishEnd, progress, "");
     } else {
       std::optional<MonkeyBars> bars = findMonkeyBars(*legEnv);
       if (!bars && !arrived) {
