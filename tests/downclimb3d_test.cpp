@@ -42,7 +42,7 @@ TEST(DownClimb, FindsTheEdgeAheadOnTheGroundItStandsOn) {
 }
 
 struct HeldHeights {
-  double lowestHand = 1e9, highestFoot = -1e9;
+  double lowestHand = 1e9, highestHand = -1e9, highestFoot = -1e9;
   int hands = 0, feet = 0;
 };
 
@@ -50,7 +50,7 @@ HeldHeights heldHeights(const Motion& motion, const MotionFrame& frame) {
   HeldHeights h;
   for (const Contact& c : frame.contacts) {
     const double y = motion.grasps[std::size_t(c.grasp)].p.y;
-    if (isHand(c.effector)) h.lowestHand = std::min(h.lowestHand, y), ++h.hands;
+    if (isHand(c.effector)) h.lowestHand = std::min(h.lowestHand, y), h.highestHand = std::max(h.highestHand, y), ++h.hands;
     else h.highestFoot = std::max(h.highestFoot, y), ++h.feet;
   }
   return h;
@@ -87,17 +87,23 @@ TEST(DownClimb, DownClimb3dPlansWalkClimbDownWalkAndVerifies) {
     EXPECT_LT(last.lowestHand, 1.5) << seed;            // and last low down the face
     ASSERT_EQ(last.feet, 2) << seed;
     EXPECT_NEAR(last.highestFoot, 0.0, 1e-3) << seed;   // both feet on the ground at its foot
-    // Whenever hands and feet hold on the face, the feet are 0.45 m or more below the hands; the
-    // feet's holds go down the face (the first jug the feet stand on is higher than 1.5 m).
-    double firstJug = -1.0;
+    // Going down: the highest hand held and the highest foot on a jug never rise (feet onto
+    // lower jugs first, the hands following); whenever hands and feet hold on the face, the
+    // feet are 0.45 m or more below the hands.
+    double handWas = 1e9, footWas = 1e9;
+    int footJugs = 0;
     for (std::size_t f = climb.firstFrame; f <= climb.lastFrame; ++f) {
       const HeldHeights h = heldHeights(motion, motion.frames[f]);
       ASSERT_GE(h.hands, 1) << "seed " << seed << " frame " << f;
-      if (h.feet == 0 || h.highestFoot > kTop - 0.1) continue;  // (the feet on the top, the hands on its edge)
+      EXPECT_LE(h.highestHand, handWas + 1e-9) << "seed " << seed << " frame " << f;
+      handWas = h.highestHand;
+      if (h.feet == 0 || h.highestFoot > kTop - 0.1 || h.highestFoot < 0.1) continue;  // (on the top, on the ground)
       EXPECT_LT(h.highestFoot, h.lowestHand - 0.45) << "seed " << seed << " frame " << f;
-      if (firstJug < 0.0 && h.highestFoot > 0.1 && h.highestFoot < kTop - 0.1) firstJug = h.highestFoot;
+      EXPECT_LE(h.highestFoot, footWas + 1e-9) << "seed " << seed << " frame " << f;
+      if (h.highestFoot < footWas - 1e-9) ++footJugs;
+      footWas = h.highestFoot;
     }
-    EXPECT_GT(firstJug, 1.5) << seed;
+    EXPECT_GE(footJugs, 3) << seed;  // the feet on three heights of jugs at least on the way
   }
 }
 
