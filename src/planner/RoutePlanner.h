@@ -6,13 +6,15 @@
 //   2. Else the obstacles along the way, found one after another from the start: at each
 //      place the nearest ahead of a wall with holds to climb (ClimbRoute.h: findClimbWallsAhead,
 //      the first whose foot has a hold sequence in reach) and monkey bars overhead
-//      (SwingPlanner.h: findMonkeyBars here, findMonkeyBarsAhead further on); the next place
-//      is where that obstacle's leg ends (the top behind the wall's edge, the landing below
-//      the last rung).
-//   3. The legs in order: a climb (walk to the wall's foot, climb, top-out) or a swing (walk
-//      to under the first rung, hand over hand, drop), each followed by a walk to the next
-//      obstacle's start — the wall's foot or under the first rung, within 0.1 m — or to the
-//      goal. A leg starts from the last frame of the motion so far (the same configuration
+//      (SwingPlanner.h: findMonkeyBars here, findMonkeyBarsAhead further on), and an edge of
+//      the ground it stands on with holds down its face (ClimbRoute.h: findDownClimbsAhead);
+//      the next place is where that obstacle's leg ends (the top behind the wall's edge, the
+//      landing below the last rung, the foot of the wall climbed down).
+//   3. The legs in order: a climb (walk to the wall's foot, climb, top-out), a climb down
+//      (DownClimb.h: walk to 0.6 m from the edge, step round, climb down, step round) or a
+//      swing (walk to under the first rung, hand over hand, drop), each followed by a walk to
+//      the next obstacle's start — the wall's foot, the place behind the edge or under the
+//      first rung, within 0.1 m — or to the goal. A leg starts from the last frame of the motion so far (the same configuration
 //      and contacts: no jump across the seams); a single leg from the start is planned by its
 //      own planner on the scene itself, exactly as before the chain.
 // The time limit (searchEnd, finishEnd) and the seed are the whole route's: every leg gets
