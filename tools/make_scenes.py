@@ -67,6 +67,36 @@ def downclimb3d():
     }
 
 
+def traverse3d():
+    """A traverse (issue 11, item 1): two platforms (top y = 0) 2 m apart along z with no floor
+    between them, beside a wall whose face x = 1 carries a band of jugs across the gap, hand
+    holds 1.40-1.60 m up and foot holds 0.35-0.50 m up, every 0.35 m, staggered so no jug stands
+    straight above another. The humanoid climbs onto the band from the near platform, crosses
+    sideways on its holds and steps off onto the far one (docs/planner.md, "3D climbing:
+    across")."""
+    face_x, gap0, gap1 = 1.0, 0.0, 2.0
+    solids = [
+        box3d("near_platform", -2.0, face_x + 0.5, -0.5, 0.0, -3.0, gap0),
+        box3d("far_platform", -2.0, face_x + 0.5, -0.5, 0.0, gap1, 5.0),
+        box3d("wall", face_x, 2.0, -3.0, 2.6, -3.0, 5.0),
+    ]
+    profiles = ("box", "wedge")
+    for i in range(11):
+        z = -0.35 + 0.35 * i
+        hand_top, foot_top = (1.40, 0.50) if i % 2 == 0 else (1.60, 0.35)
+        solids.append(jug("hand_jug_%d" % (i + 1), face_x, hand_top, z - 0.13, z + 0.13,
+                          profiles[i % 2], CLIMB3D_JUG_DEPTH))
+        solids.append(jug("foot_jug_%d" % (i + 1), face_x, foot_top, z + 0.04, z + 0.31,
+                          profiles[(i + 1) % 2], CLIMB3D_JUG_DEPTH))
+    return {
+        "dir": "traverse3d", "mesh": "traverse3d.obj", "space": "3d", "character": "humanoid",
+        "title": "traverse3d: a traverse on a band of jugs beside a wall over a 2 m gap",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.0, PELVIS_3D, -2.0], "mode": "walk"},
+        "goal": {"root": [0.0, PELVIS_3D, 4.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
 # --------------------------------------------------------------------------------------------
 # Number formatting: fixed decimals so output is byte-identical on every run and platform.
 
@@ -1164,7 +1194,7 @@ def main():
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
-                  downclimb3d()):
+                  downclimb3d(), traverse3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -171,6 +171,14 @@ std::vector<ClimbStance> searchStances(const std::vector<GraspPoint>& grasps, co
     if (handHold(grasps[i], wall)) hands.push_back(int(i));
     if (footHold(grasps[i], wall) && grasps[i].p.y > groundHeight + 0.1) feet.push_back(int(i));
   }
+  if (goal)
+    for (int h : goal->feetOn)
+      if (std::find(feet.begin(), feet.end(), h) == feet.end()) feet.push_back(h);
+  auto onGoalFeet = [&](const ClimbStance& s, int e) {
+    const int h = s.hold[std::size_t(e)];
+    if (h < 0) return false;
+    return !goal || goal->feetOn.empty() || std::find(goal->feetOn.begin(), goal->feetOn.end(), h) != goal->feetOn.end();
+  };
   // A hand's distance still to go: up to the top, or to within the goal's radius of its point.
   auto handToGo = [&](const ClimbStance& s, int e) {
     const int g = s.hold[std::size_t(e)];
@@ -187,10 +195,21 @@ std::vector<ClimbStance> searchStances(const std::vector<GraspPoint>& grasps, co
     return grasps[std::size_t(s.hold[std::size_t(e)])].p.y >= wall.topHeight - 0.03;
   };
   auto isGoal = [&](const ClimbStance& s) {
-    return arrived(s, kLeftHand) && arrived(s, kRightHand) && s.hold[kLeftFoot] >= 0 && s.hold[kRightFoot] >= 0;
+    return arrived(s, kLeftHand) && arrived(s, kRightHand) && onGoalFeet(s, kLeftFoot) && onGoalFeet(s, kRightFoot);
   };
   // Admissible: what each hand still has to go, and a hold's travel is at least that.
-  auto remaining = [&](const ClimbStance& s) { return handToGo(s, kLeftHand) + handToGo(s, kRightHand); };
+  // With feet goals (a traverse), each foot's distance to the nearest of them as well.
+  auto footToGo = [&](const ClimbStance& s, int e) {
+    if (!goal || goal->feetOn.empty()) return 0.0;
+    const int g = s.hold[std::size_t(e)];
+    const glm::dvec3 p = g >= 0 ? grasps[std::size_t(g)].p : s.pelvis - 0.6 * kUp;
+    double nearest = HUGE_VAL;
+    for (int h : goal->feetOn) nearest = std::min(nearest, glm::length(grasps[std::size_t(h)].p - p));
+    return nearest;
+  };
+  auto remaining = [&](const ClimbStance& s) {
+    return handToGo(s, kLeftHand) + handToGo(s, kRightHand) + footToGo(s, kLeftFoot) + footToGo(s, kRightFoot);
+  };
   // Left of right (no crossed limbs), apart, feet under the hands.
   auto consistent = [&](const ClimbStance& s) {
     for (auto [left, r] : {std::pair<int, int>{kLeftHand, kRightHand}, std::pair<int, int>{kLeftFoot, kRightFoot}}) {

@@ -96,6 +96,9 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
 struct ClimbGoal {
   glm::dvec3 point{0.0};
   double radius = 0.3;  // [m] > 0
+  // When not empty, the feet end on two of these holds (a traverse's far ground, which the
+  // search otherwise leaves for good), and they are foot holds for the search too.
+  std::vector<int> feetOn;
 };
 
 // planHoldSequence to `goal` instead of the top (the heuristic: each hand's distance still to

@@ -356,6 +356,83 @@ std::optional<glm::dvec3> wallFoot(const Environment& env, const CharacterModel&
   return std::nullopt;
 }
 
+std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                      const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& standing,
+                                      bool raiseArms, const glm::dvec3& standPelvis, const ClimbStance& first,
+                                      const Config& firstPosture, std::string& failure) {
+  std::vector<ClimbKey> leadKeys{standing};
+  if (raiseArms) {
+    // The walk's hanging arms go up to the climbing body's, out to the sides and overhead on
+    // the way (a blend straight up in front would swing the hands into the jugs).
+    ClimbKey armsOut = standing, armsHigh = standing, armsUp = standing;
+    const Config climbing = climbingBody(character, wall, standPelvis);
+    for (const char* side : {"l_", "r_"}) {
+      const std::string prefix(side);
+      const int flexion = coordinateOf(character, prefix + "shoulder_flexion"), abduction = coordinateOf(character, prefix + "shoulder_abduction");
+      const int rotation = coordinateOf(character, prefix + "shoulder_rotation"), elbow = coordinateOf(character, prefix + "elbow");
+      armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
+      armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
+      for (int j : {flexion, abduction, rotation, elbow}) armsUp.q[j] = climbing[j];
+    }
+    // Then straight up overhead (limb IK from the arms high at the sides), then forward a
+    // little into the climbing arms.
+    ClimbKey overhead = armsHigh;
+    Pose pose;
+    character.forwardKinematics(armsHigh.q, pose);
+    for (int hand : {kLeftHand, kRightHand}) {
+      const glm::dvec3 shoulder = pose[character.limbRootJoint(hand)];
+      const Config near = overhead.q;
+      if (!character.reachHoldNear(overhead.q, hand, Hold{shoulder + kUp * 0.6, glm::dvec3(0.0)}, &world, near))
+        return failure = "no way to raise the arms at the wall's foot", std::vector<MotionFrame>{};
+    }
+    leadKeys.push_back(armsOut);
+    leadKeys.push_back(armsHigh);
+    leadKeys.push_back(overhead);
+    leadKeys.push_back(armsUp);
+  }
+  // (The pelvis sinking to the climb's first place on the way: a foot 0.3 m ahead is beyond a
+  // leg's reach from the standing pelvis.)
+  const glm::dvec3 firstPelvis = first.pelvis;
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    ClimbKey lifted = leadKeys.back(), down = leadKeys.back();
+    const double t = foot == kLeftFoot ? 0.0 : 0.5;
+    lifted.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.25));
+    lifted.hold[std::size_t(foot)] = -1;
+    const glm::dvec3 mid = 0.5 * (grasps[std::size_t(standing.hold[std::size_t(foot)])].p +
+                                  grasps[std::size_t(first.hold[std::size_t(foot)])].p);
+    const Config near = leadKeys.back().q;
+    down.hold[std::size_t(foot)] = first.hold[std::size_t(foot)];
+    if (!character.reachHoldNear(lifted.q, foot, Hold{mid + kUp * 0.10, glm::dvec3(0.0)}, &world, near) ||
+        !holdKey(grasps, character, world, lifted, &near) ||
+        (down.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.5)), false) ||
+        !holdKey(grasps, character, world, down, &lifted.q))
+      return failure = "no step from the start to the wall's foot", std::vector<MotionFrame>{};
+    // The foot first straight up off the ground where it stands (a heel dragged along it
+    // would graze it), the body as it was.
+    ClimbKey off = leadKeys.back();
+    off.hold[std::size_t(foot)] = -1;
+    const Config before = off.q;
+    if (!character.reachHoldNear(off.q, foot, Hold{grasps[std::size_t(standing.hold[std::size_t(foot)])].p + kUp * 0.08, glm::dvec3(0.0)},
+                                 &world, before) ||
+        !holdKey(grasps, character, world, off, &before))
+      return failure = "no step from the start to the wall's foot", std::vector<MotionFrame>{};
+    leadKeys.push_back(off);
+    leadKeys.push_back(lifted);
+    leadKeys.push_back(down);
+  }
+  leadKeys.push_back(ClimbKey{firstPosture, first.hold});
+  std::vector<MotionFrame> leadIn;
+  for (std::size_t k = 1; k < leadKeys.size(); ++k) {
+    std::vector<MotionFrame> part = keyedFrames(grasps, character, world, leadKeys[k - 1], leadKeys[k]);
+    if (part.empty()) {
+      if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "lead-in: no blend into key %zu of %zu\n", k, leadKeys.size());
+      return failure = "no clear way from the start into the climb", std::vector<MotionFrame>{};
+    }
+    leadIn.insert(leadIn.end(), part.begin(), part.end());
+  }
+  return leadIn;
+}
+
 PlanResult planClimbRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                           unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                           const ProgressSink& progress, const std::string& walkingFailure) {
@@ -504,76 +581,11 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   if (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || standing.hold[kLeftHand] >= 0 ||
       standing.hold[kRightHand] >= 0 || !holdKey(grasps, character, *env.collision, standing))
     return unsolvedLeg(seed, why + "the start's feet do not stand on the ground under it", started);
-  std::vector<ClimbKey> leadKeys{standing};
-  if (walkFirst) {
-    // The walk's hanging arms go up to the climbing body's, out to the sides and overhead on
-    // the way (a blend straight up in front would swing the hands into the jugs).
-    ClimbKey armsOut = standing, armsHigh = standing, armsUp = standing;
-    const Config climbing = climbingBody(character, wall, standPelvis);
-    for (const char* side : {"l_", "r_"}) {
-      const std::string prefix(side);
-      const int flexion = coordinateOf(character, prefix + "shoulder_flexion"), abduction = coordinateOf(character, prefix + "shoulder_abduction");
-      const int rotation = coordinateOf(character, prefix + "shoulder_rotation"), elbow = coordinateOf(character, prefix + "elbow");
-      armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
-      armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
-      for (int j : {flexion, abduction, rotation, elbow}) armsUp.q[j] = climbing[j];
-    }
-    // Then straight up overhead (limb IK from the arms high at the sides), then forward a
-    // little into the climbing arms.
-    ClimbKey overhead = armsHigh;
-    Pose pose;
-    character.forwardKinematics(armsHigh.q, pose);
-    for (int hand : {kLeftHand, kRightHand}) {
-      const glm::dvec3 shoulder = pose[character.limbRootJoint(hand)];
-      const Config near = overhead.q;
-      if (!character.reachHoldNear(overhead.q, hand, Hold{shoulder + kUp * 0.6, glm::dvec3(0.0)}, env.collision.get(), near))
-        return unsolvedLeg(seed, why + "no way to raise the arms at the wall's foot", started);
-    }
-    leadKeys.push_back(armsOut);
-    leadKeys.push_back(armsHigh);
-    leadKeys.push_back(overhead);
-    leadKeys.push_back(armsUp);
-  }
-  // (The pelvis sinking to the climb's first place on the way: a foot 0.3 m ahead is beyond a
-  // leg's reach from the standing pelvis.)
-  const glm::dvec3 firstPelvis = stances.front().pelvis;
-  for (int foot : {kLeftFoot, kRightFoot}) {
-    ClimbKey lifted = leadKeys.back(), down = leadKeys.back();
-    const double t = foot == kLeftFoot ? 0.0 : 0.5;
-    lifted.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.25));
-    lifted.hold[std::size_t(foot)] = -1;
-    const glm::dvec3 mid = 0.5 * (grasps[std::size_t(standing.hold[std::size_t(foot)])].p +
-                                  grasps[std::size_t(start.hold[std::size_t(foot)])].p);
-    const Config near = leadKeys.back().q;
-    down.hold[std::size_t(foot)] = start.hold[std::size_t(foot)];
-    if (!character.reachHoldNear(lifted.q, foot, Hold{mid + kUp * 0.10, glm::dvec3(0.0)}, env.collision.get(), near) ||
-        !holdKey(grasps, character, *env.collision, lifted, &near) ||
-        (down.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.5)), false) ||
-        !holdKey(grasps, character, *env.collision, down, &lifted.q))
-      return unsolvedLeg(seed, why + "no step from the start to the wall's foot", started);
-    // The foot first straight up off the ground where it stands (a heel dragged along it
-    // would graze it), the body as it was.
-    ClimbKey off = leadKeys.back();
-    off.hold[std::size_t(foot)] = -1;
-    const Config before = off.q;
-    if (!character.reachHoldNear(off.q, foot, Hold{grasps[std::size_t(standing.hold[std::size_t(foot)])].p + kUp * 0.08, glm::dvec3(0.0)},
-                                 env.collision.get(), before) ||
-        !holdKey(grasps, character, *env.collision, off, &before))
-      return unsolvedLeg(seed, why + "no step from the start to the wall's foot", started);
-    leadKeys.push_back(off);
-    leadKeys.push_back(lifted);
-    leadKeys.push_back(down);
-  }
-  leadKeys.push_back(ClimbKey{configOf(character, climbing.front()), stances.front().hold});
-  std::vector<MotionFrame> leadIn;
-  for (std::size_t k = 1; k < leadKeys.size(); ++k) {
-    std::vector<MotionFrame> part = keyedFrames(grasps, character, *env.collision, leadKeys[k - 1], leadKeys[k]);
-    if (part.empty()) {
-      if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "lead-in: no blend into key %zu of %zu\n", k, leadKeys.size());
-      return unsolvedLeg(seed, why + "no clear way from the start into the climb", started);
-    }
-    leadIn.insert(leadIn.end(), part.begin(), part.end());
-  }
+  std::string leadFailure;
+  const std::vector<MotionFrame> leadIn = leadInFrames(grasps, character, *env.collision, wall, standing, walkFirst,
+                                                       standPelvis, stances.front(), configOf(character, climbing.front()),
+                                                       leadFailure);
+  if (leadIn.empty()) return unsolvedLeg(seed, why + leadFailure, started);
 
   if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   PlanResult result;

@@ -75,6 +75,16 @@ std::optional<glm::dvec3> wallFoot(const Environment& environment, const Charact
                                    const FoundWall& found, const PlannerParams& params,
                                    std::chrono::steady_clock::time_point searchEnd);
 
+// The lead-in to a climb (step 2 above): from `standing` (both feet on the ground, hands free,
+// the pelvis at `standPelvis`, facing the wall) — the arms first raised out to the sides and
+// overhead into the climbing body's when `raiseArms` (after a walk) — a step of each foot onto
+// `first`'s footholds nearer the wall, then into `firstPosture` (the climb's first, at
+// `first`). The frames after standing's, or empty with `failure` set.
+std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                      const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& standing,
+                                      bool raiseArms, const glm::dvec3& standPelvis, const ClimbStance& first,
+                                      const Config& firstPosture, std::string& failure);
+
 // One climbing leg up `found` and on from its top to the scene's goal (steps 2-4 above),
 // starting from `arrived`'s last frame when given — a route's motion so far, standing at the
 // wall's foot (wallFoot); its grasps are the start of the leg's — else from the scene's start.

@@ -15,6 +15,7 @@
 #include "src/planner/GuidePlanner.h"
 #include "src/planner/LegEnvironment.h"
 #include "src/planner/SwingPlanner.h"
+#include "src/planner/Traverse.h"
 
 namespace clamber {
 namespace {
@@ -25,9 +26,10 @@ const double kLegGoalTolerance = 0.1;  // a walk to the next obstacle's start en
 
 // One obstacle of the route and the leg over it.
 struct Leg {
-  enum class Kind { Climb, DownClimb, Swing } kind = Kind::Climb;
+  enum class Kind { Climb, DownClimb, Swing, Traverse } kind = Kind::Climb;
   FoundWall wall;     // Climb, DownClimb
   MonkeyBars bars;    // Swing (found from `entry`)
+  FoundTraverse traverse;  // Traverse
   glm::dvec3 entry{0.0};  // where the leg starts standing (the wall's foot, under the first rung)
   glm::dvec3 exit{0.0};   // where its walk on starts (the top behind the edge, the landing)
   double along = 0.0;     // how far ahead of the place it was looked for from [m]
@@ -38,6 +40,8 @@ struct Leg {
       std::snprintf(line, sizeof line, "climbing the wall %.1f m ahead, %.2f m high", along, wall.topGround - wall.startGround);
     else if (kind == Kind::DownClimb)
       std::snprintf(line, sizeof line, "climbing down the wall %.1f m ahead, %.2f m high", along, wall.topGround - wall.startGround);
+    else if (kind == Kind::Traverse)
+      std::snprintf(line, sizeof line, "traversing the wall beside the gap %.1f m ahead", along);
     else
       std::snprintf(line, sizeof line, "swinging along the monkey bars %.1f m ahead (%zu rungs)", along, bars.rungs.size());
     return line;
@@ -88,6 +92,14 @@ std::optional<Leg> nextLeg(const Environment& env, const CharacterModel& charact
     best = leg;
     break;
   }
+  // A gap in the ground ahead beside a wall of holds: crossed on them.
+  if (const std::optional<FoundTraverse> traverse = findTraverseAhead(env, at, goal, params))
+    if (!best || traverse->along < best->along) {
+      Leg leg;
+      leg.kind = Leg::Kind::Traverse, leg.traverse = *traverse, leg.entry = traverse->nearPlace;
+      leg.exit = traverse->farPlace, leg.along = traverse->along;
+      best = leg;
+    }
   return best;
 }
 
@@ -160,6 +172,8 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
       planned = planClimbLeg(*legEnv, character, params, leg.wall, arrived, seed, searchEnd, finishEnd, progress, "");
     } else if (leg.kind == Leg::Kind::DownClimb) {
       planned = planDownClimbLeg(*legEnv, character, params, leg.wall, arrived, seed, searchEnd, finishEnd, progress, "");
+    } else if (leg.kind == Leg::Kind::Traverse) {
+      planned = planTraverseLeg(*legEnv, character, params, leg.traverse, arrived, seed, searchEnd, finishEnd, progress, "");
     } else {
       std::optional<MonkeyBars> bars = findMonkeyBars(*legEnv);
       if (!bars && !arrived) {
