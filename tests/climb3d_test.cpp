@@ -241,7 +241,7 @@ TEST(Climb3d, TraverseToJugsAsideIsClearAndPassesVerify) {
   ClimbStance start;
   start.hold[kLeftFoot] = groundHold(scene.grasps, 0.5, -0.1);
   start.hold[kRightFoot] = groundHold(scene.grasps, 0.5, 0.1);
-  const ClimbGoal goal{glm::dvec3(kFaceX - kJugDepth, 1.25, 1.1), 0.3};
+  const ClimbGoal goal{glm::dvec3(kFaceX - kJugDepth, 1.25, 1.1), 0.3, {}};
   const std::vector<ClimbStance> stances =
       planHoldSequenceTo(scene.grasps, *scene.humanoid, scene.wall, start, ClimbParams{},
                          std::chrono::steady_clock::now() + std::chrono::seconds(20), environment->collision.get(), goal);

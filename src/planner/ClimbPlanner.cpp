@@ -566,6 +566,12 @@ MotionFrame climbFrame(const CharacterModel& character, const Config& q, const s
   return frame;
 }
 
+ClimbKey keyOfFrame(const CharacterModel& character, const MotionFrame& frame) {
+  ClimbKey key{configOf(character, frame), {-1, -1, -1, -1}};
+  for (const Contact& c : frame.contacts) key.hold[std::size_t(c.effector)] = c.grasp;
+  return key;
+}
+
 bool holdKey(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
              ClimbKey& key, const Config* near) {
   ClimbStance stance;

@@ -156,6 +156,9 @@ struct ClimbKey {
   std::array<int, kEffectorCount> hold{-1, -1, -1, -1};
 };
 
+// The key of a motion frame: its configuration and the grasp each effector holds.
+ClimbKey keyOfFrame(const CharacterModel& character, const MotionFrame& frame);
+
 // Puts every held limb of `key` on its grasp (climbContact, limb IK: swivel nearest `near`'s
 // when given, a collision-free one; a hand at the point whatever its forearm's side, a foot
 // that cannot lie flat with its toe up) and checks the whole body clear of `world` (holding ends

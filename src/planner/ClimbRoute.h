@@ -25,9 +25,8 @@
 // Modes follow from the contacts: walk while only the feet hold, climb while a hand does;
 // report.json's segments read walk, climb, walk.
 //
-// Down-climbing is this climb played backwards (DownClimb.h). Not yet: a goal on the wall
-// itself (a traverse: planHoldSequenceTo exists, unused here); a start nearer the face than
-// 0.4 m is refused.
+// Down-climbing is this climb played backwards (DownClimb.h); traversing a wall over a gap
+// is Traverse.h. Not yet: a start nearer the face than 0.4 m is refused.
 //
 // Units: metres. Errors as planMotion's: PlanningFailure when there is no wall to climb
 // (with the walking guide's reason), report.solved = false when a part finds nothing in time.

@@ -32,12 +32,6 @@ Config mixConfig(const Config& a, const Config& b, double t) {
   return q;
 }
 
-ClimbKey keyOf(const CharacterModel& character, const MotionFrame& frame) {
-  ClimbKey key{configOf(character, frame), {-1, -1, -1, -1}};
-  for (const Contact& c : frame.contacts) key.hold[std::size_t(c.effector)] = c.grasp;
-  return key;
-}
-
 // stepRound's steps leading with `first`; empty when a posture or blend is not clear.
 std::vector<MotionFrame> stepsLeadingWith(std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                           const CollisionWorld& world, const ClimbKey& from, const ClimbKey& to,
@@ -89,8 +83,8 @@ std::vector<MotionFrame> stepsLeadingWith(std::vector<GraspPoint>& grasps, const
   return frames;
 }
 
-// Appends `part`'s own grasps (those after the environment's first `shared`) to `grasps`,
-// its frames' contacts renumbered to match.
+}  // namespace
+
 void absorbGrasps(std::vector<GraspPoint>& grasps, Motion& part, std::size_t shared) {
   const std::size_t base = grasps.size();
   grasps.insert(grasps.end(), part.grasps.begin() + std::ptrdiff_t(shared), part.grasps.end());
@@ -98,8 +92,6 @@ void absorbGrasps(std::vector<GraspPoint>& grasps, Motion& part, std::size_t sha
     for (Contact& c : frame.contacts)
       if (std::size_t(c.grasp) >= shared) c.grasp += int(base - shared);
 }
-
-}  // namespace
 
 glm::dvec3 downClimbEntry(const FoundWall& found, const PlannerParams& params) {
   glm::dvec3 entry = horizontal(found.edge) - found.wall.outward * kEntryIn;
@@ -186,12 +178,12 @@ PlanResult planDownClimbLeg(const Environment& env, const CharacterModel& charac
   absorbGrasps(grasps, walkOff->motion, env.grasps.size());
   const CollisionWorld& world = *env.collision;
   const std::vector<MotionFrame> turnAtTop =
-      stepRound(grasps, character, world, keyOf(character, walkTo.motion.frames.back()),
-                keyOf(character, up.motion.frames[topOutEnd]));
+      stepRound(grasps, character, world, keyOfFrame(character, walkTo.motion.frames.back()),
+                keyOfFrame(character, up.motion.frames[topOutEnd]));
   if (turnAtTop.empty()) return fail("no clear steps round at the edge, the back to the drop");
   const std::vector<MotionFrame> turnAtFoot =
-      stepRound(grasps, character, world, keyOf(character, up.motion.frames.front()),
-                keyOf(character, walkOff->motion.frames.front()));
+      stepRound(grasps, character, world, keyOfFrame(character, up.motion.frames.front()),
+                keyOfFrame(character, walkOff->motion.frames.front()));
   if (turnAtFoot.empty()) return fail("no clear steps round at the foot of the wall, towards the goal");
 
   PlanResult result;

@@ -43,6 +43,10 @@ glm::dvec3 downClimbEntry(const FoundWall& found, const PlannerParams& params);
 std::vector<MotionFrame> stepRound(std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                    const CollisionWorld& world, const ClimbKey& from, const ClimbKey& to);
 
+// Appends `part`'s own grasps (those after the environment's first `shared`: a walk's
+// footholds) to `grasps`, its frames' contacts renumbered to match.
+void absorbGrasps(std::vector<GraspPoint>& grasps, Motion& part, std::size_t shared);
+
 // One leg down `found` (steps 1-3 above) from `arrived`'s last frame when given (a route's
 // motion so far, standing at downClimbEntry; its grasps start the leg's), else from the scene's
 // start on the top, to the scene's goal. The leg's motion begins with that frame.

@@ -29,12 +29,6 @@ const double kGoalHandHeight = 1.5, kGoalRadius = 0.6;  // the hands' goal above
 
 glm::dvec3 horizontal(const glm::dvec3& v) { return glm::dvec3(v.x, 0.0, v.z); }
 
-ClimbKey keyOf(const CharacterModel& character, const MotionFrame& frame) {
-  ClimbKey key{configOf(character, frame), {-1, -1, -1, -1}};
-  for (const Contact& c : frame.contacts) key.hold[std::size_t(c.effector)] = c.grasp;
-  return key;
-}
-
 // A foothold on the ground under `p` (appended to `grasps`), or -1 when there is none within 1.5 m.
 int footholdUnder(std::vector<GraspPoint>& grasps, const CollisionWorld& world, const glm::dvec3& p) {
   const std::optional<double> ground = surfaceBelow(world, p + kUp * 0.5, 1.5);
@@ -186,13 +180,7 @@ PlanResult planTraverseLeg(const Environment& env, const CharacterModel& charact
   const std::unique_ptr<Environment> onScene = legEnvironment(env, found.farPlace, scene.goalRoot, scene.goalTolerance);
   std::optional<PlanResult> walkOn = walk(*onScene, "the walk on from the far side");
   if (!walkOn) return fail(failure);
-  {
-    const std::size_t shared = env.grasps.size(), base = grasps.size();
-    grasps.insert(grasps.end(), walkOn->motion.grasps.begin() + std::ptrdiff_t(shared), walkOn->motion.grasps.end());
-    for (MotionFrame& frame : walkOn->motion.frames)
-      for (Contact& c : frame.contacts)
-        if (std::size_t(c.grasp) >= shared) c.grasp += int(base - shared);
-  }
+  absorbGrasps(grasps, walkOn->motion, env.grasps.size());
   // Standing at `place` facing the wall in `like`'s posture (its arms), the feet on the ground
   // under the hips; false when not clear.
   const int yaw = coordinateOf(character, "yaw");
@@ -207,7 +195,7 @@ PlanResult planTraverseLeg(const Environment& env, const CharacterModel& charact
   };
   // Into the climb: steps round from the walk's last posture to face the wall where it
   // stands, then the climb's lead-in (ClimbRoute.h: the arms up, the feet nearer the wall).
-  const ClimbKey walked = keyOf(character, walkTo.motion.frames.back());
+  const ClimbKey walked = keyOfFrame(character, walkTo.motion.frames.back());
   ClimbKey facing;
   if (!facingWall(walked, stood, facing)) return fail("no place to stand facing the wall before the gap");
   std::vector<MotionFrame> leadIn = stepRound(grasps, character, world, walked, facing);
@@ -232,7 +220,7 @@ PlanResult planTraverseLeg(const Environment& env, const CharacterModel& charact
   std::vector<MotionFrame> letGo;
   for (int firstHand : {kRightHand, kLeftHand}) {
     if (!letGo.empty()) break;
-    std::vector<ClimbKey> keys{keyOf(character, across.back())};
+    std::vector<ClimbKey> keys{keyOfFrame(character, across.back())};
     for (int hand : {firstHand, firstHand == kRightHand ? int(kLeftHand) : int(kRightHand)}) {
       ClimbKey off = keys.back();
       const GraspPoint& g = grasps[std::size_t(off.hold[std::size_t(hand)])];
@@ -268,7 +256,7 @@ PlanResult planTraverseLeg(const Environment& env, const CharacterModel& charact
     }
   }
   if (letGo.empty()) return fail("no clear way to take the hands off the wall");
-  const ClimbKey walkOnFirst = keyOf(character, walkOn->motion.frames.front());
+  const ClimbKey walkOnFirst = keyOfFrame(character, walkOn->motion.frames.front());
   const glm::dvec3 farStood = walkOn->motion.frames.front().jointsWorld[0];
   ClimbKey farFacing;
   if (!facingWall(walkOnFirst, farStood, farFacing)) return fail("no place to stand facing the wall after the gap");
