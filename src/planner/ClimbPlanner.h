@@ -12,6 +12,7 @@
 
 #include <array>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -95,6 +96,9 @@ std::vector<ClimbStance> planHoldSequence(const std::vector<GraspPoint>& grasps,
 struct ClimbGoal {
   glm::dvec3 point{0.0};
   double radius = 0.3;  // [m] > 0
+  // When not empty, the feet end on two of these holds (a traverse's far ground, which the
+  // search otherwise leaves for good), and they are foot holds for the search too.
+  std::vector<int> feetOn;
 };
 
 // planHoldSequence to `goal` instead of the top (the heuristic: each hand's distance still to
@@ -137,6 +141,11 @@ std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, cons
                                      const ClimbWall& wall, const CollisionWorld& world,
                                      const std::vector<ClimbStance>& stances, int steps);
 
+// The index of the character's coordinate `name` ("yaw", "pitch", ...), -1 when none.
+int coordinateOf(const CharacterModel& character, const std::string& name);
+// A motion frame's configuration as a Config of `character`.
+Config configOf(const CharacterModel& character, const MotionFrame& frame);
+
 // A frame of the humanoid at q holding the grasps of `hold` (-1 free): mode climb when a hand
 // holds, walk otherwise.
 MotionFrame climbFrame(const CharacterModel& character, const Config& q, const std::array<int, kEffectorCount>& hold);
@@ -146,6 +155,9 @@ struct ClimbKey {
   Config q;
   std::array<int, kEffectorCount> hold{-1, -1, -1, -1};
 };
+
+// The key of a motion frame: its configuration and the grasp each effector holds.
+ClimbKey keyOfFrame(const CharacterModel& character, const MotionFrame& frame);
 
 // Puts every held limb of `key` on its grasp (climbContact, limb IK: swivel nearest `near`'s
 // when given, a collision-free one; a hand at the point whatever its forearm's side, a foot

@@ -30,19 +30,6 @@ double distanceToSegment(const glm::dvec3& p, const glm::dvec3& a, const glm::dv
   return glm::length(p - (a + t * ab));
 }
 
-int coordinate(const CharacterModel& character, const std::string& name) {
-  for (int j = 0; j < character.dof(); ++j)
-    if (character.coordinateName(j) == name) return j;
-  return -1;
-}
-
-Config configOf(const CharacterModel& character, const MotionFrame& frame) {
-  Config q;
-  q.size = character.dof();
-  for (int j = 0; j < q.size; ++j) q[j] = frame.q[std::size_t(j)];
-  return q;
-}
-
 // The ground's load point nearest `p` (on the ground at height `ground`), within 0.15 m.
 int groundPoint(const std::vector<GraspPoint>& grasps, const glm::dvec3& p, double ground) {
   int best = -1;
@@ -69,8 +56,8 @@ class TopOut {
   TopOut(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
          const ClimbWall& wall)
       : grasps_(grasps), character_(character), world_(world), wall_(wall),
-        pitch_(coordinate(character, "pitch")), yaw_(coordinate(character, "yaw")),
-        lumbar_(coordinate(character, "lumbar_flexion")) {}
+        pitch_(coordinateOf(character, "pitch")), yaw_(coordinateOf(character, "yaw")),
+        lumbar_(coordinateOf(character, "lumbar_flexion")) {}
 
   // Frames after `hang` (both hands on the top edge) up to `stand` (the walk's first
   // posture, its feet on their footholds), or empty. `firstFoot` goes up first; in the
@@ -287,7 +274,14 @@ std::optional<FoundWall> findClimbWall(const Environment& env) {
   return found;
 }
 
-std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dvec3& from, const glm::dvec3& to) {
+namespace {
+
+// Walls whose top edge is ahead of `from` on the way to `to`: facing back along the way (a
+// climb up) or, `down`, facing along it with the ground under `from` as their top (a climb
+// down). The rest as findClimbWallsAhead says.
+std::vector<FoundWall> wallsAhead(const Environment& env, const glm::dvec3& from, const glm::dvec3& to, bool down) {
+  std::optional<double> here;
+  if (down && !(here = surfaceBelow(*env.collision, from, 3.0))) return {};
   glm::dvec3 forward = horizontal(to - from);
   if (glm::length(forward) < 1e-6) return {};
   forward = glm::normalize(forward);
@@ -298,7 +292,7 @@ std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dv
     const glm::dvec3 across = horizontal(g.n);
     if (g.type == GraspType::Load || g.n.y <= 0.0 || glm::length(across) < 0.3) continue;
     const glm::dvec3 outward = glm::normalize(across);
-    if (glm::dot(outward, -forward) < 0.5) continue;  // an edge facing back along the way
+    if (glm::dot(outward, down ? forward : -forward) < 0.5) continue;  // facing back along the way (or on)
     const glm::dvec3 offset = horizontal(g.p - from);
     const double along = glm::dot(offset, forward), side = glm::length(offset - along * forward);
     if (along < 0.4 || along > reach + 0.5 || side > kWallAheadLateral) continue;
@@ -306,6 +300,7 @@ std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dv
     const std::optional<double> top = surfaceBelow(*env.collision, g.p - outward * 0.3 + kUp * 0.3, 0.6);
     const std::optional<double> foot = surfaceBelow(*env.collision, g.p + outward * 0.8, 4.0);
     if (!top || std::abs(*top - g.p.y) > 0.03 || !foot || g.p.y < *foot + 1.0) continue;
+    if (down && std::abs(*top - *here) > 0.05) continue;  // the top is the ground the way stands on
     const FoundWall wall{ClimbWall{outward, g.p.y}, g.p, *foot, *top};
     // One entry per wall: edges within 0.3 m along and of the same height are the same wall.
     std::size_t k = 0;
@@ -317,6 +312,16 @@ std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dv
   std::vector<FoundWall> out;
   for (const auto& e : edges) out.push_back(e.second);
   return out;
+}
+
+}  // namespace
+
+std::vector<FoundWall> findClimbWallsAhead(const Environment& env, const glm::dvec3& from, const glm::dvec3& to) {
+  return wallsAhead(env, from, to, false);
+}
+
+std::vector<FoundWall> findDownClimbsAhead(const Environment& env, const glm::dvec3& from, const glm::dvec3& to) {
+  return wallsAhead(env, from, to, true);
 }
 
 namespace {
@@ -351,6 +356,83 @@ std::optional<glm::dvec3> wallFoot(const Environment& env, const CharacterModel&
   return std::nullopt;
 }
 
+std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                      const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& standing,
+                                      bool raiseArms, const glm::dvec3& standPelvis, const ClimbStance& first,
+                                      const Config& firstPosture, std::string& failure) {
+  std::vector<ClimbKey> leadKeys{standing};
+  if (raiseArms) {
+    // The walk's hanging arms go up to the climbing body's, out to the sides and overhead on
+    // the way (a blend straight up in front would swing the hands into the jugs).
+    ClimbKey armsOut = standing, armsHigh = standing, armsUp = standing;
+    const Config climbing = climbingBody(character, wall, standPelvis);
+    for (const char* side : {"l_", "r_"}) {
+      const std::string prefix(side);
+      const int flexion = coordinateOf(character, prefix + "shoulder_flexion"), abduction = coordinateOf(character, prefix + "shoulder_abduction");
+      const int rotation = coordinateOf(character, prefix + "shoulder_rotation"), elbow = coordinateOf(character, prefix + "elbow");
+      armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
+      armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
+      for (int j : {flexion, abduction, rotation, elbow}) armsUp.q[j] = climbing[j];
+    }
+    // Then straight up overhead (limb IK from the arms high at the sides), then forward a
+    // little into the climbing arms.
+    ClimbKey overhead = armsHigh;
+    Pose pose;
+    character.forwardKinematics(armsHigh.q, pose);
+    for (int hand : {kLeftHand, kRightHand}) {
+      const glm::dvec3 shoulder = pose[character.limbRootJoint(hand)];
+      const Config near = overhead.q;
+      if (!character.reachHoldNear(overhead.q, hand, Hold{shoulder + kUp * 0.6, glm::dvec3(0.0)}, &world, near))
+        return failure = "no way to raise the arms at the wall's foot", std::vector<MotionFrame>{};
+    }
+    leadKeys.push_back(armsOut);
+    leadKeys.push_back(armsHigh);
+    leadKeys.push_back(overhead);
+    leadKeys.push_back(armsUp);
+  }
+  // (The pelvis sinking to the climb's first place on the way: a foot 0.3 m ahead is beyond a
+  // leg's reach from the standing pelvis.)
+  const glm::dvec3 firstPelvis = first.pelvis;
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    ClimbKey lifted = leadKeys.back(), down = leadKeys.back();
+    const double t = foot == kLeftFoot ? 0.0 : 0.5;
+    lifted.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.25));
+    lifted.hold[std::size_t(foot)] = -1;
+    const glm::dvec3 mid = 0.5 * (grasps[std::size_t(standing.hold[std::size_t(foot)])].p +
+                                  grasps[std::size_t(first.hold[std::size_t(foot)])].p);
+    const Config near = leadKeys.back().q;
+    down.hold[std::size_t(foot)] = first.hold[std::size_t(foot)];
+    if (!character.reachHoldNear(lifted.q, foot, Hold{mid + kUp * 0.10, glm::dvec3(0.0)}, &world, near) ||
+        !holdKey(grasps, character, world, lifted, &near) ||
+        (down.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.5)), false) ||
+        !holdKey(grasps, character, world, down, &lifted.q))
+      return failure = "no step from the start to the wall's foot", std::vector<MotionFrame>{};
+    // The foot first straight up off the ground where it stands (a heel dragged along it
+    // would graze it), the body as it was.
+    ClimbKey off = leadKeys.back();
+    off.hold[std::size_t(foot)] = -1;
+    const Config before = off.q;
+    if (!character.reachHoldNear(off.q, foot, Hold{grasps[std::size_t(standing.hold[std::size_t(foot)])].p + kUp * 0.08, glm::dvec3(0.0)},
+                                 &world, before) ||
+        !holdKey(grasps, character, world, off, &before))
+      return failure = "no step from the start to the wall's foot", std::vector<MotionFrame>{};
+    leadKeys.push_back(off);
+    leadKeys.push_back(lifted);
+    leadKeys.push_back(down);
+  }
+  leadKeys.push_back(ClimbKey{firstPosture, first.hold});
+  std::vector<MotionFrame> leadIn;
+  for (std::size_t k = 1; k < leadKeys.size(); ++k) {
+    std::vector<MotionFrame> part = keyedFrames(grasps, character, world, leadKeys[k - 1], leadKeys[k]);
+    if (part.empty()) {
+      if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "lead-in: no blend into key %zu of %zu\n", k, leadKeys.size());
+      return failure = "no clear way from the start into the climb", std::vector<MotionFrame>{};
+    }
+    leadIn.insert(leadIn.end(), part.begin(), part.end());
+  }
+  return leadIn;
+}
+
 PlanResult planClimbRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                           unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                           const ProgressSink& progress, const std::string& walkingFailure) {
@@ -367,7 +449,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
 PlanResult planClimbLeg(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                         const FoundWall& foundWall, const Motion* arrived, unsigned long long seed,
                         Clock::time_point searchEnd, Clock::time_point finishEnd, const ProgressSink& progress,
-                        const std::string& why) {
+                        const std::string& why, std::size_t* walkOnStart) {
   const auto started = Clock::now();
   const FoundWall* const found = &foundWall;
   const Scene& scene = env.scene;
@@ -487,7 +569,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     for (const Contact& c : walkTo.motion.frames.back().contacts) standing.hold[std::size_t(c.effector)] = c.grasp;
     // (Its yaw taken the short way round to the wall's: the same joints, a blend that turns
     // less than half a turn.)
-    const int yaw = coordinate(character, "yaw");
+    const int yaw = coordinateOf(character, "yaw");
     const double facing = climbingBody(character, wall, standPelvis)[yaw];
     standing.q[yaw] -= 2.0 * kPi * std::round((standing.q[yaw] - facing) / (2.0 * kPi));
   } else {
@@ -499,76 +581,11 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   if (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || standing.hold[kLeftHand] >= 0 ||
       standing.hold[kRightHand] >= 0 || !holdKey(grasps, character, *env.collision, standing))
     return unsolvedLeg(seed, why + "the start's feet do not stand on the ground under it", started);
-  std::vector<ClimbKey> leadKeys{standing};
-  if (walkFirst) {
-    // The walk's hanging arms go up to the climbing body's, out to the sides and overhead on
-    // the way (a blend straight up in front would swing the hands into the jugs).
-    ClimbKey armsOut = standing, armsHigh = standing, armsUp = standing;
-    const Config climbing = climbingBody(character, wall, standPelvis);
-    for (const char* side : {"l_", "r_"}) {
-      const std::string prefix(side);
-      const int flexion = coordinate(character, prefix + "shoulder_flexion"), abduction = coordinate(character, prefix + "shoulder_abduction");
-      const int rotation = coordinate(character, prefix + "shoulder_rotation"), elbow = coordinate(character, prefix + "elbow");
-      armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
-      armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
-      for (int j : {flexion, abduction, rotation, elbow}) armsUp.q[j] = climbing[j];
-    }
-    // Then straight up overhead (limb IK from the arms high at the sides), then forward a
-    // little into the climbing arms.
-    ClimbKey overhead = armsHigh;
-    Pose pose;
-    character.forwardKinematics(armsHigh.q, pose);
-    for (int hand : {kLeftHand, kRightHand}) {
-      const glm::dvec3 shoulder = pose[character.limbRootJoint(hand)];
-      const Config near = overhead.q;
-      if (!character.reachHoldNear(overhead.q, hand, Hold{shoulder + kUp * 0.6, glm::dvec3(0.0)}, env.collision.get(), near))
-        return unsolvedLeg(seed, why + "no way to raise the arms at the wall's foot", started);
-    }
-    leadKeys.push_back(armsOut);
-    leadKeys.push_back(armsHigh);
-    leadKeys.push_back(overhead);
-    leadKeys.push_back(armsUp);
-  }
-  // (The pelvis sinking to the climb's first place on the way: a foot 0.3 m ahead is beyond a
-  // leg's reach from the standing pelvis.)
-  const glm::dvec3 firstPelvis = stances.front().pelvis;
-  for (int foot : {kLeftFoot, kRightFoot}) {
-    ClimbKey lifted = leadKeys.back(), down = leadKeys.back();
-    const double t = foot == kLeftFoot ? 0.0 : 0.5;
-    lifted.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.25));
-    lifted.hold[std::size_t(foot)] = -1;
-    const glm::dvec3 mid = 0.5 * (grasps[std::size_t(standing.hold[std::size_t(foot)])].p +
-                                  grasps[std::size_t(start.hold[std::size_t(foot)])].p);
-    const Config near = leadKeys.back().q;
-    down.hold[std::size_t(foot)] = start.hold[std::size_t(foot)];
-    if (!character.reachHoldNear(lifted.q, foot, Hold{mid + kUp * 0.10, glm::dvec3(0.0)}, env.collision.get(), near) ||
-        !holdKey(grasps, character, *env.collision, lifted, &near) ||
-        (down.q = climbingBody(character, wall, glm::mix(standPelvis, firstPelvis, t + 0.5)), false) ||
-        !holdKey(grasps, character, *env.collision, down, &lifted.q))
-      return unsolvedLeg(seed, why + "no step from the start to the wall's foot", started);
-    // The foot first straight up off the ground where it stands (a heel dragged along it
-    // would graze it), the body as it was.
-    ClimbKey off = leadKeys.back();
-    off.hold[std::size_t(foot)] = -1;
-    const Config before = off.q;
-    if (!character.reachHoldNear(off.q, foot, Hold{grasps[std::size_t(standing.hold[std::size_t(foot)])].p + kUp * 0.08, glm::dvec3(0.0)},
-                                 env.collision.get(), before) ||
-        !holdKey(grasps, character, *env.collision, off, &before))
-      return unsolvedLeg(seed, why + "no step from the start to the wall's foot", started);
-    leadKeys.push_back(off);
-    leadKeys.push_back(lifted);
-    leadKeys.push_back(down);
-  }
-  leadKeys.push_back(ClimbKey{configOf(character, climbing.front()), stances.front().hold});
-  std::vector<MotionFrame> leadIn;
-  for (std::size_t k = 1; k < leadKeys.size(); ++k) {
-    std::vector<MotionFrame> part = keyedFrames(grasps, character, *env.collision, leadKeys[k - 1], leadKeys[k]);
-    if (part.empty()) {
-      if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "lead-in: no blend into key %zu of %zu\n", k, leadKeys.size());
-      return unsolvedLeg(seed, why + "no clear way from the start into the climb", started);
-    }
-    leadIn.insert(leadIn.end(), part.begin(), part.end());
-  }
+  std::string leadFailure;
+  const std::vector<MotionFrame> leadIn = leadInFrames(grasps, character, *env.collision, wall, standing, walkFirst,
+                                                       standPelvis, stances.front(), configOf(character, climbing.front()),
+                                                       leadFailure);
+  if (leadIn.empty()) return unsolvedLeg(seed, why + leadFailure, started);
 
   if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   PlanResult result;
@@ -582,6 +599,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   // (The climb's first frame is the lead-in's last: the same posture, on the first stance.)
   motion.frames.insert(motion.frames.end(), climbing.begin() + 1, climbing.end());
   motion.frames.insert(motion.frames.end(), toppingOut.begin(), toppingOut.end());
+  if (walkOnStart) *walkOnStart = motion.frames.size() - 1;  // the top-out's last frame is the walk's first
   motion.frames.insert(motion.frames.end(), walkOn.motion.frames.begin() + 1, walkOn.motion.frames.end());
   PlanReport& report = result.report;
   summariseMotion(motion, report);
