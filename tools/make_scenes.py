@@ -1125,6 +1125,14 @@ def slope3d():
     }
 
 
+def sitdrop2d():
+    """A 1.5 m ledge with a smooth face, deeper than the step-off reaches (about 1.3 m): sit on
+    its edge, hands on the rim, slide off onto straight arms, lower on bent arms and let go."""
+    return walk_scene("sitdrop2d", "sitdrop.obj", "sitdrop2d: sit on a 1.5 m ledge, lower off it on the hands",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), box2d("ledge", -1.0, 2.0, 0.0, 1.5)],
+                      (0.6, 1.5), (4.0, 0.0))
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -1143,7 +1151,8 @@ def main():
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
-                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d()):
+                  lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
+                  sitdrop2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -42,7 +42,10 @@ struct LocomotionParams {
   double highStep = 0.3;
   // A drop deeper than a leg's length (a walking step down) and at most this deep below the rim
   // the walker stands on is offered as a step-off (a crouch on the rim, a short fall) [m]
-  double lowerDepth = 1.7;
+  double lowerDepth = 2.2;
+  // The free fall that ends a step-off is at most this long (issue 9: drop at most 1 m); one
+  // longer than the frame rate keeps within 0.10 m a frame doubles the motion's fps [m]
+  double longestDrop = 1.0;
   // A stride over a gap (no floor between the feet) may be this much longer than stepLength,
   // and like a high step the body moves over the stance foot before the leg reaches [m]
   double gapStride = 0.1;

@@ -32,6 +32,19 @@ constexpr double kMaxFallFrameMotion = 0.099;
 // random walks, synthesised postures): from a posture that touches, every move touches.
 constexpr double kRoom = 0.01;
 
+// The longest fall from rest whose frames, one per 1/fps under gravity, each move a point by at
+// most kMaxFallFrameMotion: every frame's drop grows by g/fps^2, and the landing frame covers only
+// the rest of the way (0.54 m at 30 fps, 2.1 m at 60 fps) [m].
+double longestFall(double fps) {
+  const double dt = 1.0 / fps, gravity = 9.81;
+  double fallen = 0.0;
+  for (int k = 1;; ++k) {
+    const double next = 0.5 * gravity * (k * dt) * (k * dt);
+    if (next - fallen > kMaxFallFrameMotion) return fallen + kMaxFallFrameMotion;
+    fallen = next;
+  }
+}
+
 // The search state and its three motion sources (paper 3.1).
 class Search {
  public:
@@ -46,6 +59,8 @@ class Search {
 
   Path& path() { return path_; }
   PlanReport& report() { return report_; }
+  // The motion's frame rate: the scene's, or a multiple of it once a fall needed it (lowerOff).
+  double frameRate() const { return frameRate_; }
   const ContactKinematics& kinematics() const { return kin_; }
   std::mt19937_64& random() { return random_; }
 
@@ -125,7 +140,11 @@ class Search {
   // The free fall from the last of `nodes` (the `low` foot hanging above hold `landing`, the
   // `rear` foot on the rim, lifted over `overRim`): appends a frame per 1/fps until the low
   // foot lands; false when a frame is invalid.
-  bool dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim);
+  bool dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim, double fps);
+  // The frame rate at which a fall of `height` from rest keeps the continuity bound: the
+  // motion's rate, or the least multiple of the scene's (up to 240 fps) that does; 0 when a
+  // fall sampled at the present rate is in the path already (its frames would play too fast).
+  double fallRate(double height) const;
   // Moves the body from `from` to `to` holding `during`, the free feet carried on straight
   // up off their holds, through `via` (over a rim) and on; appends the postures to `nodes`, false at the first
   // invalid one.
@@ -171,6 +190,7 @@ class Search {
     return std::find(recentContacts_.begin(), recentContacts_.end(), signature(c)) != recentContacts_.end();
   }
   std::vector<Signature> recentContacts_;
+  double frameRate_ = params_.fps;
   double bestPotential_ = kInfinity;
   double bestAtLastBacktrack_ = kInfinity;
   int backtrackWindow_ = 1;       // mode segments backtracking may go back into
@@ -707,8 +727,16 @@ bool Search::lowerOff(State& s, const Move& move) {
   const PostureMoves::Stats before = moves_.stats();
   for (std::size_t i = 0; i < move.footholds.size() && i < 3; ++i) {
     const GraspPoint& landing = kin_.grasp(move.footholds[i]);
-    // The shortest fall first: the swing foot as low as the crouch on the rim lets it go.
-    for (double fall : {0.1, 0.2, 0.3, 0.4}) {
+    // The shortest fall first: the swing foot as low as the crouch on the rim lets it go, up to
+    // longestDrop; a fall longer than the frame rate keeps within the continuity bound raises
+    // the motion's frame rate (fallRate).
+    for (int tenths = 1; tenths <= int(std::lround(10 * params_.locomotion.longestDrop)); ++tenths) {
+      const double fps = fallRate(0.1 * tenths);
+      if (fps <= 0) break;
+      // Falls beyond the old 0.4 m land on a frame (the foot a frame before touching would be
+      // closer to the ground than its link's radius).
+      double fall = 0.1 * tenths;
+      if (tenths > 4) fall = 0.5 * 9.81 * std::pow(std::floor(std::sqrt(2.0 * fall / 9.81) * fps) / fps, 2.0);
       const glm::dvec3 hang = landing.p + fall * up;
       auto reachDown = [&](Config& q) { return character_.reach(q, swing, hang); };
       // Where the pelvis can be: a deep crouch's hip-to-foot distance from the rim (the knee's
@@ -740,12 +768,14 @@ bool Search::lowerOff(State& s, const Move& move) {
           ++failures[2];
           continue;
         }
-        if (!dropFrom(nodes, stance, swing, move.footholds[i], rim + 0.12 * over + 0.08 * up)) {
+        if (!dropFrom(nodes, stance, swing, move.footholds[i], rim + 0.12 * over + 0.08 * up, fps)) {
           ++failures[3];
           continue;
         }
         if (trace) std::fprintf(stderr, "  lower-off: dropped %.2f m onto g%d\n", fall, move.footholds[i]);
         path_.insert(path_.end(), nodes.begin(), nodes.end());
+        if (fps != frameRate_ && trace) std::fprintf(stderr, "  lower-off: motion at %.0f fps for the fall\n", fps);
+        frameRate_ = fps;
         s.q = nodes.back().q;
         s.pose = nodes.back().pose;
         s.contacts = nodes.back().contacts;
@@ -762,7 +792,20 @@ bool Search::lowerOff(State& s, const Move& move) {
   return false;
 }
 
-bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim) {
+double Search::fallRate(double height) const {
+  for (double fps = frameRate_; fps <= 240.0; fps += params_.fps) {
+    if (longestFall(fps) - 0.03 >= height) {
+      if (fps == frameRate_) return fps;
+      for (const PathNode& node : path_)
+        if (node.mode == Mode::Free) return 0.0;
+      return fps;
+    }
+  }
+  return 0.0;
+}
+
+bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim,
+                      double fps) {
   static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
   const glm::dvec3 up = kin_.up();
   const GraspPoint& land = kin_.grasp(landing);
@@ -772,7 +815,7 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
   // The free fall, sampled at the frame rate (these frames are kept as they are: the fall's
   // timing is physical, and at 30 fps a fall of up to about 0.45 m keeps every joint within
   // 0.10 m a frame).
-  const double dt = 1.0 / params_.fps, gravity = 9.81;
+  const double dt = 1.0 / fps, gravity = 9.81;
   const glm::dvec3 rearStart = kin_.effectorPosition(release.pose, rear);
   glm::dvec3 overDir = overRim - rearStart;
   overDir -= glm::dot(overDir, up) * up;
@@ -784,16 +827,18 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
     const double fallen = 0.5 * gravity * (k * dt) * (k * dt);
     PathNode node = previous;
     node.q = release.q;
-    const bool touch = fallen >= height;
+    const bool touch = fallen >= height - 1e-6;  // a fall aligned to land on a frame lands on it
     const glm::dvec3 lowNow = touch ? land.p : lowStart - fallen * up;
     character_.anchorAt(node.q, low, lowNow);
     // The rear foot comes up off the rim and over its edge, then hangs beside the low foot; it
-    // moves towards each aim by at most 9 cm a frame.
+    // moves towards each aim by at most 9 cm a frame at the scene's rate (2.7 m/s at 30 fps; 9 cm
+    // in the first frame, off the rim).
     const glm::dvec3 rearNow = kin_.effectorPosition(previous.pose, rear);
     if (!overTheRim && glm::length(rearNow - overRim) < 0.02) overTheRim = true;
     const glm::dvec3 aim = overTheRim ? lowNow + 0.15 * up - 0.1 * overDir : overRim;
     glm::dvec3 towards = aim - rearNow;
-    if (glm::length(towards) > 0.09) towards *= 0.09 / glm::length(towards);
+    const double rearStep = k == 1 ? 0.09 : 0.09 * params_.fps / fps;
+    if (glm::length(towards) > rearStep) towards *= rearStep / glm::length(towards);
     if (!character_.reach(node.q, rear, rearNow + towards))
       for (int c : character_.limbCoordinates(rear)) node.q[c] = previous.q[c];  // the leg as it was
     node.contacts = none;
@@ -801,10 +846,13 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
     node.mode = touch ? Mode::Walk : Mode::Free;
     node.fromRandomWalk = false;
     character_.forwardKinematics(node.q, node.pose);
-    if (!character_.withinLimits(node.q) || !kin_.collisionFree(node.pose, node.contacts) ||
-        !kin_.pathClear(previous.pose, previous.contacts, node.pose, node.contacts) ||
-        maxJointDisplacement(previous.pose, node.pose) > kMaxFallFrameMotion) {
-      if (trace) std::fprintf(stderr, "    drop: frame %d of a %.2f m fall invalid\n", k, height);
+    const char* why = !character_.withinLimits(node.q)                                           ? "limits"
+                      : !kin_.collisionFree(node.pose, node.contacts)                              ? "hit"
+                      : !kin_.pathClear(previous.pose, previous.contacts, node.pose, node.contacts) ? "tunnel"
+                      : maxJointDisplacement(previous.pose, node.pose) > kMaxFallFrameMotion       ? "jump"
+                                                                                                   : nullptr;
+    if (why) {
+      if (trace) std::fprintf(stderr, "    drop: frame %d of a %.2f m fall invalid (%s)\n", k, height, why);
       return false;
     }
     nodes.push_back(node);
@@ -1258,7 +1306,7 @@ PlanResult planMotion(const Environment& environment, const CharacterModel& char
   report.solved = solved;
   if (!solved) {
     report.failureReason = "no path found within the time limit";
-    buildMotion(search.path(), search.kinematics(), params.fps, result.motion);  // the last attempt, raw
+    buildMotion(search.path(), search.kinematics(), search.frameRate(), result.motion);  // the last attempt, raw
     report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
     result.report = report;
     return result;
@@ -1266,8 +1314,8 @@ PlanResult planMotion(const Environment& environment, const CharacterModel& char
   if (progress) progress("smoothing " + std::to_string(search.path().size()) + " postures");
   smoothPath(search.path(), search.kinematics(), params.smoothing, search.random(),
              [&] { return Clock::now() >= finishEnd; });
-  const Path frames = resampleEvenly(search.path(), search.kinematics(), params.playbackSpeed / params.fps);
-  buildMotion(frames, search.kinematics(), params.fps, result.motion);
+  const Path frames = resampleEvenly(search.path(), search.kinematics(), params.playbackSpeed / search.frameRate());
+  buildMotion(frames, search.kinematics(), search.frameRate(), result.motion);
   const std::size_t backtracks = report.backtracks, walks = report.randomWalks;
   summarise(frames, report);
   report.backtracks = backtracks;
