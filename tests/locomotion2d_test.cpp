@@ -201,6 +201,40 @@ TEST(Locomotion2d, StepsOffALedgeDeeperThanALegAndDrops) {
   });
 }
 
+// A 1.85 m ledge with a smooth face: the step-off ends in a fall longer than 30 fps keeps within
+// 0.10 m a frame (0.54 m), so the motion is at 60 fps. The last frame on the top stands on the
+// rim, every free frame holds nothing and is one frame of a free fall from rest, the fall is
+// longer than 0.54 m and at most 1 m, no joint moves more than 0.10 m a frame in it, a foot
+// lands on the ground and the motion ends standing there (main's rules: no path in 60 s).
+TEST(Locomotion2d, StepsOffA185mLedgeWithAFallAt60Fps) {
+  planEachSeed("deepdrop2d", [](const json& motion, int seed) {
+    const json& frames = motion["frames"];
+    const double fps = motion["fps"].get<double>();
+    EXPECT_EQ(fps, 60.0) << "seed " << seed;
+    std::size_t first = 0, last = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      if (frames[i]["mode"] != "free") continue;
+      EXPECT_TRUE(frames[i]["contacts"].empty()) << "seed " << seed;
+      if (first == 0) first = i;
+      last = i;
+    }
+    ASSERT_GT(first, 1u) << "seed " << seed << ": no fall";
+    const Holds before = holdsOf(motion, frames[first - 1]);
+    EXPECT_TRUE(before.hands.empty() && allAt(before.feet, 1.85)) << "seed " << seed << ": the fall does not start on the top";
+    EXPECT_TRUE(allAt(holdsOf(motion, frames[last + 1]).feet, 0.0)) << "seed " << seed << ": the fall does not land on the ground";
+    const auto pelvisY = [&](std::size_t i) { return frames[i]["joints_world"][0][1].get<double>(); };
+    // From rest: the first frame drops g/(2 fps^2), and every later one g/fps^2 more.
+    EXPECT_NEAR(pelvisY(first - 1) - pelvisY(first), 0.5 * 9.81 / (fps * fps), 1e-3) << "seed " << seed;
+    for (std::size_t i = first + 1; i <= last + 1; ++i)
+      EXPECT_NEAR((pelvisY(i - 1) - pelvisY(i)) - (pelvisY(i - 2) - pelvisY(i - 1)), 9.81 / (fps * fps), 1e-3)
+          << "seed " << seed << " frame " << i;
+    const double fall = pelvisY(first - 1) - pelvisY(last + 1);
+    EXPECT_GT(fall, 0.54) << "seed " << seed;
+    EXPECT_LE(fall, 1.0) << "seed " << seed;
+    EXPECT_TRUE(allAt(holdsOf(motion, frames.back()).feet, 0.0)) << "seed " << seed << ": not standing on the ground";
+  });
+}
+
 // A rounded rock 1.16 m high whose undercut flanks give no foothold and whose rim is too
 // round for a hand hold: both hands press on load points of its top (y > 0.85, well above its
 // widest point at 0.56 m) while both feet still stand on the ground (y = 0), in crawl, and the

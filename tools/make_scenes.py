@@ -1,4 +1,10 @@
-#!/usr/bin/env python3
+def deepdrop2d():
+    """A 1.85 m ledge with a smooth face, deeper than a step-off with a fall that 30 fps keeps
+    within 0.10 m a frame (about 1.6 m): the step-off ends in a fall of about 0.9 m, planned at
+    60 fps."""
+    return walk_scene("deepdrop2d", "deepdrop.obj", "deepdrop2d: step off a 1.85 m ledge, fall about 0.9 m",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), box2d("ledge", -1.0, 2.0, 0.0, 1.85)],
+                      (0.6, 1.85), (4.0, 0.0))#!/usr/bin/env python3
 """Generate clamber's bundled scenes: meshes/{course2d,hill2d,wall2d,climbwall2d,
 rooms3d,stairs3d,crawl3d}, the locomotion scenes of issue 9 (steps2d, stairs2d, rise2d,
 mantle2d, scramble2d, ledgedown2d) and the 3D stairs of issue 10 (spiral3d, risers3d).
@@ -1152,7 +1158,7 @@ def main():
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
-                  sitdrop2d()):
+                  deepdrop2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -34,7 +34,7 @@ constexpr double kRoom = 0.01;
 
 // The longest fall from rest whose frames, one per 1/fps under gravity, each move a point by at
 // most kMaxFallFrameMotion: every frame's drop grows by g/fps^2, and the landing frame covers only
-// the rest of the way (0.54 m at 30 fps, 2.1 m at 60 fps) [m].
+// the rest of the way (0.54 m at 30 fps, 1.87 m at 60 fps) [m].
 double longestFall(double fps) {
   const double dt = 1.0 / fps, gravity = 9.81;
   double fallen = 0.0;
