@@ -31,15 +31,16 @@ constexpr double kMaxFallFrameMotion = 0.099;
 // Room kept between the body and the world in the postures the search moves to (descent,
 // random walks, synthesised postures): from a posture that touches, every move touches.
 constexpr double kRoom = 0.01;
+constexpr double kGravity = 9.81;  // [m/s^2]
 
 // The longest fall from rest whose frames, one per 1/fps under gravity, each move a point by at
 // most kMaxFallFrameMotion: every frame's drop grows by g/fps^2, and the landing frame covers only
 // the rest of the way (0.54 m at 30 fps, 1.87 m at 60 fps) [m].
 double longestFall(double fps) {
-  const double dt = 1.0 / fps, gravity = 9.81;
+  const double dt = 1.0 / fps;
   double fallen = 0.0;
   for (int k = 1;; ++k) {
-    const double next = 0.5 * gravity * (k * dt) * (k * dt);
+    const double next = 0.5 * kGravity * (k * dt) * (k * dt);
     if (next - fallen > kMaxFallFrameMotion) return fallen + kMaxFallFrameMotion;
     fallen = next;
   }
@@ -736,7 +737,7 @@ bool Search::lowerOff(State& s, const Move& move) {
       // Falls beyond the old 0.4 m land on a frame (the foot a frame before touching would be
       // closer to the ground than its link's radius).
       double fall = 0.1 * tenths;
-      if (tenths > 4) fall = 0.5 * 9.81 * std::pow(std::floor(std::sqrt(2.0 * fall / 9.81) * fps) / fps, 2.0);
+      if (tenths > 4) fall = 0.5 * kGravity * std::pow(std::floor(std::sqrt(2.0 * fall / kGravity) * fps) / fps, 2.0);
       const glm::dvec3 hang = landing.p + fall * up;
       auto reachDown = [&](Config& q) { return character_.reach(q, swing, hang); };
       // Where the pelvis can be: a deep crouch's hip-to-foot distance from the rim (the knee's
@@ -812,10 +813,9 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
   const PathNode release = nodes.back();
   const glm::dvec3 lowStart = kin_.effectorPosition(release.pose, low);
   const double height = glm::dot(lowStart - land.p, up);
-  // The free fall, sampled at the frame rate (these frames are kept as they are: the fall's
-  // timing is physical, and at 30 fps a fall of up to about 0.45 m keeps every joint within
-  // 0.10 m a frame).
-  const double dt = 1.0 / fps, gravity = 9.81;
+  // The free fall, sampled at `fps` (these frames are kept as they are: the fall's timing is
+  // physical, and a fall of up to longestFall(fps) keeps every joint within 0.10 m a frame).
+  const double dt = 1.0 / fps;
   const glm::dvec3 rearStart = kin_.effectorPosition(release.pose, rear);
   glm::dvec3 overDir = overRim - rearStart;
   overDir -= glm::dot(overDir, up) * up;
@@ -824,7 +824,7 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
   bool overTheRim = false;
   const Contacts none;
   for (int k = 1; k < 200; ++k) {
-    const double fallen = 0.5 * gravity * (k * dt) * (k * dt);
+    const double fallen = 0.5 * kGravity * (k * dt) * (k * dt);
     PathNode node = previous;
     node.q = release.q;
     const bool touch = fallen >= height - 1e-6;  // a fall aligned to land on a frame lands on it
