@@ -446,7 +446,7 @@ class Extractor {
  public:
   Extractor(const TriangleMesh& mesh, const GraspParams& params)
       : mesh_(mesh), params_(params), cosSlope_(std::cos(params.slopeLimitDeg * kDegree)),
-        cosFriction_(std::cos(params.frictionConeDeg * kDegree)), faces_(mesh) {}
+        cosFriction_(std::cos(params.frictionConeDeg * kDegree) - GraspParams::kConeCosineTolerance), faces_(mesh) {}
 
   std::vector<GraspPoint> run() {
     std::vector<GraspPoint> points;
@@ -1215,7 +1215,7 @@ class SectionExtractor {
  public:
   SectionExtractor(const Section& section, const GraspParams& params)
       : section_(section), params_(params), cosSlope_(std::cos(params.slopeLimitDeg * kDegree)),
-        cosFriction_(std::cos(params.frictionConeDeg * kDegree)),
+        cosFriction_(std::cos(params.frictionConeDeg * kDegree) - GraspParams::kConeCosineTolerance),
         sides_(orientSectionByFreeSpace(section)) {
     for (const Polyline2& line : section.polylines) {
       const std::size_t n = line.points.size();

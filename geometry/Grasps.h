@@ -46,6 +46,11 @@ struct GraspParams {
   // (scrambling: docs/locomotion.md); no one stands on them with the feet alone. Equal to
   // slopeLimitDeg: none.  [deg] [slopeLimitDeg, 90)
   double frictionConeDeg = 60;
+  // A face is inside the cone when its normal's up component is at least cos(frictionConeDeg)
+  // less this: a face at exactly the cone's angle (a 60 degree terrain, tan 60 = 1.732 per
+  // metre) has a normal a few 1e-5 either side of cos 60 once its vertices are rounded to
+  // float, and counted by chance. 5e-4 of the cosine is 0.03 degrees at 60.
+  static constexpr double kConeCosineTolerance = 5e-4;
   // Sample spacing on surfaces (a world-aligned lattice) and along edges.  [m] > 0
   double spacing = 0.2;
   // Flat room a foot needs: a footLength x footWidth rectangle, centred on the point, in

@@ -600,6 +600,28 @@ TEST(SectionGrasps, FrictionHoldsOnSlopesWithinTheCone) {
   EXPECT_THROW(extractSectionGrasps(section, bad), InputError);
 }
 
+// A terrain face at exactly 60 degrees (the cone's angle) whose vertices were rounded to float
+// 26 m below the origin, as a mesh file gives them (ETR's inception course, etr-slope-60): every
+// 1 m segment is inside the cone and carries friction holds, not only those whose rounding fell
+// on the right side of cos 60. A face 0.1 degree steeper carries none.
+TEST(SectionGrasps, FrictionHoldsOnAFaceAtTheConesAngle) {
+  auto face = [](double degrees) {
+    Section section;
+    section.plane = PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1});
+    const double rise = std::tan(degrees * M_PI / 180), base = -26.0;
+    std::vector<glm::dvec2> line{{-2.0, double(float(base))}};
+    for (int i = 0; i <= 6; ++i) line.push_back({double(i), double(float(base + rise * i))});
+    line.push_back({8.0, double(float(base + rise * 6))});
+    section.polylines.push_back({false, line});
+    std::vector<int> perSegment(6, 0);
+    for (const GraspPoint& g : extractSectionGrasps(section))
+      if (g.type == GraspType::Load && g.p.x > 0.0 && g.p.x < 6.0) ++perSegment[std::size_t(g.p.x)];
+    return perSegment;
+  };
+  for (int count : face(60.0)) EXPECT_GE(count, 1);
+  for (int count : face(60.1)) EXPECT_EQ(count, 0);
+}
+
 // Open polylines are oriented segment by segment by where the free space is
 // (geometry/Orientation.h). A room cut as one open chain (floor to the right, up a wall,
 // ceiling back to the left) has no side "up on the whole" (floor and ceiling cancel: the old

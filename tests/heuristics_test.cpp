@@ -223,6 +223,12 @@ TEST(Locomotion, FrictionHoldsAreForHandsAndFeetTogether) {
     EXPECT_TRUE(canUse(Mode::Crawl, kRightFoot, *g, p));
   }
   EXPECT_FALSE(canUse(Mode::Crawl, kLeftHand, cliff, p));
+  // A face at the cone's own angle is inside it, also a few 1e-5 of its normal off (rounded
+  // vertices, etr-slope-60); 0.1 degree beyond it is not.
+  GraspPoint edgeOfCone = slope(60);
+  edgeOfCone.n = {std::sqrt(1 - 0.49998 * 0.49998), 0.49998, 0};
+  EXPECT_TRUE(canUse(Mode::Crawl, kLeftHand, edgeOfCone, p));
+  EXPECT_FALSE(canUse(Mode::Crawl, kLeftHand, slope(60.1), p));
   // A hybrid rim (bisector normal n.y 0.71) stays a foothold: only load points are friction holds.
   GraspPoint rim;
   rim.type = GraspType::Hybrid;

@@ -39,7 +39,7 @@ bool canUse(Mode mode, int effector, const GraspPoint& g, const LocomotionParams
       return !hand && standable(g, p);
     case Mode::Crawl:  // hands and feet on the floor, or pressing on a slope (friction holds)
       return g.type != GraspType::Pendent &&
-             (upness(g) > p.walkableCosine || (frictionHold(g, p) && upness(g) >= p.frictionCosine));
+             (upness(g) > p.walkableCosine || (frictionHold(g, p) && upness(g) >= p.frictionCosine - GraspParams::kConeCosineTolerance));
     case Mode::Climb:  // hands on anything, feet on footholds and hybrid holds
       return hand || g.type != GraspType::Pendent;
     case Mode::Swing:  // hands on handholds
