@@ -98,7 +98,9 @@ TEST(Locomotion2d, MantlesOntoAChestHighTopWithoutWallHolds) {
     bool pressUp = false;
     for (const json& f : motion["frames"]) {
       const Holds h = holdsOf(motion, f);
-      if (!h.hands.empty()) EXPECT_TRUE(allAt(h.hands, 1.4)) << "seed " << seed << ": a hand hold off the top";
+      if (!h.hands.empty()) {
+        EXPECT_TRUE(allAt(h.hands, 1.4)) << "seed " << seed << ": a hand hold off the top";
+      }
       if (h.hands.size() == 2 && h.feet.empty()) pressUp = true;
     }
     EXPECT_TRUE(pressUp) << "seed " << seed;

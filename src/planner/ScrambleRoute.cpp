@@ -39,19 +39,6 @@ glm::dvec3 horizontal(const glm::dvec3& v) { return glm::dvec3(v.x, 0.0, v.z); }
 
 bool trace() { return std::getenv("CLAMBER_TRACE") != nullptr; }
 
-int coordinate(const CharacterModel& character, const std::string& name) {
-  for (int j = 0; j < character.dof(); ++j)
-    if (character.coordinateName(j) == name) return j;
-  return -1;
-}
-
-Config configOf(const CharacterModel& character, const MotionFrame& frame) {
-  Config q;
-  q.size = character.dof();
-  for (int j = 0; j < q.size; ++j) q[j] = frame.q[std::size_t(j)];
-  return q;
-}
-
 // The surface straight below (at.x, at.z), looked for down from height `above`, as a hold:
 // its normal from the heights 1.5 cm around. None where there is no surface or where the
 // heights around bend sharply (an edge, an undercut's lip: no even surface to press on).
@@ -78,8 +65,8 @@ class Scramble {
            std::vector<GraspPoint>& grasps, Clock::time_point deadline)
       : world_(*env.collision), character_(character), found_(found), grasps_(grasps),
         deadline_(deadline), origin_(horizontal(env.scene.startRoot)), right_(glm::cross(found.forward, kUp)),
-        wall_{-found.forward, found.top}, pitch_(coordinate(character, "pitch")),
-        lumbar_(coordinate(character, "lumbar_flexion")) {}
+        wall_{-found.forward, found.top}, pitch_(coordinateOf(character, "pitch")),
+        lumbar_(coordinateOf(character, "lumbar_flexion")) {}
 
   double along(const glm::dvec3& p) const { return glm::dot(horizontal(p) - origin_, found_.forward); }
 
@@ -242,7 +229,7 @@ class Scramble {
       if (key.hold[std::size_t(foot)] != stand.hold[std::size_t(foot)] && !move(key, foot, stand.hold[std::size_t(foot)], frames))
         return why("no step onto the walk's footholds"), false;
     ClimbKey last = stand;
-    const int yaw = coordinate(character_, "yaw");
+    const int yaw = coordinateOf(character_, "yaw");
     last.q[yaw] -= 2.0 * kPi * std::round((last.q[yaw] - key.q[yaw]) / (2.0 * kPi));
     Frames into = keyedFrames(grasps_, character_, world_, key, last);
     if (into.empty()) return why("no blend into the walk's first posture"), false;
@@ -581,7 +568,7 @@ PlanResult planScrambleRoute(const Environment& env, const CharacterModel& chara
   for (const Contact& c : walkTo->motion.frames.back().contacts) key.hold[std::size_t(c.effector)] = c.grasp;
   // (The walk's yaw taken the short way round to the way's: the same joints.)
   {
-    const int yaw = coordinate(character, "yaw");
+    const int yaw = coordinateOf(character, "yaw");
     const double facing = climbingBody(character, ClimbWall{-found.forward, found.top}, glm::dvec3(0.0))[yaw];
     key.q[yaw] -= 2.0 * kPi * std::round((key.q[yaw] - facing) / (2.0 * kPi));
   }
