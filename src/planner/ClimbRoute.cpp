@@ -464,15 +464,8 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   // A leg by the walking planner (to the wall's foot, on from the top); on failure `legFailure`
   // says `what` failed and why, and the result is empty.
   std::string legFailure;
-  auto walkLeg = [&](const Environment& leg, const std::string& what) -> std::optional<PlanResult> {
-    try {
-      PlanResult walked = planAlongGuide(leg, character, params, seed, searchEnd, finishEnd, progress);
-      if (walked.report.solved && !walked.motion.frames.empty()) return walked;
-      legFailure = what + ": " + walked.report.failureReason;
-    } catch (const std::exception& e) {
-      legFailure = what + ": " + e.what();
-    }
-    return std::nullopt;
+  auto walkLeg = [&](const Environment& leg, const std::string& what) {
+    return walkStretch(leg, character, params, seed, searchEnd, finishEnd, progress, what, legFailure);
   };
 
   // Further out than the wall's foot: the walking planner first, to a standing place 0.8 m out
@@ -601,12 +594,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   motion.frames.insert(motion.frames.end(), toppingOut.begin(), toppingOut.end());
   if (walkOnStart) *walkOnStart = motion.frames.size() - 1;  // the top-out's last frame is the walk's first
   motion.frames.insert(motion.frames.end(), walkOn.motion.frames.begin() + 1, walkOn.motion.frames.end());
-  PlanReport& report = result.report;
-  summariseMotion(motion, report);
-  report.seed = seed;
-  report.solved = glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot) <= scene.goalTolerance;
-  if (!report.solved) report.failureReason = "the walk on from the top ended outside the goal tolerance";
-  report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  finishLegReport(result, scene, seed, "the walk on from the top ended outside the goal tolerance", started);
   return result;
 }
 

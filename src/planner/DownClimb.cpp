@@ -131,15 +131,8 @@ PlanResult planDownClimbLeg(const Environment& env, const CharacterModel& charac
     if (progress) progress(line);
   };
   auto fail = [&](const std::string& reason) { return unsolvedLeg(seed, why + reason, started); };
-  auto walk = [&](const Environment& leg, const std::string& what, std::string& failure) -> std::optional<PlanResult> {
-    try {
-      PlanResult walked = planAlongGuide(leg, character, params, seed, searchEnd, finishEnd, progress);
-      if (walked.report.solved && !walked.motion.frames.empty()) return walked;
-      failure = what + ": " + walked.report.failureReason;
-    } catch (const std::exception& e) {
-      failure = what + ": " + e.what();
-    }
-    return std::nullopt;
+  auto walk = [&](const Environment& leg, const std::string& what, std::string& failure) {
+    return walkStretch(leg, character, params, seed, searchEnd, finishEnd, progress, what, failure);
   };
 
   // The climb up the same face, from its foot to a place on the top, to be played backwards.
@@ -199,12 +192,7 @@ PlanResult planDownClimbLeg(const Environment& env, const CharacterModel& charac
   motion.frames.insert(motion.frames.end(), walkOff->motion.frames.begin() + 1, walkOff->motion.frames.end());
   say("climb down: " + std::to_string(topOutEnd + 1) + " frames of the climb up reversed, " +
       std::to_string(turnAtTop.size() + turnAtFoot.size()) + " frames of steps round");
-  PlanReport& report = result.report;
-  summariseMotion(motion, report);
-  report.seed = seed;
-  report.solved = glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot) <= scene.goalTolerance;
-  if (!report.solved) report.failureReason = why + "the walk from the foot of the wall ended outside the goal tolerance";
-  report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  finishLegReport(result, scene, seed, why + "the walk from the foot of the wall ended outside the goal tolerance", started);
   return result;
 }
 

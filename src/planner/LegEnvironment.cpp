@@ -1,5 +1,11 @@
 #include "src/planner/LegEnvironment.h"
 
+#include <exception>
+
+#include <glm/geometric.hpp>
+
+#include "src/planner/GuidePlanner.h"
+
 namespace clamber {
 
 std::optional<double> surfaceBelow(const CollisionWorld& world, const glm::dvec3& p, double depth) {
@@ -51,6 +57,32 @@ PlanResult unsolvedLeg(unsigned long long seed, const std::string& reason,
   result.report.failureReason = reason;
   result.report.planSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
+}
+
+std::optional<PlanResult> walkStretch(const Environment& leg, const CharacterModel& character,
+                                      const PlannerParams& params, unsigned long long seed,
+                                      std::chrono::steady_clock::time_point searchEnd,
+                                      std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
+                                      const std::string& what, std::string& failure) {
+  try {
+    PlanResult walked = planAlongGuide(leg, character, params, seed, searchEnd, finishEnd, progress);
+    if (walked.report.solved && !walked.motion.frames.empty()) return walked;
+    failure = what + ": " + walked.report.failureReason;
+  } catch (const std::exception& e) {
+    failure = what + ": " + e.what();
+  }
+  return std::nullopt;
+}
+
+void finishLegReport(PlanResult& result, const Scene& scene, unsigned long long seed, const std::string& unreached,
+                     std::chrono::steady_clock::time_point started) {
+  const Motion& motion = result.motion;
+  PlanReport& report = result.report;
+  summariseMotion(motion, report);
+  report.seed = seed;
+  report.solved = glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot) <= scene.goalTolerance;
+  if (!report.solved) report.failureReason = unreached;
+  report.planSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
 }  // namespace clamber

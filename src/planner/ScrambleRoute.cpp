@@ -540,15 +540,8 @@ PlanResult planScrambleRoute(const Environment& env, const CharacterModel& chara
     if (progress) progress(line);
   };
   std::string legFailure;
-  auto walkLeg = [&](const Environment& leg, const std::string& what) -> std::optional<PlanResult> {
-    try {
-      PlanResult walked = planAlongGuide(leg, character, params, seed, searchEnd, finishEnd, progress);
-      if (walked.report.solved && !walked.motion.frames.empty()) return walked;
-      legFailure = what + ": " + walked.report.failureReason;
-    } catch (const std::exception& e) {
-      legFailure = what + ": " + e.what();
-    }
-    return std::nullopt;
+  auto walkLeg = [&](const Environment& leg, const std::string& what) {
+    return walkStretch(leg, character, params, seed, searchEnd, finishEnd, progress, what, legFailure);
   };
 
   // The walk to the foot: the nearest standing place before the face the walker reaches.
@@ -623,12 +616,7 @@ PlanResult planScrambleRoute(const Environment& env, const CharacterModel& chara
   motion.frames = walkTo->motion.frames;
   motion.frames.insert(motion.frames.end(), climbing.begin(), climbing.end());
   motion.frames.insert(motion.frames.end(), walkOn->motion.frames.begin() + 1, walkOn->motion.frames.end());
-  PlanReport& report = result.report;
-  summariseMotion(motion, report);
-  report.seed = seed;
-  report.solved = glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot) <= scene.goalTolerance;
-  if (!report.solved) report.failureReason = why + "the walk on from the top ended outside the goal tolerance";
-  report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  finishLegReport(result, scene, seed, why + "the walk on from the top ended outside the goal tolerance", started);
   return result;
 }
 

@@ -122,15 +122,8 @@ PlanResult planTraverseLeg(const Environment& env, const CharacterModel& charact
   };
   auto fail = [&](const std::string& reason) { return unsolvedLeg(seed, why + "traversing: " + reason, started); };
   std::string failure;
-  auto walk = [&](const Environment& leg, const std::string& what) -> std::optional<PlanResult> {
-    try {
-      PlanResult walked = planAlongGuide(leg, character, params, seed, searchEnd, finishEnd, progress);
-      if (walked.report.solved && !walked.motion.frames.empty()) return walked;
-      failure = what + ": " + walked.report.failureReason;
-    } catch (const std::exception& e) {
-      failure = what + ": " + e.what();
-    }
-    return std::nullopt;
+  auto walk = [&](const Environment& leg, const std::string& what) {
+    return walkStretch(leg, character, params, seed, searchEnd, finishEnd, progress, what, failure);
   };
 
   // 1. To the standing place before the gap.
@@ -279,12 +272,7 @@ PlanResult planTraverseLeg(const Environment& env, const CharacterModel& charact
   motion.frames.insert(motion.frames.end(), letGo.begin(), letGo.end());
   motion.frames.insert(motion.frames.end(), stepOff.begin(), stepOff.end());
   motion.frames.insert(motion.frames.end(), walkOn->motion.frames.begin() + 1, walkOn->motion.frames.end());
-  PlanReport& report = result.report;
-  summariseMotion(motion, report);
-  report.seed = seed;
-  report.solved = glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot) <= scene.goalTolerance;
-  if (!report.solved) report.failureReason = why + "traversing: the walk on ended outside the goal tolerance";
-  report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  finishLegReport(result, scene, seed, why + "traversing: the walk on ended outside the goal tolerance", started);
   return result;
 }
 
