@@ -14,8 +14,13 @@
 #include "src/planner/PlanScene.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
+#include "tests/support/PlannedScene.h"
 
 namespace clamber {
+using clamber::testing::planWithSeed;
+using clamber::testing::segmentModes;
+using clamber::testing::solvedAndVerified;
+
 namespace {
 
 const std::string kDownClimb = std::string(CLAMBER_SOURCE_DIR) + "/meshes/downclimb3d/scene.json";
@@ -63,22 +68,16 @@ HeldHeights heldHeights(const Motion& motion, const MotionFrame& frame) {
 // come onto the ground at the wall's foot before the hands let go.
 TEST(DownClimb, DownClimb3dPlansWalkClimbDownWalkAndVerifies) {
   for (unsigned long long seed : {1ull, 2ull}) {
-    Scene scene = loadScene(kDownClimb);
-    scene.planner.seed = seed;
-    const ScenePlan plan = planScene(scene, std::chrono::steady_clock::now(), nullptr);
+    const ScenePlan plan = planWithSeed(kDownClimb, seed);
+    ASSERT_TRUE(solvedAndVerified(plan)) << "seed " << seed;
     const PlanReport& report = plan.result.report;
-    ASSERT_TRUE(report.solved) << "seed " << seed << ": " << report.failureReason;
-    EXPECT_TRUE(plan.check.passed) << "seed " << seed << ": " << (plan.check.failures.empty() ? "" : plan.check.failures[0]);
     EXPECT_EQ(report.modesUsed, (std::vector<std::string>{"walk", "climb"})) << seed;
-    ASSERT_EQ(report.segments.size(), 3u) << seed;
-    EXPECT_EQ(report.segments[0].mode, Mode::Walk);
-    EXPECT_EQ(report.segments[1].mode, Mode::Climb);
-    EXPECT_EQ(report.segments[2].mode, Mode::Walk);
+    ASSERT_EQ(segmentModes(report), (std::vector<Mode>{Mode::Walk, Mode::Climb, Mode::Walk})) << seed;
     const Motion& motion = plan.result.motion;
     const MotionSegment& climb = report.segments[1];
     // The first walk stays on the platform; the last ends on the ground at the goal.
     for (std::size_t f = 0; f < climb.firstFrame; ++f) ASSERT_GT(motion.frames[f].jointsWorld[0].y, kTop) << seed << " " << f;
-    EXPECT_LT(glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot), scene.goalTolerance) << seed;
+    EXPECT_LT(glm::length(motion.frames.back().jointsWorld[0] - plan.environment->scene.goalRoot), plan.environment->scene.goalTolerance) << seed;
     const HeldHeights first = heldHeights(motion, motion.frames[climb.firstFrame]);
     const HeldHeights last = heldHeights(motion, motion.frames[climb.lastFrame]);
     ASSERT_GE(first.hands, 1) << seed;

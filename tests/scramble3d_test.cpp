@@ -12,8 +12,13 @@
 #include "src/planner/ScrambleRoute.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
+#include "tests/support/PlannedScene.h"
 
 namespace clamber {
+using clamber::testing::planWithSeed;
+using clamber::testing::segmentModes;
+using clamber::testing::solvedAndVerified;
+
 namespace {
 
 const std::string kBoulder = std::string(CLAMBER_SOURCE_DIR) + "/meshes/boulder3d/scene.json";
@@ -60,17 +65,11 @@ bool feetOffTheGround(const Motion& motion, const MotionFrame& frame) {
 // ground (the press-up and the feet on the flank), and the last walk is on the top.
 TEST(Scramble3d, Boulder3dPlansWalkClimbWalkAndVerifies) {
   for (unsigned long long seed : {1ull, 2ull}) {
-    Scene scene = loadScene(kBoulder);
-    scene.planner.seed = seed;
-    const ScenePlan plan = planScene(scene, std::chrono::steady_clock::now(), nullptr);
+    const ScenePlan plan = planWithSeed(kBoulder, seed);
+    ASSERT_TRUE(solvedAndVerified(plan)) << "seed " << seed;
     const PlanReport& report = plan.result.report;
-    ASSERT_TRUE(report.solved) << "seed " << seed << ": " << report.failureReason;
-    EXPECT_TRUE(plan.check.passed) << "seed " << seed << ": " << (plan.check.failures.empty() ? "" : plan.check.failures[0]);
     EXPECT_EQ(report.modesUsed, (std::vector<std::string>{"walk", "climb"})) << seed;
-    ASSERT_EQ(report.segments.size(), 3u) << seed;
-    EXPECT_EQ(report.segments[0].mode, Mode::Walk);
-    EXPECT_EQ(report.segments[1].mode, Mode::Climb);
-    EXPECT_EQ(report.segments[2].mode, Mode::Walk);
+    ASSERT_EQ(segmentModes(report), (std::vector<Mode>{Mode::Walk, Mode::Climb, Mode::Walk})) << seed;
     const Motion& motion = plan.result.motion;
     bool pressed = false;
     for (std::size_t f = report.segments[1].firstFrame; f <= report.segments[1].lastFrame; ++f)

@@ -15,8 +15,13 @@
 #include "src/planner/Traverse.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
+#include "tests/support/PlannedScene.h"
 
 namespace clamber {
+using clamber::testing::planWithSeed;
+using clamber::testing::segmentModes;
+using clamber::testing::solvedAndVerified;
+
 namespace {
 
 const std::string kTraverse = std::string(CLAMBER_SOURCE_DIR) + "/meshes/traverse3d/scene.json";
@@ -49,17 +54,11 @@ TEST(Traverse, FindsTheGapBesideTheWall) {
 // to beyond it; the climb ends with both feet on the far ground.
 TEST(Traverse, Traverse3dPlansWalkClimbAcrossWalkAndVerifies) {
   for (unsigned long long seed : {1ull, 2ull}) {
-    Scene scene = loadScene(kTraverse);
-    scene.planner.seed = seed;
-    const ScenePlan plan = planScene(scene, std::chrono::steady_clock::now(), nullptr);
+    const ScenePlan plan = planWithSeed(kTraverse, seed);
+    ASSERT_TRUE(solvedAndVerified(plan)) << "seed " << seed;
     const PlanReport& report = plan.result.report;
-    ASSERT_TRUE(report.solved) << "seed " << seed << ": " << report.failureReason;
-    EXPECT_TRUE(plan.check.passed) << "seed " << seed << ": " << (plan.check.failures.empty() ? "" : plan.check.failures[0]);
     EXPECT_EQ(report.modesUsed, (std::vector<std::string>{"walk", "climb"})) << seed;
-    ASSERT_EQ(report.segments.size(), 3u) << seed;
-    EXPECT_EQ(report.segments[0].mode, Mode::Walk);
-    EXPECT_EQ(report.segments[1].mode, Mode::Climb);
-    EXPECT_EQ(report.segments[2].mode, Mode::Walk);
+    ASSERT_EQ(segmentModes(report), (std::vector<Mode>{Mode::Walk, Mode::Climb, Mode::Walk})) << seed;
     const Motion& motion = plan.result.motion;
     const MotionSegment& climb = report.segments[1];
     int overGap = 0;
@@ -103,7 +102,7 @@ TEST(Traverse, Traverse3dPlansWalkClimbAcrossWalkAndVerifies) {
     for (const Contact& c : off.contacts)
       if (!isHand(c.effector)) farFeet += motion.grasps[std::size_t(c.grasp)].p.y < 0.05 && motion.grasps[std::size_t(c.grasp)].p.z > kGap1;
     EXPECT_EQ(farFeet, 2) << seed;
-    EXPECT_LT(glm::length(motion.frames.back().jointsWorld[0] - scene.goalRoot), scene.goalTolerance) << seed;
+    EXPECT_LT(glm::length(motion.frames.back().jointsWorld[0] - plan.environment->scene.goalRoot), plan.environment->scene.goalTolerance) << seed;
   }
 }
 
