@@ -290,7 +290,7 @@ class Scramble {
             placed = hangFeet(press);
           }
     if (!placed) return why("press-up: no pressed posture above the hands"), false;
-    const ClimbKey& low = keys.back();
+    const ClimbKey low = keys.back();  // a copy: keys grows below
     const glm::dvec3 from(low.q[0], low.q[1], low.q[2]), to(press.q[0], press.q[1], press.q[2]);
     const int rises = int(std::ceil(glm::length(to - from) / 0.15));
     for (int i = 1; i < rises; ++i) {
