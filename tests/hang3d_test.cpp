@@ -27,6 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using clamber::testing::jointIndex;
+using clamber::testing::readJson;
 using clamber::testing::runClamber;
 using clamber::testing::scratchFolder;
 using clamber::testing::shellQuote;
@@ -34,11 +35,6 @@ using nlohmann::json;
 
 const std::string kLedgeHang3d = std::string(CLAMBER_SOURCE_DIR) + "/meshes/ledgehang3d/";
 constexpr double kLipY = 1.98, kLipZ = 0.2, kSlabX1 = 4.35;  // tools/make_scenes.py
-
-json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  return json::parse(in);
-}
 
 // The ground's height under x: the platform, the pit, the landing.
 double groundAt(double x) { return x < 1.0 ? 0.0 : x < 3.5 ? -1.8 : -0.4; }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -39,6 +40,19 @@ bool allAt(const std::vector<double>& heights, double y) {
   for (double h : heights)
     if (std::abs(h - y) > 0.02) return false;
   return !heights.empty();
+}
+
+// The first and last frame whose mode is free ({0, 0} when none is); every free frame holds
+// nothing (a test failure names the seed).
+std::pair<std::size_t, std::size_t> freeFrames(const json& frames, int seed) {
+  std::size_t first = 0, last = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i]["mode"] != "free") continue;
+    EXPECT_TRUE(frames[i]["contacts"].empty()) << "seed " << seed;
+    if (first == 0) first = i;
+    last = i;
+  }
+  return {first, last};
 }
 
 // Plans the bundled scene over two seeds with a 60 s limit, verifies each motion and hands it
@@ -183,13 +197,7 @@ TEST(Locomotion2d, StepsOffALedgeDeeperThanALegAndDrops) {
   planEachSeed("lowerdown2d", [](const json& motion, int seed) {
     const json& frames = motion["frames"];
     const double fps = motion["fps"].get<double>();
-    std::size_t first = 0, last = 0;
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      if (frames[i]["mode"] != "free") continue;
-      EXPECT_TRUE(frames[i]["contacts"].empty()) << "seed " << seed;
-      if (first == 0) first = i;
-      last = i;
-    }
+    const auto [first, last] = freeFrames(frames, seed);
     ASSERT_GT(first, 0u) << "seed " << seed << ": no fall";
     EXPECT_TRUE(allAt(holdsOf(motion, frames[first - 1]).feet, 1.3)) << "seed " << seed << ": the fall does not start on the top";
     EXPECT_TRUE(allAt(holdsOf(motion, frames[last + 1]).feet, 0.0)) << "seed " << seed << ": the fall does not land on the ground";
@@ -213,13 +221,7 @@ TEST(Locomotion2d, StepsOffA185mLedgeWithAFallAt60Fps) {
     const json& frames = motion["frames"];
     const double fps = motion["fps"].get<double>();
     EXPECT_EQ(fps, 60.0) << "seed " << seed;
-    std::size_t first = 0, last = 0;
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      if (frames[i]["mode"] != "free") continue;
-      EXPECT_TRUE(frames[i]["contacts"].empty()) << "seed " << seed;
-      if (first == 0) first = i;
-      last = i;
-    }
+    const auto [first, last] = freeFrames(frames, seed);
     ASSERT_GT(first, 1u) << "seed " << seed << ": no fall";
     const Holds before = holdsOf(motion, frames[first - 1]);
     EXPECT_TRUE(before.hands.empty() && allAt(before.feet, 1.85)) << "seed " << seed << ": the fall does not start on the top";

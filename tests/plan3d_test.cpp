@@ -20,6 +20,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using clamber::testing::readJson;
 using clamber::testing::runClamber;
 using clamber::testing::scratchFolder;
 using clamber::testing::shellQuote;
@@ -27,11 +28,6 @@ using clamber::testing::slurpFile;
 using nlohmann::json;
 
 std::string bundled(const std::string& scene) { return std::string(CLAMBER_SOURCE_DIR) + "/meshes/" + scene + "/scene.json"; }
-
-json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  return json::parse(in);
-}
 
 // Plans a scene with a seed into `out`; expects exit 0 and a motion `clamber verify` accepts.
 json planAndVerify(const std::string& scene, int seed, const fs::path& out) {

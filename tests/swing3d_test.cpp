@@ -25,6 +25,7 @@ namespace clamber {
 namespace {
 
 namespace fs = std::filesystem;
+using clamber::testing::readJson;
 using clamber::testing::runClamber;
 using clamber::testing::scratchFolder;
 using clamber::testing::shellQuote;
@@ -32,11 +33,6 @@ using nlohmann::json;
 
 const std::string kBars3d = std::string(CLAMBER_SOURCE_DIR) + "/meshes/bars3d/";
 constexpr double kRungUnderside = 1.98, kFirstRung = 0.55, kRungSpacing = 0.375;  // tools/make_scenes.py
-
-json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  return json::parse(in);
-}
 
 // bars3d's mesh with every vertex of the solids whose name starts with `prefix` moved by
 // `shift` (a solid moved as a whole stays closed), or with their faces left out when `drop`.
