@@ -70,31 +70,32 @@ std::optional<Leg> nextLeg(const Environment& env, const CharacterModel& charact
   if (const std::optional<MonkeyBars> here = findMonkeyBars(env, at, goal)) swingFrom(at, *here, 0.0);
   if (const std::optional<BarsAhead> ahead = findMonkeyBarsAhead(env, at, goal, pelvisHeight))
     swingFrom(ahead->entry, ahead->bars, ahead->along);
-  for (const FoundWall& wall : findClimbWallsAhead(env, at, goal)) {
-    const double along = horizontalDistance(wall.edge, at);
-    if (best && best->along <= along) break;
-    const std::optional<glm::dvec3> foot = wallFoot(env, character, wall, params, searchEnd);
-    if (!foot) continue;
-    Leg leg;
-    leg.kind = Leg::Kind::Climb, leg.wall = wall, leg.entry = *foot, leg.along = along;
-    leg.exit = wall.edge - wall.wall.outward * 0.3;
-    leg.exit.y = wall.topGround + pelvisHeight;
-    best = leg;
-    break;
-  }
-  // An edge ahead on the ground the way stands on, with holds down its face: climbed down from
-  // a turning place behind the edge to the wall's foot below.
-  for (const FoundWall& wall : findDownClimbsAhead(env, at, goal)) {
-    const double along = horizontalDistance(wall.edge, at);
-    if (best && best->along <= along) break;
-    const std::optional<glm::dvec3> foot = wallFoot(env, character, wall, params, searchEnd);
-    if (!foot) continue;
-    Leg leg;
-    leg.kind = Leg::Kind::DownClimb, leg.wall = wall, leg.entry = downClimbEntry(wall, params), leg.exit = *foot;
-    leg.along = along;
-    best = leg;
-    break;
-  }
+  // The nearest of `walls` with a standing place at its foot, as a leg of `kind`: a climb
+  // from the foot to the top behind the edge, or a climb down from a turning place behind the
+  // edge to the foot below.
+  auto wallLeg = [&](const std::vector<FoundWall>& walls, Leg::Kind kind) {
+    for (const FoundWall& wall : walls) {
+      const double along = horizontalDistance(wall.edge, at);
+      if (best && best->along <= along) return;
+      const std::optional<glm::dvec3> foot = wallFoot(env, character, wall, params, searchEnd);
+      if (!foot) continue;
+      Leg leg;
+      leg.kind = kind, leg.wall = wall, leg.along = along;
+      if (kind == Leg::Kind::Climb) {
+        leg.entry = *foot;
+        leg.exit = wall.edge - wall.wall.outward * 0.3;
+        leg.exit.y = wall.topGround + pelvisHeight;
+      } else {
+        leg.entry = downClimbEntry(wall, params);
+        leg.exit = *foot;
+      }
+      best = leg;
+      return;
+    }
+  };
+  wallLeg(findClimbWallsAhead(env, at, goal), Leg::Kind::Climb);
+  // An edge ahead on the ground the way stands on, with holds down its face.
+  wallLeg(findDownClimbsAhead(env, at, goal), Leg::Kind::DownClimb);
   // A gap in the ground ahead beside a wall of holds: crossed on them.
   if (const std::optional<FoundTraverse> traverse = findTraverseAhead(env, at, goal, params))
     if (!best || traverse->along < best->along) {
@@ -129,15 +130,15 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
     legs.push_back(*leg);
     at = leg->exit;
   }
-  // No obstacle with a leg: the climbing route's own answer (the walking guide's reason, or why
-  // the wall there is not climbed from this start). A single climb from the start is the
-  // climbing route itself (its wall found from the goal's ground, as before the chain).
   // No wall with hand holds and no bars, but a top at chest height: scrambled up on its own
   // surface (ScrambleRoute.h).
   if (legs.empty() && !findClimbWall(env))
     if (const std::optional<FoundScramble> rock = findScramble(env))
       return planScrambleRoute(env, character, params, *rock, seed, searchEnd, finishEnd, progress,
                                walkingFailure + "; scrambling up: ");
+  // No obstacle with a leg: the climbing route's own answer (the walking guide's reason, or why
+  // the wall there is not climbed from this start). A single climb from the start is the
+  // climbing route itself (its wall found from the goal's ground, as before the chain).
   if (legs.empty() || (legs.size() == 1 && legs[0].kind == Leg::Kind::Climb))
     return planClimbRoute(env, character, params, seed, searchEnd, finishEnd, progress, walkingFailure);
   const int count = int(legs.size());
