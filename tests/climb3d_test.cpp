@@ -1,4 +1,4 @@
-// Climbing in 3D, phase 1 (src/planner/ClimbPlanner.h): the hold sequence up the bundled
+// Climbing in 3D, phase 1 (src/legs/climb/ClimbPlanner.h): the hold sequence up the bundled
 // climbwall3d from its automatic grasps, checked against the humanoid's own limb IK.
 #include <cmath>
 #include <string>
@@ -14,7 +14,7 @@
 #include "src/character/Skeleton.h"
 #include "src/motion/Motion.h"
 #include "src/motion/Verify.h"
-#include "src/planner/ClimbPlanner.h"
+#include "src/legs/climb/ClimbPlanner.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
 

@@ -1,4 +1,4 @@
-// Climbing in `clamber plan` (src/planner/ClimbRoute.h): the wall found between start and
+// Climbing in `clamber plan` (src/legs/climb/ClimbRoute.h): the wall found between start and
 // goal, the plan up climbwall3d end to end (walk, climb, walk; verified), and what a climb
 // needs of its scene (a wall, holds in reach, a start at the wall's foot).
 #include <chrono>
@@ -13,7 +13,7 @@
 
 #include "geometry/Error.h"
 #include "src/motion/Motion.h"
-#include "src/planner/ClimbRoute.h"
+#include "src/legs/climb/ClimbRoute.h"
 #include "src/planner/PlanScene.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"

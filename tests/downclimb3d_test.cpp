@@ -1,4 +1,4 @@
-// Climbing down in `clamber plan` (src/planner/DownClimb.h): the edge found ahead on the ground
+// Climbing down in `clamber plan` (src/legs/climb/DownClimb.h): the edge found ahead on the ground
 // the way stands on, and downclimb3d planned end to end over two seeds (walk, climb down, walk;
 // verified; the feet going down the jugs ahead of the hands).
 #include <algorithm>
@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "src/motion/Motion.h"
-#include "src/planner/ClimbRoute.h"
+#include "src/legs/climb/ClimbRoute.h"
 #include "src/planner/PlanScene.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"

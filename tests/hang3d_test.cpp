@@ -1,4 +1,4 @@
-// Hanging from a ledge's lip in 3D (issue 11, item 2; src/planner/SwingPlanner.h, lips in
+// Hanging from a ledge's lip in 3D (issue 11, item 2; src/legs/swing/SwingPlanner.h, lips in
 // docs/grasps.md): the bundled ledgehang3d's slab lip found from its automatic grasps as a
 // traverse along the way, and `clamber plan` crossing the pit on it end to end (walk, swing,
 // the drop, walk) with motions `clamber verify` accepts: hands only on the lip while
@@ -16,7 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "src/planner/SwingPlanner.h"
+#include "src/legs/swing/SwingPlanner.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
 #include "tests/support/MotionJson.h"

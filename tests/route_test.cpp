@@ -1,4 +1,4 @@
-// The humanoid's route (src/planner/RoutePlanner.h): course3d's obstacles found in order
+// The humanoid's route (src/route/RoutePlanner.h): course3d's obstacles found in order
 // along the way, and course3d planned as one chain of legs — walk, crawl through the tunnel,
 // climb the wall and top out, swing along the monkey bars, drop, walk — verified end to end.
 #include <algorithm>
@@ -15,9 +15,9 @@
 
 #include "src/character/Character.h"
 #include "src/motion/Motion.h"
-#include "src/planner/ClimbRoute.h"
+#include "src/legs/climb/ClimbRoute.h"
 #include "src/planner/PlanScene.h"
-#include "src/planner/SwingPlanner.h"
+#include "src/legs/swing/SwingPlanner.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
 #include "tests/support/RunClamber.h"

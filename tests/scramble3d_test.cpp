@@ -1,4 +1,4 @@
-// Scrambling onto a rounded top in `clamber plan` (src/planner/ScrambleRoute.h): the obstacle
+// Scrambling onto a rounded top in `clamber plan` (src/legs/climb/ScrambleRoute.h): the obstacle
 // found between start and goal, and meshes/boulder3d end to end (walk, climb, walk; verified),
 // the hands on holds of the top while the feet are off the ground.
 #include <chrono>
@@ -9,7 +9,7 @@
 
 #include "src/motion/Motion.h"
 #include "src/planner/PlanScene.h"
-#include "src/planner/ScrambleRoute.h"
+#include "src/legs/climb/ScrambleRoute.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
 #include "tests/support/PlannedScene.h"

@@ -1,4 +1,4 @@
-// Swinging in 3D (src/planner/SwingPlanner.h, issue 11): the monkey bars of the bundled
+// Swinging in 3D (src/legs/swing/SwingPlanner.h, issue 11): the monkey bars of the bundled
 // bars3d, found from its automatic grasps; `clamber plan` crossing them end to end (walk,
 // swing, the drop, walk) with motions `clamber verify` accepts; and the preconditions of
 // hanging, swinging and dropping on variants of the scene that break one of each.
@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "src/planner/SwingPlanner.h"
+#include "src/legs/swing/SwingPlanner.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
 #include "tests/support/MotionJson.h"

@@ -1,4 +1,4 @@
-// Traversing in `clamber plan` (src/planner/Traverse.h): the gap beside a wall of holds found
+// Traversing in `clamber plan` (src/legs/climb/Traverse.h): the gap beside a wall of holds found
 // ahead, and traverse3d planned end to end over two seeds (walk, climb across, walk; verified;
 // over the gap the humanoid hangs on its hands with the feet on the jugs, the hands moving
 // sideways from hold to hold).
@@ -12,7 +12,7 @@
 #include "src/motion/Motion.h"
 #include "src/planner/PlanScene.h"
 #include "src/planner/Planner.h"
-#include "src/planner/Traverse.h"
+#include "src/legs/climb/Traverse.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
 #include "tests/support/PlannedScene.h"

@@ -12,8 +12,8 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
-#include "src/planner/GuidePlanner.h"
-#include "src/planner/RoutePlanner.h"
+#include "src/legs/walk/GuidePlanner.h"
+#include "src/route/RoutePlanner.h"
 #include "src/planner/Path.h"
 #include "src/planner/PostureMoves.h"
 #include "src/planner/StartCheck.h"

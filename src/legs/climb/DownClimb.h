@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "src/planner/ClimbPlanner.h"
-#include "src/planner/ClimbRoute.h"
+#include "src/legs/climb/ClimbPlanner.h"
+#include "src/legs/climb/ClimbRoute.h"
 #include "src/planner/Planner.h"
 
 namespace clamber {

@@ -1,4 +1,4 @@
-#include "src/planner/Traverse.h"
+#include "src/legs/climb/Traverse.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 
 #include <glm/geometric.hpp>
 
-#include "src/planner/ClimbRoute.h"
-#include "src/planner/DownClimb.h"
-#include "src/planner/GuidePlanner.h"
-#include "src/planner/LegEnvironment.h"
+#include "src/legs/climb/ClimbRoute.h"
+#include "src/legs/climb/DownClimb.h"
+#include "src/legs/walk/GuidePlanner.h"
+#include "src/legs/LegEnvironment.h"
 
 namespace clamber {
 namespace {

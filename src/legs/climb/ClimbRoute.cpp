@@ -1,4 +1,4 @@
-#include "src/planner/ClimbRoute.h"
+#include "src/legs/climb/ClimbRoute.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,8 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
-#include "src/planner/GuidePlanner.h"
-#include "src/planner/LegEnvironment.h"
+#include "src/legs/walk/GuidePlanner.h"
+#include "src/legs/LegEnvironment.h"
 
 namespace clamber {
 namespace {

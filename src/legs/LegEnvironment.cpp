@@ -1,10 +1,10 @@
-#include "src/planner/LegEnvironment.h"
+#include "src/legs/LegEnvironment.h"
 
 #include <exception>
 
 #include <glm/geometric.hpp>
 
-#include "src/planner/GuidePlanner.h"
+#include "src/legs/walk/GuidePlanner.h"
 
 namespace clamber {
 

@@ -1,4 +1,4 @@
-#include "src/planner/CrawlGait.h"
+#include "src/legs/walk/CrawlGait.h"
 
 #include <algorithm>
 #include <cmath>

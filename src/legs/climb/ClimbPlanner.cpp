@@ -1,4 +1,4 @@
-#include "src/planner/ClimbPlanner.h"
+#include "src/legs/climb/ClimbPlanner.h"
 
 #include <algorithm>
 #include <cmath>

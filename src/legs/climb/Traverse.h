@@ -20,7 +20,7 @@
 #include <optional>
 #include <string>
 
-#include "src/planner/ClimbPlanner.h"
+#include "src/legs/climb/ClimbPlanner.h"
 #include "src/planner/Planner.h"
 
 namespace clamber {

@@ -36,7 +36,7 @@
 #include <string>
 #include <vector>
 
-#include "src/planner/ClimbPlanner.h"
+#include "src/legs/climb/ClimbPlanner.h"
 #include "src/planner/Planner.h"
 
 namespace clamber {

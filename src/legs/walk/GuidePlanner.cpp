@@ -1,4 +1,4 @@
-#include "src/planner/GuidePlanner.h"
+#include "src/legs/walk/GuidePlanner.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -14,7 +14,7 @@
 
 #include "geometry/Error.h"
 #include "src/planner/Contacts.h"
-#include "src/planner/CrawlGait.h"
+#include "src/legs/walk/CrawlGait.h"
 #include "src/planner/Path.h"
 
 namespace clamber {

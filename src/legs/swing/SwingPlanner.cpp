@@ -1,4 +1,4 @@
-#include "src/planner/SwingPlanner.h"
+#include "src/legs/swing/SwingPlanner.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,8 +13,8 @@
 
 #include "geometry/Error.h"
 #include "src/planner/Contacts.h"
-#include "src/planner/GuidePlanner.h"
-#include "src/planner/LegEnvironment.h"
+#include "src/legs/walk/GuidePlanner.h"
+#include "src/legs/LegEnvironment.h"
 #include "src/planner/Path.h"
 
 namespace clamber {

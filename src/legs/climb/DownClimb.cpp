@@ -1,4 +1,4 @@
-#include "src/planner/DownClimb.h"
+#include "src/legs/climb/DownClimb.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,8 +9,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "src/planner/GuidePlanner.h"
-#include "src/planner/LegEnvironment.h"
+#include "src/legs/walk/GuidePlanner.h"
+#include "src/legs/LegEnvironment.h"
 
 namespace clamber {
 namespace {

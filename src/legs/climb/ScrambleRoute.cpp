@@ -1,4 +1,4 @@
-#include "src/planner/ScrambleRoute.h"
+#include "src/legs/climb/ScrambleRoute.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +12,9 @@
 #include <glm/geometric.hpp>
 
 #include "src/character/Skeleton.h"
-#include "src/planner/ClimbPlanner.h"
-#include "src/planner/GuidePlanner.h"
-#include "src/planner/LegEnvironment.h"
+#include "src/legs/climb/ClimbPlanner.h"
+#include "src/legs/walk/GuidePlanner.h"
+#include "src/legs/LegEnvironment.h"
 
 namespace clamber {
 namespace {

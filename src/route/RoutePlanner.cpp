@@ -1,4 +1,4 @@
-#include "src/planner/RoutePlanner.h"
+#include "src/route/RoutePlanner.h"
 
 #include <cmath>
 #include <cstdio>
@@ -10,13 +10,13 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
-#include "src/planner/ClimbRoute.h"
-#include "src/planner/DownClimb.h"
-#include "src/planner/GuidePlanner.h"
-#include "src/planner/LegEnvironment.h"
-#include "src/planner/ScrambleRoute.h"
-#include "src/planner/SwingPlanner.h"
-#include "src/planner/Traverse.h"
+#include "src/legs/climb/ClimbRoute.h"
+#include "src/legs/climb/DownClimb.h"
+#include "src/legs/walk/GuidePlanner.h"
+#include "src/legs/LegEnvironment.h"
+#include "src/legs/climb/ScrambleRoute.h"
+#include "src/legs/swing/SwingPlanner.h"
+#include "src/legs/climb/Traverse.h"
 
 namespace clamber {
 namespace {
