@@ -25,6 +25,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <tuple>
 
@@ -847,6 +848,79 @@ class Extractor {
     return static_cast<int>(face);
   }
 
+  // A convex, roughly level edge (a..b between faces t1 and t2) to walk across: where it
+  // runs, the faces' corners on it, and the axis its lattice samples follow.
+  struct LevelEdge {
+    glm::dvec3 A{0.0}, along{0.0}, direction{0.0};
+    int corner1 = -1, corner2 = -1, axis = 0;
+    double lo = 0.0, hi = 0.0;
+  };
+  std::optional<LevelEdge> convexLevelEdge(std::size_t t1, std::size_t t2, std::uint32_t a, std::uint32_t b) const {
+    LevelEdge edge;
+    edge.A = glm::dvec3(mesh_.vertices[a]);
+    edge.along = glm::dvec3(mesh_.vertices[b]) - edge.A;
+    const double length = glm::length(edge.along);
+    if (length < 1e-9) return std::nullopt;
+    edge.direction = edge.along / length;
+    if (std::abs(edge.direction.y) >= params_.edgeMaxRise) return std::nullopt;
+    if (turnBetween(t1, t2, edge.A + 0.5 * edge.along) <= 0.0) return std::nullopt;  // concave
+    edge.corner1 = cornerOf(t1, a, b);
+    edge.corner2 = cornerOf(t2, a, b);
+    if (edge.corner1 < 0 || edge.corner2 < 0) return std::nullopt;
+    edge.axis = std::abs(edge.direction.x) >= std::abs(edge.direction.z) ? 0 : 2;
+    const glm::dvec3 B = edge.A + edge.along;
+    edge.lo = std::min(edge.A[edge.axis], B[edge.axis]);
+    edge.hi = std::max(edge.A[edge.axis], B[edge.axis]);
+    return edge;
+  }
+
+  // Calls f(p, path, end1, end2, middle) at each lattice sample p of the edge: `path` is the
+  // surface's cross-section through p, `reach` metres each way, in order from its end on face
+  // t1's side (end1) to its end on t2's side (end2); path[middle] is the edge itself.
+  template <typename F>
+  void forEachCrossSection(std::size_t t1, std::size_t t2, const LevelEdge& edge, double reach, F&& f) const {
+    std::vector<Crossing> side1, side2, path;
+    forLatticeValues(edge.lo, edge.hi, params_.spacing, [&](double c) {
+      const double s = (c - edge.A[edge.axis]) / edge.along[edge.axis];
+      const glm::dvec3 p = edge.A + s * edge.along;
+      side1.clear();
+      side2.clear();
+      const int end1 = walkCrossSection(t1, edge.corner1, p, edge.direction, reach, side1);
+      const int end2 = walkCrossSection(t2, edge.corner2, p, edge.direction, reach, side2);
+      path.assign(side1.rbegin(), side1.rend());
+      const std::size_t middle = path.size();
+      Crossing here;
+      here.point = p;
+      here.from = static_cast<int>(t1);
+      here.to = static_cast<int>(t2);
+      here.turn = turnBetween(t1, t2, p);
+      path.push_back(here);
+      path.insert(path.end(), side2.begin(), side2.end());
+      f(p, path, end1, end2, middle);
+    });
+  }
+
+  // The cross-section's middle bend: the crossing (with weight(x) > 0) whose own half-turn
+  // mark lies nearest half the total weighted turn; ties within 1e-5 rad (the normals come
+  // from float vertices) go to the higher point when preferHigher, else the lower.
+  template <typename W>
+  static std::size_t middleBend(const std::vector<Crossing>& path, double total, std::size_t fallback, bool preferHigher,
+                                W&& weight) {
+    std::size_t best = fallback;
+    double bestOffset = HUGE_VAL, before = 0.0;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      const double w = weight(path[i]);
+      const double offset = std::abs(before + 0.5 * w - 0.5 * total);
+      const bool better = preferHigher ? path[i].point.y > path[best].point.y : path[i].point.y < path[best].point.y;
+      if (w > 1e-6 && (offset < bestOffset - 1e-5 || (offset < bestOffset + 1e-5 && better))) {
+        best = i;
+        bestOffset = offset;
+      }
+      before += w;
+    }
+    return best;
+  }
+
   // Rounded and chamfered rims (as rimWidth in 2D): from a convex, roughly horizontal edge
   // too blunt to hold on its own, the surface is walked across in the plane normal to the
   // edge, rimWidth/2 each way; when its blunt turns over that stretch sum to more than
@@ -860,58 +934,21 @@ class Extractor {
     // Sharp edges hold on their own (sampleEdge); below 1 degree an edge is part of a smooth
     // surface, not of a rim a hand could find (and a terrain has millions of those).
     if (cosAngle < cosEdge || cosAngle > std::cos(1.0 * kDegree)) return;
-    const glm::dvec3 A(mesh_.vertices[a]), B(mesh_.vertices[b]);
-    const glm::dvec3 along = B - A;
-    const double length = glm::length(along);
-    if (length < 1e-9) return;
-    const glm::dvec3 direction = along / length;
-    if (std::abs(direction.y) >= params_.edgeMaxRise) return;
-    if (turnBetween(t1, t2, A + 0.5 * along) <= 0.0) return;  // concave
-    if (f1.normal.y <= 0.0 && f2.normal.y <= 0.0) return;      // the rim must rise to a top
+    if (f1.normal.y <= 0.0 && f2.normal.y <= 0.0) return;  // the rim must rise to a top
+    const std::optional<LevelEdge> edge = convexLevelEdge(t1, t2, a, b);
+    if (!edge) return;
+    const glm::dvec3 direction = edge->direction;
     const double threshold = params_.edgeAngleDeg * kDegree;
-    const double half = 0.5 * params_.rimWidth;
-    const int axis = std::abs(direction.x) >= std::abs(direction.z) ? 0 : 2;
-    const double lo = std::min(A[axis], B[axis]), hi = std::max(A[axis], B[axis]);
-    const int c1 = cornerOf(t1, a, b), c2 = cornerOf(t2, a, b);
-    if (c1 < 0 || c2 < 0) return;
-    refuseTooManySamples(holds.size() + (hi - lo) / params_.spacing);
-    std::vector<Crossing> side1, side2, path;
-    forLatticeValues(lo, hi, params_.spacing, [&](double c) {
-      const double s = (c - A[axis]) / (B[axis] - A[axis]);
-      const glm::dvec3 p = A + s * along;
-      side1.clear();
-      side2.clear();
-      const int end1 = walkCrossSection(t1, c1, p, direction, half, side1);
-      const int end2 = walkCrossSection(t2, c2, p, direction, half, side2);
-      // The stretch in order, from the end on face t1's side to the end on t2's side.
-      path.clear();
-      for (auto it = side1.rbegin(); it != side1.rend(); ++it) path.push_back(*it);
-      Crossing middle;
-      middle.point = p;
-      middle.from = static_cast<int>(t1);
-      middle.to = static_cast<int>(t2);
-      middle.turn = turnBetween(t1, t2, p);
-      path.push_back(middle);
-      for (const Crossing& x : side2) path.push_back(x);
+    refuseTooManySamples(holds.size() + (edge->hi - edge->lo) / params_.spacing);
+    forEachCrossSection(t1, t2, *edge, 0.5 * params_.rimWidth, [&](const glm::dvec3&, const std::vector<Crossing>& path,
+                                                                    int end1, int end2, std::size_t) {
       auto blunt = [&](const Crossing& x) { return x.turn > threshold ? 0.0 : x.turn; };
       double total = 0.0;
       for (const Crossing& x : path) total += blunt(x);
       if (total <= threshold) return;
-      // The rim's middle: the bend whose own half-turn mark is nearest half the total (ties:
-      // the higher one, where a hand hooks over). Flat crossings (a quad's diagonal) are no
-      // bend: on a chamfer the middle would fall anywhere along one.
-      std::size_t best = path.size() - 1;
-      double bestOffset = HUGE_VAL, before = 0.0;
-      for (std::size_t i = 0; i < path.size(); ++i) {
-        const double offset = std::abs(before + 0.5 * blunt(path[i]) - 0.5 * total);
-        const bool bend = blunt(path[i]) > 1e-6;
-        // Ties within 1e-5 rad: the normals come from float vertices.
-        if (bend && (offset < bestOffset - 1e-5 || (offset < bestOffset + 1e-5 && path[i].point.y > path[best].point.y))) {
-          best = i;
-          bestOffset = offset;
-        }
-        before += blunt(path[i]);
-      }
+      // The rim's middle (ties: the higher bend, where a hand hooks over). Flat crossings (a
+      // quad's diagonal) are no bend: on a chamfer the middle would fall anywhere along one.
+      const std::size_t best = middleBend(path, total, path.size() - 1, /*preferHigher=*/true, blunt);
       const Face &e1 = faces_[static_cast<std::size_t>(end1)], &e2 = faces_[static_cast<std::size_t>(end2)];
       const glm::dvec3 sum = e1.normal + e2.normal;
       if (glm::length(sum) < 1e-9) return;
@@ -969,55 +1006,22 @@ class Extractor {
     if (faces_.normal(t1).y >= 0.0 && faces_.normal(t2).y >= 0.0) return;
     const Face &f1 = faces_[t1], &f2 = faces_[t2];
     if (glm::dot(f1.normal, f2.normal) > std::cos(1.0 * kDegree)) return;  // part of a smooth surface
-    const glm::dvec3 A(mesh_.vertices[a]), B(mesh_.vertices[b]);
-    const glm::dvec3 along = B - A;
-    const double length = glm::length(along);
-    if (length < 1e-9) return;
-    const glm::dvec3 direction = along / length;
-    if (std::abs(direction.y) >= params_.edgeMaxRise) return;
-    if (turnBetween(t1, t2, A + 0.5 * along) <= 0.0) return;  // concave
-    const int c1 = cornerOf(t1, a, b), c2 = cornerOf(t2, a, b);
-    if (c1 < 0 || c2 < 0) return;
-    const double reach = 0.6 * params_.rimWidth, threshold = params_.edgeAngleDeg * kDegree;
-    const int axis = std::abs(direction.x) >= std::abs(direction.z) ? 0 : 2;
-    const double lo = std::min(A[axis], B[axis]), hi = std::max(A[axis], B[axis]);
-    refuseTooManySamples(lips.size() + (hi - lo) / params_.spacing);
-    std::vector<Crossing> side1, side2, path;
-    forLatticeValues(lo, hi, params_.spacing, [&](double c) {
-      const double s = (c - A[axis]) / (B[axis] - A[axis]);
-      const glm::dvec3 p = A + s * along;
-      side1.clear();
-      side2.clear();
-      const int end1 = walkCrossSection(t1, c1, p, direction, reach, side1);
-      const int end2 = walkCrossSection(t2, c2, p, direction, reach, side2);
+    const std::optional<LevelEdge> edge = convexLevelEdge(t1, t2, a, b);
+    if (!edge) return;
+    const double threshold = params_.edgeAngleDeg * kDegree;
+    refuseTooManySamples(lips.size() + (edge->hi - edge->lo) / params_.spacing);
+    forEachCrossSection(t1, t2, *edge, 0.6 * params_.rimWidth, [&](const glm::dvec3& p, const std::vector<Crossing>& path,
+                                                                    int end1, int end2, std::size_t here) {
       const Face &e1 = faces_[static_cast<std::size_t>(end1)], &e2 = faces_[static_cast<std::size_t>(end2)];
       const Face& under = e1.normal.y <= e2.normal.y ? e1 : e2;
       const Face& side = e1.normal.y <= e2.normal.y ? e2 : e1;
       if (under.normal.y > -cosSlope_ || std::abs(side.normal.y) >= cosSlope_) return;
-      path.clear();
-      for (auto it = side1.rbegin(); it != side1.rend(); ++it) path.push_back(*it);
-      const std::size_t here = path.size();
-      Crossing middle;
-      middle.point = p;
-      middle.turn = turnBetween(t1, t2, p);
-      path.push_back(middle);
-      for (const Crossing& x : side2) path.push_back(x);
       double total = 0.0;
       for (const Crossing& x : path) total += x.turn;
       if (total <= threshold) return;
-      // The middle bend: the one whose half-turn mark is nearest half the total (ties: the
-      // lower, nearer the underside a hand hooks).
-      std::size_t best = here;
-      double bestOffset = HUGE_VAL, before = 0.0;
-      for (std::size_t i = 0; i < path.size(); ++i) {
-        const double offset = std::abs(before + 0.5 * path[i].turn - 0.5 * total);
-        if (path[i].turn > 1e-6 &&
-            (offset < bestOffset - 1e-5 || (offset < bestOffset + 1e-5 && path[i].point.y < path[best].point.y))) {
-          best = i;
-          bestOffset = offset;
-        }
-        before += path[i].turn;
-      }
+      // The middle bend (ties: the lower, nearer the underside a hand hooks).
+      const std::size_t best =
+          middleBend(path, total, here, /*preferHigher=*/false, [](const Crossing& x) { return x.turn; });
       if (best != here) return;  // the edge that is the middle bend makes the point
       Candidate lip;
       lip.grasp.p = p;
