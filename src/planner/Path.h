@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "src/motion/Motion.h"
 #include "src/planner/Contacts.h"
 
 namespace clamber {
@@ -20,6 +21,9 @@ using Path = std::vector<PathNode>;
 
 // Largest displacement of any joint between two poses [m].
 double maxJointDisplacement(const Pose& a, const Pose& b);
+
+// The motion frame of a path node: its first `dof` coordinates, mode, joints and contacts.
+MotionFrame motionFrameOf(const PathNode& node, int dof);
 
 // Frames at `frameStep` of fastest-joint travel apart, picked from dense postures (a few
 // centimetres apart); every contact change is kept, with the posture before it.

@@ -1258,34 +1258,7 @@ void buildMotion(const Path& frames, const ContactKinematics& kin, double fps, M
   motion.skeleton = character.skeleton();
   motion.grasps = kin.environment().grasps;
   motion.frames.clear();
-  for (const PathNode& node : frames) {
-    MotionFrame frame;
-    frame.q.assign(node.q.values.begin(), node.q.values.begin() + character.dof());
-    frame.mode = node.mode;
-    frame.jointsWorld.assign(node.pose.joints.begin(), node.pose.joints.begin() + node.pose.size);
-    frame.contacts = node.contacts.list();
-    motion.frames.push_back(std::move(frame));
-  }
-}
-
-void summarise(const Path& frames, PlanReport& report) {
-  report.frames = frames.size();
-  report.modesUsed.clear();
-  report.pathLengthMetres = 0.0;
-  report.modeChanges = 0;
-  report.graspChanges = 0;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const std::string name = modeName(frames[i].mode);
-    if (std::find(report.modesUsed.begin(), report.modesUsed.end(), name) == report.modesUsed.end())
-      report.modesUsed.push_back(name);
-    if (i == 0) continue;
-    report.pathLengthMetres += glm::length(frames[i].pose[0] - frames[i - 1].pose[0]);
-    if (frames[i].mode != frames[i - 1].mode) ++report.modeChanges;
-    for (int e = 0; e < kEffectorCount; ++e)
-      if (frames[i].contacts.grasp[std::size_t(e)] != frames[i - 1].contacts.grasp[std::size_t(e)] &&
-          frames[i].contacts.holds(e))
-        ++report.graspChanges;
-  }
+  for (const PathNode& node : frames) motion.frames.push_back(motionFrameOf(node, character.dof()));
 }
 
 }  // namespace
@@ -1316,10 +1289,7 @@ PlanResult planMotion(const Environment& environment, const CharacterModel& char
              [&] { return Clock::now() >= finishEnd; });
   const Path frames = resampleEvenly(search.path(), search.kinematics(), params.playbackSpeed / search.frameRate());
   buildMotion(frames, search.kinematics(), search.frameRate(), result.motion);
-  const std::size_t backtracks = report.backtracks, walks = report.randomWalks;
-  summarise(frames, report);
-  report.backtracks = backtracks;
-  report.randomWalks = walks;
+  summariseMotion(result.motion, report);  // backtracks and random walks stay the search's
   report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
   result.report = report;
   return result;

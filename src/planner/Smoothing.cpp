@@ -7,6 +7,15 @@
 
 namespace clamber {
 
+MotionFrame motionFrameOf(const PathNode& node, int dof) {
+  MotionFrame frame;
+  frame.q.assign(node.q.values.begin(), node.q.values.begin() + dof);
+  frame.mode = node.mode;
+  frame.jointsWorld.assign(node.pose.joints.begin(), node.pose.joints.begin() + node.pose.size);
+  frame.contacts = node.contacts.list();
+  return frame;
+}
+
 double maxJointDisplacement(const Pose& a, const Pose& b) {
   double best = 0.0;
   for (int j = 0; j < a.size; ++j) best = std::max(best, glm::length(a[j] - b[j]));

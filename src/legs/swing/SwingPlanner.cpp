@@ -677,15 +677,6 @@ class SwingBuilder {
   std::string failure_;
 };
 
-MotionFrame motionFrame(const PathNode& node, const CharacterModel& character) {
-  MotionFrame frame;
-  frame.q.assign(node.q.values.begin(), node.q.values.begin() + character.dof());
-  frame.mode = node.mode;
-  frame.jointsWorld.assign(node.pose.joints.begin(), node.pose.joints.begin() + node.pose.size);
-  frame.contacts = node.contacts.list();
-  return frame;
-}
-
 }  // namespace
 
 std::optional<glm::dvec3> swingLandingRoot(const Environment& environment, const CharacterModel& character,
@@ -764,7 +755,7 @@ PlanResult planSwingLeg(const Environment& environment, const CharacterModel& ch
   motion.skeleton = character.skeleton();
   motion.grasps = builder.grasps();
   for (const PathNode& node : builder.frames(params.playbackSpeed / params.fps))
-    motion.frames.push_back(motionFrame(node, character));
+    motion.frames.push_back(motionFrameOf(node, character.dof()));
   // The walker's first frame is the landing posture the arms came down to.
   motion.frames.insert(motion.frames.end(), walk.motion.frames.begin() + 1, walk.motion.frames.end());
   summariseMotion(motion, result.report);

@@ -1585,27 +1585,8 @@ PlanResult planAlongGuideFrom(const Environment& env, const CharacterModel& char
   motion.fps = params.fps;
   motion.skeleton = character.skeleton();
   motion.grasps = steps.grasps();
-  for (const PathNode& node : frames) {
-    MotionFrame frame;
-    frame.q.assign(node.q.values.begin(), node.q.values.begin() + character.dof());
-    frame.mode = node.mode;
-    frame.jointsWorld.assign(node.pose.joints.begin(), node.pose.joints.begin() + node.pose.size);
-    frame.contacts = node.contacts.list();
-    motion.frames.push_back(std::move(frame));
-  }
-  report.frames = frames.size();
-  report.modesUsed = {modeName(Mode::Walk)};
-  for (std::size_t i = 1; i < frames.size(); ++i) {
-    if (frames[i].mode != frames[i - 1].mode) {
-      ++report.modeChanges;
-      if (std::find(report.modesUsed.begin(), report.modesUsed.end(), modeName(frames[i].mode)) == report.modesUsed.end())
-        report.modesUsed.push_back(modeName(frames[i].mode));
-    }
-    report.pathLengthMetres += glm::length(frames[i].pose[0] - frames[i - 1].pose[0]);
-    for (int e = 0; e < kEffectorCount; ++e)
-      if (frames[i].contacts.holds(e) && frames[i].contacts.grasp[std::size_t(e)] != frames[i - 1].contacts.grasp[std::size_t(e)])
-        ++report.graspChanges;
-  }
+  for (const PathNode& node : frames) motion.frames.push_back(motionFrameOf(node, character.dof()));
+  summariseMotion(motion, report);
   const bool arrived = solved && !frames.empty() &&
                        glm::length(frames.back().pose[0] - scene.goalRoot) <= scene.goalTolerance;
   report.solved = arrived;
