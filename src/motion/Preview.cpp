@@ -15,6 +15,8 @@
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 
+#include "src/character/Character.h"
+
 namespace clamber {
 
 namespace {
@@ -256,8 +258,29 @@ PlaneFrame topView() {
   return view;
 }
 
-// Looking from +z towards -z: x right, y up, the slice plane at depth z.
-PlaneFrame sideView(double z) { return PlaneFrame::fromPointNormal(glm::dvec3(0, 0, z), glm::dvec3(0, 0, 1)); }
+// The side view looks across the way: from +z (x right, y up) when the pelvis travels
+// further along x than along z, else from -x (z right, y up: a way along z, a traverse
+// along a wall, seen end-on from +z, is seen from its side).
+struct SideAxis {
+  int depth = 2;                     // the world axis the cuts are taken at (2: z, 0: x)
+  glm::dvec3 towardsViewer{0, 0, 1};
+  std::string name = "from +z (x right, y up)", depthName = "z";
+};
+
+SideAxis sideAxisOf(const std::vector<glm::dvec3>& roots) {
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  for (const glm::dvec3& r : roots) lo = glm::min(lo, r), hi = glm::max(hi, r);
+  SideAxis axis;
+  if (hi.z - lo.z > hi.x - lo.x) axis = {0, glm::dvec3(-1, 0, 0), "from -x (z right, y up)", "x"};
+  return axis;
+}
+
+// The slice plane at `depth` along the side axis, its normal towards the viewer.
+PlaneFrame sideView(const SideAxis& axis, double depth) {
+  glm::dvec3 origin(0.0);
+  origin[axis.depth] = depth;
+  return PlaneFrame::fromPointNormal(origin, axis.towardsViewer);
+}
 
 std::vector<glm::dvec3> rootPoints(const Scene& scene, const Motion& motion) {
   std::vector<glm::dvec3> roots;
@@ -265,6 +288,37 @@ std::vector<glm::dvec3> rootPoints(const Scene& scene, const Motion& motion) {
     if (!frame.jointsWorld.empty()) roots.push_back(frame.jointsWorld[0]);
   if (roots.empty()) roots = {scene.startRoot, scene.goalRoot};
   return roots;
+}
+
+// Where the hands hold, each grasp once, a little inside the surface held: a hold's point lies
+// on the surface, and a cut through it would graze the slab, bar or wall it belongs to.
+struct HandHold {
+  glm::dvec3 point{0.0};  // inside the surface
+  bool fromBelow = false;  // a bar's or slab's underside: its normal faces down
+};
+std::vector<HandHold> handHolds(const Motion& motion) {
+  constexpr double kInsetMetres = 0.05;
+  std::vector<bool> seen(motion.grasps.size(), false);
+  std::vector<HandHold> holds;
+  for (const MotionFrame& frame : motion.frames)
+    for (const Contact& contact : frame.contacts) {
+      if (!isHand(contact.effector) || contact.grasp < 0 || std::size_t(contact.grasp) >= seen.size() ||
+          seen[std::size_t(contact.grasp)])
+        continue;
+      seen[std::size_t(contact.grasp)] = true;
+      const GraspPoint& grasp = motion.grasps[std::size_t(contact.grasp)];
+      holds.push_back({grasp.p - kInsetMetres * grasp.n, grasp.n.y < -0.5});
+    }
+  return holds;
+}
+
+// The 10th, 50th and 90th percentile of values (none when empty).
+std::vector<double> percentiles(std::vector<double> values) {
+  std::vector<double> picked;
+  if (values.empty()) return picked;
+  std::sort(values.begin(), values.end());
+  for (double quantile : {0.1, 0.5, 0.9}) picked.push_back(values[std::size_t(quantile * double(values.size() - 1) + 0.5)]);
+  return picked;
 }
 
 // Values sorted, those within `apart` of a kept one dropped.
@@ -277,8 +331,9 @@ std::vector<double> distinctValues(std::vector<double> values, double apart) {
 }
 
 // Top view slices: knee (0.3 m) and chest (1.2 m) height above the floor under the lowest
-// root, and under the highest one when the motion climbs more than half a metre.
-std::vector<double> sliceHeights(const std::vector<glm::dvec3>& roots) {
+// root, and under the highest one when the motion climbs more than half a metre; and where
+// the hands hold from below (percentiles of those holds' heights: bars and slabs overhead).
+std::vector<double> sliceHeights(const std::vector<glm::dvec3>& roots, const std::vector<HandHold>& holds) {
   double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
   for (const glm::dvec3& r : roots) lowest = std::min(lowest, r.y), highest = std::max(highest, r.y);
   std::vector<double> levels = {lowest};
@@ -289,18 +344,24 @@ std::vector<double> sliceHeights(const std::vector<glm::dvec3>& roots) {
     heights.push_back(floor + 0.3);
     heights.push_back(floor + 1.2);
   }
+  std::vector<double> holdHeights;
+  for (const HandHold& hold : holds)
+    if (hold.fromBelow) holdHeights.push_back(hold.point.y);
+  for (double h : percentiles(holdHeights)) heights.push_back(h);
   return distinctValues(heights, 0.1);
 }
 
-// Side view slices: the depths (z) where the pelvis spends its time — the 10th, 50th and 90th
-// percentile of its z over the frames.
-std::vector<double> sliceDepths(const std::vector<glm::dvec3>& roots) {
-  std::vector<double> z;
-  for (const glm::dvec3& r : roots) z.push_back(r.z);
-  std::sort(z.begin(), z.end());
-  std::vector<double> depths;
-  for (double quantile : {0.1, 0.5, 0.9}) depths.push_back(z[std::size_t(quantile * double(z.size() - 1) + 0.5)]);
-  return distinctValues(depths, 0.3);
+// Side view slices: the depths where the pelvis spends its time — the 10th, 50th and 90th
+// percentile of its depth over the frames, 0.3 m apart at least — and where the hands hold (a
+// slab or wall beside the way; 0.1 m from any other cut).
+std::vector<double> sliceDepths(const SideAxis& axis, const std::vector<glm::dvec3>& roots,
+                                const std::vector<HandHold>& holds) {
+  std::vector<double> z, holdDepths;
+  for (const glm::dvec3& r : roots) z.push_back(r[axis.depth]);
+  for (const HandHold& hold : holds) holdDepths.push_back(hold.point[axis.depth]);
+  std::vector<double> depths = distinctValues(percentiles(z), 0.3);
+  for (double d : percentiles(holdDepths)) depths.push_back(d);
+  return distinctValues(depths, 0.1);
 }
 
 std::string metresLabel(double x) {
@@ -364,23 +425,25 @@ std::string previewSvg3d(const Environment& environment, const Motion& motion, c
   const Scene& scene = environment.scene;
   const std::vector<glm::dvec3> roots = rootPoints(scene, motion);
   const bool hasMesh = !environment.mesh.triangles.empty();
+  const std::vector<HandHold> holds = handHolds(motion);
 
   View3d top{"top-view", "", topView(), {}};
   std::string heights;
-  for (double h : sliceHeights(roots)) {
+  for (double h : sliceHeights(roots, holds)) {
     PlaneFrame plane = top.view;
     plane.origin = glm::dvec3(0, h, 0);
     if (hasMesh) top.slices.push_back(sliceMesh(environment.mesh, plane));
     heights += (heights.empty() ? "" : ", ") + metresLabel(h);
   }
   top.label = "top view (x right, z down), the mesh cut at y = " + heights + " m";
-  View3d side{"side-view", "", sideView(0.0), {}};
+  const SideAxis sideAxis = sideAxisOf(roots);
+  View3d side{"side-view", "", sideView(sideAxis, 0.0), {}};
   std::string depths;
-  for (double z : sliceDepths(roots)) {
-    if (hasMesh) side.slices.push_back(sliceMesh(environment.mesh, sideView(z)));
+  for (double z : sliceDepths(sideAxis, roots, holds)) {
+    if (hasMesh) side.slices.push_back(sliceMesh(environment.mesh, sideView(sideAxis, z)));
     depths += (depths.empty() ? "" : ", ") + metresLabel(z);
   }
-  side.label = "side view from +z (x right, y up), the mesh cut at z = " + depths + " m";
+  side.label = "side view " + sideAxis.name + ", the mesh cut at " + sideAxis.depthName + " = " + depths + " m";
 
   // Only the grasps the motion holds: automatic grasps number thousands.
   std::vector<bool> used(motion.grasps.size(), false);
