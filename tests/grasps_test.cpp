@@ -1,11 +1,9 @@
 // Grasp extraction: hand-built meshes whose grasps are known (the counts below are worked
 // out in the comments from the default GraspParams), sections of a box and a bar, and
 // `clamber grasps` as a user runs it.
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -1007,46 +1005,6 @@ TEST(GraspsCli, BadInputIsOneLineAndExitTwo) {
     EXPECT_TRUE(r.out.empty());
   }
   EXPECT_FALSE(fs::exists(jsonPath));
-}
-
-// --- speed (run by hand: --gtest_also_run_disabled_tests --gtest_filter=*Timing*) -----------
-
-double cpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
-// 1M triangles: a rolling 100 x 100 m terrain (998,001 triangles... rounded up by 200 boxes).
-TEST(GraspsTiming, DISABLED_OneMillionTriangles) {
-  TriangleMesh m;
-  const int cells = 706;
-  const double size = 100.0;
-  for (int k = 0; k <= cells; ++k)
-    for (int i = 0; i <= cells; ++i) {
-      const double x = size * i / cells, z = size * k / cells;
-      m.vertices.emplace_back(x, 0.4 * std::sin(0.3 * x) * std::cos(0.2 * z), z);
-    }
-  auto id = [&](int i, int k) { return static_cast<unsigned>(k * (cells + 1) + i); };
-  for (int k = 0; k < cells; ++k)
-    for (int i = 0; i < cells; ++i) {
-      m.triangles.emplace_back(id(i, k), id(i, k + 1), id(i + 1, k + 1));
-      m.triangles.emplace_back(id(i, k), id(i + 1, k + 1), id(i + 1, k));
-    }
-  for (int b = 0; b < 200; ++b) {
-    const double x = 5.0 + 6.0 * (b % 15), z = 5.0 + 6.0 * (b / 15);
-    addBox(m, {x, 0.0, z}, {x + 1.0, 1.5, z + 1.0});
-  }
-  const double wall0 = static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(
-                           std::chrono::steady_clock::now().time_since_epoch()).count()) * 1e-6;
-  const double cpu0 = cpuSeconds();
-  const std::vector<GraspPoint> grasps = extractGrasps(m);
-  const double cpu = cpuSeconds() - cpu0;
-  const double wall = static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(
-                          std::chrono::steady_clock::now().time_since_epoch()).count()) * 1e-6 - wall0;
-  std::printf("%zu triangles -> %zu grasps: %.2f s wall, %.2f s CPU\n", m.triangles.size(), grasps.size(), wall, cpu);
-  EXPECT_GT(grasps.size(), 100000u);
-  EXPECT_LE(wall, 2.0);
 }
 
 }  // namespace

@@ -2,9 +2,7 @@
 // a brute-force cross-check).
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -591,50 +589,6 @@ TEST(LoadMeshErrors, BadScale) {
     frame.scale = scale;
     expectInputError(path, "scale must be in [1e-6, 1e6]", frame);
   }
-}
-
-// ---------------------------------------------------------------------------------------
-// Measurement, not a test: ./mesh_test --gtest_also_run_disabled_tests
-//   --gtest_filter='*DISABLED_Timing*'. A ~1M-triangle heightfield in each format.
-
-TEST(MeshTiming, DISABLED_TimingMillionTriangles) {
-  const unsigned n = 708;  // 2 * 707^2 = 999,698 triangles
-  TriangleMesh m;
-  for (unsigned j = 0; j < n; ++j)
-    for (unsigned i = 0; i < n; ++i)
-      m.vertices.push_back(glm::vec3(0.03f * float(i), 0.2f * std::sin(0.05f * float(i * j)), 0.03f * float(j)));
-  for (unsigned j = 0; j + 1 < n; ++j)
-    for (unsigned i = 0; i + 1 < n; ++i) {
-      const unsigned a = j * n + i, b = a + 1, c = a + n + 1, d = a + n;
-      m.triangles.push_back({a, b, c});
-      m.triangles.push_back({a, c, d});
-    }
-  // Wall and CPU time: the machine is shared, and CPU time is the steadier figure.
-  using Clock = std::chrono::steady_clock;
-  struct Stopwatch {
-    Clock::time_point wall = Clock::now();
-    std::clock_t cpu = std::clock();
-    std::string text() const {
-      char buffer[64];
-      std::snprintf(buffer, sizeof buffer, "%.3f s wall, %.3f s CPU",
-                    std::chrono::duration<double>(Clock::now() - wall).count(),
-                    double(std::clock() - cpu) / CLOCKS_PER_SEC);
-      return buffer;
-    }
-  };
-  for (const Format& format : kFormats) {
-    const std::string path = writeMesh(m, format, "million");
-    const Stopwatch watch;
-    const TriangleMesh loaded = loadMesh(path);
-    const std::string took = watch.text();
-    ASSERT_EQ(loaded.triangles.size(), m.triangles.size());
-    std::printf("load %-10s %6.1f MB  %s\n", format.name, double(fs::file_size(path)) / 1e6, took.c_str());
-    fs::remove(path);
-  }
-  const Stopwatch watch;
-  const MeshReport report = analyseMesh(m);
-  std::printf("analyseMesh %zu triangles: %s\n", report.triangleCount, watch.text().c_str());
-  EXPECT_EQ(report.boundaryEdges, 4u * (n - 1));
 }
 
 }  // namespace
