@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -12,6 +13,8 @@
 #include <glm/geometric.hpp>
 
 #include "geometry/Error.h"
+#include "src/legs/climb/ClimbPlanner.h"
+#include "src/legs/climb/DownClimb.h"
 #include "src/planner/Contacts.h"
 #include "src/legs/walk/GuidePlanner.h"
 #include "src/legs/LegEnvironment.h"
@@ -235,33 +238,22 @@ class SwingBuilder {
   const Path& dense() const { return dense_; }
   std::vector<GraspPoint>& grasps() { return grasps_; }
   const std::string& failure() const { return failure_; }
+  const std::vector<GraspPoint>& grasps() const { return grasps_; }
   double maxSwingDiscomfort() const { return maxDiscomfort_; }
 
   // Phase 1: the standing start, then each hand up onto the first rung.
   bool reachUp(const MotionFrame* from) {
-    Config q = character_.standingPose(env_.scene.startRoot, bars_.lip ? bars_.facing : bars_.forward);
+    Config q;
     Contacts feet;
     if (from) {
       // From a route's last frame, standing there on its own footholds (grasps_ holds them).
+      q = character_.standingPose(env_.scene.startRoot, bars_.forward);
       for (int c = 0; c < character_.dof(); ++c) q[c] = from->q[std::size_t(c)];
       for (const Contact& c : from->contacts) feet.grasp[std::size_t(c.effector)] = c.grasp;
       if (!feet.holds(kLeftFoot) || !feet.holds(kRightFoot) || feet.holds(kLeftHand) || feet.holds(kRightHand))
         return fail("the route does not arrive standing on both feet under the first rung");
-    }
-    for (int foot : {kLeftFoot, kRightFoot}) {
-      if (from) break;
-      Pose pose;
-      character_.forwardKinematics(q, pose);
-      const std::optional<glm::dvec3> ground = groundUnder(kin_.effectorPosition(pose, foot));
-      if (!ground) return fail("no ground under the standing feet at the start");
-      GraspPoint g;
-      g.p = *ground;
-      g.n = kUp;
-      g.type = GraspType::Load;
-      feet.grasp[std::size_t(foot)] = int(grasps_.size());
-      grasps_.push_back(g);
-      if (!character_.reachHold(q, foot, Hold{g.p, g.n}, env_.collision.get()))
-        return fail("the start's feet cannot stand on the ground");
+    } else if (!standingStart(env_.scene.startRoot, q, feet)) {
+      return false;
     }
     if (!append(q, feet, Mode::Walk)) return fail("the standing start posture is not valid");
     Contacts held = feet;
@@ -285,6 +277,33 @@ class SwingBuilder {
       }
     }
     return true;
+  }
+
+  // Before phase 1 from a route's walk, when its last posture cannot reach up (it stands
+  // lower than the standing pose, its feet not under its hips, facing ahead beside a lip):
+  // steps (DownClimb.h's stepRound) from `from` into the standing start the bars are reached
+  // from at the scene's start, over the same place — the pose's own height above the ground
+  // under the pelvis, facing the way (a lip: the slab). The frames end in that posture
+  // (reachUp's `from` then); empty, with the reason, when it is not clear.
+  std::vector<MotionFrame> stepUnder(const MotionFrame& from) {
+    const glm::dvec3 walked = from.jointsWorld[std::size_t(character_.landmarks().pelvis)];
+    glm::dvec3 pelvis = 0.5 * (grip(0, kLeftHand).p + grip(0, kRightHand).p) -
+                        kEntryBeforeRung * (bars_.lip ? bars_.facing : bars_.forward);
+    pelvis.y = walked.y;
+    const std::optional<glm::dvec3> ground = groundUnder(pelvis - glm::dvec3(0.0, 0.5, 0.0), 1.0);
+    if (!ground) {
+      fail("no ground under the walk's last posture to stand on under the first rung");
+      return {};
+    }
+    Config q;
+    Contacts feet;
+    if (!standingStart(glm::dvec3(pelvis.x, ground->y + standingHeight(), pelvis.z), q, feet)) return {};
+    ClimbKey ready{q, {}};
+    for (int e = 0; e < kEffectorCount; ++e) ready.hold[std::size_t(e)] = feet.grasp[std::size_t(e)];
+    std::vector<MotionFrame> steps =
+        stepRound(grasps_, character_, *env_.collision, keyOfFrame(character_, from), ready);
+    if (steps.empty()) fail("no clear steps from the walk's end into the standing start under the first rung");
+    return steps;
   }
 
   // Phase 2: the pelvis under the rung (feet still down), then the feet up: hanging.
@@ -436,6 +455,34 @@ class SwingBuilder {
   bool fail(const std::string& why) {
     if (failure_.empty()) failure_ = why;
     return false;
+  }
+
+  // The standing pose at `root` facing the way (a lip: the slab), each sole on a load point
+  // put on the ground under it (appended to grasps_).
+  bool standingStart(const glm::dvec3& root, Config& q, Contacts& feet) {
+    q = character_.standingPose(root, bars_.lip ? bars_.facing : bars_.forward);
+    for (int foot : {kLeftFoot, kRightFoot}) {
+      Pose pose;
+      character_.forwardKinematics(q, pose);
+      const std::optional<glm::dvec3> ground = groundUnder(kin_.effectorPosition(pose, foot));
+      if (!ground) return fail("no ground under the standing feet at the start");
+      GraspPoint g;
+      g.p = *ground;
+      g.n = kUp;
+      g.type = GraspType::Load;
+      feet.grasp[std::size_t(foot)] = int(grasps_.size());
+      grasps_.push_back(g);
+      if (!character_.reachHold(q, foot, Hold{g.p, g.n}, env_.collision.get()))
+        return fail("the start's feet cannot stand on the ground");
+    }
+    return true;
+  }
+
+  // The standing pose's pelvis above its soles [m].
+  double standingHeight() const {
+    Pose pose;
+    character_.forwardKinematics(character_.standingPose(glm::dvec3(0.0), bars_.forward), pose);
+    return -0.5 * (kin_.effectorPosition(pose, kLeftFoot).y + kin_.effectorPosition(pose, kRightFoot).y);
   }
 
   // The first surface straight below p (within `depth`), by bisection of a vertical probe
@@ -751,19 +798,41 @@ PlanResult planSwingLeg(const Environment& environment, const CharacterModel& ch
     for (const Contact& c : first.contacts) landed.contacts.grasp[std::size_t(c.effector)] = c.grasp;
     landed.mode = Mode::Walk;
   }
-  const bool built = builder.reachUp(arrived ? &arrived->frames.back() : nullptr) && builder.hangOn() && builder.handOverHand() && builder.drop(landed);
-  if (!built) return unsolved(builder.failure());
+  auto build = [&](SwingBuilder& b, const MotionFrame* from) {
+    return b.reachUp(from) && b.hangOn() && b.handOverHand() && b.drop(landed);
+  };
+  std::unique_ptr<SwingBuilder> used;
+  std::vector<MotionFrame> stepped;  // from a route's walk: the steps into the standing start
+  if (!build(builder, arrived ? &arrived->frames.back() : nullptr)) {
+    if (!arrived) return unsolved(builder.failure());
+    // The walk's last posture cannot reach up: the builder starts over (the same seed's
+    // choices) from the standing start, stepped into first.
+    random.seed(seed);
+    used = std::make_unique<SwingBuilder>(environment, character, swing, bars, random);
+    used->setFps(params.fps);
+    used->grasps() = builder.grasps();
+    stepped = used->stepUnder(arrived->frames.back());
+    if (stepped.empty() || !build(*used, &stepped.back()))
+      return unsolved(builder.failure() + "; from the standing start stepped into: " + used->failure());
+  }
+  const SwingBuilder& built = used ? *used : builder;
   // The construction is short (a tenth of a second on bars3d) and bounded; the limit still holds.
   if (Clock::now() > finishEnd) return unsolved("no path found within the time limit");
   if (progress)
-    progress("swing: " + std::to_string(bars.rungs.size()) + " rungs, " + std::to_string(builder.dense().size()) +
-             " postures, largest swing discomfort " + std::to_string(builder.maxSwingDiscomfort()));
+    progress("swing: " + std::to_string(bars.rungs.size()) + " rungs, " + std::to_string(built.dense().size()) +
+             " postures, " + std::to_string(stepped.size()) + " frames of steps into the standing start, largest swing discomfort " +
+             std::to_string(built.maxSwingDiscomfort()));
 
   Motion& motion = result.motion;
   motion.fps = params.fps;
   motion.skeleton = character.skeleton();
-  motion.grasps = builder.grasps();
-  for (const PathNode& node : builder.frames(params.playbackSpeed / params.fps))
+  motion.grasps = built.grasps();
+  if (!stepped.empty()) {
+    // The walk's last frame, then the steps; their last posture is the builder's first.
+    motion.frames.push_back(arrived->frames.back());
+    motion.frames.insert(motion.frames.end(), stepped.begin(), stepped.end() - 1);
+  }
+  for (const PathNode& node : built.frames(params.playbackSpeed / params.fps))
     motion.frames.push_back(motionFrame(node, character));
   // The walker's first frame is the landing posture the arms came down to.
   motion.frames.insert(motion.frames.end(), walk.motion.frames.begin() + 1, walk.motion.frames.end());
