@@ -6,7 +6,11 @@
 // underside edge, grasp extraction's lips), traversed hanging: the body faces the lip, the
 // hand ahead moves on along it, then the other follows (hands never cross). The motion is
 // built move by move, no search:
-//   1. standing under the first rung (walk), each hand reaches up onto it in turn;
+//   1. standing under the first rung (walk), each hand reaches up onto it in turn; after a
+//      route's walk whose last posture cannot (it stands lower than the standing pose, past
+//      the rung, or facing ahead beside a lip), the body first steps (DownClimb.h's
+//      stepRound) into the standing start 0.1 m before the first grips, facing the way (a
+//      lip: the slab), and reaches up from there;
 //   2. the pelvis goes under the rung, the feet leave the ground, knees bent (swing);
 //   3. hand over hand: one hand at a time travels below the bars from its rung to the one
 //      beyond the other hand's, the body hanging below and swinging under the holding hand
