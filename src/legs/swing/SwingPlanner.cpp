@@ -820,8 +820,8 @@ PlanResult planSwingLeg(const Environment& environment, const CharacterModel& ch
   if (Clock::now() > finishEnd) return unsolved("no path found within the time limit");
   if (progress)
     progress("swing: " + std::to_string(bars.rungs.size()) + " rungs, " + std::to_string(built.dense().size()) +
-             " postures, " + std::to_string(stepped.size()) + " frames of steps into the standing start, largest swing discomfort " +
-             std::to_string(built.maxSwingDiscomfort()));
+             " postures" + (stepped.empty() ? "" : " after " + std::to_string(stepped.size()) + " frames of steps into the standing start") +
+             ", largest swing discomfort " + std::to_string(built.maxSwingDiscomfort()));
 
   Motion& motion = result.motion;
   motion.fps = params.fps;
