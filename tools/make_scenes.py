@@ -1279,6 +1279,27 @@ def deepdrop2d():
                       (0.6, 1.85), (4.0, 0.0))
 
 
+def ledgedown3d():
+    """Lowering off a smooth ledge in 3D (issues 9 and 11): ledgedown2d's 2.4 m ledge given
+    depth, its face x = 2 without a hold, the start on the top and the goal on the ground
+    beyond. Too high to step off, no holds to climb down: the humanoid turns its back to the
+    drop, hands on the rim, hangs facing the wall and drops the rest (docs/planner.md, "3D
+    lowering off a ledge")."""
+    face_x, top = 2.0, 2.4
+    solids = [
+        box3d("ground", -1.0, 7.0, -0.5, 0.0, -2.0, 2.0),
+        box3d("ledge", -1.0, face_x, 0.0, top, -2.0, 2.0),
+    ]
+    return {
+        "dir": "ledgedown3d", "mesh": "ledgedown3d.obj", "space": "3d", "character": "humanoid",
+        "title": "ledgedown3d: lower off a 2.4 m smooth ledge, hang and drop",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.6, top + PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [4.0, PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -1298,7 +1319,7 @@ def main():
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
-                  ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d()):
+                  ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -12,6 +12,7 @@
 #include "geometry/Error.h"
 #include "src/legs/climb/ClimbRoute.h"
 #include "src/legs/climb/DownClimb.h"
+#include "src/legs/climb/LowerOff.h"
 #include "src/legs/walk/GuidePlanner.h"
 #include "src/legs/LegEnvironment.h"
 #include "src/legs/climb/ScrambleRoute.h"
@@ -27,10 +28,11 @@ const double kLegGoalTolerance = 0.1;  // a walk to the next obstacle's start en
 
 // One obstacle of the route and the leg over it.
 struct Leg {
-  enum class Kind { Climb, DownClimb, Swing, Traverse } kind = Kind::Climb;
+  enum class Kind { Climb, DownClimb, Swing, Traverse, LowerOff } kind = Kind::Climb;
   FoundWall wall;     // Climb, DownClimb
   MonkeyBars bars;    // Swing (found from `entry`)
   FoundTraverse traverse;  // Traverse
+  FoundLowerOff ledge;     // LowerOff
   glm::dvec3 entry{0.0};  // where the leg starts standing (the wall's foot, under the first rung)
   glm::dvec3 exit{0.0};   // where its walk on starts (the top behind the edge, the landing)
   double along = 0.0;     // how far ahead of the place it was looked for from [m]
@@ -41,6 +43,9 @@ struct Leg {
       std::snprintf(line, sizeof line, "climbing the wall %.1f m ahead, %.2f m high", along, wall.topGround - wall.startGround);
     else if (kind == Kind::DownClimb)
       std::snprintf(line, sizeof line, "climbing down the wall %.1f m ahead, %.2f m high", along, wall.topGround - wall.startGround);
+    else if (kind == Kind::LowerOff)
+      std::snprintf(line, sizeof line, "lowering off the ledge %.1f m ahead, %.2f m high", along,
+                    ledge.wall.topGround - ledge.landingGround);
     else if (kind == Kind::Traverse)
       std::snprintf(line, sizeof line, "traversing the wall beside the gap %.1f m ahead", along);
     else if (bars.lip)
@@ -96,6 +101,15 @@ std::optional<Leg> nextLeg(const Environment& env, const CharacterModel& charact
   wallLeg(findClimbWallsAhead(env, at, goal), Leg::Kind::Climb);
   // An edge ahead on the ground the way stands on, with holds down its face.
   wallLeg(findDownClimbsAhead(env, at, goal), Leg::Kind::DownClimb);
+  // An edge ahead too high to step off, its face without holds: lowered off (LowerOff.h).
+  for (const FoundLowerOff& ledge : findLowerOffsAhead(env, character, at, goal))
+    if (!best || ledge.along < best->along) {
+      Leg leg;
+      leg.kind = Leg::Kind::LowerOff, leg.ledge = ledge, leg.along = ledge.along;
+      leg.entry = lowerOffEntry(env, ledge, params), leg.exit = lowerOffLanding(env, ledge, params);
+      best = leg;
+      break;
+    }
   // A gap in the ground ahead beside a wall of holds: crossed on them.
   if (const std::optional<FoundTraverse> traverse = findTraverseAhead(env, at, goal, params))
     if (!best || traverse->along < best->along) {
@@ -182,6 +196,8 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
       planned = planClimbLeg(*legEnv, character, params, leg.wall, arrived, seed, searchEnd, finishEnd, progress, "");
     } else if (leg.kind == Leg::Kind::DownClimb) {
       planned = planDownClimbLeg(*legEnv, character, params, leg.wall, arrived, seed, searchEnd, finishEnd, progress, "");
+    } else if (leg.kind == Leg::Kind::LowerOff) {
+      planned = planLowerOffLeg(*legEnv, character, params, leg.ledge, arrived, seed, searchEnd, finishEnd, progress, "");
     } else if (leg.kind == Leg::Kind::Traverse) {
       planned = planTraverseLeg(*legEnv, character, params, leg.traverse, arrived, seed, searchEnd, finishEnd, progress, "");
     } else {

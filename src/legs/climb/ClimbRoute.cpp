@@ -70,19 +70,21 @@ class TopOut {
     std::vector<ClimbKey> keys{hang};
     std::vector<std::string> names{"hang"};  // for CLAMBER_TRACE
     std::vector<int> straightMover;  // per key: the free effector that goes straight to it
-    // The feet let go of their holds, out from the wall (the knees away from the jugs).
+    // The feet let go of their holds, out from the wall (the knees away from the jugs); feet
+    // that hold nothing (hanging below a smooth face, LowerOff.h) stay as they are.
     ClimbKey letGo = hang;
+    const bool feetHold = hang.hold[kLeftFoot] >= 0 && hang.hold[kRightFoot] >= 0;
     letGo.hold[kLeftFoot] = letGo.hold[kRightFoot] = -1;
     for (double away : {0.25, 0.35, 0.15})
-      if (!placed) {
+      if (!placed && feetHold) {
         letGo.q = hang.q;
         placed = true;
         for (int e : {kLeftFoot, kRightFoot})
           placed = placed && inAir(letGo, e, grasp(hang, e) + wall_.outward * away - kUp * 0.05);
         placed = placed && settle(letGo);
       }
-    if (!placed) return traceFailure("feet off the wall", firstFoot, lean), Frames{};
-    keys.push_back(letGo), names.push_back("letGo");
+    if (!placed && feetHold) return traceFailure("feet off the wall", firstFoot, lean), Frames{};
+    if (feetHold) keys.push_back(letGo), names.push_back("letGo");
     // The press-up: the pelvis up above the hands, off the wall, the torso bent over the top
     // (the shoulders over the edge, the arms nearly straight), the feet hanging out from the
     // wall. High enough that a foot can come up in front of the edge and over it: the hip
@@ -252,6 +254,17 @@ class TopOut {
 };
 
 }  // namespace
+
+std::vector<MotionFrame> topOutFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                      const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& hang,
+                                      const ClimbKey& stand, Clock::time_point deadline) {
+  const TopOut topOut(grasps, character, world, wall);
+  std::vector<MotionFrame> frames;
+  for (int firstFoot : {kRightFoot, kLeftFoot})
+    for (double lean : {0.9, 0.7, 1.1})
+      if (frames.empty() && Clock::now() < deadline) frames = topOut.frames(hang, stand, firstFoot, lean);
+  return frames;
+}
 
 std::optional<FoundWall> findClimbWall(const Environment& env) {
   const Scene& scene = env.scene;
@@ -542,11 +555,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   for (const Contact& c : walkOn.motion.frames.front().contacts) stand.hold[std::size_t(c.effector)] = c.grasp;
   if (stand.hold[kLeftFoot] < 0 || stand.hold[kRightFoot] < 0)
     return unsolvedLeg(seed, why + "the walk on from the top does not start on both feet", started);
-  const TopOut topOut(grasps, character, *env.collision, wall);
-  std::vector<MotionFrame> toppingOut;
-  for (int firstFoot : {kRightFoot, kLeftFoot})
-    for (double lean : {0.9, 0.7, 1.1})
-      if (toppingOut.empty() && Clock::now() < searchEnd) toppingOut = topOut.frames(hang, stand, firstFoot, lean);
+  const std::vector<MotionFrame> toppingOut = topOutFrames(grasps, character, *env.collision, wall, hang, stand, searchEnd);
   if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   if (toppingOut.empty()) return unsolvedLeg(seed, why + "no clear top-out onto the top of the wall", started);
   say("top-out: " + std::to_string(toppingOut.size()) + " frames");

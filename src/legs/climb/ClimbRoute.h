@@ -84,6 +84,14 @@ std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, con
                                       bool raiseArms, const glm::dvec3& standPelvis, const ClimbStance& first,
                                       const Config& firstPosture, std::string& failure);
 
+// The top-out (step 3 above): the frames after `hang` (both hands on the top edge; the feet on
+// holds, or holding nothing and hanging below a smooth face) up to `stand` (standing on the top
+// on its footholds; its posture last), tried with either foot first and three leans of the
+// crouch; empty when none is clear or once `deadline` has passed.
+std::vector<MotionFrame> topOutFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                      const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& hang,
+                                      const ClimbKey& stand, std::chrono::steady_clock::time_point deadline);
+
 // One climbing leg up `found` and on from its top to the scene's goal (steps 2-4 above),
 // starting from `arrived`'s last frame when given — a route's motion so far, standing at the
 // wall's foot (wallFoot); its grasps are the start of the leg's — else from the scene's start.

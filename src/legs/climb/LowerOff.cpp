@@ -1,0 +1,428 @@
+#include "src/legs/climb/LowerOff.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <functional>
+#include <optional>
+
+#include <glm/geometric.hpp>
+
+#include "src/legs/LegEnvironment.h"
+#include "src/character/Skeleton.h"
+#include "src/legs/climb/DownClimb.h"
+#include "src/planner/Contacts.h"
+#include "src/planner/Path.h"
+
+namespace clamber {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+const glm::dvec3 kUp(0.0, 1.0, 0.0);
+const double kGravity = 9.81;
+const double kHangOut = 0.3;       // the hang's ground is looked for this far out from the rim [m]
+const double kLetGoOut = 0.06;     // letting go, the body moves this far off the face (the hands
+                                   // off the rim's corner by more than a forearm's radius) [m]
+const double kPushOff = 0.25;      // ... and drifts this much further off it as it falls (the
+                                   // arms then come down clear of the face) [m]
+const double kLetGoDown = 0.05;    // ... and this far down in the first free frame [m]
+const double kFootClear = 0.05;    // the hanging soles at least this far above the ground [m]
+const double kWalkOffOut = 0.6;    // the walk on below starts this far out from the rim [m]
+const double kMaxFallJump = 0.09;  // joint travel per falling frame at most (verify allows 0.10) [m]
+
+glm::dvec3 horizontal(const glm::dvec3& v) { return glm::dvec3(v.x, 0.0, v.z); }
+
+bool tracing() { return std::getenv("CLAMBER_TRACE") != nullptr; }
+
+bool traceFailure(const char* what) {
+  if (tracing()) std::fprintf(stderr, "lower-off: %s\n", what);
+  return false;
+}
+
+// The standing character's shoulder height above its soles and an arm's length: a full hang's
+// feet lie about their sum below the hands.
+struct HangReach {
+  double shoulders = 0.0, arm = 0.0;
+};
+HangReach hangReach(const CharacterModel& character) {
+  const Config q = character.standingPose(glm::dvec3(0.0), glm::dvec3(1.0, 0.0, 0.0));
+  Pose pose;
+  character.forwardKinematics(q, pose);
+  const Landmarks& marks = character.landmarks();
+  const double sole = std::min(pose[marks.feet[0]].y, pose[marks.feet[1]].y);
+  return HangReach{pose[marks.shoulders[0]].y - sole, character.limbLength(kLeftHand)};
+}
+
+// The rim hold nearest `target` at the edge's height with the edge's facing, within 0.35 m.
+int rimHold(const std::vector<GraspPoint>& grasps, const FoundWall& found, const glm::dvec3& target, int not1) {
+  int best = -1;
+  double nearest = 0.35;
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    const GraspPoint& g = grasps[i];
+    if (int(i) == not1 || g.type == GraspType::Load || std::abs(g.p.y - found.edge.y) > 0.03) continue;
+    const glm::dvec3 across = horizontal(g.n);
+    if (glm::length(across) < 0.3 || glm::dot(glm::normalize(across), found.wall.outward) < 0.9) continue;
+    const double d = glm::length(g.p - target);
+    if (d < nearest) nearest = d, best = int(i);
+  }
+  return best;
+}
+
+// A hand or foot hold on the face below the rim (the face is DownClimb's then).
+bool faceHasHolds(const std::vector<GraspPoint>& grasps, const FoundWall& found, double ground, double lateral) {
+  const glm::dvec3 right = glm::cross(-found.wall.outward, kUp);
+  for (const GraspPoint& g : grasps) {
+    if (g.type == GraspType::Load || g.p.y < ground + 0.1 || g.p.y > found.edge.y - 0.1) continue;
+    const glm::dvec3 across = horizontal(g.n);
+    if (glm::length(across) < 0.3 || glm::dot(glm::normalize(across), found.wall.outward) < 0.5) continue;
+    const glm::dvec3 offset = horizontal(g.p - found.edge);
+    const double out = glm::dot(offset, found.wall.outward);
+    if (out > -0.05 && out < 0.3 && std::abs(glm::dot(offset, right)) <= lateral) return true;
+  }
+  return false;
+}
+
+glm::dvec3 handsMiddle(const Environment& env, const FoundLowerOff& found) {
+  return 0.5 * (env.grasps[std::size_t(found.hands[0])].p + env.grasps[std::size_t(found.hands[1])].p);
+}
+
+Config mixConfig(const Config& a, const Config& b, double t) {
+  Config q = a;
+  for (int j = 0; j < a.size; ++j) q[j] = a[j] + (b[j] - a[j]) * t;
+  return q;
+}
+
+// The postures of the lower-off below the rim, for one ledge.
+class Hang {
+ public:
+  Hang(std::vector<GraspPoint>& grasps, const CharacterModel& character, const Environment& env,
+       const FoundLowerOff& found, double fps)
+      : grasps_(grasps), character_(character), env_(env), world_(*env.collision), wall_(found.wall.wall),
+        found_(found), fps_(fps), kin_(character, env) {
+    hands_ = 0.5 * (grasps[std::size_t(found.hands[0])].p + grasps[std::size_t(found.hands[1])].p);
+  }
+
+  // Standing at `pelvis` facing `facing`, each sole on a foothold (appended to the grasps) on
+  // the ground under it; `hands` the holds of the hands (-1 free).
+  bool standing(const glm::dvec3& pelvis, const glm::dvec3& facing, ClimbKey& key) const {
+    key.q = character_.standingPose(pelvis, facing);
+    key.hold = {-1, -1, -1, -1};
+    for (int foot : {kLeftFoot, kRightFoot}) {
+      Pose pose;
+      character_.forwardKinematics(key.q, pose);
+      const glm::dvec3 sole = kin_.effectorPosition(pose, foot);
+      const std::optional<double> ground = surfaceBelow(world_, sole + kUp * 0.3, 0.6);
+      if (!ground) return false;
+      GraspPoint g;
+      g.p = glm::dvec3(sole.x, *ground, sole.z);
+      g.n = kUp;
+      g.type = GraspType::Load;
+      grasps_.push_back(g);
+      key.hold[std::size_t(foot)] = int(grasps_.size()) - 1;
+    }
+    return holdKey(grasps_, character_, world_, key);
+  }
+
+  // Hangs the top-out may start from (`count` at most, the likeliest first): both hands on
+  // the rim, the climbing body below them off the face, the feet hanging free below the hips
+  // and out from the face.
+  std::vector<ClimbKey> topOutHangs(std::size_t count) const {
+    std::vector<ClimbKey> hangs;
+    ClimbKey key;
+    key.hold = {-1, -1, found_.hands[0], found_.hands[1]};
+    for (double out : {0.40, 0.30, 0.50})
+      for (double down : {0.90, 0.80, 1.00}) {
+        if (hangs.size() >= count) return hangs;
+        key.q = climbingBody(character_, wall_, hands_ - kUp * down + wall_.outward * out);
+        bool placed = false;
+        for (double feetOut : {0.3, 0.15, 0.45})
+          for (double feetDown : {0.8, 0.7})
+            if (!placed) placed = feetFree(key, feetDown, feetOut) && settle(key);
+        if (placed) hangs.push_back(key);
+      }
+    return hangs;
+  }
+
+  // The full hang: the pelvis as low below the hands as the arms reach and the ground allows
+  // (the soles kFootClear above it), off the face, the legs straight down.
+  bool fullHang(ClimbKey& key) const {
+    key.hold = {-1, -1, found_.hands[0], found_.hands[1]};
+    const double lowest = found_.landingGround + kFootClear;
+    for (double down = 1.2; down > 0.55; down -= 0.025)
+      for (double out : {0.22, 0.26, 0.30, 0.18}) {
+        key.q = climbingBody(character_, wall_, hands_ - kUp * down + wall_.outward * out);
+        if (!feetFree(key, 0.9, 0.02) || !settle(key)) continue;
+        Pose pose;
+        character_.forwardKinematics(key.q, pose);
+        if (std::min(kin_.effectorPosition(pose, kLeftFoot).y, kin_.effectorPosition(pose, kRightFoot).y) < lowest)
+          continue;
+        return true;
+      }
+    return traceFailure("no full hang below the rim");
+  }
+
+  // The fall from `hang` (hands on the rim) onto `touch` (feet on the ground, no hand): the
+  // first frame a hand's clearance off the face and down, then from rest under gravity at the
+  // motion's rate (more frames while a joint would move more than kMaxFallJump in one); the
+  // last frame is touch's. Empty when the fall is longer than `maxDrop` or a frame is not clear.
+  std::vector<MotionFrame> drop(const ClimbKey& hang, const ClimbKey& touch, double maxDrop, std::string& failure) const {
+    const double fall = hang.q[1] - touch.q[1];
+    if (fall > maxDrop) {
+      char line[96];
+      std::snprintf(line, sizeof line, "the drop from the hang would be %.2f m (at most %g m)", fall, maxDrop);
+      return failure = line, std::vector<MotionFrame>{};
+    }
+    if (fall < kLetGoDown) return failure = "no room below the hang to drop", std::vector<MotionFrame>{};
+    const double offFace = std::hypot(touch.q[0] - hang.q[0], touch.q[2] - hang.q[2]);
+    const double firstDrift = kLetGoOut / std::max(kLetGoOut, offFace);  // the share of it in the first frame
+    const int gravityFrames = 1 + std::max(2, int(std::ceil(std::sqrt(2.0 * fall / kGravity) * fps_)));
+    for (int frames = gravityFrames; frames < gravityFrames + 8; ++frames) {
+      std::vector<MotionFrame> out;
+      Pose last;
+      character_.forwardKinematics(hang.q, last);
+      Contacts lastContacts = contactsOf(hang);
+      bool ok = true;
+      for (int i = 1; i <= frames && ok; ++i) {
+        // (The first frame only lets go: the hang's posture moved off the face and down.)
+        const double fallen = double(i - 1) / (frames - 1);
+        Config q = i == frames ? touch.q : mixConfig(hang.q, touch.q, fallen);
+        if (i < frames) {
+          // Off the face by kLetGoOut in the first frame, drifting on to the landing's place.
+          const double drift = firstDrift + (1.0 - firstDrift) * fallen;
+          q[0] = hang.q[0] + (touch.q[0] - hang.q[0]) * drift, q[2] = hang.q[2] + (touch.q[2] - hang.q[2]) * drift;
+          q[1] = hang.q[1] - kLetGoDown - (fall - kLetGoDown) * fallen * fallen;
+        }
+        const Contacts contacts = i == frames ? contactsOf(touch) : Contacts{};
+        Pose pose;
+        character_.forwardKinematics(q, pose);
+        const char* refusal = !character_.withinLimits(q)                          ? "limits"
+                              : !kin_.collisionFree(pose, contacts)                 ? "collision"
+                              : maxJointDisplacement(last, pose) > kMaxFallJump     ? "jump"
+                              : !kin_.pathClear(last, lastContacts, pose, contacts) ? "tunnel"
+                                                                                    : nullptr;
+        if (refusal && tracing()) {
+          std::fprintf(stderr, "lower-off: falling frame %d of %d refused (%s), %.3f m moved\n", i, frames, refusal,
+                       maxJointDisplacement(last, pose));
+          const std::vector<glm::dvec3> joints(pose.joints.begin(), pose.joints.begin() + pose.size);
+          std::vector<Capsule> capsules;
+          frameCapsules(character_.skeleton(), joints, contacts.list(), capsules);
+          for (std::size_t l = 0; l < capsules.size(); ++l)
+            if (world_.capsuleIntersects(capsules[l]))
+              std::fprintf(stderr, "lower-off:   link %s collides\n", character_.skeleton().links[l].name.c_str());
+        }
+        ok = !refusal;
+        if (!ok) break;
+        MotionFrame frame = climbFrame(character_, q, i == frames ? touch.hold : std::array<int, kEffectorCount>{-1, -1, -1, -1});
+        if (i < frames) frame.mode = Mode::Free;
+        out.push_back(std::move(frame));
+        last = pose, lastContacts = contacts;
+      }
+      if (ok) return out;
+    }
+    return failure = "the drop from the hang is blocked", std::vector<MotionFrame>{};
+  }
+
+ private:
+  Contacts contactsOf(const ClimbKey& key) const {
+    Contacts c;
+    for (int e = 0; e < kEffectorCount; ++e) c.grasp[std::size_t(e)] = key.hold[std::size_t(e)];
+    return c;
+  }
+
+  // Free feet in the air `down` below their hips and `out` from the face.
+  bool feetFree(ClimbKey& key, double down, double out) const {
+    Pose pose;
+    character_.forwardKinematics(key.q, pose);
+    for (int foot : {kLeftFoot, kRightFoot}) {
+      const glm::dvec3 hip = pose[character_.limbRootJoint(foot)];
+      const Config near = key.q;
+      if (!character_.reachHoldNear(key.q, foot, Hold{hip - kUp * down + wall_.outward * out, glm::dvec3(0.0)},
+                                    &world_, near))
+        return false;
+    }
+    return true;
+  }
+
+  bool settle(ClimbKey& key) const {
+    const Config near = key.q;
+    return holdKey(grasps_, character_, world_, key, &near);
+  }
+
+  std::vector<GraspPoint>& grasps_;
+  const CharacterModel& character_;
+  const Environment& env_;
+  const CollisionWorld& world_;
+  const ClimbWall wall_;
+  const FoundLowerOff& found_;
+  const double fps_;
+  const ContactKinematics kin_;
+  glm::dvec3 hands_{0.0};
+};
+
+}  // namespace
+
+std::vector<FoundLowerOff> findLowerOffsAhead(const Environment& env, const CharacterModel& character,
+                                              const glm::dvec3& from, const glm::dvec3& to,
+                                              const LowerOffParams& lower) {
+  const HangReach reach = hangReach(character);
+  std::vector<FoundLowerOff> out;
+  for (const FoundWall& wall : findDownClimbsAhead(env, from, to)) {
+    const std::optional<double> ground =
+        surfaceBelow(*env.collision, wall.edge + wall.wall.outward * kHangOut - kUp * 0.05, 6.0);
+    if (!ground) continue;
+    const double depth = wall.topGround - *ground;
+    // Shallower: standing below, the hands would not be a quarter metre above the shoulders;
+    // deeper: the fall from a full hang would be longer than maxDrop.
+    if (depth < reach.shoulders + 0.25 || depth > reach.shoulders + reach.arm + lower.maxDrop) continue;
+    if (faceHasHolds(env.grasps, wall, *ground, lower.faceHoldLateral)) continue;
+    const glm::dvec3 right = glm::cross(-wall.wall.outward, kUp);
+    FoundLowerOff found;
+    found.wall = wall;
+    found.hands[0] = rimHold(env.grasps, wall, wall.edge - right * (0.5 * lower.handGap), -1);
+    found.hands[1] = rimHold(env.grasps, wall, wall.edge + right * (0.5 * lower.handGap), found.hands[0]);
+    if (found.hands[0] < 0 || found.hands[1] < 0) continue;
+    const glm::dvec3 gap = env.grasps[std::size_t(found.hands[1])].p - env.grasps[std::size_t(found.hands[0])].p;
+    if (glm::dot(gap, right) < 0.12) continue;  // the left hand left of the right, apart
+    found.landingGround = *ground;
+    found.along = std::hypot(wall.edge.x - from.x, wall.edge.z - from.z);
+    out.push_back(found);
+  }
+  return out;
+}
+
+glm::dvec3 lowerOffEntry(const Environment& env, const FoundLowerOff& found, const PlannerParams& params,
+                         const LowerOffParams& lower) {
+  glm::dvec3 entry = horizontal(handsMiddle(env, found)) - found.wall.wall.outward * lower.entryIn;
+  entry.y = found.wall.topGround + params.guide.walkPelvisHeight;
+  return entry;
+}
+
+glm::dvec3 lowerOffLanding(const Environment& env, const FoundLowerOff& found, const PlannerParams& params) {
+  glm::dvec3 landing = horizontal(handsMiddle(env, found)) + found.wall.wall.outward * kWalkOffOut;
+  landing.y = found.landingGround + params.guide.walkPelvisHeight;
+  return landing;
+}
+
+PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+                           const FoundLowerOff& found, const Motion* arrived, unsigned long long seed,
+                           Clock::time_point searchEnd, Clock::time_point finishEnd, const ProgressSink& progress,
+                           const std::string& why, const LowerOffParams& lower) {
+  const auto started = Clock::now();
+  const Scene& scene = env.scene;
+  const ClimbWall& wall = found.wall.wall;
+  auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  auto fail = [&](const std::string& reason) { return unsolvedLeg(seed, why + reason, started); };
+  auto walk = [&](const Environment& leg, const std::string& what, std::string& failure) {
+    return walkStretch(leg, character, params, seed, searchEnd, finishEnd, progress, what, failure);
+  };
+
+  // The walk on the top to the turning place, unless the route stands there already.
+  std::string failure;
+  PlanResult walkTo;
+  if (arrived) {
+    walkTo.motion.grasps = arrived->grasps;
+    walkTo.motion.frames = {arrived->frames.back()};
+  } else {
+    const std::unique_ptr<Environment> toEdge = legEnvironment(env, scene.startRoot, lowerOffEntry(env, found, params, lower), 0.1);
+    std::optional<PlanResult> walked = walk(*toEdge, "the walk to the edge", failure);
+    if (!walked) return fail(failure);
+    walkTo = std::move(*walked);
+  }
+  std::vector<GraspPoint> grasps = walkTo.motion.grasps;
+  Hang hang(grasps, character, env, found, params.fps);
+  const glm::dvec3 hands = handsMiddle(env, found);
+
+  // Below the rim: the top-out's hang, the full hang, the landing facing the wall.
+  ClimbKey fullHang;
+  if (!hang.fullHang(fullHang)) return fail("no full hang below the rim clear of the face");
+  glm::dvec3 landRoot(fullHang.q[0], found.landingGround + params.guide.walkPelvisHeight, fullHang.q[2]);
+  landRoot += wall.outward * (kLetGoOut + kPushOff);
+  ClimbKey landing, touch;
+  if (!hang.standing(landRoot, -wall.outward, landing)) return fail("no standing place on the ground below the hang");
+  // Touching down the body is as it hung (the arms still up), the feet on the landing's
+  // footholds: the fall moves it rigidly, and the arms come down after.
+  touch.q = fullHang.q, touch.hold = landing.hold;
+  touch.q[0] = landing.q[0], touch.q[1] = landing.q[1], touch.q[2] = landing.q[2];
+  if (!holdKey(grasps, character, *env.collision, touch, &touch.q)) return fail("no landing on both feet below the hang");
+
+  // The walk off from the landing to the goal, planned before the frames that end in its first.
+  // (It starts a step further out: the walker wants room round a standing body.)
+  glm::dvec3 walkOffRoot = horizontal(hands) + wall.outward * kWalkOffOut;
+  walkOffRoot.y = landRoot.y;
+  const std::unique_ptr<Environment> offScene = legEnvironment(env, walkOffRoot, scene.goalRoot, scene.goalTolerance);
+  std::optional<PlanResult> walkOff = walk(*offScene, "the walk from the foot of the ledge", failure);
+  if (!walkOff) return fail(failure);
+  absorbGrasps(grasps, walkOff->motion, env.grasps.size());
+  if (Clock::now() > finishEnd) return fail("no path found within the time limit (lowering off)");
+
+  // On the top: the back to the drop, standing where a top-out ends.
+  glm::dvec3 standRoot = horizontal(hands) - wall.outward * lower.standIn;
+  standRoot.y = found.wall.topGround + params.guide.walkPelvisHeight;
+  ClimbKey stand;
+  if (!hang.standing(standRoot, -wall.outward, stand)) return fail("no standing place on the top with the back to the drop");
+  const CollisionWorld& world = *env.collision;
+  const std::vector<MotionFrame> turnAtTop =
+      stepRound(grasps, character, world, keyOfFrame(character, walkTo.motion.frames.back()), stand);
+  if (turnAtTop.empty()) return fail("no clear steps round at the edge, the back to the drop");
+  // The top-out from the first hang below the rim that has one.
+  const std::vector<ClimbKey> hangs = hang.topOutHangs(6);
+  if (hangs.empty()) return fail("no hang below the rim with both hands on it");
+  ClimbKey topOutHang;
+  std::vector<MotionFrame> topOut;
+  for (const ClimbKey& tried : hangs)
+    if (topOut.empty()) topOut = topOutFrames(grasps, character, world, wall, tried, stand, searchEnd), topOutHang = tried;
+  if (topOut.empty()) return fail("no clear way from the top over the rim to a hang (the top-out reversed)");
+  const std::vector<MotionFrame> lowering = keyedFrames(grasps, character, world, topOutHang, fullHang);
+  if (lowering.empty()) return fail("no clear way down the hands into a full hang");
+  const std::vector<MotionFrame> falling = hang.drop(fullHang, touch, lower.maxDrop, failure);
+  if (falling.empty()) return fail(failure);
+  // The arms down out to the sides (in front they would sweep the face), as a climb's lead-in
+  // raises them.
+  ClimbKey armsHigh = touch, armsOut = touch;
+  for (const char* side : {"l_", "r_"}) {
+    const std::string prefix(side);
+    const int flexion = coordinateOf(character, prefix + "shoulder_flexion");
+    const int abduction = coordinateOf(character, prefix + "shoulder_abduction");
+    const int rotation = coordinateOf(character, prefix + "shoulder_rotation");
+    const int elbow = coordinateOf(character, prefix + "elbow");
+    if (flexion < 0 || abduction < 0 || rotation < 0 || elbow < 0) return fail("the character has no shoulders to lower");
+    armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
+    armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
+  }
+  std::vector<MotionFrame> armsDown;
+  for (const auto& [from, to] : {std::pair{&touch, &armsHigh}, std::pair{&armsHigh, &armsOut}, std::pair{&armsOut, &landing}}) {
+    const std::vector<MotionFrame> part = keyedFrames(grasps, character, world, *from, *to);
+    if (part.empty()) return fail("the arms cannot come down after the drop");
+    armsDown.insert(armsDown.end(), part.begin(), part.end());
+  }
+  const std::vector<MotionFrame> turnBelow =
+      stepRound(grasps, character, world, landing, keyOfFrame(character, walkOff->motion.frames.front()));
+  if (turnBelow.empty()) return fail("no clear steps round below the ledge, towards the goal");
+  if (Clock::now() > finishEnd) return fail("no path found within the time limit (lowering off)");
+
+  PlanResult result;
+  Motion& motion = result.motion;
+  motion.fps = params.fps;
+  motion.skeleton = character.skeleton();
+  motion.grasps = std::move(grasps);
+  motion.frames = walkTo.motion.frames;
+  motion.frames.insert(motion.frames.end(), turnAtTop.begin(), turnAtTop.end());
+  // (turnAtTop ends in the stand, the top-out's last frame; the top-out's first is the hang's.)
+  for (std::size_t i = topOut.size() - 1; i-- > 0;) motion.frames.push_back(topOut[i]);
+  motion.frames.push_back(climbFrame(character, topOutHang.q, topOutHang.hold));
+  for (const std::vector<MotionFrame>& part : {std::cref(lowering), std::cref(falling), std::cref(armsDown), std::cref(turnBelow)})
+    motion.frames.insert(motion.frames.end(), part.begin(), part.end());
+  motion.frames.insert(motion.frames.end(), walkOff->motion.frames.begin() + 1, walkOff->motion.frames.end());
+  char line[160];
+  std::snprintf(line, sizeof line, "lower off: %zu frames over the rim (the top-out reversed), %zu lowering, %zu falling %.2f m",
+                topOut.size(), lowering.size(), falling.size(), fullHang.q[1] - touch.q[1]);
+  say(line);
+  finishLegReport(result, scene, seed, why + "the walk from the foot of the ledge ended outside the goal tolerance", started);
+  return result;
+}
+
+}  // namespace clamber
