@@ -86,6 +86,7 @@ TEST(LowerOff, WhichEdgesQualify) {
   EXPECT_GT(left.z - right.z, 0.12);  // facing -x, the left hand is on the +z side
   EXPECT_LT(left.z - right.z, 0.6);
 
+  EXPECT_EQ(lowerOffsIn(ledgeScene("loweroff_1_8", 1.8).string()).size(), 1u);  // a hang on bent arms
   for (double height : {0.3, 1.2, 3.5})
     EXPECT_TRUE(lowerOffsIn(ledgeScene("loweroff_" + std::to_string(int(height * 10)), height).string()).empty()) << height;
   EXPECT_TRUE(lowerOffsIn(kDownClimb).empty());
@@ -143,6 +144,22 @@ TEST(LowerOff, Ledgedown3dLowersOffHangsDropsAndWalksOn) {
     EXPECT_EQ(feetOnGround, 2) << seed;
     EXPECT_LT(glm::length(end.jointsWorld[0] - plan.environment->scene.goalRoot), plan.environment->scene.goalTolerance) << seed;
   }
+}
+
+// A 1.8 m ledge: too low for a full hang, the hands on the rim above the head, so the hang is
+// on bent arms with the soles a little above the ground, and the fall short (at least 0.12 m
+// of the pelvis, kMinFall: less would put the straight legs into the ground) — planned and
+// verified, walk, climb, free, walk.
+TEST(LowerOff, LowLedgeHangsOnBentArmsAndDropsAShortWay) {
+  const ScenePlan plan = planWithSeed(ledgeScene("loweroff_low", 1.8).string(), 1);
+  ASSERT_TRUE(solvedAndVerified(plan));
+  const PlanReport& report = plan.result.report;
+  ASSERT_EQ(segmentModes(report), (std::vector<Mode>{Mode::Walk, Mode::Climb, Mode::Free, Mode::Walk}));
+  const Motion& motion = plan.result.motion;
+  const MotionFrame& hang = motion.frames[report.segments[2].firstFrame - 1];
+  const MotionFrame& landed = motion.frames[report.segments[2].lastFrame + 1];
+  EXPECT_GE(hang.jointsWorld[0].y - landed.jointsWorld[0].y, 0.12 - 1e-6);
+  EXPECT_LT(hang.jointsWorld[0].y - landed.jointsWorld[0].y, 0.3);
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ const double kPushOff = 0.25;      // ... and drifts this much further off it as
                                    // arms then come down clear of the face) [m]
 const double kLetGoDown = 0.05;    // ... and this far down in the first free frame [m]
 const double kFootClear = 0.05;    // the hanging soles at least this far above the ground [m]
+const double kMinFall = 0.12;      // the pelvis falls at least this far (below: no drop) [m]
 const double kWalkOffOut = 0.6;    // the walk on below starts this far out from the rim [m]
 const double kMaxFallJump = 0.09;  // joint travel per falling frame at most (verify allows 0.10) [m]
 
@@ -146,14 +147,16 @@ class Hang {
   }
 
   // The full hang: the pelvis as low below the hands as the arms reach and the ground allows
-  // (the soles kFootClear above it), off the face, the legs straight down.
-  bool fullHang(ClimbKey& key) const {
+  // (the soles kFootClear above it, the pelvis kMinFall above `landingPelvis`, the landing's:
+  // a shorter fall would put the straight legs into the ground before the knees bend), off
+  // the face, the legs straight down.
+  bool fullHang(double landingPelvis, ClimbKey& key) const {
     key.hold = {-1, -1, found_.hands[0], found_.hands[1]};
     const double lowest = found_.landingGround + kFootClear;
     for (double down = 1.2; down > 0.55; down -= 0.025)
       for (double out : {0.22, 0.26, 0.30, 0.18}) {
         key.q = climbingBody(character_, wall_, hands_ - kUp * down + wall_.outward * out);
-        if (!feetFree(key, 0.9, 0.02) || !settle(key)) continue;
+        if (key.q[1] < landingPelvis + kMinFall || !feetFree(key, 0.9, 0.02) || !settle(key)) continue;
         Pose pose;
         character_.forwardKinematics(key.q, pose);
         if (std::min(kin_.effectorPosition(pose, kLeftFoot).y, kin_.effectorPosition(pose, kRightFoot).y) < lowest)
@@ -187,7 +190,8 @@ class Hang {
       for (int i = 1; i <= frames && ok; ++i) {
         // (The first frame only lets go: the hang's posture moved off the face and down.)
         const double fallen = double(i - 1) / (frames - 1);
-        Config q = i == frames ? touch.q : mixConfig(hang.q, touch.q, fallen);
+        // (The legs bend as the pelvis falls, so the soles stay above the ground.)
+        Config q = i == frames ? touch.q : mixConfig(hang.q, touch.q, fallen * fallen);
         if (i < frames) {
           // Off the face by kLetGoOut in the first frame, drifting on to the landing's place.
           const double drift = firstDrift + (1.0 - firstDrift) * fallen;
@@ -338,7 +342,7 @@ PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& charact
 
   // Below the rim: the top-out's hang, the full hang, the landing facing the wall.
   ClimbKey fullHang;
-  if (!hang.fullHang(fullHang)) return fail("no full hang below the rim clear of the face");
+  if (!hang.fullHang(found.landingGround + params.guide.walkPelvisHeight, fullHang)) return fail("no full hang below the rim clear of the face");
   glm::dvec3 landRoot(fullHang.q[0], found.landingGround + params.guide.walkPelvisHeight, fullHang.q[2]);
   landRoot += wall.outward * (kLetGoOut + kPushOff);
   ClimbKey landing, touch;

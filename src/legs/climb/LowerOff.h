@@ -9,10 +9,13 @@
 //      hands onto the rim, each foot in turn back over the edge and down in front of the face,
 //      the pelvis lowered from the press-up to a hang below the hands, the feet hanging free;
 //   3. lowering on the hands to a full hang facing the wall, the arms straight, the legs hanging
-//      straight, the body off the face (the knees and toes clear of it);
-//   4. the drop: both hands let go, the body falls from rest (y = y0 - g t^2 / 2 at the motion's
-//      frame rate, free frames, more frames when a joint would move more than 9 cm in one), at
-//      most `maxDrop` (1 m) of the pelvis, landing on both feet facing the wall; the arms down;
+//      straight, the body off the face (the knees and toes clear of it); below a rim of about
+//      2.1 m the hang is on bent arms, the pelvis 0.12 m above the landing's at least (a
+//      shorter fall would put the straight legs into the ground);
+//   4. the drop: both hands let go, the body falls from rest on a parabola (free frames, as many
+//      as a fall under g takes at the motion's rate, more while a joint would move more than
+//      9 cm in one: so no faster than g), at most `maxDrop` (1 m) of the pelvis, drifting off
+//      the face, landing on both feet facing the wall; the arms down by the sides;
 //   5. steps round towards the way on, and the walk from there to the goal (or the next leg).
 // Every frame is a posture within joint limits and clear of the world (contacting ends trimmed
 // as verify trims them); modes follow from contacts: walk, climb while a hand holds, free in
