@@ -369,6 +369,18 @@ std::optional<glm::dvec3> wallFoot(const Environment& env, const CharacterModel&
   return std::nullopt;
 }
 
+ClimbKey armsAside(const CharacterModel& character, const ClimbKey& key, bool high) {
+  ClimbKey out = key;
+  for (const char* side : {"l_", "r_"}) {
+    const std::string prefix(side);
+    const int flexion = coordinateOf(character, prefix + "shoulder_flexion"), abduction = coordinateOf(character, prefix + "shoulder_abduction");
+    const int rotation = coordinateOf(character, prefix + "shoulder_rotation"), elbow = coordinateOf(character, prefix + "elbow");
+    if (flexion < 0 || abduction < 0 || rotation < 0 || elbow < 0) continue;
+    out.q[flexion] = high ? 0.3 : 0.2, out.q[abduction] = high ? 2.7 : 1.5, out.q[rotation] = 0.0, out.q[elbow] = 0.3;
+  }
+  return out;
+}
+
 std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                       const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& standing,
                                       bool raiseArms, const glm::dvec3& standPelvis, const ClimbStance& first,
@@ -377,16 +389,11 @@ std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, con
   if (raiseArms) {
     // The walk's hanging arms go up to the climbing body's, out to the sides and overhead on
     // the way (a blend straight up in front would swing the hands into the jugs).
-    ClimbKey armsOut = standing, armsHigh = standing, armsUp = standing;
+    const ClimbKey armsOut = armsAside(character, standing, false), armsHigh = armsAside(character, standing, true);
+    ClimbKey armsUp = standing;
     const Config climbing = climbingBody(character, wall, standPelvis);
-    for (const char* side : {"l_", "r_"}) {
-      const std::string prefix(side);
-      const int flexion = coordinateOf(character, prefix + "shoulder_flexion"), abduction = coordinateOf(character, prefix + "shoulder_abduction");
-      const int rotation = coordinateOf(character, prefix + "shoulder_rotation"), elbow = coordinateOf(character, prefix + "elbow");
-      armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
-      armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
-      for (int j : {flexion, abduction, rotation, elbow}) armsUp.q[j] = climbing[j];
-    }
+    for (int hand : {kLeftHand, kRightHand})
+      for (int j : character.limbCoordinates(hand)) armsUp.q[j] = climbing[j];
     // Then straight up overhead (limb IK from the arms high at the sides), then forward a
     // little into the climbing arms.
     ClimbKey overhead = armsHigh;

@@ -74,6 +74,12 @@ std::optional<glm::dvec3> wallFoot(const Environment& environment, const Charact
                                    const FoundWall& found, const PlannerParams& params,
                                    std::chrono::steady_clock::time_point searchEnd);
 
+// `key` with both arms out to the sides (the shoulder coordinates of the humanoid; a character
+// without them unchanged): `high`, nearly overhead, else about level with the shoulders. The
+// lead-in raises the arms this way, a lower-off (LowerOff.h) lowers them: in front, they would
+// sweep the face.
+ClimbKey armsAside(const CharacterModel& character, const ClimbKey& key, bool high);
+
 // The lead-in to a climb (step 2 above): from `standing` (both feet on the ground, hands free,
 // the pelvis at `standPelvis`, facing the wall) — the arms first raised out to the sides and
 // overhead into the climbing body's when `raiseArms` (after a walk) — a step of each foot onto

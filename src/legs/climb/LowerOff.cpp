@@ -100,13 +100,13 @@ class Hang {
  public:
   Hang(std::vector<GraspPoint>& grasps, const CharacterModel& character, const Environment& env,
        const FoundLowerOff& found, double fps)
-      : grasps_(grasps), character_(character), env_(env), world_(*env.collision), wall_(found.wall.wall),
+      : grasps_(grasps), character_(character), world_(*env.collision), wall_(found.wall.wall),
         found_(found), fps_(fps), kin_(character, env) {
     hands_ = 0.5 * (grasps[std::size_t(found.hands[0])].p + grasps[std::size_t(found.hands[1])].p);
   }
 
   // Standing at `pelvis` facing `facing`, each sole on a foothold (appended to the grasps) on
-  // the ground under it; `hands` the holds of the hands (-1 free).
+  // the ground under it, the hands free.
   bool standing(const glm::dvec3& pelvis, const glm::dvec3& facing, ClimbKey& key) const {
     key.q = character_.standingPose(pelvis, facing);
     key.hold = {-1, -1, -1, -1};
@@ -256,7 +256,6 @@ class Hang {
 
   std::vector<GraspPoint>& grasps_;
   const CharacterModel& character_;
-  const Environment& env_;
   const CollisionWorld& world_;
   const ClimbWall wall_;
   const FoundLowerOff& found_;
@@ -340,7 +339,7 @@ PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& charact
   Hang hang(grasps, character, env, found, params.fps);
   const glm::dvec3 hands = handsMiddle(env, found);
 
-  // Below the rim: the top-out's hang, the full hang, the landing facing the wall.
+  // Below the rim: the full hang and the landing facing the wall.
   ClimbKey fullHang;
   if (!hang.fullHang(found.landingGround + params.guide.walkPelvisHeight, fullHang)) return fail("no full hang below the rim clear of the face");
   glm::dvec3 landRoot(fullHang.q[0], found.landingGround + params.guide.walkPelvisHeight, fullHang.q[2]);
@@ -377,8 +376,11 @@ PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& charact
   if (hangs.empty()) return fail("no hang below the rim with both hands on it");
   ClimbKey topOutHang;
   std::vector<MotionFrame> topOut;
-  for (const ClimbKey& tried : hangs)
-    if (topOut.empty()) topOut = topOutFrames(grasps, character, world, wall, tried, stand, searchEnd), topOutHang = tried;
+  for (const ClimbKey& tried : hangs) {
+    topOutHang = tried;
+    topOut = topOutFrames(grasps, character, world, wall, tried, stand, searchEnd);
+    if (!topOut.empty()) break;
+  }
   if (topOut.empty()) return fail("no clear way from the top over the rim to a hang (the top-out reversed)");
   const std::vector<MotionFrame> lowering = keyedFrames(grasps, character, world, topOutHang, fullHang);
   if (lowering.empty()) return fail("no clear way down the hands into a full hang");
@@ -386,20 +388,11 @@ PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& charact
   if (falling.empty()) return fail(failure);
   // The arms down out to the sides (in front they would sweep the face), as a climb's lead-in
   // raises them.
-  ClimbKey armsHigh = touch, armsOut = touch;
-  for (const char* side : {"l_", "r_"}) {
-    const std::string prefix(side);
-    const int flexion = coordinateOf(character, prefix + "shoulder_flexion");
-    const int abduction = coordinateOf(character, prefix + "shoulder_abduction");
-    const int rotation = coordinateOf(character, prefix + "shoulder_rotation");
-    const int elbow = coordinateOf(character, prefix + "elbow");
-    if (flexion < 0 || abduction < 0 || rotation < 0 || elbow < 0) return fail("the character has no shoulders to lower");
-    armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
-    armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
-  }
+  const ClimbKey armsHigh = armsAside(character, touch, true), armsOut = armsAside(character, touch, false);
   std::vector<MotionFrame> armsDown;
-  for (const auto& [from, to] : {std::pair{&touch, &armsHigh}, std::pair{&armsHigh, &armsOut}, std::pair{&armsOut, &landing}}) {
-    const std::vector<MotionFrame> part = keyedFrames(grasps, character, world, *from, *to);
+  const ClimbKey* const downKeys[] = {&touch, &armsHigh, &armsOut, &landing};
+  for (std::size_t k = 1; k < 4; ++k) {
+    const std::vector<MotionFrame> part = keyedFrames(grasps, character, world, *downKeys[k - 1], *downKeys[k]);
     if (part.empty()) return fail("the arms cannot come down after the drop");
     armsDown.insert(armsDown.end(), part.begin(), part.end());
   }
