@@ -70,19 +70,21 @@ class TopOut {
     std::vector<ClimbKey> keys{hang};
     std::vector<std::string> names{"hang"};  // for CLAMBER_TRACE
     std::vector<int> straightMover;  // per key: the free effector that goes straight to it
-    // The feet let go of their holds, out from the wall (the knees away from the jugs).
+    // The feet let go of their holds, out from the wall (the knees away from the jugs); feet
+    // that hold nothing (hanging below a smooth face, LowerOff.h) stay as they are.
     ClimbKey letGo = hang;
+    const bool feetHold = hang.hold[kLeftFoot] >= 0 && hang.hold[kRightFoot] >= 0;
     letGo.hold[kLeftFoot] = letGo.hold[kRightFoot] = -1;
     for (double away : {0.25, 0.35, 0.15})
-      if (!placed) {
+      if (!placed && feetHold) {
         letGo.q = hang.q;
         placed = true;
         for (int e : {kLeftFoot, kRightFoot})
           placed = placed && inAir(letGo, e, grasp(hang, e) + wall_.outward * away - kUp * 0.05);
         placed = placed && settle(letGo);
       }
-    if (!placed) return traceFailure("feet off the wall", firstFoot, lean), Frames{};
-    keys.push_back(letGo), names.push_back("letGo");
+    if (!placed && feetHold) return traceFailure("feet off the wall", firstFoot, lean), Frames{};
+    if (feetHold) keys.push_back(letGo), names.push_back("letGo");
     // The press-up: the pelvis up above the hands, off the wall, the torso bent over the top
     // (the shoulders over the edge, the arms nearly straight), the feet hanging out from the
     // wall. High enough that a foot can come up in front of the edge and over it: the hip
@@ -253,6 +255,17 @@ class TopOut {
 
 }  // namespace
 
+std::vector<MotionFrame> topOutFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                      const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& hang,
+                                      const ClimbKey& stand, Clock::time_point deadline) {
+  const TopOut topOut(grasps, character, world, wall);
+  std::vector<MotionFrame> frames;
+  for (int firstFoot : {kRightFoot, kLeftFoot})
+    for (double lean : {0.9, 0.7, 1.1})
+      if (frames.empty() && Clock::now() < deadline) frames = topOut.frames(hang, stand, firstFoot, lean);
+  return frames;
+}
+
 std::optional<FoundWall> findClimbWall(const Environment& env) {
   const Scene& scene = env.scene;
   const std::optional<double> startGround = surfaceBelow(*env.collision, scene.startRoot, 3.0);
@@ -356,6 +369,18 @@ std::optional<glm::dvec3> wallFoot(const Environment& env, const CharacterModel&
   return std::nullopt;
 }
 
+ClimbKey armsAside(const CharacterModel& character, const ClimbKey& key, bool high) {
+  ClimbKey out = key;
+  for (const char* side : {"l_", "r_"}) {
+    const std::string prefix(side);
+    const int flexion = coordinateOf(character, prefix + "shoulder_flexion"), abduction = coordinateOf(character, prefix + "shoulder_abduction");
+    const int rotation = coordinateOf(character, prefix + "shoulder_rotation"), elbow = coordinateOf(character, prefix + "elbow");
+    if (flexion < 0 || abduction < 0 || rotation < 0 || elbow < 0) continue;
+    out.q[flexion] = high ? 0.3 : 0.2, out.q[abduction] = high ? 2.7 : 1.5, out.q[rotation] = 0.0, out.q[elbow] = 0.3;
+  }
+  return out;
+}
+
 std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                       const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& standing,
                                       bool raiseArms, const glm::dvec3& standPelvis, const ClimbStance& first,
@@ -364,16 +389,11 @@ std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, con
   if (raiseArms) {
     // The walk's hanging arms go up to the climbing body's, out to the sides and overhead on
     // the way (a blend straight up in front would swing the hands into the jugs).
-    ClimbKey armsOut = standing, armsHigh = standing, armsUp = standing;
+    const ClimbKey armsOut = armsAside(character, standing, false), armsHigh = armsAside(character, standing, true);
+    ClimbKey armsUp = standing;
     const Config climbing = climbingBody(character, wall, standPelvis);
-    for (const char* side : {"l_", "r_"}) {
-      const std::string prefix(side);
-      const int flexion = coordinateOf(character, prefix + "shoulder_flexion"), abduction = coordinateOf(character, prefix + "shoulder_abduction");
-      const int rotation = coordinateOf(character, prefix + "shoulder_rotation"), elbow = coordinateOf(character, prefix + "elbow");
-      armsOut.q[flexion] = 0.2, armsOut.q[abduction] = 1.5, armsOut.q[rotation] = 0.0, armsOut.q[elbow] = 0.3;
-      armsHigh.q[flexion] = 0.3, armsHigh.q[abduction] = 2.7, armsHigh.q[rotation] = 0.0, armsHigh.q[elbow] = 0.3;
-      for (int j : {flexion, abduction, rotation, elbow}) armsUp.q[j] = climbing[j];
-    }
+    for (int hand : {kLeftHand, kRightHand})
+      for (int j : character.limbCoordinates(hand)) armsUp.q[j] = climbing[j];
     // Then straight up overhead (limb IK from the arms high at the sides), then forward a
     // little into the climbing arms.
     ClimbKey overhead = armsHigh;
@@ -542,11 +562,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   for (const Contact& c : walkOn.motion.frames.front().contacts) stand.hold[std::size_t(c.effector)] = c.grasp;
   if (stand.hold[kLeftFoot] < 0 || stand.hold[kRightFoot] < 0)
     return unsolvedLeg(seed, why + "the walk on from the top does not start on both feet", started);
-  const TopOut topOut(grasps, character, *env.collision, wall);
-  std::vector<MotionFrame> toppingOut;
-  for (int firstFoot : {kRightFoot, kLeftFoot})
-    for (double lean : {0.9, 0.7, 1.1})
-      if (toppingOut.empty() && Clock::now() < searchEnd) toppingOut = topOut.frames(hang, stand, firstFoot, lean);
+  const std::vector<MotionFrame> toppingOut = topOutFrames(grasps, character, *env.collision, wall, hang, stand, searchEnd);
   if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   if (toppingOut.empty()) return unsolvedLeg(seed, why + "no clear top-out onto the top of the wall", started);
   say("top-out: " + std::to_string(toppingOut.size()) + " frames");

@@ -74,6 +74,12 @@ std::optional<glm::dvec3> wallFoot(const Environment& environment, const Charact
                                    const FoundWall& found, const PlannerParams& params,
                                    std::chrono::steady_clock::time_point searchEnd);
 
+// `key` with both arms out to the sides (the shoulder coordinates of the humanoid; a character
+// without them unchanged): `high`, nearly overhead, else about level with the shoulders. The
+// lead-in raises the arms this way, a lower-off (LowerOff.h) lowers them: in front, they would
+// sweep the face.
+ClimbKey armsAside(const CharacterModel& character, const ClimbKey& key, bool high);
+
 // The lead-in to a climb (step 2 above): from `standing` (both feet on the ground, hands free,
 // the pelvis at `standPelvis`, facing the wall) — the arms first raised out to the sides and
 // overhead into the climbing body's when `raiseArms` (after a walk) — a step of each foot onto
@@ -83,6 +89,14 @@ std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, con
                                       const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& standing,
                                       bool raiseArms, const glm::dvec3& standPelvis, const ClimbStance& first,
                                       const Config& firstPosture, std::string& failure);
+
+// The top-out (step 3 above): the frames after `hang` (both hands on the top edge; the feet on
+// holds, or holding nothing and hanging below a smooth face) up to `stand` (standing on the top
+// on its footholds; its posture last), tried with either foot first and three leans of the
+// crouch; empty when none is clear or once `deadline` has passed.
+std::vector<MotionFrame> topOutFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                      const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& hang,
+                                      const ClimbKey& stand, std::chrono::steady_clock::time_point deadline);
 
 // One climbing leg up `found` and on from its top to the scene's goal (steps 2-4 above),
 // starting from `arrived`'s last frame when given — a route's motion so far, standing at the
