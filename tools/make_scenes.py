@@ -1089,13 +1089,14 @@ def bars3d():
     }
 
 
-def monkey_bars(first_rung, rungs, start_floor, end_floor):
+def monkey_bars(first_rung, rungs, start_floor, end_floor, rail_z=0.45, rail_beyond=0.6):
     """bars3d's monkey bars along +x: `rungs` round rungs BARS3D_RUNG_SPACING apart from x =
     first_rung, their axes BARS3D_RUNG_Y above the floor at the start (y = start_floor), between
-    two side rails on posts standing on the floors at either end (end_floor at the far one)."""
+    two side rails rail_z to either side, on to rail_beyond past the last rung, on posts standing on
+    the floors at either end (end_floor at the far one)."""
     rail_x0 = first_rung - 0.25
-    rail_x1 = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + 0.6  # the posts clear of the arms after the drop
-    rail_z, rail_half = 0.45, 0.025
+    rail_x1 = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + rail_beyond  # bars3d: the posts clear of the arms after the drop
+    rail_half = 0.025
     post_half = 0.03
     rung_y = start_floor + BARS3D_RUNG_Y
     solids = []
@@ -1279,6 +1280,46 @@ def deepdrop2d():
                       (0.6, 1.85), (4.0, 0.0))
 
 
+def barswall3d():
+    """Monkey bars straight onto a climbing wall (issue 11, item 2: swing -> climb): bars3d's
+    platform and monkey bars (7 rungs) over a pit 1.5 m deep (a drop of 1.4 m from the last
+    rung, more than a drop may be) that reaches the foot of a wall of climbwall3d's jugs, its
+    face 0.5 m beyond the last rung, and climbwall3d's top-out onto a ledge, where the goal is.
+    Nothing to drop onto: from the last rung the feet go onto the wall's jugs, then the hands
+    (docs/planner.md, "3D: from the bars onto a wall")."""
+    pit_x0, pit_floor = 1.0, -1.5
+    # climbwall3d's wall and jugs 0.3 m lower than on its ground: the first row of jugs is
+    # 0.85 m below the hanging hips, where the feet reach from the rung with the legs nearly
+    # straight (on a row 0.55 m below them the knees fold up into the jugs above).
+    lower = 0.0
+    wall_top = 2.45 - lower
+    first_rung, rungs = 0.55, 7
+    # The last rung 0.75 m out from the face: the climbing body's back is about 0.65 m out
+    # (pelvis 0.52 m), so a rung nearer would be in the way of the climb.
+    rung_to_face = 0.75
+    face_x = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + rung_to_face
+    # The rails run on 0.1 m into the wall, which holds their far end (no posts in the pit),
+    # wide of every jug (1.3 m to either side) so that the arms climb up between them.
+    bars = [solid for solid in monkey_bars(first_rung, rungs, 0.0, 0.0, rail_z=1.3, rail_beyond=rung_to_face + 0.1)
+            if not solid.name.startswith("post_end")]
+    jugs = climbwall3d_jugs(face_x)
+    for solid in jugs:
+        solid.polygon = [(x, y - lower) for x, y in solid.polygon]
+    solids = [
+        box3d("platform", -1.5, pit_x0, pit_floor - 0.2, 0.0, -1.5, 1.5),
+        box3d("pit_floor", pit_x0 - EMBED_3D, face_x + EMBED_3D, pit_floor - 0.2, pit_floor, -1.5, 1.5),
+        box3d("wall", face_x, face_x + 2.5, pit_floor - 0.2, wall_top, -1.5, 1.5),
+    ] + bars + jugs
+    return {
+        "dir": "barswall3d", "mesh": "barswall3d.obj", "space": "3d", "character": "humanoid",
+        "title": "barswall3d: monkey bars over a pit onto a climbing wall of jugs and its top-out",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [first_rung - 0.1, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [face_x + 1.4, wall_top + PELVIS_3D, 0.3], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def write_if_changed(path, text):
@@ -1298,7 +1339,8 @@ def main():
                   crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
-                  ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d()):
+                  ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(),
+                  barswall3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -16,6 +16,7 @@
 #include "src/legs/LegEnvironment.h"
 #include "src/legs/climb/ScrambleRoute.h"
 #include "src/legs/swing/SwingPlanner.h"
+#include "src/legs/swing/SwingToClimb.h"
 #include "src/legs/climb/Traverse.h"
 
 namespace clamber {
@@ -27,9 +28,9 @@ const double kLegGoalTolerance = 0.1;  // a walk to the next obstacle's start en
 
 // One obstacle of the route and the leg over it.
 struct Leg {
-  enum class Kind { Climb, DownClimb, Swing, Traverse } kind = Kind::Climb;
-  FoundWall wall;     // Climb, DownClimb
-  MonkeyBars bars;    // Swing (found from `entry`)
+  enum class Kind { Climb, DownClimb, Swing, Traverse, SwingClimb } kind = Kind::Climb;
+  FoundWall wall;     // Climb, DownClimb, SwingClimb
+  MonkeyBars bars;    // Swing, SwingClimb (found from `entry`)
   FoundTraverse traverse;  // Traverse
   glm::dvec3 entry{0.0};  // where the leg starts standing (the wall's foot, under the first rung)
   glm::dvec3 exit{0.0};   // where its walk on starts (the top behind the edge, the landing)
@@ -43,6 +44,9 @@ struct Leg {
       std::snprintf(line, sizeof line, "climbing down the wall %.1f m ahead, %.2f m high", along, wall.topGround - wall.startGround);
     else if (kind == Kind::Traverse)
       std::snprintf(line, sizeof line, "traversing the wall beside the gap %.1f m ahead", along);
+    else if (kind == Kind::SwingClimb)
+      std::snprintf(line, sizeof line, "swinging along the monkey bars %.1f m ahead (%zu rungs) onto the wall beyond, %.2f m high",
+                    along, bars.rungs.size(), wall.topGround - wall.startGround);
     else if (bars.lip)
       std::snprintf(line, sizeof line, "hanging along a ledge's lip %.1f m ahead (%zu stances)", along, bars.rungs.size());
     else
@@ -61,6 +65,16 @@ std::optional<Leg> nextLeg(const Environment& env, const CharacterModel& charact
   const double pelvisHeight = params.guide.walkPelvisHeight;
   auto swingFrom = [&](const glm::dvec3& entry, const MonkeyBars& bars, double along) {
     if (best && best->along <= along) return;
+    // Bars whose last rung hangs in front of a wall's face: one obstacle with the wall, the
+    // swing going onto it (SwingToClimb.h), whatever ground there is below.
+    if (const std::optional<FoundWall> wall = wallBeyondLastRung(env, bars, entry, goal)) {
+      Leg leg;
+      leg.kind = Leg::Kind::SwingClimb, leg.bars = bars, leg.wall = *wall, leg.entry = entry, leg.along = along;
+      leg.exit = wall->edge - wall->wall.outward * 0.3;
+      leg.exit.y = wall->topGround + pelvisHeight;
+      best = leg;
+      return;
+    }
     const std::optional<glm::dvec3> landing = swingLandingRoot(env, character, params, bars);
     if (!landing) return;
     Leg leg;
@@ -209,7 +223,10 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
         bars = findMonkeyBars(*legEnv);
       }
       if (!bars) return failLeg(k, "no run of rungs within reach from where the walk to them ended");
-      planned = planSwingLeg(*legEnv, character, params, *bars, arrived, seed, searchEnd, finishEnd, progress);
+      planned = leg.kind == Leg::Kind::SwingClimb
+                    ? planSwingClimbLeg(*legEnv, character, params, *bars, leg.wall, arrived, seed, searchEnd, finishEnd,
+                                        progress, "")
+                    : planSwingLeg(*legEnv, character, params, *bars, arrived, seed, searchEnd, finishEnd, progress);
     }
     if (!planned.report.solved) return failLeg(k, planned.report.failureReason);
     if (route.frames.empty()) route = std::move(planned.motion);

@@ -19,17 +19,6 @@ const double kPi = 3.14159265358979323846;
 // The character's right when it faces the wall (body frame: x forward, y up, z right).
 glm::dvec3 rightOf(const ClimbWall& wall) { return glm::cross(-wall.outward, kUp); }
 
-// A hand hooks over a hold from above on the climber's side of it; a foot stands on a
-// foothold or on a hybrid (a jug's top, the toe rule).
-bool handHold(const GraspPoint& g, const ClimbWall& wall) {
-  return g.type != GraspType::Load && g.n.y > 0.0 && glm::dot(g.n, wall.outward) > -0.2;
-}
-// (A hybrid on an edge must face the climber: the foot points at the wall, and on a jug's
-// side edge its toe would be in the wall.)
-bool footHold(const GraspPoint& g, const ClimbWall& wall) {
-  return g.type != GraspType::Pendent && g.n.y > 0.3 && (g.type == GraspType::Load || glm::dot(g.n, wall.outward) > 0.3);
-}
-
 const int kClimbMode = 2;
 // Largest joint travel between frames: verify's 0.10 m (CONTRACT.md, continuity) with room.  [m]
 const double kFrameStep = 0.09;
@@ -55,6 +44,17 @@ struct StanceKey {
 };
 
 }  // namespace
+
+// A hand hooks over a hold from above on the climber's side of it; a foot stands on a
+// foothold or on a hybrid (a jug's top, the toe rule).
+bool handHold(const GraspPoint& g, const ClimbWall& wall) {
+  return g.type != GraspType::Load && g.n.y > 0.0 && glm::dot(g.n, wall.outward) > -0.2;
+}
+// (A hybrid on an edge must face the climber: the foot points at the wall, and on a jug's
+// side edge its toe would be in the wall.)
+bool footHold(const GraspPoint& g, const ClimbWall& wall) {
+  return g.type != GraspType::Pendent && g.n.y > 0.3 && (g.type == GraspType::Load || glm::dot(g.n, wall.outward) > 0.3);
+}
 
 Config climbingBody(const CharacterModel& character, const ClimbWall& wall, const glm::dvec3& pelvis) {
   return character.modePosture(kClimbMode, character.standingPose(pelvis, -wall.outward));

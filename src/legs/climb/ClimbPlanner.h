@@ -65,6 +65,12 @@ struct ClimbWall {
   double topHeight = 0.0;
 };
 
+// The holds a climbing hand may take: pendent or hybrid, hooked from above (n.y > 0) on the
+// climber's side. The holds a climbing foot may take: a load point, or a hybrid on an edge
+// facing the climber (a jug's top: the toe points at the wall).
+bool handHold(const GraspPoint& g, const ClimbWall& wall);
+bool footHold(const GraspPoint& g, const ClimbWall& wall);
+
 // The climbing body: the humanoid's pelvis at `pelvis`, facing the wall, in its climbing
 // posture (modePosture 2: arms up, knees bent), no limb on a hold yet.
 Config climbingBody(const CharacterModel& character, const ClimbWall& wall, const glm::dvec3& pelvis);

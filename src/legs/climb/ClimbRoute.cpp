@@ -492,8 +492,14 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     standPelvis = walkTo.motion.frames.back().jointsWorld[0];
     say("walk to the wall: " + std::to_string(walkTo.motion.frames.size()) + " frames");
   }
-  const ClimbStance start = climbStart(env, *found, climb, standPelvis);
-  if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
+  // A leg that arrives on the wall itself (from the bars: SwingToClimb.h), all four limbs on
+  // its holds, climbs on from that stance: no lead-in.
+  const ClimbKey arrivedKey = arrived ? keyOfFrame(character, arrived->frames.back()) : ClimbKey{};
+  const bool onWall = arrived && arrivedKey.hold[kLeftHand] >= 0 && arrivedKey.hold[kRightHand] >= 0 &&
+                      arrivedKey.hold[kLeftFoot] >= 0 && arrivedKey.hold[kRightFoot] >= 0;
+  ClimbStance start = climbStart(env, *found, climb, standPelvis);
+  if (onWall) start.hold = arrivedKey.hold;
+  else if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
     return unsolvedLeg(seed, why + "the climb does not start on both feet at the wall's foot", started);
   const std::vector<ClimbStance> stances =
       planHoldSequence(grasps, character, wall, start, climb, searchEnd, env.collision.get());
@@ -557,7 +563,9 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   // The lead-in: from the start's own posture (standing with the feet under the hips) or the
   // walk there's last, a step of each foot up to the wall, then into the climb's first posture.
   ClimbKey standing{climbingBody(character, wall, scene.startRoot), {-1, -1, -1, -1}};
-  if (walkFirst) {
+  if (onWall) {
+    standing = arrivedKey;
+  } else if (walkFirst) {
     standing.q = configOf(character, walkTo.motion.frames.back());
     for (const Contact& c : walkTo.motion.frames.back().contacts) standing.hold[std::size_t(c.effector)] = c.grasp;
     // (Its yaw taken the short way round to the wall's: the same joints, a blend that turns
@@ -571,14 +579,19 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     standing.hold[kLeftFoot] = groundPoint(env.grasps, under - right * 0.1, found->startGround);
     standing.hold[kRightFoot] = groundPoint(env.grasps, under + right * 0.1, found->startGround);
   }
-  if (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || standing.hold[kLeftHand] >= 0 ||
-      standing.hold[kRightHand] >= 0 || !holdKey(grasps, character, *env.collision, standing))
+  if (!onWall && (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || standing.hold[kLeftHand] >= 0 ||
+                  standing.hold[kRightHand] >= 0 || !holdKey(grasps, character, *env.collision, standing)))
     return unsolvedLeg(seed, why + "the start's feet do not stand on the ground under it", started);
   std::string leadFailure;
-  const std::vector<MotionFrame> leadIn = leadInFrames(grasps, character, *env.collision, wall, standing, walkFirst,
-                                                       standPelvis, stances.front(), configOf(character, climbing.front()),
-                                                       leadFailure);
-  if (leadIn.empty()) return unsolvedLeg(seed, why + leadFailure, started);
+  std::vector<MotionFrame> leadIn;
+  const ClimbKey firstKey{configOf(character, climbing.front()), stances.front().hold};
+  if (!onWall)
+    leadIn = leadInFrames(grasps, character, *env.collision, wall, standing, walkFirst, standPelvis, stances.front(),
+                          firstKey.q, leadFailure);
+  else if (arrived->frames.back().q != climbing.front().q)  // (on the wall: a blend into the climb's first posture when it differs)
+    leadIn = keyedFrames(grasps, character, *env.collision, standing, firstKey);
+  const bool seamless = onWall && arrived->frames.back().q == climbing.front().q;
+  if (leadIn.empty() && !seamless) return unsolvedLeg(seed, why + (onWall ? "no clear way into the climb from the wall's holds" : leadFailure), started);
 
   if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   PlanResult result;

@@ -409,6 +409,7 @@ class SwingBuilder {
   // The frames of the built postures: picked at `frameStep` (exact postures, so contacts
   // hold), except the drop's, which keep gravity's timing.
   Path frames(double frameStep) const {
+    if (fallTo_ == 0) return evenFrames(dense_, frameStep);  // no drop: still hanging at the end
     const Path before(dense_.begin(), dense_.begin() + long(fallFrom_));
     const Path after(dense_.begin() + long(fallTo_) - 1, dense_.end());
     Path out = evenFrames(before, frameStep);
@@ -700,6 +701,38 @@ PlanResult planSwing(const Environment& environment, const CharacterModel& chara
                      const MonkeyBars& bars, unsigned long long seed, Clock::time_point searchEnd,
                      Clock::time_point finishEnd, const ProgressSink& progress, const SwingParams& swing) {
   return planSwingLeg(environment, character, params, bars, nullptr, seed, searchEnd, finishEnd, progress, swing);
+}
+
+PlanResult planSwingToLastRung(const Environment& environment, const CharacterModel& character,
+                               const PlannerParams& params, const MonkeyBars& bars, const Motion* arrived,
+                               unsigned long long seed, Clock::time_point finishEnd, const ProgressSink& progress,
+                               const SwingParams& swing) {
+  const auto started = Clock::now();
+  PlanResult result;
+  result.report.seed = seed;
+  std::mt19937_64 random(seed);
+  SwingBuilder builder(environment, character, swing, bars, random);
+  builder.setFps(params.fps);
+  if (arrived) builder.grasps() = arrived->grasps;
+  const bool built = builder.reachUp(arrived ? &arrived->frames.back() : nullptr) && builder.hangOn() && builder.handOverHand();
+  if (!built || Clock::now() > finishEnd) {
+    result.report.failureReason = "swinging: " + (built ? std::string("no path found within the time limit") : builder.failure());
+    result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+    return result;
+  }
+  if (progress)
+    progress("swing: " + std::to_string(bars.rungs.size()) + " rungs to the last, " + std::to_string(builder.dense().size()) +
+             " postures, largest swing discomfort " + std::to_string(builder.maxSwingDiscomfort()));
+  Motion& motion = result.motion;
+  motion.fps = params.fps;
+  motion.skeleton = character.skeleton();
+  motion.grasps = builder.grasps();
+  for (const PathNode& node : builder.frames(params.playbackSpeed / params.fps))
+    motion.frames.push_back(motionFrame(node, character));
+  summariseMotion(motion, result.report);
+  result.report.solved = true;
+  result.report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
+  return result;
 }
 
 PlanResult planSwingLeg(const Environment& environment, const CharacterModel& character, const PlannerParams& params,

@@ -103,6 +103,15 @@ PlanResult planSwingLeg(const Environment& environment, const CharacterModel& ch
                         std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
                         const SwingParams& swing = {});
 
+// Steps 1-3 only, from `arrived`'s last frame when given (as planSwingLeg), else from the
+// scene's start: the motion ends hanging with both hands on the last rung, no drop, no walk
+// (a swing onto a wall goes on from there: SwingToClimb.h). report.solved when it is built;
+// the scene's goal is not its end.
+PlanResult planSwingToLastRung(const Environment& environment, const CharacterModel& character,
+                               const PlannerParams& params, const MonkeyBars& bars, const Motion* arrived,
+                               unsigned long long seed, std::chrono::steady_clock::time_point finishEnd,
+                               const ProgressSink& progress, const SwingParams& swing = {});
+
 // Plans start -> goal over the bars and then walking (the humanoid). searchEnd bounds the
 // walk after the landing as it bounds planAlongGuide.
 PlanResult planSwing(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
