@@ -150,6 +150,10 @@ bool placePelvis(const std::vector<GraspPoint>& grasps, const CharacterModel& ch
 
 namespace {
 
+std::vector<Config> continuousMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                   const CollisionWorld& world, const ClimbStance& staying, int mover,
+                                   std::vector<Config> postures);
+
 // planHoldSequence's search, to the top (goal null) or to planHoldSequenceTo's goal.
 std::vector<ClimbStance> searchStances(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                        const ClimbWall& wall, const ClimbStance& start, const ClimbParams& params,
@@ -253,7 +257,10 @@ std::vector<ClimbStance> searchStances(const std::vector<GraspPoint>& grasps, co
       const std::vector<Config> postures =
           climbMove(grasps, character, wall, *clearOf, parent.stance, node.stance, params.moveSteps, 0.12,
                     parent.parent >= 0 ? &parent.arrived : nullptr);
-      if (postures.empty()) {
+      ClimbStance staying = parent.stance;
+      staying.hold[std::size_t(node.stance.moved)] = -1;
+      if (postures.empty() ||
+          (params.continuousMoves && continuousMove(grasps, character, *clearOf, staying, node.stance.moved, postures).empty())) {
         bestCost[StanceKey{node.stance.hold}] = HUGE_VAL;
         continue;
       }

@@ -46,6 +46,10 @@ struct ClimbParams {
   int maxExpansions = 40000;
   // Postures per limb move (climbMove's steps) when the search checks its moves.  >= 1
   int moveSteps = 12;
+  // With the collision world, each checked move must also be one climbFrames can make
+  // continuous (its blends clear; slower). Off for a climb from the ground, whose sequences
+  // are continuous as found; on for a climb from a stance on the wall (SwingToClimb.h).
+  bool continuousMoves = false;
 };
 
 // Which grasp each effector holds (index into the grasp list, -1 free) and the pelvis that

@@ -457,7 +457,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   const glm::dvec3 right = glm::cross(-wall.outward, kUp);
   const double out = glm::dot(horizontal(scene.startRoot - found->edge), wall.outward);
   if (!arrived && out < 0.4) return unsolvedLeg(seed, why + "the start is too near the wall to stand at its foot", started);
-  const ClimbParams climb;
+  ClimbParams climb;
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
@@ -498,7 +498,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   const bool onWall = arrived && arrivedKey.hold[kLeftHand] >= 0 && arrivedKey.hold[kRightHand] >= 0 &&
                       arrivedKey.hold[kLeftFoot] >= 0 && arrivedKey.hold[kRightFoot] >= 0;
   ClimbStance start = climbStart(env, *found, climb, standPelvis);
-  if (onWall) start.hold = arrivedKey.hold;
+  if (onWall) start.hold = arrivedKey.hold, climb.continuousMoves = true;
   else if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
     return unsolvedLeg(seed, why + "the climb does not start on both feet at the wall's foot", started);
   const std::vector<ClimbStance> stances =
