@@ -2,7 +2,8 @@
 // item 2): on the bundled barswall3d the wall is found beyond the last rung (and on bars3d,
 // whose bars end over a landing, none is); the route takes the bars and the wall as one
 // obstacle; from hanging on the last rung the feet go onto the wall's jugs and then the hands
-// onto its holds, every frame exact, clear and continuous.
+// onto its holds, every frame exact, clear and continuous; and barswall3d planned end to end
+// over two seeds (walk, swing, climb, walk), verified.
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "src/route/RoutePlanner.h"
 #include "src/scene/Environment.h"
 #include "src/scene/Scene.h"
+#include "tests/support/PlannedScene.h"
 
 namespace clamber {
 namespace {
@@ -137,6 +139,38 @@ TEST(SwingClimb3d, FeetThenHandsGoFromTheLastRungOntoTheWall) {
     const int h = holdOf(end, foot);
     ASSERT_GE(h, 0);
     EXPECT_TRUE(footHold(grasps[std::size_t(h)], wall->wall));
+  }
+}
+
+// Seeds 1 and 2: solved and verified; segments walk (reaching up), swing, climb, walk (no
+// free fall, no walk between the bars and the wall); a frame with both hands on a rung and a
+// foot on a jug of the wall; the last frame standing on the ledge on both feet.
+TEST(SwingClimb3d, Barswall3dPlansSwingThenClimbAndVerifies) {
+  for (unsigned long long seed : {1ull, 2ull}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const ScenePlan plan = testing::planWithSeed(kMeshes + "barswall3d/scene.json", seed);
+    ASSERT_TRUE(testing::solvedAndVerified(plan));
+    EXPECT_EQ(testing::segmentModes(plan.result.report),
+              (std::vector<Mode>{Mode::Walk, Mode::Swing, Mode::Climb, Mode::Walk}));
+    const Motion& motion = plan.result.motion;
+    bool rungAndJug = false;
+    for (const MotionFrame& frame : motion.frames) {
+      const int left = holdOf(frame, kLeftHand), right = holdOf(frame, kRightHand);
+      const bool onRung = left >= 0 && right >= 0 && motion.grasps[std::size_t(left)].n.y < -0.7 &&
+                          motion.grasps[std::size_t(right)].n.y < -0.7;
+      for (int foot : {kLeftFoot, kRightFoot}) {
+        const int h = holdOf(frame, foot);
+        rungAndJug |= onRung && h >= 0 && std::abs(motion.grasps[std::size_t(h)].p.x - (kFaceX - 0.22)) < 0.03;
+      }
+    }
+    EXPECT_TRUE(rungAndJug);
+    const MotionFrame& end = motion.frames.back();
+    for (int foot : {kLeftFoot, kRightFoot}) {
+      const int h = holdOf(end, foot);
+      ASSERT_GE(h, 0);
+      EXPECT_NEAR(motion.grasps[std::size_t(h)].p.y, kWallTop, 0.02);
+      EXPECT_GT(motion.grasps[std::size_t(h)].p.x, kFaceX);
+    }
   }
 }
 

@@ -111,7 +111,11 @@ class TopOut {
       const double t = double(i) / rises;
       ClimbKey rise = press;
       rise.q = body(glm::mix(from, to, t), t * press.q[lumbar_]);
-      if (!hangFeet(rise) || !settle(rise)) return traceFailure("rising to the press-up", firstFoot, lean), Frames{};
+      // (Nearer the wall first when that is not clear: something out there, a rung of bars
+      // that end in front of the wall.)
+      const ClimbKey unplaced = rise;
+      if (!(hangFeet(rise) && settle(rise)) && !((rise = unplaced), hangFeet(rise, -1, kFeetNearWall) && settle(rise)))
+        return traceFailure("rising to the press-up", firstFoot, lean), Frames{};
       keys.push_back(rise), names.push_back("rise");
     }
     keys.push_back(press), names.push_back("press");
@@ -223,14 +227,15 @@ class TopOut {
   }
 
   // Free feet (or only `only`) hanging below their hips and out from the wall.
-  bool hangFeet(ClimbKey& key, int only = -1) const {
+  static constexpr std::array<double, 3> kFeetOut{0.3, 0.45, 0.15}, kFeetNearWall{0.15, 0.1, 0.2};
+  bool hangFeet(ClimbKey& key, int only = -1, const std::array<double, 3>& outs = kFeetOut) const {
     Pose pose;
     character_.forwardKinematics(key.q, pose);
     for (int e : {kLeftFoot, kRightFoot}) {
       if (key.hold[std::size_t(e)] >= 0 || (only >= 0 && e != only)) continue;
       const glm::dvec3 hip = pose[character_.limbRootJoint(e)];
       bool placed = false;
-      for (double out : {0.3, 0.45, 0.15})
+      for (double out : outs)
         for (double down : {0.8, 0.7, 0.6})
           if (!placed) placed = inAir(key, e, hip - kUp * down + wall_.outward * out);
       if (!placed) return false;
