@@ -1284,18 +1284,14 @@ def barswall3d():
     """Monkey bars straight onto a climbing wall (issue 11, item 2: swing -> climb): bars3d's
     platform and monkey bars (7 rungs) over a pit 1.5 m deep (a drop of 1.4 m from the last
     rung, more than a drop may be) that reaches the foot of a wall of climbwall3d's jugs, its
-    face 0.5 m beyond the last rung, and climbwall3d's top-out onto a ledge, where the goal is.
+    face 0.75 m beyond the last rung, and climbwall3d's top-out onto a ledge, where the goal is.
     Nothing to drop onto: from the last rung the feet go onto the wall's jugs, then the hands
     (docs/planner.md, "3D: from the bars onto a wall")."""
-    pit_x0, pit_floor = 1.0, -1.5
-    # climbwall3d's wall and jugs 0.3 m lower than on its ground: the first row of jugs is
-    # 0.85 m below the hanging hips, where the feet reach from the rung with the legs nearly
-    # straight (on a row 0.55 m below them the knees fold up into the jugs above).
-    lower = 0.0
-    wall_top = 2.45 - lower
+    pit_x0, pit_floor, wall_top = 1.0, -1.5, 2.45
     first_rung, rungs = 0.55, 7
     # The last rung 0.75 m out from the face: the climbing body's back is about 0.65 m out
-    # (pelvis 0.52 m), so a rung nearer would be in the way of the climb.
+    # (pelvis 0.52 m), so a rung nearer would be in the way of the climb; from there the
+    # hanging feet reach the first row of jugs with the legs nearly straight, hips bent.
     rung_to_face = 0.75
     face_x = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + rung_to_face
     # The rails run on 0.1 m into the wall, which holds their far end (no posts in the pit),
@@ -1303,8 +1299,6 @@ def barswall3d():
     bars = [solid for solid in monkey_bars(first_rung, rungs, 0.0, 0.0, rail_z=1.3, rail_beyond=rung_to_face + 0.1)
             if not solid.name.startswith("post_end")]
     jugs = climbwall3d_jugs(face_x)
-    for solid in jugs:
-        solid.polygon = [(x, y - lower) for x, y in solid.polygon]
     solids = [
         box3d("platform", -1.5, pit_x0, pit_floor - 0.2, 0.0, -1.5, 1.5),
         box3d("pit_floor", pit_x0 - EMBED_3D, face_x + EMBED_3D, pit_floor - 0.2, pit_floor, -1.5, 1.5),
