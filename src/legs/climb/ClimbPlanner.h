@@ -46,6 +46,10 @@ struct ClimbParams {
   int maxExpansions = 40000;
   // Postures per limb move (climbMove's steps) when the search checks its moves.  >= 1
   int moveSteps = 12;
+  // With the collision world, each checked move must also be one climbFrames can make
+  // continuous (its blends clear; slower). Off for a climb from the ground, whose sequences
+  // are continuous as found; on for a climb from a stance on the wall (SwingToClimb.h).
+  bool continuousMoves = false;
 };
 
 // Which grasp each effector holds (index into the grasp list, -1 free) and the pelvis that
@@ -64,6 +68,12 @@ struct ClimbWall {
   glm::dvec3 outward{-1.0, 0.0, 0.0};
   double topHeight = 0.0;
 };
+
+// The holds a climbing hand may take: pendent or hybrid, hooked from above (n.y > 0) on the
+// climber's side. The holds a climbing foot may take: a load point, or a hybrid on an edge
+// facing the climber (a jug's top: the toe points at the wall).
+bool handHold(const GraspPoint& g, const ClimbWall& wall);
+bool footHold(const GraspPoint& g, const ClimbWall& wall);
 
 // The climbing body: the humanoid's pelvis at `pelvis`, facing the wall, in its climbing
 // posture (modePosture 2: arms up, knees bent), no limb on a hold yet.

@@ -113,7 +113,11 @@ class TopOut {
       const double t = double(i) / rises;
       ClimbKey rise = press;
       rise.q = body(glm::mix(from, to, t), t * press.q[lumbar_]);
-      if (!hangFeet(rise) || !settle(rise)) return traceFailure("rising to the press-up", firstFoot, lean), Frames{};
+      // (Nearer the wall first when that is not clear: something out there, a rung of bars
+      // that end in front of the wall.)
+      const ClimbKey unplaced = rise;
+      if (!(hangFeet(rise) && settle(rise)) && !((rise = unplaced), hangFeet(rise, -1, kFeetNearWall) && settle(rise)))
+        return traceFailure("rising to the press-up", firstFoot, lean), Frames{};
       keys.push_back(rise), names.push_back("rise");
     }
     keys.push_back(press), names.push_back("press");
@@ -225,14 +229,15 @@ class TopOut {
   }
 
   // Free feet (or only `only`) hanging below their hips and out from the wall.
-  bool hangFeet(ClimbKey& key, int only = -1) const {
+  static constexpr std::array<double, 3> kFeetOut{0.3, 0.45, 0.15}, kFeetNearWall{0.15, 0.1, 0.2};
+  bool hangFeet(ClimbKey& key, int only = -1, const std::array<double, 3>& outs = kFeetOut) const {
     Pose pose;
     character_.forwardKinematics(key.q, pose);
     for (int e : {kLeftFoot, kRightFoot}) {
       if (key.hold[std::size_t(e)] >= 0 || (only >= 0 && e != only)) continue;
       const glm::dvec3 hip = pose[character_.limbRootJoint(e)];
       bool placed = false;
-      for (double out : {0.3, 0.45, 0.15})
+      for (double out : outs)
         for (double down : {0.8, 0.7, 0.6})
           if (!placed) placed = inAir(key, e, hip - kUp * down + wall_.outward * out);
       if (!placed) return false;
@@ -477,7 +482,7 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   const glm::dvec3 right = glm::cross(-wall.outward, kUp);
   const double out = glm::dot(horizontal(scene.startRoot - found->edge), wall.outward);
   if (!arrived && out < 0.4) return unsolvedLeg(seed, why + "the start is too near the wall to stand at its foot", started);
-  const ClimbParams climb;
+  ClimbParams climb;
   auto say = [&](const std::string& line) {
     if (progress) progress(line);
   };
@@ -512,8 +517,14 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     standPelvis = walkTo.motion.frames.back().jointsWorld[0];
     say("walk to the wall: " + std::to_string(walkTo.motion.frames.size()) + " frames");
   }
-  const ClimbStance start = climbStart(env, *found, climb, standPelvis);
-  if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
+  // A leg that arrives on the wall itself (from the bars: SwingToClimb.h), all four limbs on
+  // its holds, climbs on from that stance: no lead-in.
+  const ClimbKey arrivedKey = arrived ? keyOfFrame(character, arrived->frames.back()) : ClimbKey{};
+  const bool onWall = arrived && arrivedKey.hold[kLeftHand] >= 0 && arrivedKey.hold[kRightHand] >= 0 &&
+                      arrivedKey.hold[kLeftFoot] >= 0 && arrivedKey.hold[kRightFoot] >= 0;
+  ClimbStance start = climbStart(env, *found, climb, standPelvis);
+  if (onWall) start.hold = arrivedKey.hold, climb.continuousMoves = true;
+  else if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
     return unsolvedLeg(seed, why + "the climb does not start on both feet at the wall's foot", started);
   const std::vector<ClimbStance> stances =
       planHoldSequence(grasps, character, wall, start, climb, searchEnd, env.collision.get());
@@ -573,7 +584,9 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   // The lead-in: from the start's own posture (standing with the feet under the hips) or the
   // walk there's last, a step of each foot up to the wall, then into the climb's first posture.
   ClimbKey standing{climbingBody(character, wall, scene.startRoot), {-1, -1, -1, -1}};
-  if (walkFirst) {
+  if (onWall) {
+    standing = arrivedKey;
+  } else if (walkFirst) {
     standing.q = configOf(character, walkTo.motion.frames.back());
     for (const Contact& c : walkTo.motion.frames.back().contacts) standing.hold[std::size_t(c.effector)] = c.grasp;
     // (Its yaw taken the short way round to the wall's: the same joints, a blend that turns
@@ -587,14 +600,19 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
     standing.hold[kLeftFoot] = groundPoint(env.grasps, under - right * 0.1, found->startGround);
     standing.hold[kRightFoot] = groundPoint(env.grasps, under + right * 0.1, found->startGround);
   }
-  if (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || standing.hold[kLeftHand] >= 0 ||
-      standing.hold[kRightHand] >= 0 || !holdKey(grasps, character, *env.collision, standing))
+  if (!onWall && (standing.hold[kLeftFoot] < 0 || standing.hold[kRightFoot] < 0 || standing.hold[kLeftHand] >= 0 ||
+                  standing.hold[kRightHand] >= 0 || !holdKey(grasps, character, *env.collision, standing)))
     return unsolvedLeg(seed, why + "the start's feet do not stand on the ground under it", started);
   std::string leadFailure;
-  const std::vector<MotionFrame> leadIn = leadInFrames(grasps, character, *env.collision, wall, standing, walkFirst,
-                                                       standPelvis, stances.front(), configOf(character, climbing.front()),
-                                                       leadFailure);
-  if (leadIn.empty()) return unsolvedLeg(seed, why + leadFailure, started);
+  std::vector<MotionFrame> leadIn;
+  const ClimbKey firstKey{configOf(character, climbing.front()), stances.front().hold};
+  if (!onWall)
+    leadIn = leadInFrames(grasps, character, *env.collision, wall, standing, walkFirst, standPelvis, stances.front(),
+                          firstKey.q, leadFailure);
+  else if (arrived->frames.back().q != climbing.front().q)  // (on the wall: a blend into the climb's first posture when it differs)
+    leadIn = keyedFrames(grasps, character, *env.collision, standing, firstKey);
+  const bool seamless = onWall && arrived->frames.back().q == climbing.front().q;
+  if (leadIn.empty() && !seamless) return unsolvedLeg(seed, why + (onWall ? "no clear way into the climb from the wall's holds" : leadFailure), started);
 
   if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   PlanResult result;
