@@ -616,10 +616,8 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
 
   if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   PlanResult result;
+  result.motion = Motion{params.fps, character.skeleton(), grasps, {}};
   Motion& motion = result.motion;
-  motion.fps = params.fps;
-  motion.skeleton = character.skeleton();
-  motion.grasps = grasps;
   if (walkFirst) motion.frames = walkTo.motion.frames;
   else motion.frames.push_back(climbFrame(character, standing.q, standing.hold));
   motion.frames.insert(motion.frames.end(), leadIn.begin(), leadIn.end());

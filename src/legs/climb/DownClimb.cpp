@@ -180,10 +180,8 @@ PlanResult planDownClimbLeg(const Environment& env, const CharacterModel& charac
   if (turnAtFoot.empty()) return fail("no clear steps round at the foot of the wall, towards the goal");
 
   PlanResult result;
+  result.motion = Motion{params.fps, character.skeleton(), std::move(grasps), {}};
   Motion& motion = result.motion;
-  motion.fps = params.fps;
-  motion.skeleton = character.skeleton();
-  motion.grasps = std::move(grasps);
   motion.frames = walkTo.motion.frames;
   motion.frames.insert(motion.frames.end(), turnAtTop.begin(), turnAtTop.end());
   // (turnAtTop ends in the top-out's last frame; turnAtFoot starts after the climb's first.)

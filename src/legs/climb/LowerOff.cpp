@@ -402,10 +402,8 @@ PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& charact
   if (Clock::now() > finishEnd) return fail("no path found within the time limit (lowering off)");
 
   PlanResult result;
+  result.motion = Motion{params.fps, character.skeleton(), std::move(grasps), {}};
   Motion& motion = result.motion;
-  motion.fps = params.fps;
-  motion.skeleton = character.skeleton();
-  motion.grasps = std::move(grasps);
   motion.frames = walkTo.motion.frames;
   motion.frames.insert(motion.frames.end(), turnAtTop.begin(), turnAtTop.end());
   // (turnAtTop ends in the stand, the top-out's last frame; the top-out's first is the hang's.)

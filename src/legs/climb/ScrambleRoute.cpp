@@ -608,10 +608,8 @@ PlanResult planScrambleRoute(const Environment& env, const CharacterModel& chara
   if (Clock::now() > finishEnd) return unsolvedLeg(seed, why + "no path found within the time limit (scrambling)", started);
 
   PlanResult result;
+  result.motion = Motion{params.fps, character.skeleton(), grasps, {}};
   Motion& motion = result.motion;
-  motion.fps = params.fps;
-  motion.skeleton = character.skeleton();
-  motion.grasps = grasps;
   // (The walk's last frame is the scramble's first key, its yaw unwound: the same joints.)
   motion.frames = walkTo->motion.frames;
   motion.frames.insert(motion.frames.end(), climbing.begin(), climbing.end());

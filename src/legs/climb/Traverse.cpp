@@ -262,10 +262,8 @@ PlanResult planTraverseLeg(const Environment& env, const CharacterModel& charact
   if (stepOff.empty()) return fail("no clear steps round from the wall to the walk on");
 
   PlanResult result;
+  result.motion = Motion{params.fps, character.skeleton(), std::move(grasps), {}};
   Motion& motion = result.motion;
-  motion.fps = params.fps;
-  motion.skeleton = character.skeleton();
-  motion.grasps = std::move(grasps);
   motion.frames = walkTo.motion.frames;
   motion.frames.insert(motion.frames.end(), leadIn.begin(), leadIn.end());
   motion.frames.insert(motion.frames.end(), across.begin() + 1, across.end());

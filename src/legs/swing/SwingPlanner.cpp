@@ -761,10 +761,8 @@ PlanResult planSwingToLastRung(const Environment& environment, const CharacterMo
   if (progress)
     progress("swing: " + std::to_string(bars.rungs.size()) + " rungs to the last, " + std::to_string(builder.dense().size()) +
              " postures, largest swing discomfort " + std::to_string(builder.maxSwingDiscomfort()));
+  result.motion = Motion{params.fps, character.skeleton(), builder.grasps(), {}};
   Motion& motion = result.motion;
-  motion.fps = params.fps;
-  motion.skeleton = character.skeleton();
-  motion.grasps = builder.grasps();
   for (const PathNode& node : builder.frames(params.playbackSpeed / params.fps))
     motion.frames.push_back(motionFrameOf(node, character.dof()));
   summariseMotion(motion, result.report);
@@ -847,10 +845,8 @@ PlanResult planSwingLeg(const Environment& environment, const CharacterModel& ch
              " postures" + (stepped.empty() ? "" : " after " + std::to_string(stepped.size()) + " frames of steps into the standing start") +
              ", largest swing discomfort " + std::to_string(built.maxSwingDiscomfort()));
 
+  result.motion = Motion{params.fps, character.skeleton(), built.grasps(), {}};
   Motion& motion = result.motion;
-  motion.fps = params.fps;
-  motion.skeleton = character.skeleton();
-  motion.grasps = built.grasps();
   if (!stepped.empty()) {
     // The walk's last frame, then the steps; their last posture is the builder's first.
     motion.frames.push_back(arrived->frames.back());

@@ -1581,10 +1581,8 @@ PlanResult planAlongGuideFrom(const Environment& env, const CharacterModel& char
              " postures, in " + std::to_string(secondsSince(stepsStarted)) + " s");
   const Path frames = steps.dense().empty() ? Path{} : evenFrames(steps.dense(), params.playbackSpeed / params.fps);
   (void)finishEnd;  // nothing to smooth: every posture is exact and frames are picked, not blended
+  result.motion = Motion{params.fps, character.skeleton(), steps.grasps(), {}};
   Motion& motion = result.motion;
-  motion.fps = params.fps;
-  motion.skeleton = character.skeleton();
-  motion.grasps = steps.grasps();
   for (const PathNode& node : frames) motion.frames.push_back(motionFrameOf(node, character.dof()));
   summariseMotion(motion, report);
   const bool arrived = solved && !frames.empty() &&
