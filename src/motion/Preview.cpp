@@ -290,23 +290,33 @@ std::vector<glm::dvec3> rootPoints(const Scene& scene, const Motion& motion) {
   return roots;
 }
 
+// Which grasps the motion holds (by any effector) and which a hand holds, by grasp index.
+struct HeldGrasps {
+  std::vector<bool> any, byHand;
+};
+HeldGrasps heldGrasps(const Motion& motion) {
+  HeldGrasps held{std::vector<bool>(motion.grasps.size(), false), std::vector<bool>(motion.grasps.size(), false)};
+  for (const MotionFrame& frame : motion.frames)
+    for (const Contact& contact : frame.contacts)
+      if (contact.grasp >= 0 && std::size_t(contact.grasp) < held.any.size()) {
+        held.any[std::size_t(contact.grasp)] = true;
+        if (isHand(contact.effector)) held.byHand[std::size_t(contact.grasp)] = true;
+      }
+  return held;
+}
+
 // Where the hands hold, each grasp once, a little inside the surface held: a hold's point lies
 // on the surface, and a cut through it would graze the slab, bar or wall it belongs to.
 struct HandHold {
   glm::dvec3 point{0.0};  // inside the surface
   bool fromBelow = false;  // a bar's or slab's underside: its normal faces down
 };
-std::vector<HandHold> handHolds(const Motion& motion) {
+std::vector<HandHold> handHolds(const Motion& motion, const HeldGrasps& held) {
   constexpr double kInsetMetres = 0.05;
-  std::vector<bool> seen(motion.grasps.size(), false);
   std::vector<HandHold> holds;
-  for (const MotionFrame& frame : motion.frames)
-    for (const Contact& contact : frame.contacts) {
-      if (!isHand(contact.effector) || contact.grasp < 0 || std::size_t(contact.grasp) >= seen.size() ||
-          seen[std::size_t(contact.grasp)])
-        continue;
-      seen[std::size_t(contact.grasp)] = true;
-      const GraspPoint& grasp = motion.grasps[std::size_t(contact.grasp)];
+  for (std::size_t g = 0; g < held.byHand.size(); ++g)
+    if (held.byHand[g]) {
+      const GraspPoint& grasp = motion.grasps[g];
       holds.push_back({grasp.p - kInsetMetres * grasp.n, grasp.n.y < -0.5});
     }
   return holds;
@@ -425,7 +435,8 @@ std::string previewSvg3d(const Environment& environment, const Motion& motion, c
   const Scene& scene = environment.scene;
   const std::vector<glm::dvec3> roots = rootPoints(scene, motion);
   const bool hasMesh = !environment.mesh.triangles.empty();
-  const std::vector<HandHold> holds = handHolds(motion);
+  const HeldGrasps held = heldGrasps(motion);
+  const std::vector<HandHold> holds = handHolds(motion, held);
 
   View3d top{"top-view", "", topView(), {}};
   std::string heights;
@@ -446,13 +457,9 @@ std::string previewSvg3d(const Environment& environment, const Motion& motion, c
   side.label = "side view " + sideAxis.name + ", the mesh cut at " + sideAxis.depthName + " = " + depths + " m";
 
   // Only the grasps the motion holds: automatic grasps number thousands.
-  std::vector<bool> used(motion.grasps.size(), false);
-  for (const MotionFrame& frame : motion.frames)
-    for (const Contact& contact : frame.contacts)
-      if (contact.grasp >= 0 && std::size_t(contact.grasp) < used.size()) used[std::size_t(contact.grasp)] = true;
   std::vector<GraspPoint> graspsUsed;
-  for (std::size_t g = 0; g < used.size(); ++g)
-    if (used[g]) graspsUsed.push_back(motion.grasps[g]);
+  for (std::size_t g = 0; g < held.any.size(); ++g)
+    if (held.any[g]) graspsUsed.push_back(motion.grasps[g]);
 
   constexpr double kTitlePixels = 64.0, kLabelPixels = 26.0;
   double topWidth = 0, topHeight = 0, sideWidth = 0, sideHeight = 0;
