@@ -1,6 +1,7 @@
 // Locomotion over real rises (issue 9, item 2), end to end: each bundled scene where one
 // capability is the only way through is planned over 2 seeds, passes `clamber verify`, and
 // the motion's contacts show the capability was used.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -281,6 +282,91 @@ TEST(Locomotion2d, StridesOverAGapLongerThanAStep) {
     }
     EXPECT_TRUE(stride) << "seed " << seed << ": no frame with a foot on each side of the gap";
     EXPECT_FALSE(handUsed) << "seed " << seed;
+  });
+}
+
+// A ridge 1.2 m high with 45-degree flanks (top 3.2-4.4 m, far flank down to the ground at
+// 5.6 m): down the far flank as a crab, seated feet first with the hands behind. A crawl frame
+// holds both hands on the far flank's holds (x in 4.4-5.6 m, below the top) at least 0.3 m
+// behind the pelvis and above both feet, which stand on the flank too; the motion ends walking
+// on the ground beyond the flank. Main's rules found no path (seeds 1 and 2, 60 s).
+TEST(Locomotion2d, ScramblesDownAFortyFiveDegreeFlankAsACrab) {
+  planEachSeed("scramble2d", [](const json& motion, int seed) {
+    auto onFarFlank = [](const json& p) {
+      const double x = p[0].get<double>(), y = p[1].get<double>();
+      return x > 4.4 && x < 5.6 && y > 0.05 && y < 1.15;
+    };
+    bool crab = false;
+    for (const json& f : motion["frames"]) {
+      if (f["mode"] != "crawl") continue;
+      const double pelvisX = f["joints_world"][0][0].get<double>();
+      int handsBehind = 0, feetBelow = 0;
+      double lowestHand = 1e9, highestFoot = -1e9;
+      for (const json& c : f["contacts"]) {
+        const json& p = motion["grasps"][c["grasp"].get<std::size_t>()]["p"];
+        if (!onFarFlank(p)) continue;
+        if (c["effector"].get<std::string>().find("hand") != std::string::npos) {
+          handsBehind += p[0].get<double>() < pelvisX - 0.3;
+          lowestHand = std::min(lowestHand, p[1].get<double>());
+        } else {
+          ++feetBelow;
+          highestFoot = std::max(highestFoot, p[1].get<double>());
+        }
+      }
+      crab |= handsBehind == 2 && feetBelow == 2 && lowestHand > highestFoot;
+    }
+    EXPECT_TRUE(crab) << "seed " << seed << ": no crab frame with both hands behind on the far flank";
+    const json& last = motion["frames"].back();
+    EXPECT_EQ(last["mode"], "walk") << "seed " << seed;
+    const Holds end = holdsOf(motion, last);
+    EXPECT_TRUE(allAt(end.feet, 0.0)) << "seed " << seed << ": not standing on the ground beyond the ridge";
+    EXPECT_GT(last["joints_world"][0][0].get<double>(), 5.6) << "seed " << seed;
+  });
+}
+
+// A rounded rock 1.45 m high (an ellipse, widest at 0.65 m, undercut below) to climb over:
+// no step onto it, no hand hold on its round rim, and no two holds level with the hands on its
+// flank. Up: both hands on the near flank (x < 4, above its widest point) with both feet on the
+// ground, in crawl (the press-up of a top that rises on at a standable slope), then both feet
+// on the rock. Down: the far lip bulges out to x = 5.3 below the last foothold; the last frame
+// before the fall stands on the rock's far side, every free frame is one frame of a free fall,
+// and the foot lands on the ground beyond the bulge. Ends standing on the ground beyond.
+// main's rules found no path in 60 s (seed 1).
+TEST(Locomotion2d, ClimbsOverARoundedRockPressUpAndStepOffBeyondItsLip) {
+  planEachSeed("roundrock2d", [](const json& motion, int seed) {
+    const json& frames = motion["frames"];
+    const auto graspX = [&](const json& c) { return motion["grasps"][c["grasp"].get<std::size_t>()]["p"][0].get<double>(); };
+    bool pressUp = false, onTheRock = false;
+    for (const json& f : frames) {
+      const Holds h = holdsOf(motion, f);
+      bool handsOnFlank = h.hands.size() == 2;
+      for (double y : h.hands) handsOnFlank &= y > 0.65 && y < 1.45;
+      for (const json& c : f["contacts"])
+        if (c["effector"].get<std::string>().find("hand") != std::string::npos) handsOnFlank &= graspX(c) < 4.0;
+      pressUp |= handsOnFlank && h.feet.size() == 2 && allAt(h.feet, 0.0) && f["mode"] == "crawl";
+      bool feetOnRock = h.feet.size() == 2;
+      for (double y : h.feet) feetOnRock &= y > 0.65;
+      onTheRock |= feetOnRock;
+    }
+    EXPECT_TRUE(pressUp) << "seed " << seed << ": no press-up with both hands on the near flank, feet on the ground";
+    EXPECT_TRUE(onTheRock) << "seed " << seed << ": never stood on the rock";
+    const double fps = motion["fps"].get<double>();
+    const auto [first, last] = freeFrames(frames, seed);
+    ASSERT_GT(first, 1u) << "seed " << seed << ": no fall";
+    const json& before = frames[first - 1];
+    for (const json& c : before["contacts"]) {
+      EXPECT_GT(graspX(c), 4.0) << "seed " << seed << ": the fall does not start on the far side";
+      EXPECT_GT(motion["grasps"][c["grasp"].get<std::size_t>()]["p"][1].get<double>(), 0.65) << "seed " << seed;
+    }
+    const json& landing = frames[last + 1];
+    EXPECT_TRUE(allAt(holdsOf(motion, landing).feet, 0.0)) << "seed " << seed << ": the fall does not land on the ground";
+    for (const json& c : landing["contacts"]) EXPECT_GT(graspX(c), 5.3) << "seed " << seed << ": not beyond the lip";
+    const auto pelvisY = [&](std::size_t i) { return frames[i]["joints_world"][0][1].get<double>(); };
+    for (std::size_t i = first + 1; i <= last; ++i)
+      EXPECT_NEAR((pelvisY(i - 1) - pelvisY(i)) - (pelvisY(i - 2) - pelvisY(i - 1)), 9.81 / (fps * fps), 1e-3)
+          << "seed " << seed << " frame " << i;
+    EXPECT_LE(pelvisY(first - 1) - pelvisY(last + 1), 1.0) << "seed " << seed;
+    EXPECT_TRUE(allAt(holdsOf(motion, frames.back()).feet, 0.0)) << "seed " << seed << ": not standing on the ground";
   });
 }
 

@@ -63,9 +63,10 @@ std::vector<FoundLowerOff> lowerOffsIn(const std::string& path) {
 
 // The 2.4 m ledge is lowered off: its rim faces +x (along the way), two rim holds for the hands
 // on the edge (the body facing the wall, -x, has its left hand on the +z side), the ground
-// below at 0. Too shallow (0.3 m: a step down; 1.2 m: a standing person's hands would
-// not be above its head on the rim) or too deep (3.5 m: the fall from a full hang would be more
-// than 1 m) it is not; nor is a face with holds (downclimb3d: climbed down).
+// below at 0. At 1.2 m (a standing person's hands would not be above its head on the rim) it
+// is lowered to stand, not hung from. Too shallow (0.3 m, 1.0 m: stepped off, StepOff.h) or too
+// deep (3.5 m: the fall from a full hang would be more than 1 m) it is not; nor is a face with
+// holds (downclimb3d: climbed down).
 TEST(LowerOff, WhichEdgesQualify) {
   const std::vector<FoundLowerOff> found = lowerOffsIn(ledgeScene("loweroff_2_4", 2.4).string());
   ASSERT_EQ(found.size(), 1u);
@@ -87,7 +88,13 @@ TEST(LowerOff, WhichEdgesQualify) {
   EXPECT_LT(left.z - right.z, 0.6);
 
   EXPECT_EQ(lowerOffsIn(ledgeScene("loweroff_1_8", 1.8).string()).size(), 1u);  // a hang on bent arms
-  for (double height : {0.3, 1.2, 3.5})
+  EXPECT_FALSE(lowerOffsIn(ledgeScene("loweroff_1_8b", 1.8).string())[0].lowersToStand);
+  // 1.2 m: below the hang's rule, lowered to stand on the ground (no fall).
+  const std::vector<FoundLowerOff> low = lowerOffsIn(ledgeScene("loweroff_1_2", 1.2).string());
+  ASSERT_EQ(low.size(), 1u);
+  EXPECT_TRUE(low[0].lowersToStand);
+  EXPECT_FALSE(found[0].lowersToStand);
+  for (double height : {0.3, 1.0, 3.5})
     EXPECT_TRUE(lowerOffsIn(ledgeScene("loweroff_" + std::to_string(int(height * 10)), height).string()).empty()) << height;
   EXPECT_TRUE(lowerOffsIn(kDownClimb).empty());
 }

@@ -1,10 +1,12 @@
 // Scrambling onto a rounded top in `clamber plan` (src/legs/climb/ScrambleRoute.h): the obstacle
 // found between start and goal, and meshes/boulder3d end to end (walk, climb, walk; verified),
-// the hands on holds of the top while the feet are off the ground.
+// the hands on holds of the top while the feet are off the ground; from other starts, the same
+// standing start at the rock's foot.
 #include <chrono>
 #include <string>
 #include <vector>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 #include "src/motion/Motion.h"
@@ -80,6 +82,43 @@ TEST(Scramble3d, Boulder3dPlansWalkClimbWalkAndVerifies) {
       EXPECT_FALSE(isHand(c.effector)) << seed;
       EXPECT_GT(motion.grasps[std::size_t(c.grasp)].p.y, kTop - 0.1) << "seed " << seed << ": a foot not on the top";
     }
+  }
+}
+
+// The frame before the first hand holds: the standing start the scramble steps into.
+const MotionFrame& standingStart(const Motion& motion) {
+  for (std::size_t f = 1; f < motion.frames.size(); ++f)
+    for (const Contact& c : motion.frames[f].contacts)
+      if (isHand(c.effector)) return motion.frames[f - 1];
+  return motion.frames.back();
+}
+
+// Item 1 of the scramble's robustness: the walker arriving from further on (x = 0.5 and 1.0
+// instead of 0: a shorter walk, another last stride and arm swing) steps into the same
+// standing start, both feet down, no hand holding, and the scramble goes up from there.
+TEST(Scramble3d, StartsStandingAtTheSamePlaceWhereverTheWalkComesFrom) {
+  std::vector<glm::dvec3> pelvises;
+  for (double startX : {0.5, 1.0})
+    for (unsigned long long seed : {1ull, 2ull}) {
+      Scene scene = loadScene(kBoulder);
+      scene.startRoot.x = startX;
+      scene.planner.seed = seed;
+      const ScenePlan plan = planScene(scene, std::chrono::steady_clock::now(), nullptr);
+      ASSERT_TRUE(solvedAndVerified(plan)) << "start x " << startX << ", seed " << seed;
+      ASSERT_EQ(segmentModes(plan.result.report), (std::vector<Mode>{Mode::Walk, Mode::Climb, Mode::Walk}))
+          << startX << " " << seed;
+      const MotionFrame& start = standingStart(plan.result.motion);
+      int feet = 0;
+      for (const Contact& c : start.contacts) feet += isHand(c.effector) ? 0 : 1;
+      EXPECT_EQ(feet, 2) << startX << " " << seed;
+      EXPECT_EQ(start.contacts.size(), 2u) << startX << " " << seed;
+      pelvises.push_back(start.jointsWorld[0]);
+    }
+  // (The place comes from the rock: the top's rim less a hand's reach, before the face.)
+  for (const glm::dvec3& pelvis : pelvises) {
+    EXPECT_LT(glm::length(pelvis - pelvises.front()), 1e-6);
+    EXPECT_GT(pelvis.x, 1.5);
+    EXPECT_LT(pelvis.x, 1.9);
   }
 }
 

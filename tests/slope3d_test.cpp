@@ -104,7 +104,7 @@ TEST(Slope3d, WalkedUpWithTheTrailingHeelLifted) {
 
 // The same 25 degree slope 1.0 m high (its crest at x = 2.0 + 1.0 / tan 25 = 4.145), then
 // 3 m level, on a floor: over this crest main's binary before the step's continuity rule
-// (docs/planner.md, "Over the crest onto level ground") stopped on seeds 3, 8, 9 and 10, a
+// (docs/walk3d.md, "Over the crest onto level ground") stopped on seeds 3, 8, 9 and 10, a
 // stance knee's swivel flipping 3 cm below the crest.
 TEST(Slope3d, OverALowerRampsCrestOntoItsTop) {
   const double top = 1.0, crest = kFootX + top / std::tan(kSlope), end = crest + 3.0, embed = 0.02;

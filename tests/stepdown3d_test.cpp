@@ -1,6 +1,6 @@
 // Down a high riser (meshes/risers3d, 0.4 m risers) the humanoid squats on its stance leg
 // with the pelvis behind the stance foot, and leans its trunk forward so that its centre of
-// mass stays over that foot (docs/planner.md, "High steps"). Checked on the planned motion:
+// mass stays over that foot (docs/walk3d.md, "High steps"). Checked on the planned motion:
 // the humanoid's own model (forward kinematics and centre of mass on each frame's q) at the
 // landing of each step down — the first frame where the lead foot holds on the lower tread
 // while the stance foot still holds on the upper one.

@@ -51,7 +51,7 @@ def downclimb3d():
     """Down a climbing wall (issue 11, item 1): a platform 2.45 m up, 2 m deep, whose face
     x = 1 carries climbwall3d's jugs, the start on the platform and the goal on the ground 2 m
     out from the face: too high to step or drop off, so the way down is climbed, facing the
-    wall (docs/planner.md, "3D climbing: down")."""
+    wall (docs/climb3d.md, "3D climbing: down")."""
     face_x, top = 1.0, 2.45
     solids = [
         box3d("ground", -3.0, 4.0, -0.5, 0.0, -2.0, 2.0),
@@ -72,7 +72,7 @@ def traverse3d():
     between them, beside a wall whose face x = 1 carries a band of jugs across the gap, hand
     holds 1.40-1.60 m up and foot holds 0.35-0.50 m up, every 0.35 m, staggered so no jug stands
     straight above another. The humanoid climbs onto the band from the near platform, crosses
-    sideways on its holds and steps off onto the far one (docs/planner.md, "3D climbing:
+    sideways on its holds and steps off onto the far one (docs/climb3d.md, "3D climbing:
     across")."""
     face_x, gap0, gap1 = 1.0, 0.0, 2.0
     solids = [
@@ -1089,12 +1089,12 @@ def bars3d():
     }
 
 
-def monkey_bars(first_rung, rungs, start_floor, end_floor, rail_z=0.45, rail_beyond=0.6):
+def monkey_bars(first_rung, rungs, start_floor, end_floor, rail_z=0.45, rail_beyond=0.6, rail_back=0.25):
     """bars3d's monkey bars along +x: `rungs` round rungs BARS3D_RUNG_SPACING apart from x =
     first_rung, their axes BARS3D_RUNG_Y above the floor at the start (y = start_floor), between
-    two side rails rail_z to either side, on to rail_beyond past the last rung, on posts standing on
-    the floors at either end (end_floor at the far one)."""
-    rail_x0 = first_rung - 0.25
+    two side rails rail_z to either side, from rail_back before the first rung on to rail_beyond
+    past the last, on posts standing on the floors at either end (end_floor at the far one)."""
+    rail_x0 = first_rung - rail_back
     rail_x1 = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + rail_beyond  # bars3d: the posts clear of the arms after the drop
     rail_half = 0.025
     post_half = 0.03
@@ -1123,7 +1123,7 @@ def course3d():
     0.4 m lower than the ledge where the goal is."""
     half, wall_height, side = 1.5, 2.4, 0.2
     # The hill's flanks rise 0.4 m over 1.0 m (22 degrees, as course2d's: walked up with the
-    # trailing heel lifted, docs/planner.md "Up a steep slope").
+    # trailing heel lifted, docs/walk3d.md "Up a steep slope").
     hill_x0, hill_x1, hill_top, hill_flank = 1.1, 5.1, 0.4, 1.0
     tunnel_x0, tunnel_x1, tunnel_roof = 6.5, 9.5, 0.9
     face_x, wall_top, ledge_x1 = 12.0, 2.45, 14.5
@@ -1152,7 +1152,7 @@ def slope3d():
     """A 25 degree ramp 1.4 m high off a floor, 2 m wide (issue 10, item 3), the goal on its
     level top 0.8 m past the crest: both feet flat on the ramp need about 46 degrees of ankle
     dorsiflexion where the humanoid has 38, so it is walked up with the trailing heel lifted,
-    then over the crest onto level ground (docs/planner.md, "Up a steep slope")."""
+    then over the crest onto level ground (docs/walk3d.md, "Up a steep slope")."""
     slope, top, width = math.radians(25.0), 1.4, 2.0
     foot_x = 2.0                                   # where the ramp leaves the floor
     crest_x = foot_x + top / math.tan(slope)       # 5.0
@@ -1255,7 +1255,7 @@ def boulder3d():
     """A rounded boulder 1.4 m high in 3D (issue 11, item 3): a faceted ellipsoid 2.0 x 1.9 x
     1.8 m, its top cut flat at 1.4 m and sunk 0.1 m into the ground, its flanks undercut below
     0.55 m: no edge sharp enough for a hand hold and no foothold below its top, so it is
-    scrambled up on friction holds, hands on its top (docs/planner.md, "3D scrambling")."""
+    scrambled up on friction holds, hands on its top (docs/climb3d.md, "3D scrambling")."""
     centre_x, top = 3.0, 1.4
     solids = [
         box3d("ground", -1.0, 7.0, -0.2, 0.0, -2.0, 2.0),
@@ -1284,7 +1284,7 @@ def ledgedown3d():
     """Lowering off a smooth ledge in 3D (issues 9 and 11): ledgedown2d's 2.4 m ledge given
     depth, its face x = 2 without a hold, the start on the top and the goal on the ground
     beyond. Too high to step off, no holds to climb down: the humanoid turns its back to the
-    drop, hands on the rim, hangs facing the wall and drops the rest (docs/planner.md, "3D
+    drop, hands on the rim, hangs facing the wall and drops the rest (docs/climb3d.md, "3D
     lowering off a ledge")."""
     face_x, top = 2.0, 2.4
     solids = [
@@ -1301,19 +1301,18 @@ def ledgedown3d():
     }
 
 
-def barswall3d():
+def barswall3d(rung_to_face=0.75):
     """Monkey bars straight onto a climbing wall (issue 11, item 2: swing -> climb): bars3d's
     platform and monkey bars (7 rungs) over a pit 1.5 m deep (a drop of 1.4 m from the last
     rung, more than a drop may be) that reaches the foot of a wall of climbwall3d's jugs, its
     face 0.75 m beyond the last rung, and climbwall3d's top-out onto a ledge, where the goal is.
     Nothing to drop onto: from the last rung the feet go onto the wall's jugs, then the hands
-    (docs/planner.md, "3D: from the bars onto a wall")."""
+    (docs/swing3d.md, "3D: from the bars onto a wall")."""
     pit_x0, pit_floor, wall_top = 1.0, -1.5, 2.45
     first_rung, rungs = 0.55, 7
-    # The last rung 0.75 m out from the face: the climbing body's back is about 0.65 m out
-    # (pelvis 0.52 m), so a rung nearer would be in the way of the climb; from there the
-    # hanging feet reach the first row of jugs with the legs nearly straight, hips bent.
-    rung_to_face = 0.75
+    # The last rung 0.75 m out from the face: from there the hanging feet reach the first row
+    # of jugs with the legs nearly straight, hips bent. (tests/barswall_scenes.py builds it
+    # with the rung 0.45 and 0.6 m out, where the climb starts with the body past the rung.)
     face_x = first_rung + BARS3D_RUNG_SPACING * (rungs - 1) + rung_to_face
     # The rails run on 0.1 m into the wall, which holds their far end (no posts in the pit),
     # wide of every jug (1.3 m to either side) so that the arms climb up between them.
@@ -1335,7 +1334,127 @@ def barswall3d():
     }
 
 
+class SwappedXZ:
+    """A solid mirrored across the plane x = z (x and z exchanged), shifted by (dx, 0, dz):
+    bars3d's bars along +x laid along +z. A mirror turns the winding: faces reversed."""
+
+    def __init__(self, solid, dx, dz):
+        self.name, self.solid, self.dx, self.dz = solid.name, solid, dx, dz
+
+    def triangles(self):
+        vertices, faces = self.solid.triangles()
+        return ([(z + self.dx, y, x + self.dz) for x, y, z in vertices],
+                [(a, c, b) for a, b, c in faces])
+
+
+def wallbars3d():
+    """Climb -> swing with no walk between (issue 11, item 2): climbwall3d's face of jugs at x = 1
+    (but its top one) on a wall too high to top out (3.2 m, no edge in reach), and bars3d's
+    monkey bars along +z, the middle of their rungs 0.45 m out from the face (the rungs run into
+    it), the first rung's underside 2.10 m up (out of a standing reach, 0.35 m above the top
+    row of jugs), over a 2.5 m pit beside the wall to a landing 0.3 m lower (the drop, 0.44 m, within what 30 fps shows at g: FreeFall.h). The only way: up
+    the wall, onto the first rung, hand over hand, the drop."""
+    face_x, wall_top, pit_z0, pit_z1, pit_floor, landing_top = 1.0, 3.2, 1.0, 3.5, -1.8, -0.3
+    first_rung, rungs, bars_x, bars_floor = 0.45, 11, 0.55, 0.12
+    # Not the route's top jug (it would be under the first rung) nor the other routes' jugs
+    # under the bars (a hanging arm would meet them).
+    jugs = [j for j in climbwall3d_jugs(face_x) if j.name != "route_jug_6_middle" and j.z0 < 0.7]
+    solids = [
+        box3d("ground", -1.5, face_x + EMBED_3D, pit_floor - 0.2, 0.0, -1.5, pit_z0),
+        box3d("pit_floor", -1.5, face_x + EMBED_3D, pit_floor - 0.2, pit_floor, pit_z0 - EMBED_3D, pit_z1 + EMBED_3D),
+        box3d("landing", -1.5, face_x + EMBED_3D, pit_floor - 0.2, landing_top, pit_z1, 6.0),
+        box3d("wall", face_x, face_x + 0.3, pit_floor - 0.2, wall_top, -1.5, 6.0),
+    ] + jugs
+    # The bars, built along +x and laid along +z, the rails from behind the climb's start (their
+    # posts there clear of the climber), the near rail along the face.
+    solids += [SwappedXZ(b, bars_x, 0.0) for b in monkey_bars(first_rung, rungs, bars_floor, landing_top, rail_back=1.75)]
+    return {
+        "dir": "wallbars3d", "mesh": "wallbars3d.obj", "space": "3d", "character": "humanoid",
+        "title": "wallbars3d: up a wall of jugs straight onto monkey bars over a pit, to a lower landing",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.2, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [bars_x, landing_top + PELVIS_3D, 5.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+def roundrock2d():
+    """A rounded rock 1.45 m high to climb over (an ellipse 2.6 m across and 1.6 m high in 32
+    facets, sunk 0.15 m into the ground; issue 9, the corpus's rock-1.5): its widest point is at
+    0.65 m with the lower half undercut, so there is no step onto it and no edge sharp enough for
+    a hand hold; its upper flanks rise at a slope one stands on (under 35 deg above 1.18 m) to the
+    top, so no two holds lie level with the hands on the flank. Up: hands on the flank, a press-up,
+    the feet onto the flank that rises on beyond the hands. Down: the far lip bulges 0.3 m out
+    below the last foothold, so the step-off's fall line lies beyond the bulge."""
+    outline = [(4.0 + 1.3 * math.cos(2 * math.pi * k / 32), 0.65 + 0.8 * math.sin(2 * math.pi * k / 32)) for k in range(32)]
+    return walk_scene("roundrock2d", "roundrock.obj", "roundrock2d: climb over a rounded 1.45 m rock",
+                      [box2d("ground", -1.0, 9.0, -0.5, 0.0), Prism("rock", outline)],
+                      (0.3, 0.0), (7.8, 0.0))
+def barsboulder3d():
+    """A scramble as a later leg of a route (issue 11, item 3): bars3d's monkey bars over its
+    pit onto the landing 0.4 m lower, a walk of about 2 m across it, then boulder3d's rock (its
+    top 1.4 m above the landing) scrambled up, and a walk on its top to the goal
+    (docs/climb3d.md, "3D scrambling onto a boulder")."""
+    pit_x0, pit_x1, pit_floor, landing_top = 1.0, 3.5, -1.8, -0.4
+    rock_x, rock_top = 8.0, landing_top + 1.4  # boulder3d's rock: its centre and its top
+    solids = [
+        box3d("platform", -1.5, pit_x0, pit_floor - 0.2, 0.0, -1.5, 1.5),
+        box3d("pit_floor", pit_x0 - EMBED_3D, pit_x1 + EMBED_3D, pit_floor - 0.2, pit_floor, -1.5, 1.5),
+        box3d("landing", pit_x1, 10.0, pit_floor - 0.2, landing_top, -2.0, 2.0),
+        Ellipsoid("boulder", (rock_x, landing_top + 0.55, 0.0), (1.0, 0.95, 0.9), landing_top - 0.1, rock_top,
+                  rings=10, segments=16),
+    ] + monkey_bars(0.55, 11, 0.0, landing_top)
+    return {
+        "dir": "barsboulder3d", "mesh": "barsboulder3d.obj", "space": "3d", "character": "humanoid",
+        "title": "barsboulder3d: monkey bars over a pit, a walk, a scramble onto a rounded boulder",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.45, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [rock_x + 0.1, rock_top + PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
+
+def stepoff3d():
+    """Stepping off a rim in 3D (issues 9 and 11): a smooth ledge 0.8 m high, too high for the
+    walker's high step (0.42 m) and too low to hang from (1.67 m), the start on the top and the
+    goal on the ground beyond. The humanoid walks to the edge, steps out over it and falls the
+    0.8 m at g (the motion at 60 fps), landing on bent knees (docs/locomotion.md, "Rims in 3D:
+    a rule over heights")."""
+    face_x, top = 2.0, 0.8
+    solids = [
+        box3d("ground", -1.0, 7.0, -0.5, 0.0, -2.0, 2.0),
+        box3d("ledge", -1.0, face_x, 0.0, top, -2.0, 2.0),
+    ]
+    return {
+        "dir": "stepoff3d", "mesh": "stepoff3d.obj", "space": "3d", "character": "humanoid",
+        "title": "stepoff3d: step off a 0.8 m smooth ledge and land on bent knees",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.4, top + PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [4.0, PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
+def lowerdown3d():
+    """Lowering down a rim in 3D (issues 9 and 11): a smooth ledge 1.3 m high, too high to step
+    off (1.0 m) and too low to hang from (1.67 m), the start on the top and the goal on the
+    ground beyond. The humanoid turns its back to the drop, puts its hands on the rim, lowers its
+    feet down the face onto the ground and lets go standing (docs/locomotion.md, "Rims in 3D: a
+    rule over heights")."""
+    face_x, top = 2.0, 1.3
+    solids = [
+        box3d("ground", -1.0, 7.0, -0.5, 0.0, -2.0, 2.0),
+        box3d("ledge", -1.0, face_x, 0.0, top, -2.0, 2.0),
+    ]
+    return {
+        "dir": "lowerdown3d", "mesh": "lowerdown3d.obj", "space": "3d", "character": "humanoid",
+        "title": "lowerdown3d: lower down a 1.3 m smooth ledge, hands on the rim, feet to the ground",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.6, top + PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [4.0, PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
 
 def write_if_changed(path, text):
     """Write only when the bytes differ, so regenerating leaves unchanged files untouched."""
@@ -1355,7 +1474,8 @@ def main():
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
-                  barswall3d()):
+                  barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
+                  barsboulder3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -125,7 +125,7 @@ class Humanoid final : public CharacterModel {
   const Skeleton& skeleton() const override { return skeleton_; }
   const Landmarks& landmarks() const override { return landmarks_; }
   int dof() const override { return kDof; }
-  // 31 coordinates: the single-phase core did not walk it (docs/planner.md, "3D").
+  // 31 coordinates: the single-phase core did not walk it (docs/walk3d.md).
   PlanningStrategy planningStrategy() const override { return PlanningStrategy::GuideThenContacts; }
   double lower(int j) const override { return rangeOf(j).lo; }
   double upper(int j) const override { return rangeOf(j).hi; }

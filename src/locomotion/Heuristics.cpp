@@ -134,6 +134,7 @@ double kneesDown(const PostureInput& in, const HeuristicWeights& w) {
   const Landmarks& l = *in.landmarks;
   double value = 1.0;
   for (int side = 0; side < 2; ++side) {
+    if (in.seatedLeg[std::size_t(side)]) continue;
     const double height = glm::dot(p[l.knees[std::size_t(side)]] - p[l.hips[std::size_t(side)]], in.up);
     value *= cost(height + w.kneeDrop, w.kneeScale);
   }
@@ -173,7 +174,10 @@ double discomfort(Mode mode, const PostureInput& in, const HeuristicWeights& w) 
       return balance(in, w) * uprightSpine(in, w) * headUp(in, w) * handDown(in, w) * walkingPelvis(in, w) *
              armsHanging(in, w);
     case Mode::Crawl:
-      return balance(in, w) * headUp(in, w) * handDown(in, w) * kneesDown(in, w);
+      // Seated, feet first (scrambling down): the limbs not at full stretch either, or no hand
+      // could lift off its hold behind the body to move on.
+      return balance(in, w) * headUp(in, w) * handDown(in, w) * kneesDown(in, w) *
+             (in.seatedLeg[0] || in.seatedLeg[1] ? comfyLimbs(in, w) : 1.0);
     case Mode::Climb:
       return limbCounter(in, w) * comfyLimbs(in, w) * headUp(in, w) * wallClearance(in, w);
     case Mode::Swing:

@@ -24,6 +24,10 @@ struct PostureInput {
   std::array<bool, kEffectorCount> inContact{};
   double torsoClearance = 1.0;           // torso capsule to the surface [m] (climbing only)
   glm::dvec3 travel{0.0};                // horizontal unit direction of travel at the pelvis (zero: unknown)
+  // Per leg (left, right): a seated leg of a crawler going feet first, both hands behind the
+  // pelvis and this foot ahead of it along the way (scrambling down: docs/locomotion.md). Its
+  // knee may be above the hip.
+  std::array<bool, 2> seatedLeg{};
 };
 
 struct HeuristicWeights {

@@ -157,7 +157,7 @@ Contacts Locomotion::apply(const Contacts& contacts, const Move& move, long orde
   }
   // Topping out has no single effector (effector -1): the mantle's own search changes the
   // contacts step by step. Indexing with it wrote before the arrays (UBSan finding).
-  if (move.mantle || move.lowerOff) return after;
+  if (move.mantle || move.lowerOff || move.scrambleDown) return after;
   after.grasp[std::size_t(move.effector)] = move.target;
   after.since[std::size_t(move.effector)] = order;
   return after;
@@ -383,18 +383,21 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
   // slope's friction holds (crawl -> walk): the same press-up onto the top.
   // And so does a crawler whose hands reached a top higher than a step above its feet (a
   // rounded top gives load points only, so the hands there make a crawl, not a climb).
-  bool scrambling = false;
+  bool scrambling = false, topAhead = true;
   double highestFoot = -std::numeric_limits<double>::infinity();
+  const int top = topEdge(contacts);
   for (int e = kLeftFoot; e <= kRightFoot; ++e) {
     if (!contacts.holds(e)) continue;
     const GraspPoint& foot = grasps[std::size_t(contacts.grasp[std::size_t(e)])];
+    // Up onto a top ahead only: a crab going down feet first has its hands on the top behind it.
+    topAhead = topAhead && top >= 0 &&
+               graspPotential_[std::size_t(top)] < graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])];
     scrambling |= mode == Mode::Crawl && frictionHold(foot, params_);
     highestFoot = std::max(highestFoot, glm::dot(foot.p, kinematics_.up()));
   }
-  const int top = topEdge(contacts);
-  const bool handsOnTop = mode == Mode::Crawl && top >= 0 &&
+  const bool handsOnTop = mode == Mode::Crawl && top >= 0 && topAhead &&
                           glm::dot(grasps[std::size_t(top)].p, kinematics_.up()) - highestFoot > params_.stepRise;
-  if (mode == Mode::Climb || scrambling || handsOnTop) {
+  if (mode == Mode::Climb || (scrambling && topAhead) || handsOnTop) {
     Move mantle;
     mantle.mantle = true;
     mantle.resultMode = Mode::Walk;
@@ -406,6 +409,8 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
   if (mode == Mode::Walk && contacts.footCount() == 2 && contacts.handCount() == 0) {
     Move lower = lowerOffMove(pose, contacts);
     if (!lower.footholds.empty()) moves.push_back(lower);
+    Move down = scrambleDownMove(contacts);
+    if (!down.footholds.empty()) moves.push_back(down);
   }
   std::stable_sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) { return a.score > b.score; });
   return moves;
@@ -433,18 +438,38 @@ std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& cont
   over -= glm::dot(over, up) * up;
   if (glm::length(over) < 1e-6) return {};
   over = glm::normalize(over);
-  std::vector<std::pair<double, int>> found;
+  // Level with the edge (or the top itself), up to a body length beyond it (where the hands
+  // go when the body has rolled over onto all fours).
+  std::vector<std::pair<double, int>> found, rising;
   for (std::size_t g = 0; g < grasps.size(); ++g) {
     const GraspPoint& hold = grasps[g];
     if (!standable(hold, params_) || !headroom_[g]) continue;
     if (!std::isfinite(graspPotential_[g])) continue;
-    // Level with the edge (or the top itself), up to a body length beyond it (where the hands
-    // go when the body has rolled over onto all fours).
     const glm::dvec3 d = hold.p - grip;
     const double beyond = glm::dot(d, over);
-    if (std::abs(glm::dot(d, up)) > 0.15 || beyond < 0.05 || beyond > 1.6) continue;
+    if (beyond < 0.05 || beyond > 1.6) continue;
+    rising.push_back({beyond, int(g)});
+    if (std::abs(glm::dot(d, up)) > 0.15) continue;
     if (contacts.holdsGrasp(int(g))) continue;
     found.push_back({beyond, int(g)});
+  }
+  // With fewer than two, a top that goes on rising beyond the edge at a slope one stands on
+  // (a rounded rock's flank, the hands on it): the holds in a row from the edge, each at most
+  // 0.3 m beyond the one before (the section's neighbours, not a hold on another block or a
+  // wall's next jug straight above) and rising at most tan(35 deg) of that, plus 3 cm.
+  if (found.size() < 2 && standable(grasps[std::size_t(edge)], params_)) {
+    const double slope = std::sqrt(1.0 - params_.standCosine * params_.standCosine) / params_.standCosine;
+    std::sort(rising.begin(), rising.end());
+    found.clear();
+    glm::dvec3 last = grip;
+    for (const auto& r : rising) {
+      const glm::dvec3 d = grasps[std::size_t(r.second)].p - last;
+      const double ahead = glm::dot(d, over), rise = glm::dot(d, up);
+      if (ahead > 0.3) break;
+      if (ahead < 0.05 || std::abs(rise) > slope * ahead + 0.03) continue;  // beside the last one, or not its neighbour
+      last = grasps[std::size_t(r.second)].p;
+      if (!contacts.holdsGrasp(r.second)) found.push_back(r);
+    }
   }
   std::sort(found.begin(), found.end());
   std::vector<int> out;
@@ -468,8 +493,14 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
   // A walking step reaches down about a leg's length; deeper drops are stepped off.
   const double shallowest = kinematics_.character().limbLength(kLeftFoot);
   // Per landing (a standable hold with headroom that deep below, nearer the goal): the rim is
-  // the hold level with the feet farthest out towards it, within a stride of the front foot,
-  // and nothing lies just beyond the rim down to the landing's level.
+  // the hold level with a foot farthest out towards it, within a stride of the front foot,
+  // and nothing lies just beyond the rim down to the landing's level. Level with either foot:
+  // on a rounded top the front foot stands lower than the rear one, nearer the lip.
+  auto levelWithAFoot = [&](const glm::dvec3& p) {
+    for (int e = kLeftFoot; e <= kRightFoot; ++e)
+      if (std::abs(glm::dot(p - grasps[std::size_t(contacts.grasp[std::size_t(e)])].p, up)) <= 0.05) return true;
+    return false;
+  };
   std::vector<std::pair<double, int>> landings;
   for (std::size_t l = 0; l < grasps.size(); ++l) {
     const double drop = feet - glm::dot(grasps[l].p, up);
@@ -484,19 +515,50 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
     int rim = -1;
     double rimOut = -std::numeric_limits<double>::infinity();
     for (std::size_t g = 0; g < grasps.size(); ++g) {
-      if (grasps[g].type == GraspType::Pendent || std::abs(glm::dot(grasps[g].p, up) - feet) > 0.05) continue;
+      if (grasps[g].type == GraspType::Pendent || !levelWithAFoot(grasps[g].p)) continue;
       const double out = glm::dot(grasps[g].p - pose[0], over);
       if (out > rimOut && out < front + params_.stride[0] && glm::length(horizontal(grasps[g].p - pose[0])) < 1.2)
         rimOut = out, rim = int(g);
     }
     if (rim < 0 || !contacts.holdsGrasp(rim)) continue;  // the walker stands on the rim
+    const double rimDrop = glm::dot(grasps[std::size_t(rim)].p - grasps[l].p, up);
+    if (rimDrop <= shallowest || rimDrop > params_.lowerDepth) continue;
     const double beyond = glm::dot(grasps[l].p - grasps[std::size_t(rim)].p, over);
     if (beyond < 0.1 || beyond > 1.2) continue;
-    // Free fall line just beyond the rim down to the landing's level: a drop, not a wall.
-    const glm::dvec3 edge = grasps[std::size_t(rim)].p + 0.1 * over;
-    if (world.segmentHits(glm::vec3(edge + 0.05 * up), glm::vec3(edge - (drop - 0.1) * up))) continue;
+    // A free fall line beyond the rim down to the landing's level: a drop, not a wall. Just
+    // beyond the rim (0.1 m) at a sharp ledge. Beyond a rounded rim whose lip curves down and
+    // bulges out below it (a boulder's overhanging side), the first clear vertical, 5 cm apart,
+    // no farther out than the landing, reached from the rim over the lip without meeting it.
+    // The verticals before it follow the lip down: each meets it at most highStep below where
+    // the one before did (the first: below the rim); a deeper meeting is a tread or a lower
+    // ledge, a step down, not the lip.
+    const glm::dvec3 rimAt = grasps[std::size_t(rim)].p;
+    double fall = -1.0, lipDepth = 0.0;
+    std::vector<glm::dvec2> lip;
+    for (int k = 0; 0.1 + 0.05 * k <= beyond + 1e-9; ++k) {
+      const double out = 0.1 + 0.05 * k;
+      const glm::dvec3 edge = rimAt + out * over;
+      if (k > 0 && world.segmentHits(glm::vec3(rimAt + 0.05 * up), glm::vec3(edge + 0.05 * up))) break;
+      auto hitsDownTo = [&](double depth) {
+        return world.segmentHits(glm::vec3(edge + 0.05 * up), glm::vec3(edge - depth * up));
+      };
+      if (!hitsDownTo(rimDrop - 0.1)) {
+        fall = out;
+        break;
+      }
+      if (!hitsDownTo(lipDepth + params_.highStep)) break;
+      double clear = -0.05, hit = lipDepth + params_.highStep;  // where the lip is met, to 1 cm
+      while (hit - clear > 0.01) {
+        const double mid = 0.5 * (clear + hit);
+        (hitsDownTo(mid) ? hit : clear) = mid;
+      }
+      lipDepth = std::max(lipDepth, hit);
+      lip.push_back({out, lipDepth});
+    }
+    if (fall < 0) continue;
     if (lower.target >= 0 && lower.target != rim) continue;  // one rim per move
     lower.target = rim;
+    if (fall > lower.fallLine) lower.fallLine = fall, lower.lip = lip;
     landings.push_back({beyond, int(l)});
   }
   std::sort(landings.begin(), landings.end());

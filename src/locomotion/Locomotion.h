@@ -11,6 +11,8 @@
 
 #include <vector>
 
+#include <glm/vec2.hpp>
+
 #include "src/planner/Contacts.h"
 
 namespace clamber {
@@ -80,7 +82,20 @@ struct Move {
   // `target` (held by one foot), the other foot down the face above one of `footholds` (the
   // ground below, nearest the face first), a short free fall onto it.
   bool lowerOff = false;
-  bool isRelease() const { return target < 0 && !mantle; }
+  // The walk -> crawl action of scrambling down a slope too steep to walk (ScrambleDown.cpp):
+  // from standing at its brink, the feet down onto `footholds` (the slope's friction holds,
+  // nearest first), then the hands behind onto `handholds` (the brink's, nearest first, or the
+  // slope's the feet left), one limb at a time, lying back feet first (a crab), and on down the
+  // slope limb by limb to the ground at its foot (Planner.cpp, scrambleDown).
+  bool scrambleDown = false;
+  std::vector<int> handholds;
+  // How far beyond the rim the drop's free fall line is (0.1 m at a sharp ledge; farther
+  // beyond a lip that bulges out below a rounded rim): the feet go over the edge there [m].
+  double fallLine = 0.1;
+  // Beyond a rounded rim, the lip the feet go over: per vertical that meets it, how far beyond
+  // the rim (x) and how deep below the rim (y) it meets it [m].
+  std::vector<glm::dvec2> lip;
+  bool isRelease() const { return target < 0 && !mantle && !scrambleDown; }
 };
 
 class Locomotion {
@@ -106,6 +121,10 @@ class Locomotion {
   // A walker standing on both feet, one on the rim of a drop: the step-off move (rim in
   // `target`, landing holds in `footholds`), or a move with no footholds when there is none.
   Move lowerOffMove(const Pose& pose, const Contacts& contacts) const;
+  // A walker standing on both feet at the brink of a slope too steep to stand on (friction
+  // holds below and ahead, no walking step on): the scramble-down move, or one with no
+  // footholds when there is none (ScrambleDown.cpp).
+  Move scrambleDownMove(const Contacts& contacts) const;
 
   // Wavefront distance near grasp g, just off its surface: how far it is from the goal.
   double graspPotential(int g) const { return graspPotential_[std::size_t(g)]; }

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
 namespace clamber {
 
@@ -165,7 +167,57 @@ double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts
   }
   // The facing needs the way ahead; a planar character has no root axes to face it with.
   if (mode == Mode::Walk && glm::length(pose.rootUp) > 0.5) in.travel = travelDirection(pose[0]);
+  if (crawling && (c.handCount() == 2 || c.footCount() == 2)) markSeatedLegs(pose, c, in);
   return clamber::discomfort(mode, in);
+}
+
+void ContactKinematics::markSeatedLegs(const Pose& pose, const Contacts& c, PostureInput& in) const {
+  // Along the way at the pelvis (which way the potential falls, horizontally): both hands
+  // behind the pelvis, a held foot ahead of it. Only where both hands hold above every held
+  // foot (on a slope): a crawl on the level pays no potential look-ups here.
+  const glm::dvec3 pelvis = pose[0], up = this->up();
+  for (int h = kLeftHand; h <= kRightHand; ++h)
+    for (int f = kLeftFoot; f <= kRightFoot; ++f)
+      if (c.holds(h) && c.holds(f) && glm::dot(grasp(c.grasp[std::size_t(h)]).p - grasp(c.grasp[std::size_t(f)]).p, up) < 0.1) return;
+  // In 2D along the plane's horizontal axis only (off the plane the potential means nothing);
+  // a little above a low pelvis, where the field is finite (it keeps a body's clearance).
+  const std::optional<PlaneFrame>& plane = environment_.scene.plane;
+  const glm::dvec3 axes[2] = {plane ? plane->u : glm::dvec3(1.0, 0.0, 0.0), glm::dvec3(0.0, 0.0, 1.0)};
+  glm::dvec3 way(0.0);
+  for (int a = 0; a < (plane ? 1 : 2); ++a)
+    for (double lift : {0.0, 0.3, 0.6, 0.9}) {
+      const glm::dvec3 at = pelvis + lift * up;
+      const double fall = pointPotential(at - 0.25 * axes[a]) - pointPotential(at + 0.25 * axes[a]);
+      if (!std::isfinite(fall)) continue;
+      way += fall * axes[a];
+      break;
+    }
+  way -= glm::dot(way, up) * up;
+  if (glm::length(way) < 1e-9) return;
+  way = glm::normalize(way);
+  for (int e = kLeftHand; e <= kRightHand; ++e)
+    if (c.holds(e) && glm::dot(grasp(c.grasp[std::size_t(e)]).p - pelvis, way) >= 0.0) return;
+  std::array<bool, 2> ahead{};
+  for (int e = kLeftFoot; e <= kRightFoot; ++e)
+    ahead[std::size_t(e - kLeftFoot)] = c.holds(e) && glm::dot(grasp(c.grasp[std::size_t(e)]).p - pelvis, way) > 0.0;
+  // With a hand free or none held (the crab's entry: a crouch on the slope, then one hand
+  // behind) only when both feet are ahead: a crawler going up on one hand is not sat,
+  if (c.handCount() < 2) {
+    if (!(ahead[0] && ahead[1])) return;
+    // ... on a slope too steep to stand on (both feet's holds steeper than the grasps' limit),
+    const double standCosine = std::cos(glm::radians(environment_.scene.graspParams.slopeLimitDeg));
+    for (int f = kLeftFoot; f <= kRightFoot; ++f)
+      if (glm::dot(grasp(c.grasp[std::size_t(f)]).n, up) >= standCosine) return;
+    // ... and feet first: both feet nearer the goal than the held hand (by the field just off
+    // their holds), not a crawler going up with the way bending back at its pelvis.
+    auto potentialAt = [&](int e) {
+      const GraspPoint& g = grasp(c.grasp[std::size_t(e)]);
+      return pointPotential(g.p + 0.3 * g.n);
+    };
+    for (int h = kLeftHand; h <= kRightHand; ++h)
+      if (c.holds(h) && !(std::max(potentialAt(kLeftFoot), potentialAt(kRightFoot)) < potentialAt(h))) return;
+  }
+  in.seatedLeg = ahead;
 }
 
 glm::dvec3 ContactKinematics::meanHold(const Contacts& c) const {

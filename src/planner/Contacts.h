@@ -67,6 +67,11 @@ class ContactKinematics {
   // Horizontal unit direction in which the potential falls fastest at p (central
   // differences 0.25 m apart, wider than a wavefront cell); zero where it is flat or unknown.
   glm::dvec3 travelDirection(const glm::dvec3& p) const;
+  // A crawler going feet first (both hands held behind the pelvis along the way, a held foot
+  // ahead of it): marks that foot's leg seated in `in` (Heuristics.h, kneesDown). With one hand
+  // or none held (the crab's entry) only both feet ahead, on holds steeper than the grasps'
+  // slope limit and nearer the goal than the held hand.
+  void markSeatedLegs(const Pose& pose, const Contacts& c, PostureInput& in) const;
   // The mode's discomfort (Heuristics.h). Every factor is at least 1, so once the product
   // of the cheap ones exceeds `ceiling` that partial product (a lower bound, above the
   // ceiling too) is returned without the dear ones (the torso's clearance query): a caller

@@ -14,6 +14,7 @@
 #include "geometry/Error.h"
 #include "src/legs/walk/GuidePlanner.h"
 #include "src/route/RoutePlanner.h"
+#include "src/planner/FreeFall.h"
 #include "src/planner/Path.h"
 #include "src/planner/PostureMoves.h"
 #include "src/planner/StartCheck.h"
@@ -26,25 +27,12 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Largest joint motion between two postures that stay consecutive frames (a grasp change):
 // below the 0.10 m continuity check of `verify`.
 constexpr double kMaxFrameMotion = 0.09;
-// A free fall's frames are kept as they are (never resampled), so they may come closer to it.
-constexpr double kMaxFallFrameMotion = 0.099;
 // Room kept between the body and the world in the postures the search moves to (descent,
 // random walks, synthesised postures): from a posture that touches, every move touches.
 constexpr double kRoom = 0.01;
-constexpr double kGravity = 9.81;  // [m/s^2]
-
-// The longest fall from rest whose frames, one per 1/fps under gravity, each move a point by at
-// most kMaxFallFrameMotion: every frame's drop grows by g/fps^2, and the landing frame covers only
-// the rest of the way (0.54 m at 30 fps, 1.87 m at 60 fps) [m].
-double longestFall(double fps) {
-  const double dt = 1.0 / fps;
-  double fallen = 0.0;
-  for (int k = 1;; ++k) {
-    const double next = 0.5 * kGravity * (k * dt) * (k * dt);
-    if (next - fallen > kMaxFallFrameMotion) return fallen + kMaxFallFrameMotion;
-    fallen = next;
-  }
-}
+// The crab lying back: its pelvis this far above the mean of its feet on the slope [m]
+// (docs/locomotion.md, scrambling down: the grid of session 10).
+constexpr double kLyingBackPelvis = 0.4;
 
 // The search state and its three motion sources (paper 3.1).
 class Search {
@@ -116,8 +104,9 @@ class Search {
   // or a stride over a gap (Locomotion::acrossGap).
   bool highStep(const Contacts& contacts, const Move& move) const;
   bool transfer(State& s, int effector, int target, const Contacts& during, const Contacts& after);
+  // `spread`: how far from the hint the pelvis of a task-space sample may be [m].
   bool shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
-                    const glm::dvec3* rootHint = nullptr, int samples = 0);
+                    const glm::dvec3* rootHint = nullptr, int samples = 0, double spread = 0.8);
   struct MantleSearch {
     int edge = -1;                 // the hold on the edge
     std::vector<int> top;          // the edge, then the top's holds nearest first
@@ -138,19 +127,30 @@ class Search {
   bool mantle(State& s, const Move& move);
   bool mantleStep(State& s, MantleSearch& m, int depth);
   bool lowerOff(State& s, const Move& move);
+  struct ScrambleDownSearch {
+    std::vector<int> slope, hands;  // the slope's holds for the feet; the brink's, then the slope's, for the hands
+    std::vector<std::array<int, kEffectorCount>> tried;  // contact sets already reached or failed
+    int budget = 80;                // posture shifts left
+  };
+  // Scrambling down (Move::scrambleDown): from standing at the brink into a crab lying back on
+  // the slope and down it to the ground at its foot, one limb at a time (a short depth-first
+  // search, as the mantle's).
+  bool scrambleDown(State& s, const Move& move);
+  bool scrambleDownStep(State& s, ScrambleDownSearch& d, int depth);
   // The free fall from the last of `nodes` (the `low` foot hanging above hold `landing`, the
-  // `rear` foot on the rim, lifted over `overRim`): appends a frame per 1/fps until the low
-  // foot lands; false when a frame is invalid.
-  bool dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim, double fps);
+  // `rear` foot on the rim, lifted over the points `overRim` in turn): appends a frame per
+  // 1/fps until the low foot lands; false when a frame is invalid.
+  bool dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const std::vector<glm::dvec3>& overRim,
+                double fps);
   // The frame rate at which a fall of `height` from rest keeps the continuity bound: the
   // motion's rate, or the least multiple of the scene's (up to 240 fps) that does; 0 when a
   // fall sampled at the present rate is in the path already (its frames would play too fast).
   double fallRate(double height) const;
   // Moves the body from `from` to `to` holding `during`, the free feet carried on straight
-  // up off their holds, through `via` (over a rim) and on; appends the postures to `nodes`, false at the first
-  // invalid one.
+  // up off their holds (with `rise` false: straight from their holds), through `via` (over a rim) and on;
+  // appends the postures to `nodes`, false at the first invalid one.
   bool carryFeet(const PathNode& from, const Config& to, const Contacts& during, const glm::dvec3& via,
-                 std::vector<PathNode>& nodes);
+                 std::vector<PathNode>& nodes, bool rise = true);
   void randomWalk();
   void backtrack();
   void startPosture();
@@ -438,7 +438,7 @@ bool Search::makeLiftRoom(const PathNode& from, const Contacts& during, std::vec
   // Back towards the lifting feet, horizontally: away from the face the leg is against.
   const glm::dvec3 up = kin_.up();
   glm::dvec3 back(0.0);
-  for (int e = kLeftFoot; e <= kRightFoot; ++e)
+  for (int e = 0; e < kEffectorCount; ++e)
     if (from.contacts.holds(e) && !during.holds(e)) back += kin_.grasp(from.contacts.grasp[std::size_t(e)]).p - from.pose[0];
   back -= glm::dot(back, up) * up;
   back = glm::length(back) > 1e-9 ? glm::normalize(back) : glm::dvec3(0.0);
@@ -472,7 +472,7 @@ bool Search::makeLiftRoom(const PathNode& from, const Contacts& during, std::vec
 // moving limb free, touching down last. For a release (target -1) `during` is already the
 // contact set after it.
 bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Contacts& during, const Contacts& after,
-                          const glm::dvec3* rootHint, int samples) {
+                          const glm::dvec3* rootHint, int samples, double spread) {
   if (samples <= 0) samples = params_.postureSynthesisSamples;
   static constexpr int kModeIndex[] = {0, 1, 2, 3, 0};
   Config bases[4];
@@ -503,7 +503,7 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
       character_.clamp(q);
       if (!kin_.satisfy(q, after, pose) || !std::isfinite(kin_.potential(pose))) continue;
       if (!kin_.collisionFree(pose, after, kRoom)) continue;
-    } else if (!moves_.sample(base, after, hint, 0.8, 0.5, q, pose)) {
+    } else if (!moves_.sample(base, after, hint, spread, 0.5, q, pose)) {
       continue;
     }
     options.push_back({kin_.discomfort(to, pose, after), q});
@@ -765,11 +765,19 @@ bool Search::lowerOff(State& s, const Move& move) {
           continue;
         }
         std::vector<PathNode> nodes{lifted};
-        if (!carryFeet(lifted, low.q, onRim, rim + 0.15 * over + 0.1 * up, nodes)) {
+        // Over a rounded lip (the fall line farther out) the foot goes straight over it: the lip
+        // curves down away from the feet, and a crouch on its sloping rim cannot lift a foot
+        // a hand's breadth straight up.
+        if (!carryFeet(lifted, low.q, onRim, rim + (0.15 + (move.fallLine - 0.1)) * over + 0.1 * up, nodes,
+                       move.fallLine <= 0.1)) {
           ++failures[2];
           continue;
         }
-        if (!dropFrom(nodes, stance, swing, move.footholds[i], rim + 0.12 * over + 0.08 * up, fps)) {
+        // The rear foot comes up off the rim and over its edge; over a rounded lip it then goes
+        // on down along it, 8 cm off it, out to the fall line.
+        std::vector<glm::dvec3> overRim{rim + 0.12 * over + 0.08 * up};
+        for (const glm::dvec2& met : move.lip) overRim.push_back(rim + (met.x + 0.05) * over + (0.08 - met.y) * up);
+        if (!dropFrom(nodes, stance, swing, move.footholds[i], overRim, fps)) {
           ++failures[3];
           continue;
         }
@@ -793,20 +801,171 @@ bool Search::lowerOff(State& s, const Move& move) {
   return false;
 }
 
-double Search::fallRate(double height) const {
-  for (double fps = frameRate_; fps <= 240.0; fps += params_.fps) {
-    if (longestFall(fps) - 0.03 >= height) {
-      if (fps == frameRate_) return fps;
-      for (const PathNode& node : path_)
-        if (node.mode == Mode::Free) return 0.0;
-      return fps;
-    }
-  }
-  return 0.0;
+// Scrambling down (docs/locomotion.md, "Down a slope too steep to walk"): at the brink of a
+// slab too steep to walk down, the feet go down onto the slope first in a crouch, the hands go
+// behind onto the brink, overhead, the body lying back over the feet, and the crab goes on down
+// limb by limb, feet first, until both feet stand on the ground below. Each step moves one limb
+// by posture synthesis (the body shifts as the limb goes); contact sets tried are not tried again.
+bool Search::scrambleDown(State& s, const Move& move) {
+  ScrambleDownSearch d;
+  d.slope = move.footholds;
+  d.hands = move.handholds;
+  d.hands.insert(d.hands.end(), move.footholds.begin(), move.footholds.end());
+  return scrambleDownStep(s, d, 0);
 }
 
-bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing, const glm::dvec3& overRim,
-                      double fps) {
+bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth) {
+  static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
+  const glm::dvec3 up = kin_.up();
+  auto on = [&](const std::vector<int>& holds, int g) { return std::find(holds.begin(), holds.end(), g) != holds.end(); };
+  auto height = [&](int g) { return glm::dot(kin_.grasp(g).p, up); };
+  auto held = [&](int e) { return s.contacts.grasp[std::size_t(e)]; };
+  const LocomotionParams& lp = params_.locomotion;
+  // Down: both feet on standable ground at the slope's foot (the crawl's stand-up follows).
+  if (s.contacts.handCount() == 2 && s.contacts.footCount() == 2 && standable(kin_.grasp(held(kLeftFoot)), lp) &&
+      standable(kin_.grasp(held(kRightFoot)), lp) && !on(d.hands, held(kLeftFoot)) && !on(d.hands, held(kRightFoot)))
+    return true;
+  if (depth >= 30 || d.budget <= 0 || outOfTime()) return false;
+  struct Step {
+    int effector, target;
+  };
+  std::vector<Step> steps;
+  const bool seated = s.contacts.handCount() == 2 && s.contacts.footCount() == 2 &&
+                      std::min(height(held(kLeftHand)), height(held(kRightHand))) >
+                          std::max(height(held(kLeftFoot)), height(held(kRightFoot))) + 0.1;
+  // Both feet on the slope's holds: the hands go behind, lying back (below).
+  const bool feetDown = s.contacts.footCount() == 2 && on(d.slope, held(kLeftFoot)) && on(d.slope, held(kRightFoot));
+  if (!seated) {
+    // Into the crab lying back (the grid of docs/locomotion.md, session 10): the feet first,
+    // hands free, down onto the slope (the front foot, nearer the goal, then the rear one past
+    // it), then the hands behind, overhead, onto the brink's holds or those the feet left.
+    // Sitting up with the hands behind first (the arms reaching back and down) leads into
+    // postures the crab's gait cannot leave: its shoulders at their extension limit, and with
+    // a hand held no way over to the lying-back ones (the shoulder would pass behind the back).
+    auto onto = [&](int e, const std::vector<int>& holds, int count) {
+      int placed = 0;
+      for (std::size_t i = 0; i < holds.size() && placed < count; ++i)
+        if (!s.contacts.holdsGrasp(holds[i]) && holds[i] != held(e)) steps.push_back({e, holds[i]}), ++placed;
+    };
+    const bool leftFront = s.contacts.holds(kLeftFoot) && s.contacts.holds(kRightFoot) &&
+                           fsm_.graspPotential(held(kLeftFoot)) < fsm_.graspPotential(held(kRightFoot));
+    const int front = leftFront ? kLeftFoot : kRightFoot, rear = leftFront ? kRightFoot : kLeftFoot;
+    if (!feetDown) {
+      if (!on(d.slope, held(front))) onto(front, d.slope, 3);
+      if (on(d.slope, held(front))) {
+        // The rear foot past the front one (further down), or beside it.
+        std::vector<int> below;
+        for (int g : d.slope)
+          if (height(g) < height(held(front)) + 0.05) below.push_back(g);
+        onto(rear, below, 3);
+      }
+    } else {
+      for (int e = kLeftHand; e <= kRightHand; ++e)
+        if (!s.contacts.holds(e)) onto(e, d.hands, 3);
+      if (s.contacts.handCount() == 0) {
+        // Not yet far enough down to lie back: the higher foot on past the lower one.
+        const int higher = height(held(kLeftFoot)) > height(held(kRightFoot)) ? kLeftFoot : kRightFoot;
+        const int lower = higher == kLeftFoot ? kRightFoot : kLeftFoot;
+        std::vector<int> below;
+        for (int g : d.slope)
+          if (height(g) < height(held(lower)) - 0.05) below.push_back(g);
+        onto(higher, below, 2);
+      }
+    }
+  } else {
+    // The crab's gait, limbs leapfrogging down the slope: the rear (higher) foot onto a hold
+    // below and ahead of the front one, the rear hand onto one below the other hand and still
+    // above the feet; nearest first, two of each.
+    const int rearFoot = height(held(kLeftFoot)) > height(held(kRightFoot)) ? kLeftFoot : kRightFoot;
+    const int frontFoot = rearFoot == kLeftFoot ? kRightFoot : kLeftFoot;
+    const int rearHand = height(held(kLeftHand)) > height(held(kRightHand)) ? kLeftHand : kRightHand;
+    const int frontHand = rearHand == kLeftHand ? kRightHand : kLeftHand;
+    const double feetTop = height(held(rearFoot));
+    std::vector<std::pair<double, int>> feet, hands;
+    for (std::size_t g = 0; g < env_.grasps.size(); ++g) {
+      const GraspPoint& hold = env_.grasps[g];
+      if (s.contacts.holdsGrasp(int(g)) || !canUse(Mode::Crawl, kLeftFoot, hold, lp)) continue;
+      const double below = height(held(frontFoot)) - glm::dot(hold.p, up);
+      const double potential = fsm_.graspPotential(int(g));
+      // Down the slope, or at its foot onto the level ground beside the front foot (the
+      // last step off it); nearest the front foot first.
+      const bool ground = standable(hold, lp) && below > -0.05;
+      if ((below > 0.05 || ground) && below < 0.8 && potential < fsm_.graspPotential(held(frontFoot)))
+        feet.push_back({glm::length(hold.p - kin_.grasp(held(frontFoot)).p), int(g)});
+      const double handBelow = height(held(frontHand)) - glm::dot(hold.p, up);
+      if (handBelow > 0.05 && glm::dot(hold.p, up) > feetTop + 0.1 && potential < fsm_.graspPotential(held(frontHand)))
+        hands.push_back({handBelow, int(g)});
+    }
+    std::sort(feet.begin(), feet.end());
+    std::sort(hands.begin(), hands.end());
+    for (std::size_t i = 0; i < feet.size() && i < 2; ++i) steps.push_back({rearFoot, feet[i].second});
+    // Both hands may share a hold: a section's point stands for the whole edge across the
+    // body, the hands side by side on it (the crab's postures are three times as many so).
+    if (held(rearHand) != held(frontHand)) steps.push_back({rearHand, held(frontHand)});
+    for (std::size_t i = 0; i < hands.size() && i < 2; ++i) steps.push_back({rearHand, hands[i].second});
+  }
+  for (const Step& step : steps) {
+    Contacts after = s.contacts, during = s.contacts;
+    after.grasp[std::size_t(step.effector)] = step.target;
+    after.since[std::size_t(step.effector)] = ++order_;
+    during.grasp[std::size_t(step.effector)] = -1;
+    if (during.count() == 0) continue;  // never let go of the only hold
+    if (std::find(d.tried.begin(), d.tried.end(), after.grasp) != d.tried.end()) continue;
+    d.tried.push_back(after.grasp);
+    if (--d.budget < 0) return false;
+    // The body moves about half as far as the holds' mean, as the limb goes, and stays near:
+    // the crab's postures lie in a narrow band over the slope.
+    const glm::dvec3 hint = s.pose[0] + 0.5 * (kin_.meanHold(after) - kin_.meanHold(s.contacts));
+    // Feet alone on the slope's holds: a crouch on the way into the crab, judged as one.
+    const Mode to = after.handCount() == 0 ? Mode::Crawl : classify(after, env_.grasps);
+    State t = s;
+    const std::size_t mark = path_.size();
+    // A crab's hand behind is often at full stretch: the body first moves towards it, every
+    // hold kept, until it can lift off (makeLiftRoom, as for a foot under a riser).
+    if (seated && isHand(step.effector)) {
+      PathNode from{t.q, t.pose, t.contacts, t.mode, false}, lifted;
+      std::vector<PathNode> room;
+      if ((!liftOff(from, during, lifted) || !validLift(from, lifted)) && makeLiftRoom(from, during, room, lifted)) {
+        path_.insert(path_.end(), room.begin(), room.end());
+        t.q = room.back().q;
+        t.pose = room.back().pose;
+      }
+    }
+    const glm::dvec3 near = t.pose[0] + 0.5 * (kin_.meanHold(after) - kin_.meanHold(s.contacts));
+    // A hand going behind from the crouch: lying back, the pelvis over the feet (a little above
+    // their mean, the grid's lying-back crab), not sat back behind them.
+    glm::dvec3 overFeet(0.0);
+    for (int e = kLeftFoot; e <= kRightFoot; ++e) overFeet += 0.5 * kin_.grasp(held(e)).p;
+    overFeet += kLyingBackPelvis * up;
+    const bool lyingBack = !seated && feetDown && isHand(step.effector);
+    const bool shifted =
+        shiftPosture(t, step.effector, step.target, to, during, after, seated ? &near : lyingBack ? &overFeet : &hint,
+                     2 * params_.postureSynthesisSamples, seated || lyingBack ? 0.2 : 0.8);
+    if (trace)
+      std::fprintf(stderr, "  scramble-down depth %d: e%d -> g%d %s (holds %d %d %d %d, pelvis %.2f %.2f)\n", depth,
+                   step.effector, step.target, shifted ? "ok" : "failed", s.contacts.grasp[0], s.contacts.grasp[1],
+                   s.contacts.grasp[2], s.contacts.grasp[3], s.pose[0].x, s.pose[0].y);
+    t.mode = to;
+    if (shifted && scrambleDownStep(t, d, depth + 1)) {
+      s = t;
+      return true;
+    }
+    path_.resize(mark);
+  }
+  return false;
+}
+
+double Search::fallRate(double height) const {
+  const double fps = clamber::fallRate(height, params_.fps, frameRate_);
+  if (fps == frameRate_ || fps == 0.0) return fps;
+  // A fall already in the path was framed at the old rate: no second rate.
+  for (const PathNode& node : path_)
+    if (node.mode == Mode::Free) return 0.0;
+  return fps;
+}
+
+bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landing,
+                      const std::vector<glm::dvec3>& overRim, double fps) {
   static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
   const glm::dvec3 up = kin_.up();
   const GraspPoint& land = kin_.grasp(landing);
@@ -817,14 +976,14 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
   // physical, and a fall of up to longestFall(fps) keeps every joint within 0.10 m a frame).
   const double dt = 1.0 / fps;
   const glm::dvec3 rearStart = kin_.effectorPosition(release.pose, rear);
-  glm::dvec3 overDir = overRim - rearStart;
+  glm::dvec3 overDir = overRim.back() - rearStart;
   overDir -= glm::dot(overDir, up) * up;
   overDir = glm::length(overDir) > 1e-9 ? glm::normalize(overDir) : glm::dvec3(0.0);
   PathNode previous = release;
-  bool overTheRim = false;
+  std::size_t overPoint = 0;  // the next of overRim; overRim.size() once over the rim
   const Contacts none;
   for (int k = 1; k < 200; ++k) {
-    const double fallen = 0.5 * kGravity * (k * dt) * (k * dt);
+    const double fallen = fallenAfter(k * dt);
     PathNode node = previous;
     node.q = release.q;
     const bool touch = fallen >= height - 1e-6;  // a fall aligned to land on a frame lands on it
@@ -834,8 +993,8 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
     // moves towards each aim by at most 9 cm a frame at the scene's rate (2.7 m/s at 30 fps; 9 cm
     // in the first frame, off the rim).
     const glm::dvec3 rearNow = kin_.effectorPosition(previous.pose, rear);
-    if (!overTheRim && glm::length(rearNow - overRim) < 0.02) overTheRim = true;
-    const glm::dvec3 aim = overTheRim ? lowNow + 0.15 * up - 0.1 * overDir : overRim;
+    if (overPoint < overRim.size() && glm::length(rearNow - overRim[overPoint]) < 0.02) ++overPoint;
+    const glm::dvec3 aim = overPoint == overRim.size() ? lowNow + 0.15 * up - 0.1 * overDir : overRim[overPoint];
     glm::dvec3 towards = aim - rearNow;
     const double rearStep = k == 1 ? 0.09 : 0.09 * params_.fps / fps;
     if (glm::length(towards) > rearStep) towards *= rearStep / glm::length(towards);
@@ -852,7 +1011,10 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
                       : maxJointDisplacement(previous.pose, node.pose) > kMaxFallFrameMotion       ? "jump"
                                                                                                    : nullptr;
     if (why) {
-      if (trace) std::fprintf(stderr, "    drop: frame %d of a %.2f m fall invalid (%s)\n", k, height, why);
+      if (trace)
+        std::fprintf(stderr, "    drop: frame %d of a %.2f m fall invalid (%s), pelvis (%.2f,%.2f) rear (%.2f,%.2f) low (%.2f,%.2f)\n", k,
+                     height, why, node.pose[0].x, node.pose[0].y, kin_.effectorPosition(node.pose, rear).x,
+                     kin_.effectorPosition(node.pose, rear).y, lowNow.x, lowNow.y);
       return false;
     }
     nodes.push_back(node);
@@ -863,7 +1025,7 @@ bool Search::dropFrom(std::vector<PathNode>& nodes, int rear, int low, int landi
 }
 
 bool Search::carryFeet(const PathNode& from, const Config& to, const Contacts& during, const glm::dvec3& via,
-                       std::vector<PathNode>& nodes) {
+                       std::vector<PathNode>& nodes, bool rise) {
   Pose toPose;
   character_.forwardKinematics(to, toPose);
   // Each free foot's way: straight up off its hold (by a hand's breadth, clear of the top),
@@ -876,6 +1038,7 @@ bool Search::carryFeet(const PathNode& from, const Config& to, const Contacts& d
   for (int e = kLeftFoot; e <= kRightFoot; ++e) {
     const glm::dvec3 start = kin_.effectorPosition(from.pose, e);
     way[e] = {start, start + kRise * up, via, kin_.effectorPosition(toPose, e)};
+    if (!rise) way[e].erase(way[e].begin() + 1);
     for (std::size_t i = 1; i < way[e].size(); ++i) length[e] += glm::length(way[e][i] - way[e][i - 1]);
     travel = std::max(travel, length[e]);
   }
@@ -983,6 +1146,11 @@ bool Search::tryMove(const Move& move) {
   }
   if (move.lowerOff) {
     if (!lowerOff(s, move)) return fail();
+    for (std::size_t i = rollback; i < path_.size(); ++i) path_[i].mode = classify(path_[i].contacts, env_.grasps);
+    return commit(s);
+  }
+  if (move.scrambleDown) {
+    if (!scrambleDown(s, move)) return fail();
     for (std::size_t i = rollback; i < path_.size(); ++i) path_[i].mode = classify(path_[i].contacts, env_.grasps);
     return commit(s);
   }
@@ -1173,6 +1341,10 @@ void Search::startPosture() {
 }
 
 void Search::initialise() {
+  if (std::getenv("CLAMBER_TRACE_GRASPS"))
+    for (std::size_t g = 0; g < env_.grasps.size(); ++g)
+      std::fprintf(stderr, "grasp g%zu %d (%.3f,%.3f) n (%.2f,%.2f)\n", g, int(env_.grasps[g].type), env_.grasps[g].p.x,
+                   env_.grasps[g].p.y, env_.grasps[g].n.x, env_.grasps[g].n.y);
   startPosture();
   if (!std::isfinite(kin_.potential(state_.pose)))
     throw PlanningFailure("the goal cannot be reached from the start through free space (wavefront)");
@@ -1204,7 +1376,7 @@ bool Search::run() {
     for (const Move& m : moves) {
       // No move back to a contact set of the last few moves (a foot put on a hold and let go
       // of again, round and round, now with one foot, now with the other).
-      if (!m.mantle && !m.lowerOff && recentlyHeld(fsm_.apply(state_.contacts, m, 0))) continue;
+      if (!m.mantle && !m.lowerOff && !m.scrambleDown && recentlyHeld(fsm_.apply(state_.contacts, m, 0))) continue;
       if (tried++ >= params_.movesPerRound || outOfTime()) break;
       if (tryMove(m)) {
         moved = true;

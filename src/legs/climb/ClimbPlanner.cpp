@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <queue>
+#include <string>
 
 #include <glm/geometric.hpp>
 
@@ -23,6 +26,7 @@ const int kClimbMode = 2;
 // Largest joint travel between frames: verify's 0.10 m (CONTRACT.md, continuity) with room.  [m]
 const double kFrameStep = 0.09;
 const double kMaxFrameStep = 0.0995;
+const double kLeanStep = 0.1;  // ClimbWall::trunkLean's steps [rad]
 const float kGrazeTolerance = 0.006f;  // CharacterModel::modePosture: 0 walk, 1 crawl, 2 climb, 3 swing
 
 
@@ -370,8 +374,14 @@ bool holdLimbs(const std::vector<GraspPoint>& grasps, const CharacterModel& char
 
 bool climbPosture(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const ClimbWall& wall,
                   const CollisionWorld& world, const ClimbStance& stance, Config& q) {
-  q = climbingBody(character, wall, stance.pelvis);
-  return holdLimbs(grasps, character, world, stance, q, nullptr) && bodyClear(character, world, q, holdingOf(stance));
+  const int pitch = coordinateOf(character, "pitch");
+  // Upright, then leaning 0.1, 0.2, ... rad towards the wall and away from it in turn.
+  for (int step = 0; step <= 2 * int(std::floor(wall.trunkLean / kLeanStep + 1e-9)); ++step) {
+    q = climbingBody(character, wall, stance.pelvis);
+    q[pitch] += (step % 2 == 1 ? 1.0 : -1.0) * kLeanStep * ((step + 1) / 2);
+    if (holdLimbs(grasps, character, world, stance, q, nullptr) && bodyClear(character, world, q, holdingOf(stance))) return true;
+  }
+  return false;
 }
 
 namespace {
@@ -379,8 +389,9 @@ namespace {
 // One try at a move's postures with the moving limb's arc `lift` metres out at most.
 std::vector<Config> tryMove(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                             const ClimbWall& wall, const CollisionWorld& world, const ClimbStance& from,
-                            const ClimbStance& to, int steps, double lift, const Config& first) {
+                            const ClimbStance& to, int steps, double lift, const Config& first, const Config& last) {
   const int mover = to.moved;
+  const int pitch = coordinateOf(character, "pitch");
   Config previous = first;
   std::vector<Config> out{previous};
   // Where the moving limb starts: its hold, or (free) where the first posture put it.
@@ -401,6 +412,7 @@ std::vector<Config> tryMove(const std::vector<GraspPoint>& grasps, const Charact
   for (int i = 1; i <= steps; ++i) {
     const double t = double(i) / steps;
     Config q = climbingBody(character, wall, glm::mix(from.pelvis, to.pelvis, t));
+    if (wall.trunkLean > 0.0) q[pitch] = first[pitch] + (last[pitch] - first[pitch]) * t;  // (the lean between stances)
     if (!holdLimbs(grasps, character, world, staying, q, &previous)) return {};
     bool placed = false;
     if (i == steps) {
@@ -435,7 +447,7 @@ std::vector<Config> climbMove(const std::vector<GraspPoint>& grasps, const Chara
   if (!climbPosture(grasps, character, wall, world, to, last)) return {};
   // The arc as asked, then higher, then lower: the first whose postures are all clear.
   for (double scale : {1.0, 1.6, 0.6, 2.2}) {
-    std::vector<Config> postures = tryMove(grasps, character, wall, world, from, to, steps, scale * lift, first);
+    std::vector<Config> postures = tryMove(grasps, character, wall, world, from, to, steps, scale * lift, first, last);
     if (!postures.empty()) return postures;
   }
   return {};
@@ -630,6 +642,35 @@ std::vector<MotionFrame> climbFrames(const std::vector<GraspPoint>& grasps, cons
     last = postures.back();
   }
   return frames;
+}
+
+void traceNotClear(const CharacterModel& character, const CollisionWorld& world, const ClimbKey& key) {
+  Pose pose;
+  character.forwardKinematics(key.q, pose);
+  const std::vector<glm::dvec3> joints(pose.joints.begin(), pose.joints.begin() + pose.size);
+  std::vector<Contact> contacts;
+  for (int e = 0; e < kEffectorCount; ++e)
+    if (key.hold[std::size_t(e)] >= 0) contacts.push_back(Contact{e, 0});
+  std::vector<Capsule> capsules;
+  frameCapsules(character.skeleton(), joints, contacts, capsules);
+  std::string line = "  not clear:";
+  for (std::size_t i = 0; i < capsules.size(); ++i) {
+    if (!world.capsuleIntersects(capsules[i])) continue;
+    const Capsule& c = capsules[i];
+    char link[160];
+    std::snprintf(link, sizeof link, " %s (%.2f %.2f %.2f)-(%.2f %.2f %.2f)", character.skeleton().links[i].name.c_str(),
+                  c.a.x, c.a.y, c.a.z, c.b.x, c.b.y, c.b.z);
+    line += link;
+  }
+  std::fprintf(stderr, "%s\n", line == "  not clear:" ? "  not clear: a limb out of reach" : line.c_str());
+}
+
+bool settleKey(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+               ClimbKey& key) {
+  const Config near = key.q;
+  if (holdKey(grasps, character, world, key, &near)) return true;
+  if (std::getenv("CLAMBER_TRACE")) traceNotClear(character, world, key);
+  return false;
 }
 
 }  // namespace clamber

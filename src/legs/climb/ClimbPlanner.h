@@ -1,5 +1,5 @@
 #pragma once
-// Climbing in 3D, phase 1 (docs/planner.md, "3D climbing"): a guide over contact
+// Climbing in 3D, phase 1 (docs/climb3d.md, "3D climbing"): a guide over contact
 // configurations. Where the walking guide (GuidePlanner.h) searches root positions, this one
 // searches *stances* — which hold each hand and foot is on — over the scene's grasp points,
 // one limb moving at a time, each stance with a pelvis placed off the wall where every held
@@ -67,6 +67,12 @@ struct ClimbStance {
 struct ClimbWall {
   glm::dvec3 outward{-1.0, 0.0, 0.0};
   double topHeight = 0.0;
+  // Where the climbing body's posture at a stance is not clear, its trunk may lean towards
+  // the wall or away from it (pitch) by up to this much, in steps of 0.1 rad, nearest upright
+  // first: something in front of the face at head height (the last rung of bars that end
+  // there) is passed on the wall's side of it. 0: upright only, as every climb from the
+  // ground.  [rad] >= 0
+  double trunkLean = 0.0;
 };
 
 // The holds a climbing hand may take: pendent or hybrid, hooked from above (n.y > 0) on the
@@ -121,15 +127,17 @@ std::vector<ClimbStance> planHoldSequenceTo(const std::vector<GraspPoint>& grasp
 // Phase 2, first part: postures. The humanoid at a stance: the pelvis where placePelvis put
 // it, facing the wall, the joint angles of its climbing posture (modePosture, mode 2: arms
 // up, knees bent), every held limb on its hold by the limb IK (climbContact), a collision-free
-// elbow or knee preferred. False when a limb cannot reach its hold or any capsule of the body
-// meets `world` (contacting ends trimmed as verify trims them).
+// elbow or knee preferred; the trunk leaning up to wall.trunkLean where upright is not clear.
+// False when a limb cannot reach its hold or any capsule of the body meets `world`
+// (contacting ends trimmed as verify trims them).
 bool climbPosture(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const ClimbWall& wall,
                   const CollisionWorld& world, const ClimbStance& stance, Config& q);
 
 // The postures of one move, `from` to `to` (one limb's hold changed), `steps` + 1 of them,
 // the first at `from`'s pelvis, the last at `to`'s: the pelvis goes straight between them
 // while the limbs that stay keep their holds (IK at every posture, each limb's swivel kept
-// nearest the last); the moving limb lets go and travels on an arc at most `lift` metres off
+// nearest the last; the trunk's lean, if any, going from the first posture's to the
+// last's); the moving limb lets go and travels on an arc at most `lift` metres off
 // the wall (a hand out and up, a foot out; 1.6, 0.6 and 2.2 times as far when that is not
 // clear), then grabs. Empty when no arc gives postures all clear of the world. Given
 // `startAt` (the last posture of the move before, at `from`), the move starts from it
@@ -175,6 +183,15 @@ ClimbKey keyOfFrame(const CharacterModel& character, const MotionFrame& frame);
 // trimmed as verify trims them). False when a limb cannot reach or the body is not clear.
 bool holdKey(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
              ClimbKey& key, const Config* near = nullptr);
+
+// (A trace for CLAMBER_TRACE.) Writes to stderr the links of `key`'s posture that meet
+// `world`, as verify's capsules (holding ends trimmed); none listed: a limb out of reach.
+void traceNotClear(const CharacterModel& character, const CollisionWorld& world, const ClimbKey& key);
+
+// holdKey with each limb's swivel nearest `key`'s own posture: the key settled where it is.
+// Under CLAMBER_TRACE a key that does not settle is traced (traceNotClear).
+bool settleKey(const std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+               ClimbKey& key);
 
 // The frames from `from` to `to`, to's posture last (from's not included): every limb that
 // holds the same grasp in both keeps it (IK at every posture), a single limb that takes or

@@ -21,6 +21,7 @@ const glm::dvec3 kUp(0.0, 1.0, 0.0);
 const double kPi = 3.14159265358979323846;
 const double kTopFootDepth = 0.315;    // a foot comes onto a top at most this far in from its edge [m]
 const double kWallAheadLateral = 1.0;  // a wall ahead's top edge at most this far from the way [m]
+const int kNearWallKeysTried = 8;      // TopOut::frames' nearWallKeys, 0 (none) first
 
 glm::dvec3 horizontal(const glm::dvec3& v) { return glm::dvec3(v.x, 0.0, v.z); }
 
@@ -61,8 +62,12 @@ class TopOut {
 
   // Frames after `hang` (both hands on the top edge) up to `stand` (the walk's first
   // posture, its feet on their footholds), or empty. `firstFoot` goes up first; in the
-  // crouch over the feet the torso bends 0.4 `lean` radians forward.
-  std::vector<MotionFrame> frames(const ClimbKey& hang, const ClimbKey& stand, int firstFoot, double lean) const {
+  // crouch over the feet the torso bends 0.4 `lean` radians forward. In the last
+  // `nearWallKeys` keys rising to the press-up the feet hang near the wall (kFeetNearWall),
+  // not only where their usual places are not clear: legs that come in to the wall's side of
+  // a rung in front of it (bars ending there) must do so below it, not as they pass it.
+  std::vector<MotionFrame> frames(const ClimbKey& hang, const ClimbKey& stand, int firstFoot, double lean,
+                                  int nearWallKeys = 0) const {
     const int secondFoot = firstFoot == kLeftFoot ? kRightFoot : kLeftFoot;
     const glm::dvec3 hands = 0.5 * (grasp(hang, kLeftHand) + grasp(hang, kRightHand));
     const glm::dvec3 firstSpot = grasp(stand, firstFoot), secondSpot = grasp(stand, secondFoot);
@@ -116,7 +121,7 @@ class TopOut {
       // (Nearer the wall first when that is not clear: something out there, a rung of bars
       // that end in front of the wall.)
       const ClimbKey unplaced = rise;
-      if (!(hangFeet(rise) && settle(rise)) && !((rise = unplaced), hangFeet(rise, -1, kFeetNearWall) && settle(rise)))
+      if (!(i < rises - nearWallKeys && hangFeet(rise) && settle(rise)) && !((rise = unplaced), hangFeetNearWall(rise)))
         return traceFailure("rising to the press-up", firstFoot, lean), Frames{};
       keys.push_back(rise), names.push_back("rise");
     }
@@ -229,7 +234,8 @@ class TopOut {
   }
 
   // Free feet (or only `only`) hanging below their hips and out from the wall.
-  static constexpr std::array<double, 3> kFeetOut{0.3, 0.45, 0.15}, kFeetNearWall{0.15, 0.1, 0.2};
+  static constexpr std::array<double, 3> kFeetOut{0.3, 0.45, 0.15}, kFeetNearWall{0.15, 0.1, 0.2},
+                                         kFeetNearerWall{0.05, 0.05, 0.05}, kFeetBelowHips{0.0, 0.0, 0.0};
   bool hangFeet(ClimbKey& key, int only = -1, const std::array<double, 3>& outs = kFeetOut) const {
     Pose pose;
     character_.forwardKinematics(key.q, pose);
@@ -245,11 +251,21 @@ class TopOut {
     return true;
   }
 
-  // Every held limb of `key` on its hold (swivels nearest its posture), the body clear.
-  bool settle(ClimbKey& key) const {
-    const Config near = key.q;
-    return holdKey(grasps_, character_, world_, key, &near);
+  // `key`'s free feet hanging near the wall (kFeetNearWall), the body clear; else straight
+  // below the hips or nearly (a rung 0.6 m from the face passes between hips 0.4 m out and
+  // feet hung 0.15 m out from them: its heels would meet it). Unchanged when false.
+  bool hangFeetNearWall(ClimbKey& key) const {
+    const ClimbKey unplaced = key;
+    for (const std::array<double, 3>& outs : {kFeetNearWall, kFeetNearerWall, kFeetBelowHips}) {
+      key = unplaced;
+      if (hangFeet(key, -1, outs) && settle(key)) return true;
+    }
+    key = unplaced;
+    return false;
   }
+
+  // Every held limb of `key` on its hold (swivels nearest its posture), the body clear.
+  bool settle(ClimbKey& key) const { return settleKey(grasps_, character_, world_, key); }
 
   const std::vector<GraspPoint>& grasps_;
   const CharacterModel& character_;
@@ -265,9 +281,12 @@ std::vector<MotionFrame> topOutFrames(const std::vector<GraspPoint>& grasps, con
                                       const ClimbKey& stand, Clock::time_point deadline) {
   const TopOut topOut(grasps, character, world, wall);
   std::vector<MotionFrame> frames;
-  for (int firstFoot : {kRightFoot, kLeftFoot})
-    for (double lean : {0.9, 0.7, 1.1})
-      if (frames.empty() && Clock::now() < deadline) frames = topOut.frames(hang, stand, firstFoot, lean);
+  // (The feet near the wall in more and more of the last rising keys only when no top-out
+  // with their usual places is clear.)
+  for (int nearWallKeys = 0; nearWallKeys <= kNearWallKeysTried; ++nearWallKeys)
+    for (int firstFoot : {kRightFoot, kLeftFoot})
+      for (double lean : {0.9, 0.7, 1.1})
+        if (frames.empty() && Clock::now() < deadline) frames = topOut.frames(hang, stand, firstFoot, lean, nearWallKeys);
   return frames;
 }
 
@@ -366,9 +385,10 @@ std::optional<glm::dvec3> wallFoot(const Environment& env, const CharacterModel&
     glm::dvec3 p = horizontal(found.edge) + found.wall.outward * 0.8 + right * along;
     p.y = found.startGround + params.guide.walkPelvisHeight;
     const ClimbStance stance = climbStart(env, found, climb, p);
-    const auto budget = std::min(searchEnd, Clock::now() + std::chrono::milliseconds(500));
+    // Bounded by the search's expansions (ClimbParams::maxExpansions), not by a slice of wall
+    // time: which obstacles a route takes must not depend on how loaded the machine is.
     if (stance.hold[kLeftFoot] >= 0 && stance.hold[kRightFoot] >= 0 &&
-        !planHoldSequence(env.grasps, character, found.wall, stance, climb, budget).empty())
+        !planHoldSequence(env.grasps, character, found.wall, stance, climb, searchEnd).empty())
       return p;
   }
   return std::nullopt;
@@ -474,7 +494,7 @@ PlanResult planClimbRoute(const Environment& env, const CharacterModel& characte
 PlanResult planClimbLeg(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                         const FoundWall& foundWall, const Motion* arrived, unsigned long long seed,
                         Clock::time_point searchEnd, Clock::time_point finishEnd, const ProgressSink& progress,
-                        const std::string& why, std::size_t* walkOnStart) {
+                        const std::string& why, std::size_t* walkOnStart, const ClimbGoal* stopOnWall) {
   const auto started = Clock::now();
   const FoundWall* const found = &foundWall;
   const Scene& scene = env.scene;
@@ -527,7 +547,8 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   else if (start.hold[kLeftFoot] < 0 || start.hold[kRightFoot] < 0 || start.hold[kLeftHand] >= 0 || start.hold[kRightHand] >= 0)
     return unsolvedLeg(seed, why + "the climb does not start on both feet at the wall's foot", started);
   const std::vector<ClimbStance> stances =
-      planHoldSequence(grasps, character, wall, start, climb, searchEnd, env.collision.get());
+      stopOnWall ? planHoldSequenceTo(grasps, character, wall, start, climb, searchEnd, env.collision.get(), *stopOnWall)
+                 : planHoldSequence(grasps, character, wall, start, climb, searchEnd, env.collision.get());
   if (stances.empty()) return unsolvedLeg(seed, why + "no hold sequence up the wall within the time limit", started);
   std::vector<MotionFrame> climbing = climbFrames(grasps, character, wall, *env.collision, stances, climb.moveSteps);
   if (climbing.empty()) return unsolvedLeg(seed, why + "the hold sequence's moves could not be made continuous", started);
@@ -537,46 +558,51 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   if (late()) return unsolvedLeg(seed, why + outOfTime, started);
   say("climb: " + std::to_string(stances.size()) + " stances, " + std::to_string(climbing.size()) + " frames");
 
-  // The walk on from the top: from a standing place on the top behind the hands. The feet
-  // come onto the top no further than kTopFootDepth from the edge (the hip's flexion): a walk
-  // that sets off at an angle to the edge has one foot ahead of the other, so its start moves
-  // nearer the edge by what that foot is beyond it.
-  const ClimbStance& top = stances.back();
-  const glm::dvec3 topHands = 0.5 * (grasps[std::size_t(top.hold[kLeftHand])].p + grasps[std::size_t(top.hold[kRightHand])].p);
-  std::optional<PlanResult> walkedOn;
-  for (double back = 0.30; back > 0.2;) {
-    glm::dvec3 standPlace = topHands - wall.outward * back;
-    standPlace.y = found->topGround + params.guide.walkPelvisHeight;
-    const std::unique_ptr<Environment> onTop = legEnvironment(env, standPlace, scene.goalRoot, scene.goalTolerance);
-    std::optional<PlanResult> tried = walkLeg(*onTop, "the walk on from the top");
-    if (!tried) break;
-    double deepest = 0.0;
-    for (const Contact& c : tried->motion.frames.front().contacts)
-      deepest = std::max(deepest, glm::dot(horizontal(topHands - tried->motion.grasps[std::size_t(c.grasp)].p), wall.outward));
-    const bool first = !walkedOn;
-    if (first || deepest <= kTopFootDepth) walkedOn = std::move(tried);
-    if (deepest <= kTopFootDepth || !first) break;
-    back -= deepest - kTopFootDepth + 0.005;
-  }
-  if (!walkedOn) return unsolvedLeg(seed, why + legFailure, started);
-  PlanResult& walkOn = *walkedOn;
-  // Its footholds join the list after the walk there's: its contacts renumbered.
-  const std::size_t walkOnBase = grasps.size();
-  grasps.insert(grasps.end(), walkOn.motion.grasps.begin() + std::ptrdiff_t(env.grasps.size()), walkOn.motion.grasps.end());
-  for (MotionFrame& frame : walkOn.motion.frames)
-    for (Contact& c : frame.contacts)
-      if (std::size_t(c.grasp) >= env.grasps.size()) c.grasp += int(walkOnBase - env.grasps.size());
+  // Stopping on the wall (a climb onto bars over it): no walk on, no top-out.
+  std::vector<MotionFrame> toppingOut, walkOnFrames;
+  if (!stopOnWall) {
+    // The walk on from the top: from a standing place on the top behind the hands. The feet
+    // come onto the top no further than kTopFootDepth from the edge (the hip's flexion): a walk
+    // that sets off at an angle to the edge has one foot ahead of the other, so its start moves
+    // nearer the edge by what that foot is beyond it.
+    const ClimbStance& top = stances.back();
+    const glm::dvec3 topHands = 0.5 * (grasps[std::size_t(top.hold[kLeftHand])].p + grasps[std::size_t(top.hold[kRightHand])].p);
+    std::optional<PlanResult> walkedOn;
+    for (double back = 0.30; back > 0.2;) {
+      glm::dvec3 standPlace = topHands - wall.outward * back;
+      standPlace.y = found->topGround + params.guide.walkPelvisHeight;
+      const std::unique_ptr<Environment> onTop = legEnvironment(env, standPlace, scene.goalRoot, scene.goalTolerance);
+      std::optional<PlanResult> tried = walkLeg(*onTop, "the walk on from the top");
+      if (!tried) break;
+      double deepest = 0.0;
+      for (const Contact& c : tried->motion.frames.front().contacts)
+        deepest = std::max(deepest, glm::dot(horizontal(topHands - tried->motion.grasps[std::size_t(c.grasp)].p), wall.outward));
+      const bool first = !walkedOn;
+      if (first || deepest <= kTopFootDepth) walkedOn = std::move(tried);
+      if (deepest <= kTopFootDepth || !first) break;
+      back -= deepest - kTopFootDepth + 0.005;
+    }
+    if (!walkedOn) return unsolvedLeg(seed, why + legFailure, started);
+    PlanResult& walkOn = *walkedOn;
+    // Its footholds join the list after the walk there's: its contacts renumbered.
+    const std::size_t walkOnBase = grasps.size();
+    grasps.insert(grasps.end(), walkOn.motion.grasps.begin() + std::ptrdiff_t(env.grasps.size()), walkOn.motion.grasps.end());
+    for (MotionFrame& frame : walkOn.motion.frames)
+      for (Contact& c : frame.contacts)
+        if (std::size_t(c.grasp) >= env.grasps.size()) c.grasp += int(walkOnBase - env.grasps.size());
 
-  // The top-out, from the last climbing posture into the walk's first.
-  ClimbKey hang{configOf(character, climbing.back()), top.hold};
-  ClimbKey stand{configOf(character, walkOn.motion.frames.front()), {-1, -1, -1, -1}};
-  for (const Contact& c : walkOn.motion.frames.front().contacts) stand.hold[std::size_t(c.effector)] = c.grasp;
-  if (stand.hold[kLeftFoot] < 0 || stand.hold[kRightFoot] < 0)
-    return unsolvedLeg(seed, why + "the walk on from the top does not start on both feet", started);
-  const std::vector<MotionFrame> toppingOut = topOutFrames(grasps, character, *env.collision, wall, hang, stand, searchEnd);
-  if (late()) return unsolvedLeg(seed, why + outOfTime, started);
-  if (toppingOut.empty()) return unsolvedLeg(seed, why + "no clear top-out onto the top of the wall", started);
-  say("top-out: " + std::to_string(toppingOut.size()) + " frames");
+    // The top-out, from the last climbing posture into the walk's first.
+    ClimbKey hang{configOf(character, climbing.back()), top.hold};
+    ClimbKey stand{configOf(character, walkOn.motion.frames.front()), {-1, -1, -1, -1}};
+    for (const Contact& c : walkOn.motion.frames.front().contacts) stand.hold[std::size_t(c.effector)] = c.grasp;
+    if (stand.hold[kLeftFoot] < 0 || stand.hold[kRightFoot] < 0)
+      return unsolvedLeg(seed, why + "the walk on from the top does not start on both feet", started);
+    toppingOut = topOutFrames(grasps, character, *env.collision, wall, hang, stand, searchEnd);
+    if (late()) return unsolvedLeg(seed, why + outOfTime, started);
+    if (toppingOut.empty()) return unsolvedLeg(seed, why + "no clear top-out onto the top of the wall", started);
+    say("top-out: " + std::to_string(toppingOut.size()) + " frames");
+    walkOnFrames = std::move(walkOn.motion.frames);
+  }
 
   // The lead-in: from the walk there's last posture, or from the start itself (the scene's
   // start root, standing with the feet under the hips) a step of each foot up to the wall;
@@ -624,9 +650,13 @@ PlanResult planClimbLeg(const Environment& env, const CharacterModel& character,
   // (The climb's first frame is the lead-in's last: the same posture, on the first stance.)
   motion.frames.insert(motion.frames.end(), climbing.begin() + 1, climbing.end());
   motion.frames.insert(motion.frames.end(), toppingOut.begin(), toppingOut.end());
-  if (walkOnStart) *walkOnStart = motion.frames.size() - 1;  // the top-out's last frame is the walk's first
-  motion.frames.insert(motion.frames.end(), walkOn.motion.frames.begin() + 1, walkOn.motion.frames.end());
+  if (walkOnStart && !stopOnWall) *walkOnStart = motion.frames.size() - 1;  // the top-out's last frame is the walk's first
+  if (!walkOnFrames.empty()) motion.frames.insert(motion.frames.end(), walkOnFrames.begin() + 1, walkOnFrames.end());
   finishLegReport(result, scene, seed, "the walk on from the top ended outside the goal tolerance", started);
+  if (stopOnWall) {  // the leg ends on the wall, not at the goal
+    result.report.solved = true;
+    result.report.failureReason.clear();
+  }
   return result;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Climbing in `clamber plan` (docs/planner.md, "3D climbing"): where the walking guide finds
+// Climbing in `clamber plan` (docs/climb3d.md, "3D climbing"): where the walking guide finds
 // no route, a wall between start and goal is climbed. The parts, in order:
 // 1. The wall (findClimbWall): the top edge is where the goal's ground ends towards the
 //    start — hand holds (pendent or hybrid grasps) on an edge at the height of the ground
@@ -68,8 +68,9 @@ std::vector<FoundWall> findDownClimbsAhead(const Environment& environment, const
 
 // Where a climb of `found` starts standing: the pelvis at the walking height 0.8 m out from
 // the face, in front of the top edge's hold or up to 0.6 m beside it, the first from which a
-// hold sequence up the wall exists by reach alone (a tenth of a second each); none when no
-// such place has one.
+// hold sequence up the wall exists by reach alone (planHoldSequence within its expansions,
+// about a tenth of a second each on the bundled walls); none when no such place has one or
+// `searchEnd` passes first.
 std::optional<glm::dvec3> wallFoot(const Environment& environment, const CharacterModel& character,
                                    const FoundWall& found, const PlannerParams& params,
                                    std::chrono::steady_clock::time_point searchEnd);
@@ -93,7 +94,9 @@ std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, con
 // The top-out (step 3 above): the frames after `hang` (both hands on the top edge; the feet on
 // holds, or holding nothing and hanging below a smooth face) up to `stand` (standing on the top
 // on its footholds; its posture last), tried with either foot first and three leans of the
-// crouch; empty when none is clear or once `deadline` has passed.
+// crouch, then (none clear) with the feet hung near the wall in more and more of the keys
+// rising to the press-up (legs kept on the wall's side of a rung in front of it); empty when
+// none is clear or once `deadline` has passed.
 std::vector<MotionFrame> topOutFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                       const CollisionWorld& world, const ClimbWall& wall, const ClimbKey& hang,
                                       const ClimbKey& stand, std::chrono::steady_clock::time_point deadline);
@@ -103,12 +106,15 @@ std::vector<MotionFrame> topOutFrames(const std::vector<GraspPoint>& grasps, con
 // wall's foot (wallFoot); its grasps are the start of the leg's — else from the scene's start.
 // The leg's motion begins with that frame. `why` prefixes every failure reason. Given
 // `walkOnStart`, a solved leg sets it to the index of the walk on's first frame (the
-// top-out's last: standing on the top; DownClimb.h climbs down by the frames before it).
+// top-out's last: standing on the top; DownClimb.h climbs down by the frames before it). Given
+// `stopOnWall`, the climb ends on the wall with both hands at that goal (planHoldSequenceTo):
+// no top-out, no walk on (a climb onto bars over the face, ClimbToSwing.h).
 PlanResult planClimbLeg(const Environment& environment, const CharacterModel& character, const PlannerParams& params,
                         const FoundWall& found, const Motion* arrived, unsigned long long seed,
                         std::chrono::steady_clock::time_point searchEnd,
                         std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
-                        const std::string& why, std::size_t* walkOnStart = nullptr);
+                        const std::string& why, std::size_t* walkOnStart = nullptr,
+                        const ClimbGoal* stopOnWall = nullptr);
 
 // Plans start -> goal over a wall for the humanoid (the steps above). `walkingFailure` is
 // the walking guide's reason, thrown again (PlanningFailure) when there is no wall.

@@ -93,10 +93,45 @@ void absorbGrasps(std::vector<GraspPoint>& grasps, Motion& part, std::size_t sha
       if (std::size_t(c.grasp) >= shared) c.grasp += int(base - shared);
 }
 
+bool standOnGround(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+                   const glm::dvec3& place, const glm::dvec3& facing, ClimbKey& key) {
+  const std::optional<double> ground = surfaceBelow(world, place, 1.0);
+  if (!ground) return false;
+  // The pose's pelvis above its lower sole, from the pose itself.
+  Pose pose;
+  const Landmarks& marks = character.landmarks();
+  character.forwardKinematics(character.standingPose(glm::dvec3(0.0), facing), pose);
+  const double height = -std::min(pose[marks.feet[0]].y, pose[marks.feet[1]].y);
+  const std::size_t kept = grasps.size();
+  if (standingKey(grasps, character, world, glm::dvec3(place.x, *ground + height, place.z), facing, key)) return true;
+  grasps.resize(kept);
+  return false;
+}
+
 glm::dvec3 downClimbEntry(const FoundWall& found, const PlannerParams& params) {
   glm::dvec3 entry = horizontal(found.edge) - found.wall.outward * kEntryIn;
   entry.y = found.topGround + params.guide.walkPelvisHeight;
   return entry;
+}
+
+bool standingKey(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+                 const glm::dvec3& pelvis, const glm::dvec3& facing, ClimbKey& key) {
+  key.q = character.standingPose(pelvis, facing);
+  key.hold = {-1, -1, -1, -1};
+  Pose pose;
+  character.forwardKinematics(key.q, pose);
+  for (int foot : {kLeftFoot, kRightFoot}) {
+    const glm::dvec3 sole = pose[character.skeleton().effectors[std::size_t(foot)].joint];
+    const std::optional<double> ground = surfaceBelow(world, sole + kUp * 0.3, 0.6);
+    if (!ground) return false;
+    GraspPoint g;
+    g.p = glm::dvec3(sole.x, *ground, sole.z);
+    g.n = kUp;
+    g.type = GraspType::Load;
+    grasps.push_back(g);
+    key.hold[std::size_t(foot)] = int(grasps.size()) - 1;
+  }
+  return holdKey(grasps, character, world, key);
 }
 
 std::vector<MotionFrame> stepRound(std::vector<GraspPoint>& grasps, const CharacterModel& character,

@@ -1,5 +1,5 @@
 #pragma once
-// Climbing down a wall in `clamber plan` (docs/planner.md, "3D climbing: down"): a way that goes
+// Climbing down a wall in `clamber plan` (docs/climb3d.md, "3D climbing: down"): a way that goes
 // over an edge too high to step or drop off, with holds below on its face (ClimbRoute.h's
 // findDownClimbsAhead). The rule: a climb that holds still at every posture is as good played
 // backwards, so the way down is the climb up the same face played in reverse —
@@ -42,6 +42,17 @@ glm::dvec3 downClimbEntry(const FoundWall& found, const PlannerParams& params);
 // is clear of `world`.
 std::vector<MotionFrame> stepRound(std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                    const CollisionWorld& world, const ClimbKey& from, const ClimbKey& to);
+
+// A standing key: standingPose at `pelvis` facing `facing`, each sole on a foothold (appended
+// to `grasps`) on the ground under it, the hands free. False when a sole has no ground within
+// 0.3 m of it or the posture is not clear of `world`.
+bool standingKey(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+                 const glm::dvec3& pelvis, const glm::dvec3& facing, ClimbKey& key);
+// standingKey over the ground below (place.x, place.z): the pelvis the pose's own height above
+// its soles. False (grasps as they were) where there is no ground within 1 m below `place` or
+// the posture is not clear.
+bool standOnGround(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+                   const glm::dvec3& place, const glm::dvec3& facing, ClimbKey& key);
 
 // Appends `part`'s own grasps (those after the environment's first `shared`: a walk's
 // footholds) to `grasps`, its frames' contacts renumbered to match.

@@ -10,10 +10,12 @@
 
 #include <glm/geometric.hpp>
 
+#include "src/legs/Fall3d.h"
 #include "src/legs/LegEnvironment.h"
 #include "src/character/Skeleton.h"
 #include "src/legs/climb/DownClimb.h"
 #include "src/planner/Contacts.h"
+#include "src/planner/FreeFall.h"
 #include "src/planner/Path.h"
 
 namespace clamber {
@@ -21,7 +23,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 const glm::dvec3 kUp(0.0, 1.0, 0.0);
-const double kGravity = 9.81;
 const double kHangOut = 0.3;       // the hang's ground is looked for this far out from the rim [m]
 const double kLetGoOut = 0.06;     // letting go, the body moves this far off the face (the hands
                                    // off the rim's corner by more than a forearm's radius) [m]
@@ -31,7 +32,6 @@ const double kLetGoDown = 0.05;    // ... and this far down in the first free fr
 const double kFootClear = 0.05;    // the hanging soles at least this far above the ground [m]
 const double kMinFall = 0.12;      // the pelvis falls at least this far (below: no drop) [m]
 const double kWalkOffOut = 0.6;    // the walk on below starts this far out from the rim [m]
-const double kMaxFallJump = 0.09;  // joint travel per falling frame at most (verify allows 0.10) [m]
 
 glm::dvec3 horizontal(const glm::dvec3& v) { return glm::dvec3(v.x, 0.0, v.z); }
 
@@ -89,12 +89,6 @@ glm::dvec3 handsMiddle(const Environment& env, const FoundLowerOff& found) {
   return 0.5 * (env.grasps[std::size_t(found.hands[0])].p + env.grasps[std::size_t(found.hands[1])].p);
 }
 
-Config mixConfig(const Config& a, const Config& b, double t) {
-  Config q = a;
-  for (int j = 0; j < a.size; ++j) q[j] = a[j] + (b[j] - a[j]) * t;
-  return q;
-}
-
 // The postures of the lower-off below the rim, for one ledge.
 class Hang {
  public:
@@ -108,33 +102,18 @@ class Hang {
   // Standing at `pelvis` facing `facing`, each sole on a foothold (appended to the grasps) on
   // the ground under it, the hands free.
   bool standing(const glm::dvec3& pelvis, const glm::dvec3& facing, ClimbKey& key) const {
-    key.q = character_.standingPose(pelvis, facing);
-    key.hold = {-1, -1, -1, -1};
-    for (int foot : {kLeftFoot, kRightFoot}) {
-      Pose pose;
-      character_.forwardKinematics(key.q, pose);
-      const glm::dvec3 sole = kin_.effectorPosition(pose, foot);
-      const std::optional<double> ground = surfaceBelow(world_, sole + kUp * 0.3, 0.6);
-      if (!ground) return false;
-      GraspPoint g;
-      g.p = glm::dvec3(sole.x, *ground, sole.z);
-      g.n = kUp;
-      g.type = GraspType::Load;
-      grasps_.push_back(g);
-      key.hold[std::size_t(foot)] = int(grasps_.size()) - 1;
-    }
-    return holdKey(grasps_, character_, world_, key);
+    return standingKey(grasps_, character_, world_, pelvis, facing, key);
   }
 
   // Hangs the top-out may start from (`count` at most, the likeliest first): both hands on
   // the rim, the climbing body below them off the face, the feet hanging free below the hips
   // and out from the face.
-  std::vector<ClimbKey> topOutHangs(std::size_t count) const {
+  std::vector<ClimbKey> topOutHangs(std::size_t count, const std::vector<double>& downs = {0.90, 0.80, 1.00}) const {
     std::vector<ClimbKey> hangs;
     ClimbKey key;
     key.hold = {-1, -1, found_.hands[0], found_.hands[1]};
     for (double out : {0.40, 0.30, 0.50})
-      for (double down : {0.90, 0.80, 1.00}) {
+      for (double down : downs) {
         if (hangs.size() >= count) return hangs;
         key.q = climbingBody(character_, wall_, hands_ - kUp * down + wall_.outward * out);
         bool placed = false;
@@ -166,66 +145,39 @@ class Hang {
     return traceFailure("no full hang below the rim");
   }
 
-  // The fall from `hang` (hands on the rim) onto `touch` (feet on the ground, no hand): the
-  // first frame a hand's clearance off the face and down, then from rest under gravity at the
-  // motion's rate (more frames while a joint would move more than kMaxFallJump in one); the
-  // last frame is touch's. Empty when the fall is longer than `maxDrop` or a frame is not clear.
-  std::vector<MotionFrame> drop(const ClimbKey& hang, const ClimbKey& touch, double maxDrop, std::string& failure) const {
+  // The fall from `hang` (hands on the rim) onto `touch` (feet on the ground, no hand), at g
+  // (Fall3d.h): the hands let go off the rim's corner and out, the body falls from rest at the
+  // motion's rate, drifting off the face, and lands on touch's footholds, the knees absorbing
+  // it down to `crouch`, the last frame. Empty when the fall is longer than `maxDrop`, needs
+  // a higher rate than the motion's, or a frame is not clear.
+  std::vector<MotionFrame> drop(const ClimbKey& hang, const ClimbKey& touch, double maxDrop, ClimbKey& crouch,
+                                std::string& failure) const {
     const double fall = hang.q[1] - touch.q[1];
+    char line[128];
     if (fall > maxDrop) {
-      char line[96];
       std::snprintf(line, sizeof line, "the drop from the hang would be %.2f m (at most %g m)", fall, maxDrop);
       return failure = line, std::vector<MotionFrame>{};
     }
     if (fall < kLetGoDown) return failure = "no room below the hang to drop", std::vector<MotionFrame>{};
-    const double offFace = std::hypot(touch.q[0] - hang.q[0], touch.q[2] - hang.q[2]);
-    const double firstDrift = kLetGoOut / std::max(kLetGoOut, offFace);  // the share of it in the first frame
-    const int gravityFrames = 1 + std::max(2, int(std::ceil(std::sqrt(2.0 * fall / kGravity) * fps_)));
-    for (int frames = gravityFrames; frames < gravityFrames + 8; ++frames) {
-      std::vector<MotionFrame> out;
-      Pose last;
-      character_.forwardKinematics(hang.q, last);
-      Contacts lastContacts = contactsOf(hang);
-      bool ok = true;
-      for (int i = 1; i <= frames && ok; ++i) {
-        // (The first frame only lets go: the hang's posture moved off the face and down.)
-        const double fallen = double(i - 1) / (frames - 1);
-        // (The legs bend as the pelvis falls, so the soles stay above the ground.)
-        Config q = i == frames ? touch.q : mixConfig(hang.q, touch.q, fallen * fallen);
-        if (i < frames) {
-          // Off the face by kLetGoOut in the first frame, drifting on to the landing's place.
-          const double drift = firstDrift + (1.0 - firstDrift) * fallen;
-          q[0] = hang.q[0] + (touch.q[0] - hang.q[0]) * drift, q[2] = hang.q[2] + (touch.q[2] - hang.q[2]) * drift;
-          q[1] = hang.q[1] - kLetGoDown - (fall - kLetGoDown) * fallen * fallen;
-        }
-        const Contacts contacts = i == frames ? contactsOf(touch) : Contacts{};
-        Pose pose;
-        character_.forwardKinematics(q, pose);
-        const char* refusal = !character_.withinLimits(q)                          ? "limits"
-                              : !kin_.collisionFree(pose, contacts)                 ? "collision"
-                              : maxJointDisplacement(last, pose) > kMaxFallJump     ? "jump"
-                              : !kin_.pathClear(last, lastContacts, pose, contacts) ? "tunnel"
-                                                                                    : nullptr;
-        if (refusal && tracing()) {
-          std::fprintf(stderr, "lower-off: falling frame %d of %d refused (%s), %.3f m moved\n", i, frames, refusal,
-                       maxJointDisplacement(last, pose));
-          const std::vector<glm::dvec3> joints(pose.joints.begin(), pose.joints.begin() + pose.size);
-          std::vector<Capsule> capsules;
-          frameCapsules(character_.skeleton(), joints, contacts.list(), capsules);
-          for (std::size_t l = 0; l < capsules.size(); ++l)
-            if (world_.capsuleIntersects(capsules[l]))
-              std::fprintf(stderr, "lower-off:   link %s collides\n", character_.skeleton().links[l].name.c_str());
-        }
-        ok = !refusal;
-        if (!ok) break;
-        MotionFrame frame = climbFrame(character_, q, i == frames ? touch.hold : std::array<int, kEffectorCount>{-1, -1, -1, -1});
-        if (i < frames) frame.mode = Mode::Free;
-        out.push_back(std::move(frame));
-        last = pose, lastContacts = contacts;
-      }
-      if (ok) return out;
+    if (fallRate(fall, fps_, fps_) != fps_) {
+      std::snprintf(line, sizeof line, "the drop of %.2f m from the hang needs more than %g fps to fall at g", fall, fps_);
+      return failure = line, std::vector<MotionFrame>{};
     }
-    return failure = "the drop from the hang is blocked", std::vector<MotionFrame>{};
+    FallEnds ends;
+    ends.release = hang.q, ends.touch = touch.q;
+    for (int f = 0; f < 2; ++f) {
+      const GraspPoint& g = grasps_[std::size_t(touch.hold[std::size_t(kLeftFoot + f)])];
+      ends.feet[std::size_t(f)] = Hold{g.p, g.n};
+    }
+    for (int h = 0; h < 2; ++h) {
+      ends.handHolds[std::size_t(h)] = grasps_[std::size_t(hang.hold[std::size_t(kLeftHand + h)])].p;
+      ends.handsOff[std::size_t(h)] = wall_.outward * kLetGoOut - kUp * kLetGoDown;
+    }
+    crouch.hold = touch.hold;
+    std::vector<MotionFrame> out =
+        fallFrames(character_, kin_, world_, ends, fps_, contactsOf(hang), touch.hold, crouch.q, "lower-off");
+    if (out.empty()) failure = "the drop from the hang is blocked";
+    return out;
   }
 
  private:
@@ -249,10 +201,7 @@ class Hang {
     return true;
   }
 
-  bool settle(ClimbKey& key) const {
-    const Config near = key.q;
-    return holdKey(grasps_, character_, world_, key, &near);
-  }
+  bool settle(ClimbKey& key) const { return settleKey(grasps_, character_, world_, key); }
 
   std::vector<GraspPoint>& grasps_;
   const CharacterModel& character_;
@@ -276,9 +225,9 @@ std::vector<FoundLowerOff> findLowerOffsAhead(const Environment& env, const Char
         surfaceBelow(*env.collision, wall.edge + wall.wall.outward * kHangOut - kUp * 0.05, 6.0);
     if (!ground) continue;
     const double depth = wall.topGround - *ground;
-    // Shallower: standing below, the hands would not be a quarter metre above the shoulders;
-    // deeper: the fall from a full hang would be longer than maxDrop.
-    if (depth < reach.shoulders + 0.25 || depth > reach.shoulders + reach.arm + lower.maxDrop) continue;
+    // Shallower than minDepth (and at it, within a millimetre): a step-off (StepOff.h); deeper:
+    // the fall from a full hang would be longer than maxDrop.
+    if (depth <= lower.minDepth + 1e-3 || depth > reach.shoulders + reach.arm + lower.maxDrop) continue;
     if (faceHasHolds(env.grasps, wall, *ground, lower.faceHoldLateral)) continue;
     const glm::dvec3 right = glm::cross(-wall.wall.outward, kUp);
     FoundLowerOff found;
@@ -289,6 +238,7 @@ std::vector<FoundLowerOff> findLowerOffsAhead(const Environment& env, const Char
     const glm::dvec3 gap = env.grasps[std::size_t(found.hands[1])].p - env.grasps[std::size_t(found.hands[0])].p;
     if (glm::dot(gap, right) < 0.12) continue;  // the left hand left of the right, apart
     found.landingGround = *ground;
+    found.lowersToStand = depth < reach.shoulders + 0.25;
     found.along = std::hypot(wall.edge.x - from.x, wall.edge.z - from.z);
     out.push_back(found);
   }
@@ -307,6 +257,118 @@ glm::dvec3 lowerOffLanding(const Environment& env, const FoundLowerOff& found, c
   landing.y = found.landingGround + params.guide.walkPelvisHeight;
   return landing;
 }
+
+namespace {
+
+// A rim of 1.0-1.67 m (FoundLowerOff::lowersToStand): the top-out played backwards from a low
+// hang (the hands on the rim, the feet free just above the ground below), then the feet down
+// onto the ground under the hips, the hands off the rim and the arms down out to the sides, the
+// steps round and the walk on. No fall. `walkTo` ends standing at the turning place on the top;
+// `grasps` is the one `hang` appends to.
+PlanResult lowerToStand(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+                        const FoundLowerOff& found, const LowerOffParams& lower, PlanResult walkTo,
+                        std::vector<GraspPoint>& grasps, const Hang& hang, unsigned long long seed,
+                        Clock::time_point searchEnd, Clock::time_point finishEnd, const ProgressSink& progress,
+                        const std::string& why, Clock::time_point started) {
+  const Scene& scene = env.scene;
+  const ClimbWall& wall = found.wall.wall;
+  const CollisionWorld& world = *env.collision;
+  auto fail = [&](const std::string& reason) { return unsolvedLeg(seed, why + reason, started); };
+  const glm::dvec3 hands = handsMiddle(env, found);
+  std::string failure;
+  glm::dvec3 walkOffRoot = horizontal(hands) + wall.outward * kWalkOffOut;
+  walkOffRoot.y = found.landingGround + params.guide.walkPelvisHeight;
+  const std::unique_ptr<Environment> offScene = legEnvironment(env, walkOffRoot, scene.goalRoot, scene.goalTolerance);
+  std::optional<PlanResult> walkOff =
+      walkStretch(*offScene, character, params, seed, searchEnd, finishEnd, progress, "the walk from the foot of the ledge", failure);
+  if (!walkOff) return fail(failure);
+  absorbGrasps(grasps, walkOff->motion, env.grasps.size());
+
+  glm::dvec3 standRoot = horizontal(hands) - wall.outward * lower.standIn;
+  standRoot.y = found.wall.topGround + params.guide.walkPelvisHeight;
+  ClimbKey stand;
+  if (!standingKey(grasps, character, world, standRoot, -wall.outward, stand))
+    return fail("no standing place on the top with the back to the drop");
+  const std::vector<MotionFrame> turnAtTop =
+      stepRound(grasps, character, world, keyOfFrame(character, walkTo.motion.frames.back()), stand);
+  if (turnAtTop.empty()) return fail("no clear steps round at the edge, the back to the drop");
+  // The low hangs: the pelvis as far below the hands as leaves the hanging feet (0.7-0.8 m
+  // below the hips) just above the ground.
+  const double rim = found.wall.topGround - found.landingGround;
+  std::vector<double> downs;
+  for (double down = rim - 0.95; down <= rim - 0.7 + 1e-9; down += 0.05) downs.push_back(down);
+  ClimbKey low;
+  std::vector<MotionFrame> topOut;
+  for (const ClimbKey& tried : hang.topOutHangs(9, downs)) {
+    topOut = topOutFrames(grasps, character, world, wall, tried, stand, searchEnd);
+    low = tried;
+    if (!topOut.empty()) break;
+  }
+  if (topOut.empty()) return fail("no clear way from the top over the rim to a low hang (the top-out reversed)");
+  // The feet onto the ground under the hips, the hands still on the rim; then the hands off.
+  ClimbKey below;
+  if (!standingKey(grasps, character, world, glm::dvec3(low.q[0], walkOffRoot.y, low.q[2]), -wall.outward, below))
+    return fail("no standing place below the rim");
+  ClimbKey belowHolding = below;
+  belowHolding.hold[kLeftHand] = found.hands[0], belowHolding.hold[kRightHand] = found.hands[1];
+  if (!holdKey(grasps, character, world, belowHolding, &low.q)) return fail("standing below, the hands do not reach the rim");
+  // (One foot at a time: each goes straight down onto its foothold.)
+  ClimbKey oneFoot = belowHolding;
+  oneFoot.hold[kRightFoot] = -1;
+  {
+    Pose lowPose;
+    character.forwardKinematics(low.q, lowPose);
+    const glm::dvec3 hanging = lowPose[character.skeleton().effectors[std::size_t(kRightFoot)].joint];
+    if (!character.reachHoldNear(oneFoot.q, kRightFoot, Hold{hanging, glm::dvec3(0.0)}, &world, low.q) ||
+        !holdKey(grasps, character, world, oneFoot, &oneFoot.q))
+      return fail("from the low hang a foot does not reach the ground");
+  }
+  // The hands off the rim out from the face first (a hand's clearance), then down.
+  ClimbKey handsOff = belowHolding;
+  handsOff.hold[kLeftHand] = handsOff.hold[kRightHand] = -1;
+  for (int h = 0; h < 2; ++h) {
+    const glm::dvec3 rimHold = grasps[std::size_t(found.hands[std::size_t(h)])].p;
+    if (!character.reachHoldNear(handsOff.q, kLeftHand + h, Hold{rimHold + wall.outward * 0.1 + kUp * 0.05, glm::dvec3(0.0)},
+                                 &world, belowHolding.q))
+      return fail("standing below, the hands cannot leave the rim");
+  }
+  // (Down in front the hands would sweep the face: out to the sides, as the lower-off's arms.)
+  const ClimbKey armsHigh = armsAside(character, below, true), armsOut = armsAside(character, below, false);
+  std::vector<MotionFrame> down;
+  const ClimbKey* const keys[] = {&low, &oneFoot, &belowHolding, &handsOff, &armsHigh, &armsOut, &below};
+  for (std::size_t k = 1; k < 7; ++k) {
+    const std::vector<MotionFrame> part = keyedFrames(grasps, character, world, *keys[k - 1], *keys[k]);
+    if (part.empty())
+      return fail(k <= 2 ? "no clear way from the low hang onto the feet"
+                  : k == 3 ? "the hands cannot leave the rim below it" : "the arms cannot come down after lowering");
+    down.insert(down.end(), part.begin(), part.end());
+  }
+  const std::vector<MotionFrame> turnBelow =
+      stepRound(grasps, character, world, below, keyOfFrame(character, walkOff->motion.frames.front()));
+  if (turnBelow.empty()) return fail("no clear steps round below the ledge, towards the goal");
+  if (Clock::now() > finishEnd) return fail("no path found within the time limit (lowering off)");
+
+  PlanResult result;
+  result.motion = Motion{params.fps, character.skeleton(), std::move(grasps), {}};
+  Motion& motion = result.motion;
+  motion.frames = walkTo.motion.frames;
+  motion.frames.insert(motion.frames.end(), turnAtTop.begin(), turnAtTop.end());
+  for (std::size_t i = topOut.size() - 1; i-- > 0;) motion.frames.push_back(topOut[i]);
+  motion.frames.push_back(climbFrame(character, low.q, low.hold));
+  for (const std::vector<MotionFrame>& part : {std::cref(down), std::cref(turnBelow)})
+    motion.frames.insert(motion.frames.end(), part.begin(), part.end());
+  motion.frames.insert(motion.frames.end(), walkOff->motion.frames.begin() + 1, walkOff->motion.frames.end());
+  if (progress) {
+    char line[160];
+    std::snprintf(line, sizeof line, "lower to stand: a rim of %.2f m, %zu frames over it (the top-out reversed), %zu onto the feet",
+                  rim, topOut.size(), down.size());
+    progress(line);
+  }
+  finishLegReport(result, scene, seed, why + "the walk from the foot of the ledge ended outside the goal tolerance", started);
+  return result;
+}
+
+}  // namespace
 
 PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                            const FoundLowerOff& found, const Motion* arrived, unsigned long long seed,
@@ -339,6 +401,9 @@ PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& charact
   Hang hang(grasps, character, env, found, params.fps);
   const glm::dvec3 hands = handsMiddle(env, found);
 
+  if (found.lowersToStand)
+    return lowerToStand(env, character, params, found, lower, std::move(walkTo), grasps, hang, seed, searchEnd,
+                        finishEnd, progress, why, started);
   // Below the rim: the full hang and the landing facing the wall.
   ClimbKey fullHang;
   if (!hang.fullHang(found.landingGround + params.guide.walkPelvisHeight, fullHang)) return fail("no full hang below the rim clear of the face");
@@ -384,14 +449,15 @@ PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& charact
   if (topOut.empty()) return fail("no clear way from the top over the rim to a hang (the top-out reversed)");
   const std::vector<MotionFrame> lowering = keyedFrames(grasps, character, world, topOutHang, fullHang);
   if (lowering.empty()) return fail("no clear way down the hands into a full hang");
-  const std::vector<MotionFrame> falling = hang.drop(fullHang, touch, lower.maxDrop, failure);
+  ClimbKey crouch;
+  const std::vector<MotionFrame> falling = hang.drop(fullHang, touch, lower.maxDrop, crouch, failure);
   if (falling.empty()) return fail(failure);
-  // The arms down out to the sides (in front they would sweep the face), as a climb's lead-in
-  // raises them.
+  // Up from the landing's crouch, then the arms down out to the sides (in front they would
+  // sweep the face), as a climb's lead-in raises them.
   const ClimbKey armsHigh = armsAside(character, touch, true), armsOut = armsAside(character, touch, false);
   std::vector<MotionFrame> armsDown;
-  const ClimbKey* const downKeys[] = {&touch, &armsHigh, &armsOut, &landing};
-  for (std::size_t k = 1; k < 4; ++k) {
+  const ClimbKey* const downKeys[] = {&crouch, &touch, &armsHigh, &armsOut, &landing};
+  for (std::size_t k = 1; k < 5; ++k) {
     const std::vector<MotionFrame> part = keyedFrames(grasps, character, world, *downKeys[k - 1], *downKeys[k]);
     if (part.empty()) return fail("the arms cannot come down after the drop");
     armsDown.insert(armsDown.end(), part.begin(), part.end());

@@ -13,6 +13,7 @@
 
 #include "src/character/Skeleton.h"
 #include "src/legs/climb/ClimbPlanner.h"
+#include "src/legs/climb/DownClimb.h"
 #include "src/legs/walk/GuidePlanner.h"
 #include "src/legs/LegEnvironment.h"
 
@@ -34,10 +35,26 @@ const double kFootSide = 0.11;         // feet too [m]
 const double kLimbMove = 0.45;         // a limb's hold moves at most this far along the way [m]
 const double kFeetBehindHands = 0.25;  // a foot stays at least this far behind the nearer hand [m]
 const int kMaxMoves = 40;
+const int kPressTries = 6;  // pressed postures tried before the gait gives up [count]
+// The standing start's pelvis this far nearer than the hands' reach across to the top's near
+// rim (standingPlaces; the rim less the reach, or the face less kFaceClear where that is
+// nearer): the first the gait goes up from is taken [m].
+const double kStandBack[] = {0.0, 0.05, 0.10, -0.05, 0.15, 0.20};
+const double kFaceClear = 0.15;  // and at least this far before the face (the toes, the knees) [m]
+// The walk to the foot stops this far short of the standing start and steps up to it: a
+// walker's stride there has a foot ahead whose knee meets a bulging rock as it steps [m].
+const double kStepUp = 0.25;
+const double kTopLow = 0.8, kTopHigh = 1.7;  // a top at chest height: this far above the ground at the foot [m]
+const double kTopSearch = 1.5;  // a route looks for the top this far beyond the face [m]
+const double kOnTop = 0.3;      // and for its next leg this far on from the top's rim [m]
 
 glm::dvec3 horizontal(const glm::dvec3& v) { return glm::dvec3(v.x, 0.0, v.z); }
 
 bool trace() { return std::getenv("CLAMBER_TRACE") != nullptr; }
+
+double along(const FoundScramble& found, const glm::dvec3& p) {
+  return glm::dot(horizontal(p) - horizontal(found.from), found.forward);
+}
 
 // The surface straight below (at.x, at.z), looked for down from height `above`, as a hold:
 // its normal from the heights 1.5 cm around. None where there is no surface or where the
@@ -61,10 +78,12 @@ class Scramble {
  public:
   using Frames = std::vector<MotionFrame>;
 
+  // Candidate holds lie kSpacing apart along the way from `origin` (a place on it fixed by the
+  // rock, so that the holds do not shift with where the walk started).
   Scramble(const Environment& env, const CharacterModel& character, const FoundScramble& found,
-           std::vector<GraspPoint>& grasps, Clock::time_point deadline)
+           const glm::dvec3& origin, std::vector<GraspPoint>& grasps, Clock::time_point deadline)
       : world_(*env.collision), character_(character), found_(found), grasps_(grasps),
-        deadline_(deadline), origin_(horizontal(env.scene.startRoot)), right_(glm::cross(found.forward, kUp)),
+        deadline_(deadline), origin_(horizontal(origin)), right_(glm::cross(found.forward, kUp)),
         wall_{-found.forward, found.top}, pitch_(coordinateOf(character, "pitch")),
         lumbar_(coordinateOf(character, "lumbar_flexion")) {}
 
@@ -87,8 +106,21 @@ class Scramble {
         if (advance(key, e, out)) advanced = true, ++moves;
       }
       // Hands on the top and no foothold in the feet's reach: a press-up on the hands, the feet
-      // let go and hanging off the flank, until the feet reach holds higher up.
-      if (!advanced && !pressed_ && pressUp(key, out)) pressed_ = advanced = true;
+      // let go and hanging off the flank, until the feet reach holds higher up. A pressed
+      // posture from which no foot reaches a hold is undone and the next one tried.
+      if (!advanced && !pressed_) {
+        const ClimbKey before = key;
+        const std::size_t kept = out.size();
+        for (int candidate = 0, tries = 0; tries < kPressTries && pressUp(key, out, candidate); ++candidate, ++tries) {
+          for (int e : {kLeftFoot, kRightFoot})
+            if (advance(key, e, out)) advanced = true, ++moves;
+          if (advanced) break;
+          if (trace()) std::fprintf(stderr, "scramble: no foothold from that pressed posture, undone\n");
+          key = before;
+          out.resize(kept);
+        }
+        pressed_ = advanced;
+      }
       if (!advanced) break;
     }
     if (Clock::now() >= deadline_) return why("no path found within the time limit (scrambling)"), false;
@@ -172,9 +204,18 @@ class Scramble {
         traceMove(e, target, "no blend down");
         continue;
       }
-      out.insert(out.end(), offFrames.begin(), offFrames.end());
-      out.insert(out.end(), up.begin(), up.end());
-      out.insert(out.end(), down.begin(), down.end());
+      // (The blends' frames are each clear; between them a joint's path must not cross the
+      // surface either: a foot slid in flat over a rounded rim passes under its corner.)
+      Frames moved = offFrames;
+      moved.insert(moved.end(), up.begin(), up.end());
+      moved.insert(moved.end(), down.begin(), down.end());
+      Frames checked{climbFrame(character_, key.q, key.hold)};
+      checked.insert(checked.end(), moved.begin(), moved.end());
+      if (!pathsClear(checked)) {
+        traceMove(e, target, "a joint's path between frames crosses the surface");
+        continue;
+      }
+      out.insert(out.end(), moved.begin(), moved.end());
       key = to;
       return true;
     }
@@ -267,38 +308,49 @@ class Scramble {
   // The press-up (the climbing top-out's, ClimbRoute.h, on a rounded top): each foot lets go
   // and hangs below its hip off the flank; the pelvis rises in 0.15 m keys to above the hands
   // and out from them, the trunk bent over the top at the waist, arms nearly straight.
-  bool pressUp(ClimbKey& key, Frames& out) {
+  bool pressUp(ClimbKey& key, Frames& out, int& candidate) {
     if (key.hold[kLeftHand] < 0 || key.hold[kRightHand] < 0) return false;
     const glm::dvec3 hands = 0.5 * (grasps_[std::size_t(key.hold[kLeftHand])].p + grasps_[std::size_t(key.hold[kRightHand])].p);
-    std::vector<ClimbKey> keys{key};
+    std::vector<ClimbKey> hung{key};
     for (int foot : {kLeftFoot, kRightFoot}) {
-      ClimbKey off = keys.back();
+      ClimbKey off = hung.back();
       off.hold[std::size_t(foot)] = -1;
       if (!hangFeet(off, foot)) return why("press-up: a foot cannot let go of its hold"), false;
-      keys.push_back(off);
+      hung.push_back(off);
     }
-    ClimbKey press = keys.back();
-    bool placed = false;
+    const ClimbKey low = hung.back();
+    // The pressed postures in order, from `candidate` on: the first with a clear way up wins.
+    int index = -1;
     for (double above : {0.50, 0.45, 0.40, 0.30})
       for (double off : {0.42, 0.38, 0.46, 0.30})
-        for (double bend : {1.39, 1.3, 1.1})
-          if (!placed) {
-            press.q = body(hands - found_.forward * off + kUp * above, 0.0, bend);
-            for (int e = 0; e < kEffectorCount; ++e)
-              if (press.hold[std::size_t(e)] < 0)
-                for (int j : character_.limbCoordinates(e)) press.q[j] = keys.back().q[j];
-            placed = hangFeet(press);
+        for (double bend : {1.39, 1.3, 1.1}) {
+          if (++index < candidate || Clock::now() > deadline_) continue;
+          ClimbKey press = low;
+          press.q = body(hands - found_.forward * off + kUp * above, 0.0, bend);
+          for (int e = 0; e < kEffectorCount; ++e)
+            if (press.hold[std::size_t(e)] < 0)
+              for (int j : character_.limbCoordinates(e)) press.q[j] = low.q[j];
+          if (!hangFeet(press)) continue;
+          if (pressFrames(hung, press, out)) {
+            candidate = index;
+            key = press;
+            if (trace()) std::fprintf(stderr, "scramble: pressed up, pelvis (%.2f, %.2f, %.2f)\n", press.q[0], press.q[1], press.q[2]);
+            return true;
           }
-    if (!placed) return why("press-up: no pressed posture above the hands"), false;
-    const ClimbKey low = keys.back();  // a copy: keys grows below
+        }
+    return why("press-up: no pressed posture above the hands with a clear way up"), false;
+  }
+
+  // The frames of the press-up through `hung` (the feet let go), then the pelvis rising in
+  // 0.15 m keys to `press`: appended to `out` when every key and blend is clear.
+  bool pressFrames(std::vector<ClimbKey> keys, const ClimbKey& press, Frames& out) const {
+    const ClimbKey low = keys.back();
     const glm::dvec3 from(low.q[0], low.q[1], low.q[2]), to(press.q[0], press.q[1], press.q[2]);
     const int rises = int(std::ceil(glm::length(to - from) / 0.15));
     for (int i = 1; i < rises; ++i) {
-      const double t = double(i) / rises;
       ClimbKey rise = press;
-      rise.q = mixed(low.q, press.q, t);
-      if (!hangFeet(rise))
-        return why("press-up: no posture on the way up"), false;
+      rise.q = mixed(low.q, press.q, double(i) / rises);
+      if (!hangFeet(rise)) return why("press-up: no posture on the way up"), false;
       keys.push_back(rise);
     }
     keys.push_back(press);
@@ -309,8 +361,6 @@ class Scramble {
       frames.insert(frames.end(), part.begin(), part.end());
     }
     out.insert(out.end(), frames.begin(), frames.end());
-    key = press;
-    if (trace()) std::fprintf(stderr, "scramble: pressed up, pelvis (%.2f, %.2f, %.2f)\n", press.q[0], press.q[1], press.q[2]);
     return true;
   }
 
@@ -336,6 +386,25 @@ class Scramble {
         }
       }
     return false;
+  }
+
+  // No joint's straight path between consecutive frames crosses the surface (verify's
+  // tunnelling rule, Skeleton.h's jointPathCrosses, with its 0.01 m contact touch).
+  bool pathsClear(const Frames& frames) const {
+    std::vector<bool> before, after;
+    auto held = [&](const MotionFrame& frame, std::vector<bool>& joints) {
+      joints.assign(frame.jointsWorld.size(), false);
+      for (const Contact& c : frame.contacts)
+        joints[std::size_t(character_.skeleton().effectors[std::size_t(c.effector)].joint)] = true;
+    };
+    for (std::size_t f = 1; f < frames.size(); ++f) {
+      held(frames[f - 1], before);
+      held(frames[f], after);
+      for (std::size_t j = 0; j < frames[f].jointsWorld.size(); ++j)
+        if (jointPathCrosses(world_, frames[f - 1].jointsWorld[j], frames[f].jointsWorld[j], before[j], after[j], 0.01))
+          return false;
+    }
+    return true;
   }
 
   bool settleQuiet(ClimbKey& key) const {
@@ -364,7 +433,9 @@ class Scramble {
         else return false;  // feet move once both hands hold
     }
     if (trace()) std::fprintf(stderr, "scramble: effector %d at %.2f m along, holds up to %.2f\n", e, at, limit);
-    for (double s = std::floor(limit / kSpacing) * kSpacing; s > at + 0.08; s -= kSpacing) {
+    // (The grid's index rounded with a micrometre to spare: a limit a rounding error short of
+    // a grid point would drop that point, and the gait would differ with where the walk began.)
+    for (double s = std::floor(limit / kSpacing + 1e-6 / kSpacing) * kSpacing; s > at + 0.08; s -= kSpacing) {
       const int target = holdAt(s, side);
       if (target < 0) continue;
       if (move(key, e, target, out)) {
@@ -457,7 +528,7 @@ class Scramble {
         }
     if (trace()) {
       key.q = body(last, 0.0, near[lumbar_]);
-      traceCollisions(key);
+      traceNotClear(character_, world_, key);
     }
     return false;
   }
@@ -474,28 +545,7 @@ class Scramble {
     return true;
   }
 
-  bool settle(ClimbKey& key) const {
-    const Config near = key.q;
-    const bool ok = holdKey(grasps_, character_, world_, key, &near);
-    if (!ok && trace()) traceCollisions(key);
-    return ok;
-  }
-
-  // CLAMBER_TRACE: the links of `key`'s posture that meet the world.
-  void traceCollisions(const ClimbKey& key) const {
-    Pose pose;
-    character_.forwardKinematics(key.q, pose);
-    const std::vector<glm::dvec3> joints(pose.joints.begin(), pose.joints.begin() + pose.size);
-    std::vector<Contact> contacts;
-    for (int e = 0; e < kEffectorCount; ++e)
-      if (key.hold[std::size_t(e)] >= 0) contacts.push_back(Contact{e, 0});
-    std::vector<Capsule> capsules;
-    frameCapsules(character_.skeleton(), joints, contacts, capsules);
-    std::string line;
-    for (std::size_t l = 0; l < capsules.size(); ++l)
-      if (world_.capsuleIntersects(capsules[l])) line += " " + character_.skeleton().links[l].name;
-    std::fprintf(stderr, "  (not clear:%s)\n", line.empty() ? " a limb out of reach" : line.c_str());
-  }
+  bool settle(ClimbKey& key) const { return settleKey(grasps_, character_, world_, key); }
 
   const CollisionWorld& world_;
   const CharacterModel& character_;
@@ -512,21 +562,135 @@ class Scramble {
 
 }  // namespace
 
+namespace {
+
+// Where the top first comes within 0.1 m of its height along the way from `origin` (its near
+// rim), looked for from the face on, or none within 2 m.
+std::optional<double> topRim(const CollisionWorld& world, const glm::dvec3& origin, const FoundScramble& found) {
+  auto onTop = [&](double s) {
+    glm::dvec3 at = horizontal(origin) + found.forward * s;
+    at.y = found.top + 1.0;
+    const std::optional<double> h = surfaceBelow(world, at, found.top - found.ground + 1.5);
+    return h && *h >= found.top - 0.1;
+  };
+  for (double s = found.face; s < found.face + 2.0; s += 0.02)
+    if (onTop(s)) {
+      // (To a micrometre, as surfaceBelow's heights: the standing start and the holds are
+      // placed from it, so that they lie the same wherever along the way it was looked from.)
+      double before = s - 0.02;
+      while (s - before > 1e-6) {
+        const double middle = 0.5 * (before + s);
+        (onTop(middle) ? s : before) = middle;
+      }
+      return s;
+    }
+  return std::nullopt;
+}
+
+// How far across a standing person's hand reaches at the top's height: the arm's length
+// from the standing shoulder, less what the top lies above or below it [m].
+double reachAcross(const CharacterModel& character, double topAboveGround) {
+  Pose pose;
+  character.forwardKinematics(character.standingPose(glm::dvec3(0.0), glm::dvec3(1.0, 0.0, 0.0)), pose);
+  const Landmarks& marks = character.landmarks();
+  const double sole = std::min(pose[marks.feet[0]].y, pose[marks.feet[1]].y);
+  const double rise = topAboveGround - (pose[marks.shoulders[0]].y - sole);
+  const double arm = character.limbLength(kLeftHand);
+  return std::sqrt(std::max(0.0, arm * arm - rise * rise));
+}
+
+// Where the scramble may start standing, as distances of the pelvis along the way from
+// `origin` (the likeliest first): back from the top's near rim by a standing hand's reach
+// across at the top's height (the hands' first grab then lands on the top), and a little
+// further back or nearer, never within kFaceClear of the face. Empty when the top has no rim
+// within 2 m of the face.
+std::vector<double> standingPlaces(const CollisionWorld& world, const CharacterModel& character,
+                                   const glm::dvec3& origin, const FoundScramble& found) {
+  const std::optional<double> rim = topRim(world, origin, found);
+  if (!rim) return {};
+  // (A long flank puts the rim beyond a hand's reach from the foot: the hands take the
+  // flank's holds first, and the body stands as near as the face allows.)
+  const double reach = std::min(*rim - reachAcross(character, found.top - found.ground), found.face - kFaceClear);
+  if (trace())
+    std::fprintf(stderr, "scramble: from (%.3f, %.3f) the face %.3f m along, the top's rim %.3f m, the standing start %.3f m\n",
+                 origin.x, origin.z, found.face, *rim, reach);
+  std::vector<double> places;
+  for (double back : kStandBack)
+    if (reach - back <= found.face - kFaceClear) places.push_back(reach - back);
+  return places;
+}
+
+// How far along the way from `from` the surface first stands 0.3 m above `ground` (probed
+// from `probeTop` down through `depth`), or none within `length`.
+std::optional<double> firstRise(const CollisionWorld& world, const glm::dvec3& from, const glm::dvec3& forward,
+                                double length, double ground, double probeTop, double depth) {
+  for (double s = 0.0; s < length; s += 0.02) {
+    glm::dvec3 at = horizontal(from) + forward * s;
+    at.y = probeTop;
+    const std::optional<double> h = surfaceBelow(world, at, depth);
+    if (h && *h > ground + 0.3) return s;
+  }
+  return std::nullopt;
+}
+
+bool chestHigh(double ground, double top) { return top >= ground + kTopLow && top <= ground + kTopHigh; }
+
+}  // namespace
+
 std::optional<FoundScramble> findScramble(const Environment& env) {
   const Scene& scene = env.scene;
   const std::optional<double> ground = surfaceBelow(*env.collision, scene.startRoot, 3.0);
   const std::optional<double> top = surfaceBelow(*env.collision, scene.goalRoot, 3.0);
-  if (!ground || !top || *top < *ground + 0.8 || *top > *ground + 1.7) return std::nullopt;
+  if (!ground || !top || !chestHigh(*ground, *top)) return std::nullopt;
   glm::dvec3 forward = horizontal(scene.goalRoot - scene.startRoot);
   const double length = glm::length(forward);
   if (length < 0.5) return std::nullopt;
   forward /= length;
-  // The first place along the way where the surface is 0.3 m above the ground.
-  for (double s = 0.0; s < length; s += 0.02) {
-    glm::dvec3 at = horizontal(scene.startRoot) + forward * s;
-    at.y = *top + 1.0;
-    const std::optional<double> h = surfaceBelow(*env.collision, at, *top - *ground + 1.5);
-    if (h && *h > *ground + 0.3) return FoundScramble{forward, *ground, *top, s};
+  const std::optional<double> face =
+      firstRise(*env.collision, scene.startRoot, forward, length, *ground, *top + 1.0, *top - *ground + 1.5);
+  if (!face) return std::nullopt;
+  return FoundScramble{forward, *ground, *top, *face, scene.startRoot};
+}
+
+std::optional<ScrambleAhead> findScrambleAhead(const Environment& env, const CharacterModel& character,
+                                               const glm::dvec3& from, const glm::dvec3& to, double pelvisHeight) {
+  const CollisionWorld& world = *env.collision;
+  const std::optional<double> ground = surfaceBelow(world, from, 3.0);
+  glm::dvec3 forward = horizontal(to - from);
+  const double length = glm::length(forward);
+  if (!ground || length < 0.5) return std::nullopt;
+  forward /= length;
+  // (Probed from just above the highest top: bars overhead are no rise.)
+  const double probeTop = *ground + kTopHigh + 0.3, depth = kTopHigh + 1.5;
+  auto heightAt = [&](double s) {
+    glm::dvec3 at = horizontal(from) + forward * s;
+    at.y = probeTop;
+    return surfaceBelow(world, at, depth);
+  };
+  const std::optional<double> face = firstRise(world, from, forward, length, *ground, probeTop, depth);
+  if (!face) return std::nullopt;
+  // The top: the highest surface on the way within kTopSearch beyond the face.
+  double top = *ground;
+  for (double s = *face; s <= std::min(length, *face + kTopSearch); s += 0.02)
+    if (const std::optional<double> h = heightAt(s)) top = std::max(top, *h);
+  if (!chestHigh(*ground, top)) return std::nullopt;
+  ScrambleAhead ahead;
+  ahead.found = FoundScramble{forward, *ground, top, *face, from};
+  ahead.along = *face;
+  const std::vector<double> places = standingPlaces(world, character, from, ahead.found);
+  if (places.empty()) return std::nullopt;
+  ahead.entry = horizontal(from) + forward * (places.front() - kStepUp);
+  ahead.entry.y = *ground + pelvisHeight;
+  // The exit: a step on from where the top first comes within 0.1 m of its height.
+  for (double s = *face; s <= std::min(length, *face + kTopSearch); s += 0.02) {
+    const std::optional<double> h = heightAt(s);
+    if (!h || *h < top - 0.1) continue;
+    const double on = std::min(length, s + kOnTop);
+    const std::optional<double> under = heightAt(on);
+    if (!under || *under < top - 0.3) return std::nullopt;
+    ahead.exit = horizontal(from) + forward * on;
+    ahead.exit.y = *under + pelvisHeight;
+    return ahead;
   }
   return std::nullopt;
 }
@@ -534,6 +698,13 @@ std::optional<FoundScramble> findScramble(const Environment& env) {
 PlanResult planScrambleRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                              const FoundScramble& found, unsigned long long seed, Clock::time_point searchEnd,
                              Clock::time_point finishEnd, const ProgressSink& progress, const std::string& why) {
+  return planScrambleLeg(env, character, params, found, nullptr, seed, searchEnd, finishEnd, progress, why);
+}
+
+PlanResult planScrambleLeg(const Environment& env, const CharacterModel& character, const PlannerParams& params,
+                           const FoundScramble& found, const Motion* arrived, unsigned long long seed,
+                           Clock::time_point searchEnd, Clock::time_point finishEnd, const ProgressSink& progress,
+                           const std::string& why) {
   const auto started = Clock::now();
   const Scene& scene = env.scene;
   auto say = [&](const std::string& line) {
@@ -543,33 +714,37 @@ PlanResult planScrambleRoute(const Environment& env, const CharacterModel& chara
   auto walkLeg = [&](const Environment& leg, const std::string& what) {
     return walkStretch(leg, character, params, seed, searchEnd, finishEnd, progress, what, legFailure);
   };
-
-  // The walk to the foot: the nearest standing place before the face the walker reaches.
-  std::optional<PlanResult> walkTo;
-  for (double back : {0.35, 0.45, 0.55, 0.70}) {
-    glm::dvec3 place = horizontal(scene.startRoot) + found.forward * (found.face - back);
+  const std::vector<double> places = standingPlaces(*env.collision, character, found.from, found);
+  if (places.empty()) return unsolvedLeg(seed, why + "no standing place before the rock with its top in reach", started);
+  auto placeAt = [&](double s) {
+    glm::dvec3 place = horizontal(found.from) + found.forward * s;
     place.y = found.ground + params.guide.walkPelvisHeight;
-    const std::unique_ptr<Environment> toFoot = legEnvironment(env, scene.startRoot, place, 0.1);
-    if ((walkTo = walkLeg(*toFoot, "the walk to the obstacle's foot"))) break;
+    return place;
+  };
+
+  // The walk to the foot, to the first standing place (a route arrives there: its last frame).
+  std::optional<PlanResult> walkTo;
+  if (arrived) {
+    walkTo.emplace();
+    walkTo->motion.grasps = arrived->grasps;
+    walkTo->motion.frames = {arrived->frames.back()};
+  } else {
+    for (double s : places) {
+      const std::unique_ptr<Environment> toFoot = legEnvironment(env, scene.startRoot, placeAt(s - kStepUp), 0.1);
+      if ((walkTo = walkLeg(*toFoot, "the walk to the obstacle's foot"))) break;
+    }
   }
   if (!walkTo) return unsolvedLeg(seed, why + legFailure, started);
   say("walk to the obstacle: " + std::to_string(walkTo->motion.frames.size()) + " frames");
-
-  std::vector<GraspPoint> grasps = walkTo->motion.grasps;
-  Scramble scramble(env, character, found, grasps, searchEnd);
-  ClimbKey key{configOf(character, walkTo->motion.frames.back()), {-1, -1, -1, -1}};
-  for (const Contact& c : walkTo->motion.frames.back().contacts) key.hold[std::size_t(c.effector)] = c.grasp;
-  // (The walk's yaw taken the short way round to the way's: the same joints.)
-  {
-    const int yaw = coordinateOf(character, "yaw");
-    const double facing = climbingBody(character, ClimbWall{-found.forward, found.top}, glm::dvec3(0.0))[yaw];
-    key.q[yaw] -= 2.0 * kPi * std::round((key.q[yaw] - facing) / (2.0 * kPi));
-  }
+  const ClimbKey walked = keyOfFrame(character, walkTo->motion.frames.back());
+  const int yaw = coordinateOf(character, "yaw");
+  const double facing = climbingBody(character, ClimbWall{-found.forward, found.top}, glm::dvec3(0.0))[yaw];
 
   // The walk on from above the feet, tried whenever both feet stand high.
   std::optional<PlanResult> walkOn;
   // (Its start a short step ahead of the feet, on the surface there; each place tried once.)
   std::vector<glm::dvec3> tried;
+  std::vector<GraspPoint> grasps;
   auto stands = [&](const ClimbKey& k) {
     const glm::dvec3 feet = 0.5 * (grasps[std::size_t(k.hold[kLeftFoot])].p + grasps[std::size_t(k.hold[kRightFoot])].p);
     for (double ahead : {0.25, 0.35, 0.15, 0.45}) {
@@ -582,35 +757,59 @@ PlanResult planScrambleRoute(const Environment& env, const CharacterModel& chara
       tried.push_back(place);
       const std::unique_ptr<Environment> onTop = legEnvironment(env, place, scene.goalRoot, scene.goalTolerance);
       walkOn = walkLeg(*onTop, "the walk on from the top");
-      if (std::getenv("CLAMBER_TRACE"))
-        std::fprintf(stderr, "scramble: walk on from %.2f m along: %s\n", scramble.along(place), walkOn ? "yes" : legFailure.c_str());
+      if (trace()) std::fprintf(stderr, "scramble: walk on from %.2f m along: %s\n", along(found, place),
+                                walkOn ? "yes" : legFailure.c_str());
       if (walkOn) return true;
     }
     return false;
   };
+
+  // The scramble starts standing at the foot, the same posture however the walk arrived (its
+  // arms, its stride): steps (DownClimb.h's stepRound) from the walk's end into the standing
+  // pose facing the way. The nearest standing place first; further back when the gait from
+  // there finds no way up.
   std::vector<MotionFrame> climbing;
-  if (!scramble.climb(key, climbing, stands))
-    return unsolvedLeg(seed, why + "the scramble: " + scramble.failure(), started);
+  std::optional<Scramble> scramble;
+  std::optional<ClimbKey> top;
+  std::string failure = "no clear standing posture at the rock's foot";
+  for (double s : places) {
+    if (Clock::now() > searchEnd) break;
+    grasps = walkTo->motion.grasps;
+    ClimbKey key;
+    if (!standOnGround(grasps, character, *env.collision, placeAt(s), found.forward, key)) {
+      if (trace()) std::fprintf(stderr, "scramble: no clear standing posture %.2f m along\n", s);
+      continue;
+    }
+    key.q[yaw] -= 2.0 * kPi * std::round((key.q[yaw] - facing) / (2.0 * kPi));
+    climbing = stepRound(grasps, character, *env.collision, walked, key);
+    if (climbing.empty()) {
+      if (trace()) std::fprintf(stderr, "scramble: no clear steps into the standing start %.2f m along\n", s);
+      failure = "no clear steps from the walk's end into the standing start at the rock's foot";
+      continue;
+    }
+    scramble.emplace(env, character, found, placeAt(places.front()), grasps, searchEnd);
+    if (trace()) std::fprintf(stderr, "scramble: standing start %.2f m along (%zu frames of steps)\n", s, climbing.size());
+    if (scramble->climb(key, climbing, stands)) {
+      top = key;
+      break;
+    }
+    failure = scramble->failure();
+  }
+  if (!top) return unsolvedLeg(seed, why + "the scramble: " + failure, started);
   say("scramble: " + std::to_string(climbing.size()) + " frames");
 
   // The walk on's footholds join the list: its contacts renumbered.
-  const std::size_t base = grasps.size();
-  grasps.insert(grasps.end(), walkOn->motion.grasps.begin() + std::ptrdiff_t(env.grasps.size()), walkOn->motion.grasps.end());
-  for (MotionFrame& frame : walkOn->motion.frames)
-    for (Contact& c : frame.contacts)
-      if (std::size_t(c.grasp) >= env.grasps.size()) c.grasp += int(base - env.grasps.size());
-  ClimbKey stand{configOf(character, walkOn->motion.frames.front()), {-1, -1, -1, -1}};
-  for (const Contact& c : walkOn->motion.frames.front().contacts) stand.hold[std::size_t(c.effector)] = c.grasp;
+  absorbGrasps(grasps, walkOn->motion, env.grasps.size());
+  const ClimbKey stand = keyOfFrame(character, walkOn->motion.frames.front());
   if (stand.hold[kLeftFoot] < 0 || stand.hold[kRightFoot] < 0)
     return unsolvedLeg(seed, why + "the walk on from the top does not start on both feet", started);
-  if (!scramble.standUp(key, stand, climbing))
-    return unsolvedLeg(seed, why + "no way to stand up on the top: " + scramble.failure(), started);
+  if (!scramble->standUp(*top, stand, climbing))
+    return unsolvedLeg(seed, why + "no way to stand up on the top: " + scramble->failure(), started);
   if (Clock::now() > finishEnd) return unsolvedLeg(seed, why + "no path found within the time limit (scrambling)", started);
 
   PlanResult result;
   result.motion = Motion{params.fps, character.skeleton(), grasps, {}};
   Motion& motion = result.motion;
-  // (The walk's last frame is the scramble's first key, its yaw unwound: the same joints.)
   motion.frames = walkTo->motion.frames;
   motion.frames.insert(motion.frames.end(), climbing.begin(), climbing.end());
   motion.frames.insert(motion.frames.end(), walkOn->motion.frames.begin() + 1, walkOn->motion.frames.end());

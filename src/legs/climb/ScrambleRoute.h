@@ -1,12 +1,14 @@
 #pragma once
-// Scrambling onto a rounded top in `clamber plan` (docs/planner.md, "3D scrambling onto a
+// Scrambling onto a rounded top in `clamber plan` (docs/climb3d.md, "3D scrambling onto a
 // boulder"): where walking has no route and no wall with hand holds or bars is found, an
 // obstacle whose top is 0.8-1.7 m above the ground at its foot — a boulder, a rock — is
 // scrambled up on its own surface. The parts, in order:
 // 1. The obstacle (findScramble): the ground under the goal 0.8-1.7 m above the ground under
 //    the start, and the surface along the straight way rising from the one to the other.
-// 2. The walk to its foot (planAlongGuide): a standing place 0.35-0.7 m before its face, the
-//    nearest the walker reaches.
+// 2. The walk to its foot (planAlongGuide) and steps (DownClimb.h's stepRound) into a standing
+//    start: the standing pose facing the way, its pelvis back from the top's near rim by a
+//    standing hand's reach across at the top's height — the same first posture however and
+//    wherever the walk arrives (a walk's last stride, its arms' swing, made the gait fail).
 // 3. The scramble: holds made from the surface itself along the way — surface points whose
 //    normal is within the friction cone (60 degrees of up, the grasp extraction's
 //    frictionConeDeg; the push of a hand or a foot lies inside it) — both hands onto the
@@ -23,7 +25,10 @@
 //    (ClimbPlanner.h's keyed postures: holdKey, keyedFrames); then the walk on to the goal.
 // Modes follow from the contacts: walk while only feet hold, climb while a hand does.
 //
-// Not yet: a scramble as a later leg of a route (only from the scene's start), and down.
+// As a leg of a route (RoutePlanner.h): findScrambleAhead finds the obstacle from any place
+// on the way, planScrambleLeg starts from the route's last frame near its foot.
+//
+// Not yet: down the far side.
 //
 // Units: metres. Errors as planMotion's: report.solved = false (with the reason) when a part
 // finds nothing in time.
@@ -41,10 +46,28 @@ struct FoundScramble {
   double ground = 0.0;                // ground under the start
   double top = 0.0;                   // ground under the goal (the top)
   double face = 0.0;                  // how far along the way the surface first rises 0.3 m [m]
+  glm::dvec3 from{0.0};               // where the way was looked along from (`face` is measured
+                                      // from it; the scene's start for findScramble)
 };
 
 // The obstacle a scramble from the scene's start to its goal would go up, or none.
 std::optional<FoundScramble> findScramble(const Environment& environment);
+
+// An obstacle a route from `from` towards `to` meets: the first place along the straight way
+// where the surface stands 0.3 m above the ground under `from` (the face), its top the
+// highest surface within 1.5 m beyond, 0.8-1.7 m above that ground; none when the first rise
+// is lower or higher (a hill, a wall) or the top gives no standing place. `entry` is where
+// the route's walk to it ends (a step short of the scramble's standing start, `pelvisHeight`
+// above the ground), `exit` a place on the top 0.3 m on from where it first comes within
+// 0.1 m of its height (where a route looks for its next obstacle), `along` the face's
+// distance from `from` [m].
+struct ScrambleAhead {
+  FoundScramble found;
+  glm::dvec3 entry{0.0}, exit{0.0};
+  double along = 0.0;
+};
+std::optional<ScrambleAhead> findScrambleAhead(const Environment& environment, const CharacterModel& character,
+                                               const glm::dvec3& from, const glm::dvec3& to, double pelvisHeight);
 
 // Plans start -> goal up `found` (the steps above). `why` prefixes every failure reason.
 PlanResult planScrambleRoute(const Environment& environment, const CharacterModel& character,
@@ -52,5 +75,14 @@ PlanResult planScrambleRoute(const Environment& environment, const CharacterMode
                              std::chrono::steady_clock::time_point searchEnd,
                              std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
                              const std::string& why);
+
+// The same from `arrived`'s last frame when given (a route's motion so far, standing near the
+// obstacle's foot; its grasps start the leg's, and the leg's motion begins with that frame):
+// no walk to the foot, the steps into the standing start from there.
+PlanResult planScrambleLeg(const Environment& environment, const CharacterModel& character,
+                           const PlannerParams& params, const FoundScramble& found, const Motion* arrived,
+                           unsigned long long seed, std::chrono::steady_clock::time_point searchEnd,
+                           std::chrono::steady_clock::time_point finishEnd, const ProgressSink& progress,
+                           const std::string& why);
 
 }  // namespace clamber

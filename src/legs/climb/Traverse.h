@@ -1,5 +1,5 @@
 #pragma once
-// Traversing in `clamber plan` (docs/planner.md, "3D climbing: across"): a gap in the ground
+// Traversing in `clamber plan` (docs/climb3d.md, "3D climbing: across"): a gap in the ground
 // ahead (no ground within 0.5 m below the way's, for 0.5 m or more) beside a wall whose face
 // has hand holds over the gap. The humanoid crosses sideways on the wall's holds:
 //   1. a walk to a standing place 0.8 m out from the face, 0.35 m before the gap (or the

@@ -1,5 +1,5 @@
 #pragma once
-// Swinging in 3D (docs/planner.md, "3D swinging"): monkey bars for the humanoid. Where the
+// Swinging in 3D (docs/swing3d.md, "3D swinging"): monkey bars for the humanoid. Where the
 // walking guide finds no route (a pit), a run of rungs overhead — pendent holds on their
 // undersides, across the way from start to goal, each within a hand-over-hand move of the
 // last — may span the gap; or a ledge's lip along the way (pendent holds on a slab's
@@ -10,7 +10,11 @@
 //      route's walk whose last posture cannot (it stands lower than the standing pose, past
 //      the rung, or facing ahead beside a lip), the body first steps (DownClimb.h's
 //      stepRound) into the standing start 0.1 m before the first grips, facing the way (a
-//      lip: the slab), and reaches up from there;
+//      lip: the slab), and reaches up from there; or, after a climb that stopped on a wall
+//      under the bars (ClimbToSwing.h), from the wall's holds (mode climb) onto the first rung
+//      facing the wall (the near hand on its grip, the other beside it), the feet off their
+//      jugs, a quarter turn hanging from that rung, the outer hand out to its grip (then on
+//      from step 3);
 //   2. the pelvis goes under the rung, the feet leave the ground, knees bent (swing);
 //   3. hand over hand: one hand at a time travels below the bars from its rung to the one
 //      beyond the other hand's, the body hanging below and swinging under the holding hand

@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "src/character/Skeleton.h"
 #include "src/legs/LegEnvironment.h"
 
 namespace clamber {
@@ -24,6 +25,16 @@ const std::size_t kFootPairsTried = 6, kHandPairsTried = 12;
 // A hand goes from the rung to a wall hold at most this far away (its own keyed move, with
 // room to pass below the rung: farther than a climbing move's 0.7 m) [m].
 const double kHandFromRung = 1.0;
+// How far the hanging hips go back from the wall for a foot to reach its jug, in the order
+// tried: not at all first (a rung 0.75 m from the face); more where it is nearer [m].
+const double kHipsBack[] = {0.0, 0.1, 0.2, 0.3};
+// The climbing trunk leans up to this far towards the wall or away from it where upright
+// it is not clear (ClimbWall::trunkLean): a rung 0.6 m from the face is passed with the
+// head on the wall's side of it [rad].
+const double kTrunkLeanPastRung = 0.4;
+// The upright climbing body stands with its pelvis 0.52 m from the face, its head 0.6 m and
+// its back about 0.65 m: a last rung nearer the face than this is in its way [m].
+const double kRungInTheClimbsWay = 0.7;
 // Ways onto the wall (each a pair of foot holds and of hand holds) whose climb on is tried.
 const int kWaysOntoWallTried = 6;
 
@@ -165,27 +176,56 @@ class OntoWall {
     return out;
   }
 
-  // `foot` from the air onto `hold`: first above and out from it, then onto it, the other
-  // limbs holding as they do.
+  // `foot` from the air onto `hold`: first half-way from where it hangs (the knee's swivel
+  // followed from the hanging leg's, not flipped), then above and out from the jug, then onto
+  // it, the other limbs holding as they do. Where the knee, bent that far below the hips,
+  // would meet the wall or the jugs above (the rung near the face), the hips go back from the
+  // wall under the rung first (the arms slant), so the leg reaches forward straighter: the
+  // pelvis kHipsBack metres out, level or swung about the grips as a hanging body swings.
   bool footOnto(Keys& keys, int foot, int hold) const {
     const GraspPoint& g = grasps_[std::size_t(hold)];
     const glm::dvec3 approach = g.p + kUp * kApproachAbove + wall_.outward * kApproachOut;
-    // Half-way there first (the knee's swivel followed from the hanging leg's, not flipped).
-    ClimbKey via = keys.keys.back();
+    const ClimbKey& before = keys.keys.back();
     Pose pose;
-    character_.forwardKinematics(via.q, pose);
+    character_.forwardKinematics(before.q, pose);
     const glm::dvec3 hanging = pose[character_.skeleton().effectors[std::size_t(foot)].joint];
-    if (!inAir(via, foot, 0.5 * (hanging + approach)) || !settle(via))
-      return trace("foot " + std::to_string(foot) + " half-way to its jug"), false;
-    keys.push(via, foot);
-    ClimbKey air = via;
-    if (!inAir(air, foot, approach) || !settle(air)) return trace("foot " + std::to_string(foot) + " above its jug"), false;
-    ClimbKey on = air;
-    on.hold[std::size_t(foot)] = hold;
-    if (!settle(on)) return trace("foot " + std::to_string(foot) + " onto its jug"), false;
-    keys.push(air, foot);
-    keys.push(on, -1);
-    return true;
+    const glm::dvec3 grips = 0.5 * (point(before.hold[kLeftHand]) + point(before.hold[kRightHand]));
+    const glm::dvec3 pelvis(before.q[0], before.q[1], before.q[2]);
+    std::string failure = "half-way to its jug";
+    for (double back : kHipsBack)
+      for (bool swung : {false, true}) {
+        if (swung && back == 0.0) continue;
+        ClimbKey via = before;
+        const glm::dvec3 hips = swung ? swungBack(pelvis, grips, back) : pelvis + wall_.outward * back;
+        via.q[0] = hips.x, via.q[1] = hips.y, via.q[2] = hips.z;
+        if (!inAir(via, foot, 0.5 * (hanging + approach)) || !settle(via)) continue;
+        ClimbKey air = via;
+        if (!inAir(air, foot, approach) || !settle(air)) {
+          failure = "above its jug";
+          continue;
+        }
+        ClimbKey on = air;
+        on.hold[std::size_t(foot)] = hold;
+        if (!settle(on)) {
+          failure = "onto its jug";
+          continue;
+        }
+        keys.push(via, foot);
+        keys.push(air, foot);
+        keys.push(on, -1);
+        return true;
+      }
+    return trace("foot " + std::to_string(foot) + " " + failure), false;
+  }
+
+  // `pelvis` `back` metres further out from the wall, swung about `grips` as a body hanging
+  // below them swings: as far from them as before, so the arms reach the rung as they did.
+  glm::dvec3 swungBack(const glm::dvec3& pelvis, const glm::dvec3& grips, double back) const {
+    const double radius = glm::length(pelvis - grips);
+    glm::dvec3 out = pelvis + wall_.outward * back;
+    const double across = glm::length(horizontal(out - grips));
+    out.y = grips.y - std::sqrt(std::max(0.0, radius * radius - across * across));
+    return out;
   }
 
   // Each hand in turn (the one with the shorter way first) from the rung onto its hold of
@@ -249,10 +289,7 @@ class OntoWall {
   }
 
   // Every held limb of `key` on its hold (swivels nearest its posture), the body clear.
-  bool settle(ClimbKey& key) const {
-    const Config near = key.q;
-    return holdKey(grasps_, character_, world_, key, &near);
-  }
+  bool settle(ClimbKey& key) const { return settleKey(grasps_, character_, world_, key); }
 
   const std::vector<GraspPoint>& grasps_;
   const CharacterModel& character_;
@@ -263,14 +300,27 @@ class OntoWall {
 
 }  // namespace
 
+namespace {
+
+// The middle of the last rung's grips.
+glm::dvec3 lastGrips(const Environment& environment, const MonkeyBars& bars) {
+  const std::array<int, 2>& last = bars.rungs.back();
+  return 0.5 * (environment.grasps[std::size_t(last[0])].p + environment.grasps[std::size_t(last[1])].p);
+}
+
+// How far in front of the wall's face `grips` are, along its outward normal [m].
+double inFrontOf(const FoundWall& wall, const glm::dvec3& grips) {
+  return glm::dot(horizontal(grips - wall.edge), wall.wall.outward);
+}
+
+}  // namespace
+
 std::optional<FoundWall> wallBeyondLastRung(const Environment& environment, const MonkeyBars& bars,
                                             const glm::dvec3& from, const glm::dvec3& to) {
   if (bars.lip || bars.rungs.empty()) return std::nullopt;
-  const std::array<int, 2>& last = bars.rungs.back();
-  const glm::dvec3 grips =
-      0.5 * (environment.grasps[std::size_t(last[0])].p + environment.grasps[std::size_t(last[1])].p);
+  const glm::dvec3 grips = lastGrips(environment, bars);
   for (const FoundWall& found : findClimbWallsAhead(environment, from, to)) {
-    const double beyond = glm::dot(horizontal(grips - found.edge), found.wall.outward);
+    const double beyond = inFrontOf(found, grips);
     if (beyond >= kRungToFaceMin && beyond <= kRungToFaceMax && found.edge.y >= grips.y) return found;
   }
   return std::nullopt;
@@ -289,13 +339,17 @@ PlanResult planSwingClimbLeg(const Environment& environment, const CharacterMode
   const auto started = Clock::now();
   PlanResult hung = planSwingToLastRung(environment, character, params, bars, arrived, seed, finishEnd, progress);
   if (!hung.report.solved) return unsolvedLeg(seed, why + hung.report.failureReason, started);
+  // A rung in the upright climbing body's way is passed on the wall's side of it, the trunk
+  // leaning in where upright it would meet the rung.
+  FoundWall leaning = wall;
+  if (inFrontOf(wall, lastGrips(environment, bars)) < kRungInTheClimbsWay) leaning.wall.trunkLean = kTrunkLeanPastRung;
   // The ways onto the wall in turn, until one has a climb on from its stance.
   PlanResult climbed;
   Motion onWall;
   for (int alternative = 0; alternative < kWaysOntoWallTried; ++alternative) {
     std::string failure;
     const std::vector<MotionFrame> onto = barsOntoWallFrames(hung.motion.grasps, character, *environment.collision,
-                                                             wall.wall, hung.motion.frames.back(), alternative, failure);
+                                                             leaning.wall, hung.motion.frames.back(), alternative, failure);
     if (onto.empty()) {
       if (alternative == 0) return unsolvedLeg(seed, why + "from the last rung onto the wall: " + failure, started);
       break;
@@ -304,7 +358,7 @@ PlanResult planSwingClimbLeg(const Environment& environment, const CharacterMode
     if (progress) progress("onto the wall from the last rung: " + std::to_string(onto.size()) + " frames");
     onWall = hung.motion;
     onWall.frames.insert(onWall.frames.end(), onto.begin(), onto.end());
-    climbed = planClimbLeg(environment, character, params, wall, &onWall, seed, searchEnd, finishEnd, progress,
+    climbed = planClimbLeg(environment, character, params, leaning, &onWall, seed, searchEnd, finishEnd, progress,
                            why + "climbing on from the bars: ");
     if (climbed.report.solved || Clock::now() > searchEnd) break;
   }

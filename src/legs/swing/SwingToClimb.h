@@ -1,17 +1,22 @@
 #pragma once
-// From monkey bars straight onto a climbing wall (docs/planner.md, "3D: from the bars onto a
+// From monkey bars straight onto a climbing wall (docs/swing3d.md, "3D: from the bars onto a
 // wall"): a run of bars whose last rung hangs in front of a wall's face, so that the swing
 // does not drop and walk on but goes onto the wall and climbs it. The parts, in order:
 // 1. the swing up to the last rung, both hands on it (SwingPlanner.h, planSwingToLastRung);
 // 2. each foot in turn from hanging onto a jug of the wall ahead, the hands staying on the
 //    rung: the nearest pair of foot holds (ClimbPlanner.h, footHold) both legs reach with the
-//    hips bent, each foot first in the air above and out from its jug, then onto it;
+//    hips bent, each foot first in the air above and out from its jug, then onto it (the
+//    hanging hips first going back from the wall where a bent knee would meet it: a rung
+//    nearer the face);
 // 3. each hand in turn from the rung onto a hold of the wall (handHold: hooked from above),
 //    the other three limbs kept on their holds by IK: the pair whose stance placePelvis puts
 //    the body at most comfortably that climbPosture makes clear; the last posture is that
 //    stance's climbPosture, the climb's start;
 // 4. from that stance the climb up the wall, the top-out and the walk on, as planClimbLeg
-//    makes them (ClimbRoute.h: a leg that arrives on the wall climbs on from its holds).
+//    makes them (ClimbRoute.h: a leg that arrives on the wall climbs on from its holds); where
+//    the last rung is in the upright climbing body's way (nearer the face than 0.7 m) its
+//    trunk may lean to pass it on the wall's side (ClimbWall::trunkLean). Solved with the rung
+//    0.6 m out; 0.45 m not yet (docs/planner.md).
 // Modes follow from the contacts: swing while only the hands hold, climb once a foot is on
 // the wall; report.json's segments read walk (reaching up), swing, climb, walk.
 //

@@ -1105,7 +1105,7 @@ class StepPlanner {
 
   // Down a high step's riser (more than maxStepRise) the stance leg squats: the lead foot
   // reaches 0.4 m down while the stance foot stays flat on the upper tread, whose ankle
-  // allows 38 degrees of dorsiflexion. Worked by hand (docs/planner.md, "High steps"): the
+  // allows 38 degrees of dorsiflexion. Worked by hand (docs/walk3d.md, "High steps"): the
   // stance shin then leans at most 38 degrees with the knee at most 135 degrees bent, which
   // puts the lowest hip about 0.36 m above the stance sole and 0.17 m behind its ankle; with
   // the lead foot 0.1-0.25 m beyond the stance foot it is then within reach. So the pelvis

@@ -1,5 +1,5 @@
 #pragma once
-// Two-phase planning for a spatial walker (docs/planner.md, "3D: two phases"), after
+// Two-phase planning for a spatial walker (docs/walk3d.md, "3D: two phases"), after
 // hpp-rbprm (Tonneau et al., T-RO 2018): first a guide path for the root, then contacts
 // placed along it, one change per step.
 //
