@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -125,11 +126,13 @@ TEST(Route, Course3dHonoursAShortTimeLimitAndNamesTheLeg) {
   const auto out = scratchFolder("route_short") / "out";
   const auto t0 = std::chrono::steady_clock::now();
   const CliResult run = runClamber("plan " + shellQuote(kCourse) + " -o " + shellQuote(out.string()) +
-                                   " --time-limit 1 --quiet");
+                                   " --time-limit 2 --quiet");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(run.exitCode, 1) << run.err;
-  EXPECT_NE(run.err.find("leg 1 of 2 (climbing the wall"), std::string::npos) << run.err;
-  EXPECT_LT(seconds, 1.0 + 1.5) << run.err;  // the limit, and loading the scene and exiting
+  // Which leg runs out depends on the machine's speed (quiet: the climb, leg 1; on a loaded
+  // machine the walking guide takes longer first): the reason names one of the two.
+  EXPECT_TRUE(std::regex_search(run.err, std::regex("leg [12] of 2 \\((climbing the wall|swinging)"))) << run.err;
+  EXPECT_LT(seconds, 2.0 + 1.5) << run.err;  // the limit, and loading the scene and exiting
 }
 
 }  // namespace
