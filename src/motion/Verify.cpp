@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -192,9 +193,19 @@ void checkCollision(const Environment& environment, const Motion& motion, const 
   const Skeleton& skeleton = motion.skeleton;
   std::vector<Capsule> capsules;
   std::vector<bool> previousContact;
+  // Links share their ends (the neck ends four of a planar body's): each distinct point's
+  // insideClosed (three rays) once per frame.
+  std::vector<std::pair<glm::vec3, bool>> insideAt;
+  auto insideClosed = [&](const glm::vec3& p) {
+    for (const auto& [at, inside] : insideAt)
+      if (at == p) return inside;
+    insideAt.emplace_back(p, world.insideClosed(p));
+    return insideAt.back().second;
+  };
   for (std::size_t f = 0; f < motion.frames.size(); ++f) {
     const MotionFrame& frame = motion.frames[f];
     frameCapsules(skeleton, frame.jointsWorld, frame.contacts, capsules);
+    insideAt.clear();
     for (std::size_t l = 0; l < capsules.size() && l < skeleton.links.size(); ++l) {
       const Capsule& capsule = capsules[l];
       double penetration = std::max(0.0, -double(world.capsuleClearance(capsule, 0.05f)));
@@ -202,7 +213,7 @@ void checkCollision(const Environment& environment, const Motion& motion, const 
       if (environment.solidsClosed) {
         // The surface distance alone cannot see a link buried wholly inside a solid.
         for (const glm::vec3& end : {capsule.a, capsule.b})
-          if (world.insideClosed(end)) {
+          if (insideClosed(end)) {
             inside = true;
             penetration = std::max(penetration, double(capsule.radius) + double(world.pointDistance(end, 100.0f)));
           }

@@ -163,7 +163,10 @@ double ContactKinematics::discomfort(Mode mode, const Pose& pose, const Contacts
     const double partial = clamber::discomfort(mode, in);
     if (partial > ceiling) return partial;
     const SkeletonLink& torso = character_.skeleton().links[std::size_t(torsoLink_)];
-    in.torsoClearance = environment_.collision->capsuleClearance(capsuleOf(torso, pose, false), 0.5f);
+    // The wall term is exactly 1 at any clearance from climbClearance on, so the query looks
+    // no farther than just past it (nearer faces give the same distance; it was 0.5 m).
+    const float lookOut = float(HeuristicWeights{}.climbClearance + 0.01);
+    in.torsoClearance = environment_.collision->capsuleClearance(capsuleOf(torso, pose, false), lookOut);
   }
   // The facing needs the way ahead; a planar character has no root axes to face it with.
   if (mode == Mode::Walk && glm::length(pose.rootUp) > 0.5) in.travel = travelDirection(pose[0]);

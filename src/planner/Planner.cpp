@@ -14,6 +14,7 @@
 #include "geometry/Error.h"
 #include "src/legs/walk/GuidePlanner.h"
 #include "src/route/RoutePlanner.h"
+#include "src/planner/Draws.h"
 #include "src/planner/FreeFall.h"
 #include "src/planner/Path.h"
 #include "src/planner/PostureMoves.h"
@@ -73,13 +74,11 @@ class Search {
   // Each coordinate moves with probability 1/2: with several limbs held by IK, changing
   // fewer coordinates at once keeps more candidates feasible.
   void perturb(Config& q, const Contacts& c, double scale) {
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    std::bernoulli_distribution moves(0.5);
     const bool held = c.count() > 0;
     for (int j = 0; j < character_.dof(); ++j) {
       if (held && character_.isRootTranslation(j)) continue;
-      if (!moves(random_)) continue;
-      q[j] += scale * character_.stepBound(j) * unit(random_);
+      if (!bernoulliDraw(random_, 0.5)) continue;
+      q[j] += scale * character_.stepBound(j) * uniformDraw(random_, -1.0, 1.0);
     }
     character_.clamp(q);
   }
@@ -484,7 +483,7 @@ bool Search::shiftPosture(State& s, int effector, int target, Mode to, const Con
     if (after.count() > 0 && s.contacts.count() > 0) hint += kin_.meanHold(after) - kin_.meanHold(s.contacts);
   }
   std::uniform_int_distribution<int> anyTemplate(0, 3);
-  std::normal_distribution<double> noise(0.0, 0.5);
+  NormalDraws noise(0.0, 0.5);
   struct Option {
     double discomfort;
     Config q;

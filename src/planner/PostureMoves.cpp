@@ -11,6 +11,8 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "src/planner/Draws.h"
+
 namespace clamber {
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -40,8 +42,7 @@ const std::vector<glm::dvec3>& PostureMoves::rootAxes() {
 // noise around a template, re-rooted at a hold, almost never hits.
 bool PostureMoves::sample(const Config& base, const Contacts& after, const glm::dvec3& rootHint, double spread,
                           double jointNoise, Config& q, Pose& pose, const Shape& shape) {
-  std::normal_distribution<double> noise(0.0, jointNoise);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  NormalDraws noise(0.0, jointNoise);
   // IK is cheap and fails often (a hip or shoulder at its limit): draw the joints and the
   // body's place again until every held limb is on its hold, then test collision once.
   Pose shaped;  // only the pelvis and the limbs' roots are read (limbRoots sets them each attempt)
@@ -70,22 +71,35 @@ bool PostureMoves::sample(const Config& base, const Contacts& after, const glm::
     const std::vector<glm::dvec3>& axes = rootAxes();
     // Per held limb, what the tries below test (no Config copy nor virtual call per try: this
     // loop was the planner's hottest spot).
+    // The distance tests compare squares first (no square root's latency per try): only a
+    // square within a relative 1e-9 of a bound's square takes the root, so every verdict is
+    // the root's own.
     struct Held {
       glm::dvec3 hold, root;
       double longest, shortest;
+      double surelyShorterSq, surelyLongerSq;    // below: d < longest; above: not
+      double surelyPastShortSq, surelyNotPastSq;  // above: d > shortest; below: not
     };
     Held held[kEffectorCount];
     int heldCount = 0;
     for (int e = 0; e < kEffectorCount; ++e) {
       if (!after.holds(e)) continue;
-      const double length = character_.limbLength(e);
-      held[heldCount++] = {kin_.grasp(after.grasp[std::size_t(e)]).p, shaped[character_.limbRootJoint(e)],
-                           0.99 * length, 0.2 * length};
+      const double length = character_.limbLength(e), longest = 0.99 * length, shortest = 0.2 * length;
+      held[heldCount++] = {kin_.grasp(after.grasp[std::size_t(e)]).p,
+                           shaped[character_.limbRootJoint(e)],
+                           longest,
+                           shortest,
+                           longest * longest * (1.0 - 1e-9),
+                           longest * longest * (1.0 + 1e-9),
+                           shortest * shortest * (1.0 + 1e-9),
+                           shortest * shortest * (1.0 - 1e-9)};
     }
     std::array<double, 3> amounts{};  // along each root axis (at most three)
     bool placed = false;
     for (int tries = 0; tries < 20 && !placed; ++tries) {
-      const glm::dvec3 wanted = lo + (hi - lo) * glm::dvec3(unit(random_), unit(random_), unit(random_)) - shaped[0];
+      // z, y, x: the order GCC evaluated glm::dvec3(unit(random_), ...) in (the stream's order).
+      const double uz = unitDraw(random_), uy = unitDraw(random_), ux = unitDraw(random_);
+      const glm::dvec3 wanted = lo + (hi - lo) * glm::dvec3(ux, uy, uz) - shaped[0];
       glm::dvec3 shift(0.0);
       for (std::size_t k = 0; k < axes.size(); ++k) {
         amounts[k] = glm::dot(wanted, axes[k]) / glm::dot(axes[k], axes[k]);
@@ -93,8 +107,16 @@ bool PostureMoves::sample(const Config& base, const Contacts& after, const glm::
       }
       placed = true;
       for (int h = 0; h < heldCount && placed; ++h) {
-        const double d = glm::length(held[h].hold - (held[h].root + shift));
-        placed = d < held[h].longest && d > held[h].shortest;
+        const Held& limb = held[h];
+        const glm::dvec3 between = limb.hold - (limb.root + shift);
+        const double sq = glm::dot(between, between);
+        const bool inside = sq < limb.surelyShorterSq   ? true
+                            : sq > limb.surelyLongerSq ? false
+                                                       : glm::length(between) < limb.longest;
+        const bool outside = sq > limb.surelyPastShortSq ? true
+                             : sq < limb.surelyNotPastSq ? false
+                                                         : glm::length(between) > limb.shortest;
+        placed = inside && outside;
       }
     }
     if (!placed) {
@@ -207,10 +229,15 @@ bool PostureMoves::rrtConnect(const PathNode& from, const Config& to, const Cont
   }
   // The nearest-node scan reads each tree's joint angles from a dense copy (`angles`, one
   // row of jointCoordinates_ per node): the nodes themselves are a kilobyte apart.
+  // Its columns run from the widest sampling range to the narrowest: a node's scan stops at
+  // the first angle as far off as the best so far, which a wide joint reaches soonest (the
+  // largest difference is the same whichever column comes first, so is the node found).
   const std::size_t width = jointCoordinates_.size();
+  std::vector<int> columns = jointCoordinates_;
+  std::stable_sort(columns.begin(), columns.end(), [&](int a, int b) { return hi[a] - lo[a] > hi[b] - lo[b]; });
   std::vector<double> angles[2];
   auto addAngles = [&](int tree, const Config& q) {
-    for (int j : jointCoordinates_) angles[tree].push_back(q[j]);
+    for (int j : columns) angles[tree].push_back(q[j]);
   };
   addAngles(0, trees[0][0].q);
   addAngles(1, trees[1][0].q);
@@ -221,7 +248,7 @@ bool PostureMoves::rrtConnect(const PathNode& from, const Config& to, const Cont
   auto extend = [&](int which, const Config& target, bool& reached) {
     std::vector<TreeNode>& tree = trees[which];
     double wanted[kMaxDof];
-    for (std::size_t k = 0; k < width; ++k) wanted[k] = target[jointCoordinates_[k]];
+    for (std::size_t k = 0; k < width; ++k) wanted[k] = target[columns[k]];
     std::size_t nearest = 0;
     double best = kInfinity;
     const double* row = angles[which].data();
@@ -247,13 +274,12 @@ bool PostureMoves::rrtConnect(const PathNode& from, const Config& to, const Cont
     addAngles(which, node.q);
     return int(tree.size()) - 1;
   };
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   int a = 0;  // the tree grown towards the random sample this round
   for (int iteration = 0; iteration < params_.treeIterations && !outOfTime() &&
                          trees[0].size() + trees[1].size() < 3000;
        ++iteration, a = 1 - a) {
     Config sample = from.q;
-    for (int j : jointCoordinates_) sample[j] = lo[j] + (hi[j] - lo[j]) * unit(random_);
+    for (int j : jointCoordinates_) sample[j] = lo[j] + (hi[j] - lo[j]) * unitDraw(random_);
     bool reached = false;
     const int grown = extend(a, sample, reached);
     if (grown < 0) continue;
