@@ -22,20 +22,7 @@ double wrap(double a) {
   return a;
 }
 
-// atan2 within 0.0038 rad (pi/4 z + 0.273 z (1 - z) on [0, 1], then the octant; the largest
-// error over a 2e6-point sweep of the circle is 0.00376), for tests that only reject what
-// lies clearly outside a range (Planar10::reach).
-double roughAtan2(double y, double x) {
-  const double ax = std::fabs(x), ay = std::fabs(y);
-  const double largest = std::max(ax, ay);
-  if (largest == 0.0) return 0.0;
-  const double z = std::min(ax, ay) / largest;
-  double a = (kPi / 4) * z + 0.273 * z * (1.0 - z);
-  if (ay > ax) a = kPi / 2 - a;
-  if (x < 0.0) a = kPi - a;
-  return y < 0.0 ? -a : a;
-}
-constexpr double kRoughMargin = 0.02;  // over twice roughAtan2's error, twice [rad]
+constexpr double kRoughMargin = 0.02;  // [rad], far above the rounding of a bend's cosine
 
 // Coordinate ranges of a real adult (radians); root translation unbounded.
 struct Range {
@@ -50,11 +37,6 @@ constexpr Range kRanges[kDof] = {
     {-0.5, 2.3}, {0.0, 2.5},     // left hip, knee
     {-0.5, 2.3}, {0.0, 2.5},     // right hip, knee
 };
-static_assert(kRanges[kLShoulder].hi + kRoughMargin < kPi && kRanges[kRShoulder].hi + kRoughMargin < kPi &&
-                  kRanges[kLShoulder].lo - kRoughMargin > -kPi && kRanges[kRShoulder].lo - kRoughMargin > -kPi &&
-                  kRanges[kLHip].hi + kRoughMargin < kPi && kRanges[kRHip].hi + kRoughMargin < kPi &&
-                  kRanges[kLHip].lo - kRoughMargin > -kPi && kRanges[kRHip].lo - kRoughMargin > -kPi,
-              "reach's rough test needs the hip and shoulder ranges inside (-pi, pi] by its margin");
 // cos(upper limit + kRoughMargin) of the elbows and of the knees (both sides alike).
 static_assert(kRanges[kLElbow].hi == kRanges[kRElbow].hi && kRanges[kLKnee].hi == kRanges[kRKnee].hi &&
                   kRanges[kLElbow].hi + kRoughMargin < kPi && kRanges[kLKnee].hi + kRoughMargin < kPi,
@@ -172,20 +154,11 @@ class Planar10 final : public CharacterModel {
     const double down = torsoAngle + kPi;
     const int c1 = hand ? (left ? kLShoulder : kRShoulder) : (left ? kLHip : kRHip);
     const int c2 = c1 + 1;
-    {
-      // Rough tests first, each rejecting only what is out by more than kRoughMargin, so the
-      // verdict is the exact tests' below. The elbow or knee bends by the angle the law of
-      // cosines gives (in [0, pi], where cos falls): past its upper limit when that cosine is
-      // below the limit's. The hip or shoulder angle from a rough arctangent (error under
-      // 0.004 rad, twice): both limits lie over kRoughMargin inside (-pi, pi], so the rough
-      // angle's wrap cannot carry it across the range.
-      const double cosBend = (distance * distance - l1 * l1 - l2 * l2) / (2 * l1 * l2);
-      if (cosBend < (hand ? kCosElbowPastLimit : kCosKneePastLimit)) return false;
-      const double beta = roughAtan2(std::sqrt(1.0 - clampedCosBeta * clampedCosBeta), clampedCosBeta);
-      const double base = roughAtan2(delta.y, delta.x);
-      const double first = wrap((hand ? base - beta : base + beta) - down);
-      if (first < kRanges[c1].lo - kRoughMargin || first > kRanges[c1].hi + kRoughMargin) return false;
-    }
+    // The elbow or knee bends by the angle the law of cosines gives (in [0, pi], where cos
+    // falls): a cosine below that of the upper limit plus kRoughMargin is a bend the exact
+    // test below rejects too, found here without its three inverse trigonometric calls.
+    const double cosBend = (distance * distance - l1 * l1 - l2 * l2) / (2 * l1 * l2);
+    if (cosBend < (hand ? kCosElbowPastLimit : kCosKneePastLimit)) return false;
     const double base = std::atan2(delta.y, delta.x);
     const double beta = std::acos(clampedCosBeta);
     // Knees fold the shin backwards, elbows fold the forearm forwards (see the header).
