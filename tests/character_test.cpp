@@ -83,6 +83,36 @@ TEST(Planar10, ReachHoldsContactsToMicrometres) {
   EXPECT_GT(solved, 400);  // most targets within the limb's annulus are reachable
 }
 
+// reach's bend pre-test (the law of cosines against the elbow's or knee's limit) may only
+// refuse what the exact test refuses: every limb posture within the limits, bends up to the
+// limit included, is found again from its own limb end.
+TEST(Planar10, ReachFindsEveryPostureWithinTheLimits) {
+  auto character = makePlanar10(zPlane(), 1.0);
+  std::mt19937_64 random(13);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int tried = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    Config q = character->standingPose({0, 0.9, 0}, {1, 0, 0});
+    for (int j = 2; j < character->dof(); ++j)  // lean and joints; the bend near its limit every fourth trial
+      q[j] = character->lower(j) + (character->upper(j) - character->lower(j)) * (trial % 4 == 0 && j % 2 == 1 && j > 3 ? 0.999 : unit(random));
+    Pose pose;
+    character->forwardKinematics(q, pose);
+    for (int effector = 0; effector < kEffectorCount; ++effector) {
+      const int joint = character->skeleton().effectors[std::size_t(effector)].joint;
+      const double length = character->limbLength(effector);
+      const double distance = glm::length(pose[joint] - pose[character->limbRootJoint(effector)]);
+      if (distance > length - 1e-6) continue;  // a straight limb: the annulus' edge
+      ++tried;
+      Config attempt = q;
+      const std::vector<int> limb = character->limbCoordinates(effector);
+      for (int j : limb) attempt[j] = 0.5 * (character->lower(j) + character->upper(j));
+      ASSERT_TRUE(character->reach(attempt, effector, pose[joint])) << "trial " << trial << " effector " << effector;
+      for (int j : limb) EXPECT_NEAR(attempt[j], q[j], 1e-7);
+    }
+  }
+  EXPECT_GT(tried, 7000);
+}
+
 TEST(Planar10, ReachRefusesTargetsBeyondTheLimb) {
   auto character = makePlanar10(zPlane(), 1.0);
   Config q = character->standingPose({0, 0.9, 0}, {1, 0, 0});
