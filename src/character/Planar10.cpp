@@ -22,6 +22,8 @@ double wrap(double a) {
   return a;
 }
 
+constexpr double kRoughMargin = 0.02;  // [rad], far above the rounding of a bend's cosine
+
 // Coordinate ranges of a real adult (radians); root translation unbounded.
 struct Range {
   double lo, hi;
@@ -35,6 +37,12 @@ constexpr Range kRanges[kDof] = {
     {-0.5, 2.3}, {0.0, 2.5},     // left hip, knee
     {-0.5, 2.3}, {0.0, 2.5},     // right hip, knee
 };
+// cos(upper limit + kRoughMargin) of the elbows and of the knees (both sides alike).
+static_assert(kRanges[kLElbow].hi == kRanges[kRElbow].hi && kRanges[kLKnee].hi == kRanges[kRKnee].hi &&
+                  kRanges[kLElbow].hi + kRoughMargin < kPi && kRanges[kLKnee].hi + kRoughMargin < kPi,
+              "reach's rough bend test needs one upper limit per pair, below pi by its margin");
+const double kCosElbowPastLimit = std::cos(kRanges[kLElbow].hi + kRoughMargin);
+const double kCosKneePastLimit = std::cos(kRanges[kLKnee].hi + kRoughMargin);
 
 class Planar10 final : public CharacterModel {
  public:
@@ -141,15 +149,21 @@ class Planar10 final : public CharacterModel {
     const glm::dvec2 delta = toPlane(target) - root;
     const double distance = glm::length(delta);
     if (distance > l1 + l2 - 1e-9 || distance < std::fabs(l1 - l2) + 1e-9) return false;
-    const double base = std::atan2(delta.y, delta.x);
     const double cosBeta = (l1 * l1 + distance * distance - l2 * l2) / (2 * l1 * distance);
-    const double beta = std::acos(std::clamp(cosBeta, -1.0, 1.0));
-    // Knees fold the shin backwards, elbows fold the forearm forwards (see the header).
-    const double upperAngle = hand ? base - beta : base + beta;
+    const double clampedCosBeta = std::clamp(cosBeta, -1.0, 1.0);
     const double down = torsoAngle + kPi;
-    const double first = wrap(upperAngle - down);
     const int c1 = hand ? (left ? kLShoulder : kRShoulder) : (left ? kLHip : kRHip);
     const int c2 = c1 + 1;
+    // The elbow or knee bends by the angle the law of cosines gives (in [0, pi], where cos
+    // falls): a cosine below that of the upper limit plus kRoughMargin is a bend the exact
+    // test below rejects too, found here without its three inverse trigonometric calls.
+    const double cosBend = (distance * distance - l1 * l1 - l2 * l2) / (2 * l1 * l2);
+    if (cosBend < (hand ? kCosElbowPastLimit : kCosKneePastLimit)) return false;
+    const double base = std::atan2(delta.y, delta.x);
+    const double beta = std::acos(clampedCosBeta);
+    // Knees fold the shin backwards, elbows fold the forearm forwards (see the header).
+    const double upperAngle = hand ? base - beta : base + beta;
+    const double first = wrap(upperAngle - down);
     // Most failed reaches fail here (a hip or shoulder past its limit): before the rest's trig.
     if (first < kRanges[c1].lo || first > kRanges[c1].hi) return false;
     const glm::dvec2 middle = root + l1 * dir(upperAngle);
