@@ -64,6 +64,7 @@ def fetch(package, cache):
             raise CorpusError("package %s: apt-get download failed: %s" % (package, reason))
     partial = target + ".partial"
     shutil.rmtree(partial, ignore_errors=True)
+    os.makedirs(os.path.dirname(partial), exist_ok=True)  # dpkg-deb -x makes only the last level
     r = subprocess.run(["dpkg-deb", "-x", os.path.join(debs, sorted(existing)[-1]), partial],
                        capture_output=True, text=True)
     if r.returncode != 0:
