@@ -2,14 +2,15 @@
 # Plans every scene of the real-mesh corpus (bench/corpus/make_corpus.py, docs/corpus.md) over
 # several seeds, verifies each solved motion, and prints per scene solved/verified, then the
 # success rate over all runs and the median and worst plan time of the verified runs.
-#   [JOBS=2] [SEEDS=3] [LIMIT=60] [ONLY=name,name] [CORPUS=3d] bench/corpus_run.sh
+#   [JOBS=2] [SEEDS=3] [LIMIT=60] [ONLY=name,name] [CORPUS=3d] [CLAMBER=path] bench/corpus_run.sh
+# CLAMBER: another binary than build/tools/clamber (e.g. a baseline to compare with).
 # Runs at nice 10 (the machine is shared). Outputs stay in CACHE/runs/SCENE/SEED/ (motion,
 # report, preview, stderr) for a look at the failures; CACHE as in make_corpus.py.
 # CORPUS=3d runs the 3D corpus instead (bench/corpus3d/make_corpus3d.py, CACHE/scenes3d/ and
 # CACHE/runs3d/; bench/corpus3d_run.sh, docs/corpus3d.md).
 set -uo pipefail
 cd "$(dirname "$0")/.."
-clamber=$PWD/build/tools/clamber
+clamber=${CLAMBER:-$PWD/build/tools/clamber}
 [ -x "$clamber" ] || { echo "build first: tools/test or cmake --build build" >&2; exit 2; }
 cache=${CLAMBER_CORPUS_CACHE:-$HOME/.cache/clamber-corpus}
 export CLAMBER_CORPUS_CACHE=$cache
