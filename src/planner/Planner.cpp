@@ -1328,9 +1328,17 @@ void Search::startPosture() {
   const bool supported = scene.startMode == Mode::Walk ? state_.contacts.footCount() > 0
                          : scene.startMode == Mode::Swing ? state_.contacts.handCount() > 0
                                                           : state_.contacts.count() >= 2;
-  if (!supported && scene.startMode == Mode::Walk && env_.section)
+  if (!supported && scene.startMode == Mode::Walk && env_.section) {
+    int near = 0, footholds = 0;  // grasp points within 1 m of the ground under the root
+    if (const std::optional<glm::dvec3> ground = groundBelow(*env_.section, scene.startRoot))
+      for (const GraspPoint& g : env_.grasps)
+        if (glm::length(g.p - *ground) <= 1.0) {
+          ++near;
+          footholds += canUse(Mode::Walk, kLeftFoot, g, params_.locomotion) ? 1 : 0;
+        }
     throw InputError(scene.path, describeUnstandableStart(*env_.section, character_, scene.character,
-                                                          scene.startRoot, scene.sceneFrame));
+                                                          scene.startRoot, scene.sceneFrame, near, footholds));
+  }
   if (!supported)
     throw InputError(scene.path, std::string("start: unsupported: no hold within reach of start.root for mode ") +
                                      modeName(scene.startMode));

@@ -47,8 +47,8 @@ std::optional<glm::dvec3> groundBelow(const Section& section, const glm::dvec3& 
 
 std::string describeUnstandableStart(const Section& section, const CharacterModel& character,
                                      const std::string& characterName, const glm::dvec3& root,
-                                     const WorldFrame& sceneFrame) {
-  char text[320];
+                                     const WorldFrame& sceneFrame, int graspsNear, int footholdsNear) {
+  char text[480];
   const std::optional<glm::dvec3> ground = groundBelow(section, root);
   const StandingRange range = standingPelvisRange(character, section.plane);
   char stands[160];
@@ -66,9 +66,15 @@ std::string describeUnstandableStart(const Section& section, const CharacterMode
   }
   const double height = glm::dot(root - *ground, section.plane.v);
   const glm::dvec3 at = sceneFrame.toFile(*ground);
+  // Standing height within the range: then it is the footing, not the height, that fails
+  // (a floor whose section gives no walkable load point: a surface taken to face down).
+  char footing[160] = "";
+  if (range.min <= range.max && height >= range.min && height <= range.max && graspsNear >= 0)
+    std::snprintf(footing, sizeof footing, "; but no foothold lies within 1 m of the ground there (%d grasp points, %d walkable)",
+                  graspsNear, footholdsNear);
   std::snprintf(text, sizeof text,
-                "start.root: unsupported: the pelvis is %.3f m above the ground at (%.3g, %.3g, %.3g); %s",
-                height, at.x + 0.0, at.y + 0.0, at.z + 0.0, stands);
+                "start.root: unsupported: the pelvis is %.3f m above the ground at (%.3g, %.3g, %.3g); %s%s",
+                height, at.x + 0.0, at.y + 0.0, at.z + 0.0, stands, footing);
   return text;
 }
 

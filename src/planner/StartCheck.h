@@ -26,10 +26,13 @@ StandingRange standingPelvisRange(const CharacterModel& character, const PlaneFr
 std::optional<glm::dvec3> groundBelow(const Section& section, const glm::dvec3& root);
 
 // "start.root: unsupported: the pelvis is 0.985 m above the ground at (0.7, 0, 0); planar10
-// stands with its pelvis 0.40-0.94 m above it" (or "no ground below ..."). `root` is in the
-// internal frame; `sceneFrame` writes points in the scene's own axes.
+// stands with its pelvis 0.40-0.94 m above it" (or "no ground below ..."). When the pelvis is
+// within that range, the cause is the footing: "...; but no grasp point within 1 m of the
+// ground there is a foothold (N grasp points, none walkable)", from `graspsNear` (grasp points
+// within 1 m of the ground point) and `footholdsNear` (those a walking foot may hold).
+// `root` is in the internal frame; `sceneFrame` writes points in the scene's own axes.
 std::string describeUnstandableStart(const Section& section, const CharacterModel& character,
                                      const std::string& characterName, const glm::dvec3& root,
-                                     const WorldFrame& sceneFrame);
+                                     const WorldFrame& sceneFrame, int graspsNear = -1, int footholdsNear = -1);
 
 }  // namespace clamber
