@@ -64,6 +64,7 @@ def fetch(package, cache):
             raise CorpusError("package %s: apt-get download failed: %s" % (package, reason))
     partial = target + ".partial"
     shutil.rmtree(partial, ignore_errors=True)
+    os.makedirs(os.path.dirname(partial), exist_ok=True)  # dpkg-deb -x makes only the last level
     r = subprocess.run(["dpkg-deb", "-x", os.path.join(debs, sorted(existing)[-1]), partial],
                        capture_output=True, text=True)
     if r.returncode != 0:
@@ -244,6 +245,50 @@ SCENES = [
      "source": ("cgal", "blobby.off", 1.5), "plane": ("y", 0.0), "start": (-4.0, 0.1), "goal": (4.0, 0.1)},
     {"name": "rock-top-1.2", "covers": "rounded rock 1.2 m high: stand on its top",
      "source": ("cgal", "ellipe0.003.off", 1.2), "plane": ("y", 0.0), "start": (-3.5, 0.1), "goal": (0.0, None)},
+    # The fresh set (session 11, 2026-12-17): scenes no rule was tuned on, planned first with
+    # the planner as it stood (docs/corpus.md, "The fresh set"). OpenArena windows from
+    # find_windows.py on levels not used above; other ETR courses and columns (a 4-row window
+    # whose row-to-row slopes agree within 8 degrees); other CGAL meshes as rocks.
+    {"name": "fr-oa-stairs-0.3", "covers": "stairs up, 6 risers of 0.30 m, interior",
+     "source": ("openarena", "oasago1"), "plane": ("x", -31.5), "start": (16.65, 3.1), "goal": (10.65, 4.95)},
+    {"name": "fr-oa-stairs-0.2", "covers": "stairs up, 5 risers of 0.20 m, interior",
+     "source": ("openarena", "sleekgrinder"), "plane": ("x", 3.5), "start": (-11.81, -2.55), "goal": (-5.81, -1.55)},
+    {"name": "fr-oa-stairs-0.4", "covers": "stairs up, 4 risers of 0.41 m and a 27 deg ramp",
+     "source": ("openarena", "oa_minia"), "plane": ("x", -23.5), "start": (0.83, 1.7), "goal": (6.83, 3.1)},
+    {"name": "fr-oa-rise-0.4", "covers": "single rise 0.41 m, outdoors",
+     "source": ("openarena", "sleekgrinder"), "plane": ("x", -6.5), "start": (-10.81, 8.8), "goal": (-4.81, 9.2)},
+    {"name": "fr-oa-ledge-0.8", "covers": "ledge 0.82 m to climb onto, interior",
+     "source": ("openarena", "sleekgrinder"), "plane": ("x", 19.5), "start": (-5.81, -3.4), "goal": (-11.81, -2.55)},
+    {"name": "fr-oa-drop-1.0", "covers": "drop 1.02 m, interior",
+     "source": ("openarena", "sleekgrinder"), "plane": ("x", 7.5), "start": (-5.81, -0.5), "goal": (0.19, -1.55)},
+    {"name": "fr-etr-13-down", "covers": "terrain slope 13 deg, down (el_reto)",
+     "source": ("etr", "el_reto", 25.3, (533, 537)), "plane": ("x", 0.0), "start": (1.0, None), "goal": (7.0, None)},
+    {"name": "fr-etr-23-down", "covers": "terrain slope 23 deg, down (milos_castle)",
+     "source": ("etr", "milos_castle", 13.8, (13, 17)), "plane": ("x", 0.0), "start": (1.0, None), "goal": (8.3, None)},
+    {"name": "fr-etr-24-up", "covers": "terrain slope 24 deg, up (wild_mountains)",
+     "source": ("etr", "wild_mountains", 25.3, (374, 378)), "plane": ("x", 0.0), "start": (11.0, None), "goal": (1.0, None)},
+    {"name": "fr-etr-39-down", "covers": "terrain slope 39 deg, down (path_of_daggers)",
+     "source": ("etr", "path_of_daggers", 27.7, (69, 73)), "plane": ("x", 0.0), "start": (1.0, None), "goal": (8.3, None)},
+    {"name": "fr-etr-47-down", "covers": "terrain slope 47 deg, down (downhill_fear)",
+     "source": ("etr", "downhill_fear", 15.3, (110, 114)), "plane": ("x", 0.0), "start": (1.0, None), "goal": (7.0, None)},
+    {"name": "fr-etr-52-up", "covers": "terrain slope 52 deg, up (el_reto)",
+     "source": ("etr", "el_reto", 25.3, (969, 973)), "plane": ("x", 0.0), "start": (1.0, None), "goal": (7.0, None)},
+    {"name": "fr-etr-56-up", "covers": "terrain slope 56 deg, up (hippo_run)",
+     "source": ("etr", "hippo_run", 7.3, (569, 573)), "plane": ("x", 0.0), "start": (7.0, None), "goal": (1.0, None)},
+    {"name": "fr-rock-pyramid-0.7", "covers": "pyramid 0.7 m high to step over",
+     "source": ("cgal", "pyramid.off", 0.7), "plane": ("y", 0.0), "start": (-4.0, 0.1), "goal": (4.0, 0.1)},
+    {"name": "fr-rock-cheese-0.6", "covers": "block 0.6 m high with holes (cheese) to get over",
+     "source": ("cgal", "cheese.off", 0.6), "plane": ("y", 0.0), "start": (-4.0, 0.1), "goal": (4.0, 0.1)},
+    {"name": "fr-rock-blob-0.9", "covers": "rounded boulder 0.9 m high to get over (blob-closed)",
+     "source": ("cgal", "blob-closed.off", 0.9), "plane": ("y", 0.0), "start": (-4.0, 0.1), "goal": (4.0, 0.1)},
+    {"name": "fr-rock-octa-1.0", "covers": "octahedron 1.0 m high on its tip, undercut, to get over",
+     "source": ("cgal", "octahedron.off", 1.0), "plane": ("y", 0.0), "start": (-4.0, 0.1), "goal": (4.0, 0.1)},
+    {"name": "fr-rock-fandisk-1.0", "covers": "machined part 1.0 m high, flat-topped, to get over",
+     "source": ("cgal", "fandisk.off", 1.0), "plane": ("y", 0.0), "start": (-4.0, 0.1), "goal": (4.0, 0.1)},
+    {"name": "fr-rock-ico-1.4", "covers": "faceted boulder 1.4 m high (icosahedron) to climb over",
+     "source": ("cgal", "icosahedron.off", 1.4), "plane": ("y", 0.0), "start": (-4.0, 0.1), "goal": (4.0, 0.1)},
+    {"name": "fr-rock-mushroom-1.6", "covers": "mushroom 1.6 m high, overhanging cap, to get over",
+     "source": ("cgal", "mushroom.off", 1.6), "plane": ("y", 0.0), "start": (-4.0, 0.1), "goal": (4.0, 0.1)},
 ]
 
 
