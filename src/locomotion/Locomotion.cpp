@@ -116,26 +116,6 @@ bool Locomotion::footholdNear(const glm::dvec3& p, double feet, double highest) 
   return false;
 }
 
-bool Locomotion::stepUpAhead(const Contacts& contacts) const {
-  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
-  const glm::dvec3 up = kinematics_.up();
-  int foot = -1;
-  for (int e = kLeftFoot; e <= kRightFoot; ++e)
-    if (contacts.holds(e) && (foot < 0 || glm::dot(grasps[std::size_t(contacts.grasp[std::size_t(e)])].p, up) >
-                                              glm::dot(grasps[std::size_t(foot)].p, up)))
-      foot = contacts.grasp[std::size_t(e)];
-  if (foot < 0) return false;
-  const glm::dvec3 from = grasps[std::size_t(foot)].p;
-  for (std::size_t f = 0; f < grasps.size(); ++f) {
-    glm::dvec3 d = grasps[f].p - from;
-    const double rise = glm::dot(d, up);
-    if (rise < 0.05 || rise > params_.stepRise + 0.02 || !standable(grasps[f], params_) || !headroom_[f]) continue;
-    d -= rise * up;
-    if (glm::length(d) < params_.stepLength && graspPotential_[f] < graspPotential_[std::size_t(foot)]) return true;
-  }
-  return false;
-}
-
 bool Locomotion::hasHeadroom(const glm::dvec3& p) const {
   const glm::dvec3 up = kinematics_.up();
   return !kinematics_.environment().collision->segmentHits(glm::vec3(p + 0.05 * up), glm::vec3(p + params_.headroom * up));
@@ -211,14 +191,9 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     for (int e = kLeftHand; e <= kRightHand; ++e) {
       if (!after.holds(e) || before.holds(e)) continue;
       const GraspPoint& hand = held(after, e);
-      const double above = glm::dot(hand.p, kinematics_.up()) - feet;
-      const bool lowRise = above <= params_.stepRise + 0.02 && footholdNear(hand.p, feet, feet + params_.stepRise);
-      // Up a steep slope, not head first down one: a friction hold below the feet is no
-      // reason to go down on all fours (the way down a slope too steep to walk is the crab,
-      // entered at its brink, ScrambleDown.cpp). Far holds down a walkable 39 degree slope
-      // with steeper patches crowded the walking steps out of every round.
-      const bool downhill = above < -0.1;
-      if ((frictionHold(hand, params_) && !lowRise && !downhill) || ceilingAhead(hand.p, heading(before, after))) return true;
+      const bool lowRise = glm::dot(hand.p, kinematics_.up()) - feet <= params_.stepRise + 0.02 &&
+                           footholdNear(hand.p, feet, feet + params_.stepRise);
+      if ((frictionHold(hand, params_) && !lowRise) || ceilingAhead(hand.p, heading(before, after))) return true;
     }
     return false;
   }
@@ -265,10 +240,6 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
       if (glm::dot(grasps[std::size_t(g)].p, up) - feet <= params_.stepRise + 0.02 &&
           (stepEdge_[std::size_t(g)] || footholdNear(grasps[std::size_t(g)].p, feet, feet + params_.stepRise)))
         return false;
-      // Nor the edge of a higher stair while the next stair is a walking step up: a flight
-      // of 0.3 m risers has an edge 0.6-0.9 m above the feet within reach at every step, and
-      // a walker grabbed it and climbed the stairs on all fours.
-      if (stepEdge_[std::size_t(g)] && stepUpAhead(before)) return false;
       return upness(held(after, e)) < params_.steepCosine;
     }
     return false;

@@ -141,10 +141,6 @@ class Locomotion {
   // higher than `highest`, within a walking stride of p horizontally: a low hold there is on
   // a rise to step onto (a rounded boulder's flank), not on a wall rising from the floor.
   bool footholdNear(const glm::dvec3& p, double feet, double highest) const;
-  // A walking step up is open to the higher held foot: a standable foothold with headroom
-  // 5 cm to stepRise above it, within stepLength of it horizontally and nearer the goal
-  // (the next stair of a flight).
-  bool stepUpAhead(const Contacts& contacts) const;
   // Height of the higher held foot (-inf with no foot held) [m].
   double higherFoot(const Contacts& contacts) const;
   bool withinStepWidth(const Pose& pose, const Contacts& contacts, int foot, const glm::dvec3& target) const;
