@@ -9,7 +9,7 @@
 # CACHE/runs3d/; bench/corpus3d_run.sh, docs/corpus3d.md).
 set -uo pipefail
 cd "$(dirname "$0")/.."
-clamber=$PWD/build/tools/clamber
+clamber=${CLAMBER:-$PWD/build/tools/clamber}  # CLAMBER=/path/to/binary: another build (a reference)
 [ -x "$clamber" ] || { echo "build first: tools/test or cmake --build build" >&2; exit 2; }
 cache=${CLAMBER_CORPUS_CACHE:-$HOME/.cache/clamber-corpus}
 export CLAMBER_CORPUS_CACHE=$cache

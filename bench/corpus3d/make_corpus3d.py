@@ -57,6 +57,31 @@ SCENES = [
     # to scramble and mantle onto, the goal standing on its top.
     {"name": "rock3d-top-1.5", "kind": "real rock 1.5 m high, rounded rim: climb onto its top",
      "source": ("cgal", "blobby.off", 1.5), "start": (-3.5, 0.0, 0.5), "goal": (0.4, -0.1, 2.0)},
+    # Session 11's fresh set (issues 9/11): scenes no 3D rule was tuned on, to measure how
+    # general the 3D planner is. The windows are the 2D corpus's sections (bench/corpus/
+    # make_corpus.py, found by find_windows.py) taken whole in 3D, the ends on the floors the
+    # 2D scenes stand on, and a second CGAL rock of another shape. Two starts were moved after
+    # the first try (docs/corpus3d.md): oa3d-rise-0.65's (32.48 -> 33.23: 6 cm from a 0.3 m
+    # block, the standing humanoid collided) and oa3d-ledge-1.4's (28.98 -> 29.98: on a 22 deg
+    # slope 0.2 m from the rim's foot, no standing place with both feet down).
+    {"name": "oa3d-rise-0.2", "kind": "fresh: a single step-up of 0.2 m", "fresh": True,
+     "source": ("openarena", "ps37ctf2"), "start": (-25.5, 15.53, 0.1), "goal": (-25.5, 21.53, 0.3)},
+    {"name": "oa3d-rise-0.65", "kind": "fresh: a rise of 0.65 m to climb onto", "fresh": True,
+     "source": ("openarena", "oa_shouse"), "start": (-11.5, 33.23, 7.6), "goal": (-11.5, 26.48, 8.2)},
+    {"name": "oa3d-ledge-0.8", "kind": "fresh: a ledge of 0.81 m to climb onto", "fresh": True,
+     "source": ("openarena", "czest1dm"), "start": (-1.5, 18.12, -2.4), "goal": (-1.5, 12.12, -1.6)},
+    {"name": "oa3d-ledge-1.4", "kind": "fresh: a ledge of 1.4-1.5 m over a 22 deg slope, its rim 45 deg to the way", "fresh": True,
+     "source": ("openarena", "oa_shouse"), "start": (-15.5, 29.98, 6.8), "goal": (-15.5, 22.98, 8.2)},
+    {"name": "oa3d-drop-1.6", "kind": "fresh: a drop of 1.63 m, interior", "fresh": True,
+     "source": ("openarena", "czest1dm"), "start": (-27.5, 21.12, 0.05), "goal": (-27.5, 27.12, -1.6)},
+    {"name": "oa3d-drop-2.0", "kind": "fresh: a drop of 1.98 m", "fresh": True,
+     "source": ("openarena", "oa_shouse"), "start": (-17.5, 20.98, 8.2), "goal": (-17.5, 26.98, 6.3)},
+    {"name": "oa3d-low-ceiling", "kind": "fresh: the 2D section's 1.42 m ceiling, a pillar's foot in 3D (walked round)", "fresh": True,
+     "source": ("openarena", "czest1dm"), "start": (-9.81, 35.5, -2.4), "goal": (-3.81, 35.5, -2.4)},
+    {"name": "oa3d-gap", "kind": "fresh: the 2D section's floor gap, a narrow hole in 3D (walked beside)", "fresh": True,
+     "source": ("openarena", "oa_shouse"), "start": (2.5, -47.52, 15.5), "goal": (2.5, -42.0, 15.5)},
+    {"name": "rock3d-top-1.2", "kind": "fresh: another rock (CGAL's ellipsoid, 1.2 m): onto its top", "fresh": True,
+     "source": ("cgal", "ellipe0.003.off", 1.2), "start": (-3.5, 0.0, 0.5), "goal": (0.0, 0.0, 2.0)},
 ]
 
 
@@ -226,6 +251,7 @@ def main():
     args = parser.parse_args()
     only = {n for n in args.only.split(",") if n}
     os.makedirs(os.path.join(args.cache, "scenes3d"), exist_ok=True)
+    os.makedirs(os.path.join(args.cache, "unpacked"), exist_ok=True)  # make_corpus.fetch unpacks below it
     meshes, failures, rows = {}, [], []
     for spec in SCENES:
         if only and spec["name"] not in only:
