@@ -1,7 +1,9 @@
 #include "geometry/Orientation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -46,9 +48,88 @@ std::vector<std::size_t> downFacingUnderOpenSky(const TriangleMesh& mesh) {
 std::size_t countDownFacingUnderOpenSky(const TriangleMesh& mesh) { return downFacingUnderOpenSky(mesh).size(); }
 
 std::size_t orientByFreeSpace(TriangleMesh& mesh) {
-  const std::vector<std::size_t> faces = downFacingUnderOpenSky(mesh);
-  for (std::size_t f : faces) std::swap(mesh.triangles[f].y, mesh.triangles[f].z);
-  return faces.size();
+  const std::size_t count = mesh.triangles.size();
+  if (count == 0) return 0;
+  // Weld by exact position (a soup of separate faces, as STL stores them, joins here too).
+  std::map<std::array<float, 3>, unsigned> weld;
+  std::vector<unsigned> id(mesh.vertices.size());
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const glm::vec3& p = mesh.vertices[v];
+    id[v] = weld.emplace(std::array<float, 3>{p.x, p.y, p.z}, unsigned(weld.size())).first->second;
+  }
+  // Edges shared by exactly two faces; each face's direction along it (+1 from the lower id).
+  struct Use {
+    std::size_t face;
+    int direction;
+  };
+  std::map<std::pair<unsigned, unsigned>, std::vector<Use>> edges;
+  for (std::size_t f = 0; f < count; ++f) {
+    const glm::uvec3& t = mesh.triangles[f];
+    const unsigned corner[3] = {id[t.x], id[t.y], id[t.z]};
+    for (int k = 0; k < 3; ++k) {
+      const unsigned a = corner[k], b = corner[(k + 1) % 3];
+      if (a == b) continue;
+      edges[{std::min(a, b), std::max(a, b)}].push_back({f, a < b ? 1 : -1});
+    }
+  }
+  std::vector<std::vector<Use>> across(count);  // neighbour and whether it runs the same way
+  for (const auto& [key, uses] : edges) {
+    if (uses.size() != 2 || uses[0].face == uses[1].face) continue;  // open or non-manifold
+    const int same = uses[0].direction == uses[1].direction ? 1 : 0;
+    across[uses[0].face].push_back({uses[1].face, same});
+    across[uses[1].face].push_back({uses[0].face, same});
+  }
+  // Components wound consistently: flipped[f] relative to the input, from the component's
+  // first face (breadth first; a non-orientable strip keeps the first verdict met).
+  std::vector<int> component(count, -1);
+  std::vector<char> flipped(count, 0);
+  int components = 0;
+  for (std::size_t seed = 0; seed < count; ++seed) {
+    if (component[seed] >= 0) continue;
+    std::vector<std::size_t> queue{seed};
+    component[seed] = components;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const std::size_t f = queue[head];
+      for (const Use& n : across[f])
+        if (component[n.face] < 0) {
+          component[n.face] = components;
+          flipped[n.face] = char(flipped[f] ^ n.direction);  // same way along the edge: flip it
+          queue.push_back(n.face);
+        }
+    }
+    ++components;
+  }
+  // Evidence per component, by area, in its consistent winding: faces under open sky whose
+  // normal points down (wound the wrong way) against those whose normal points up.
+  glm::vec3 lo(HUGE_VALF), hi(-HUGE_VALF);
+  for (const glm::vec3& v : mesh.vertices) lo = glm::min(lo, v), hi = glm::max(hi, v);
+  const float lift = 1e-4f * glm::length(hi - lo) + 1e-5f;
+  const CollisionWorld world(mesh);
+  std::vector<double> wrong(std::size_t(components), 0.0), right(std::size_t(components), 0.0);
+  for (std::size_t f = 0; f < count; ++f) {
+    const glm::uvec3& t = mesh.triangles[f];
+    glm::vec3 n = glm::cross(mesh.vertices[t.y] - mesh.vertices[t.x], mesh.vertices[t.z] - mesh.vertices[t.x]);
+    const float length = glm::length(n);
+    if (!(length > 0.0f)) continue;
+    if (flipped[f]) n = -n;
+    if (std::abs(n.y / length) <= -kDownFacing) continue;  // steep: no verdict
+    const glm::vec3 centre = (mesh.vertices[t.x] + mesh.vertices[t.y] + mesh.vertices[t.z]) / 3.0f;
+    if (world.segmentHits(glm::vec3(centre.x, centre.y + lift, centre.z), glm::vec3(centre.x, hi.y + 1.0f, centre.z)))
+      continue;
+    (n.y < 0.0f ? wrong : right)[std::size_t(component[f])] += 0.5 * double(length);
+  }
+  // A component with evidence takes its consistent winding, turned over as a whole when more
+  // of its open-sky area faces down; one without any keeps the input's.
+  std::size_t changed = 0;
+  for (std::size_t f = 0; f < count; ++f) {
+    const std::size_t c = std::size_t(component[f]);
+    if (wrong[c] == 0.0 && right[c] == 0.0) continue;
+    if ((flipped[f] != 0) != (wrong[c] > right[c])) {
+      std::swap(mesh.triangles[f].y, mesh.triangles[f].z);
+      ++changed;
+    }
+  }
+  return changed;
 }
 
 namespace {

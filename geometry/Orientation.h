@@ -1,11 +1,13 @@
 #pragma once
 // Orienting faces by free space: game and scan data often wind whole surfaces the wrong way
-// (an open terrain with every normal facing down). Grasp extraction needs outward normals,
-// so a face whose normal points down while the space straight above it is open (a vertical
-// segment from just above its centre to above the mesh's top meets no surface) is taken to
-// be the top of something, wound the wrong way, and flipped. A down-facing face with
-// something above it (a ceiling under its roof, a box's bottom under its top) is kept.
-// Ambiguous by design: a single-sided roof seen from below also gets flipped up.
+// (an open terrain with every normal facing down; a Quake III level, whose faces are wound
+// clockwise, with every normal into the solid). Grasp extraction needs outward normals.
+// Evidence: a face whose normal points down while the space straight above it is open (a
+// vertical segment from just above its centre to above the mesh's top meets no surface) is
+// the top of something wound the wrong way; one pointing up there is wound right. A
+// down-facing face with something above it (a ceiling under its roof, a box's bottom under
+// its top) gives no evidence. Ambiguous by design: a single-sided roof seen from below counts
+// as a top.
 
 #include <cstddef>
 
@@ -21,7 +23,13 @@ namespace clamber {
 // down-facing face.
 std::size_t countDownFacingUnderOpenSky(const TriangleMesh& mesh);
 
-// Flips those faces in place (swaps two indices); returns how many.
+// Orients the mesh in place (swaps two indices of a face); returns how many faces it turned.
+// Faces joined by edges two faces share (vertices welded by exact position) are first wound
+// consistently, each component as a whole; a component is then turned over when more of its
+// area under open sky faces down than up. So a wall or a ceiling wound into the solid turns
+// with the floor it joins (a level's ledge: its top under open sky, its face below the rim,
+// which the grasp edge pass needs wound as the top is). A component with no evidence keeps
+// the input's winding, face by face.
 std::size_t orientByFreeSpace(TriangleMesh& mesh);
 
 // 2D sections: the outward side of every segment. A section keeps no face normals, and the

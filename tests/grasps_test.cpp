@@ -189,6 +189,34 @@ TEST(Grasps, BoxLedgeHasHybridTopEdgesOnly) {
   EXPECT_EQ(topLoad, 46);
 }
 
+// A Quake III level winds every face clockwise (each normal into the solid): the box ledge
+// wound so, floor, top and faces alike, gives exactly the grasps of the one wound right. The
+// old rule (each down-facing face under open sky flipped by itself) turned the top and the
+// floor up and left the faces inwards, so the top edges had the same winding on both faces
+// and gave no hybrid points at all.
+TEST(Grasps, LedgeWoundClockwiseGivesTheSameGrasps) {
+  TriangleMesh right;
+  addBox(right, {-2.0, -0.1, -2.0}, {4.0, 0.0, 3.0});
+  addBox(right, {0.0, 0.0, 0.0}, {2.0, 1.0, 1.0});
+  TriangleMesh clockwise = right;
+  for (glm::uvec3& t : clockwise.triangles) std::swap(t.y, t.z);
+  EXPECT_GE(countDownFacingUnderOpenSky(clockwise), 2u);  // the box's top, at least
+  TriangleMesh turned = clockwise;
+  EXPECT_EQ(orientByFreeSpace(turned), clockwise.triangles.size());
+  EXPECT_EQ(turned.triangles, right.triangles);
+  const std::vector<GraspPoint> expected = extractGrasps(right), got = extractGrasps(clockwise);
+  ASSERT_GE(ofType(expected, GraspType::Hybrid).size(), 30u);  // the box's top edges: 22 + 8 toes
+  ASSERT_EQ(got.size(), expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].type, expected[i].type);
+    EXPECT_NEAR(glm::length(got[i].p - expected[i].p), 0.0, 1e-9);
+    EXPECT_NEAR(glm::length(got[i].n - expected[i].n), 0.0, 1e-9);
+  }
+  // Wound right, nothing turns.
+  TriangleMesh same = right;
+  EXPECT_EQ(orientByFreeSpace(same), 0u);
+}
+
 // A wall (face x = 0) with two jugs stuck to it, 0.35 m apart as on a climbing route:
 // boxes `depth` deep and 0.05 m tall, tops at y = 1.5 and 1.85, z in [0.4, 1.6].
 TriangleMesh wallWithJugs(double depth) {

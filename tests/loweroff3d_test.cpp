@@ -34,6 +34,7 @@ using json = nlohmann::json;
 
 const std::string kLedgeDown = std::string(CLAMBER_SOURCE_DIR) + "/meshes/ledgedown3d/scene.json";
 const std::string kDownClimb = std::string(CLAMBER_SOURCE_DIR) + "/meshes/downclimb3d/scene.json";
+const std::string kLedgeCw = std::string(CLAMBER_SOURCE_DIR) + "/meshes/ledgecw3d/scene.json";
 constexpr double kFaceX = 2.0, kTop = 2.4;  // tools/make_scenes.py ledgedown3d
 
 // ledgedown3d's two boxes with the ledge `height` high: a smooth face at x = 2, the start on
@@ -151,6 +152,31 @@ TEST(LowerOff, Ledgedown3dLowersOffHangsDropsAndWalksOn) {
     EXPECT_EQ(feetOnGround, 2) << seed;
     EXPECT_LT(glm::length(end.jointsWorld[0] - plan.environment->scene.goalRoot), plan.environment->scene.goalTolerance) << seed;
   }
+}
+
+// ledgecw3d: ledgedown3d wound clockwise, every normal into its solid, as Quake III levels
+// store their faces. Oriented solid by solid (geometry/Orientation.h), its rim has the hybrid
+// holds the lower-off needs, found as on ledgedown3d; seed 1 is planned and verified, walk,
+// climb, free, walk, with a frame hanging from both hands on the rim and nothing else. (Before,
+// only the down-facing tops were flipped, each by itself: no hold on the rim, no path.)
+TEST(LowerOff, LedgeWoundClockwiseIsLoweredOffAsTheOneWoundRight) {
+  const std::vector<FoundLowerOff> found = lowerOffsIn(kLedgeCw);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_NEAR(found[0].wall.wall.outward.x, 1.0, 1e-6);
+  EXPECT_NEAR(found[0].wall.edge.x, kFaceX, 1e-6);
+  const ScenePlan plan = planWithSeed(kLedgeCw, 1);
+  ASSERT_TRUE(solvedAndVerified(plan));
+  const PlanReport& report = plan.result.report;
+  ASSERT_EQ(segmentModes(report), (std::vector<Mode>{Mode::Walk, Mode::Climb, Mode::Free, Mode::Walk}));
+  const Motion& motion = plan.result.motion;
+  int hanging = 0;
+  for (std::size_t f = report.segments[1].firstFrame; f <= report.segments[1].lastFrame; ++f) {
+    const MotionFrame& frame = motion.frames[f];
+    if (holdsWith(frame, false) || frame.contacts.size() != 2) continue;
+    for (const Contact& c : frame.contacts) EXPECT_NEAR(motion.grasps[std::size_t(c.grasp)].p.y, kTop, 0.01) << f;
+    hanging += frame.jointsWorld[0].y < kTop - 0.8;
+  }
+  EXPECT_GT(hanging, 0);
 }
 
 // A 1.8 m ledge: too low for a full hang, the hands on the rim above the head, so the hang is
