@@ -182,7 +182,7 @@ PlanResult planChain(const Environment& env, const CharacterModel& character, co
                      unsigned long long seed, Clock::time_point searchEnd, Clock::time_point finishEnd,
                      const ProgressSink& progress, Clock::time_point started, const std::string& walkingFailure,
                      const std::vector<std::vector<Leg>>& tried, std::vector<Leg>& legs, int& failedLeg,
-                     bool& noWay) {
+                     bool& noWay, const PlanResult* stuckWalk) {
   const bool retrying = !tried.empty();
   failedLeg = -1, noWay = false;
   auto say = [&](const std::string& line) {
@@ -197,6 +197,12 @@ PlanResult planChain(const Environment& env, const CharacterModel& character, co
     if (!leg) break;
     legs.push_back(*leg);
     at = leg->exit;
+  }
+  // A walk the guide found and the steps could not make, with no obstacle leg on the way: the
+  // walk's own answer, as before the route looked further.
+  if (legs.empty() && stuckWalk) {
+    noWay = true;
+    return *stuckWalk;
   }
   // No wall with hand holds and no bars, but a top at chest height: scrambled up on its own
   // surface (ScrambleRoute.h), as before the scramble was a leg when it is the route's only one.
@@ -336,11 +342,21 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
                      const ProgressSink& progress) {
   const auto started = Clock::now();
   std::string walkingFailure;
+  // A walking route whose steps fail (the guide's walkable cells are a standing check, the
+  // steps a gait: a stair turned across the way, a ledge's side) is no route either: the
+  // obstacles along the way are looked for as when the guide finds none. Out of time, or with
+  // no obstacle leg, the walk's answer stands.
+  std::optional<PlanResult> stuckWalk;
   try {
-    return planAlongGuide(env, character, params, seed, searchEnd, finishEnd, progress);
+    PlanResult walked = planAlongGuide(env, character, params, seed, searchEnd, finishEnd, progress);
+    if (walked.report.solved || Clock::now() >= searchEnd) return walked;
+    walkingFailure = "the walk: " + walked.report.failureReason;
+    if (progress) progress("route: " + walkingFailure + "; looking for obstacles on the way");
+    stuckWalk = std::move(walked);
   } catch (const PlanningFailure& walking) {
     walkingFailure = walking.what();
   }
+  const PlanResult* stuck = stuckWalk ? &*stuckWalk : nullptr;
   // A leg that fails makes the route try the next obstacle from the place that leg started
   // from (a person who cannot lower off into the pit looks for another way on), the legs
   // after it found again; the first chain's failure is kept for the report.
@@ -349,13 +365,13 @@ PlanResult planRoute(const Environment& env, const CharacterModel& character, co
   int failedLeg = -1;
   bool noWay = false;
   PlanResult first = planChain(env, character, params, seed, searchEnd, finishEnd, progress, started, walkingFailure, tried,
-                               legs, failedLeg, noWay);
+                               legs, failedLeg, noWay, stuck);
   while (!first.report.solved && failedLeg >= 0 && Clock::now() < searchEnd) {
     tried.resize(std::size_t(failedLeg) + 1);  // the places after it change with the leg
     tried.back().push_back(legs[std::size_t(failedLeg)]);
     if (progress) progress("route: leg " + std::to_string(failedLeg + 1) + " failed; the next way on from its start");
     PlanResult next = planChain(env, character, params, seed, searchEnd, finishEnd, progress, started, walkingFailure, tried,
-                                legs, failedLeg, noWay);
+                                legs, failedLeg, noWay, stuck);
     if (noWay) break;
     if (next.report.solved) return next;
     // The walking guide's reason once: each chain's reason starts with it.
