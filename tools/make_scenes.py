@@ -1429,6 +1429,26 @@ def barsboulder3d():
     }
 
 
+def rise3d():
+    """A 0.65 m rise across the way in 3D (session 11, task rise3d): a smooth block 1.4 m deep
+    and as wide as the ground, its face x = 2, the goal on its top. Above the walker's high step
+    (0.42 m) and below chest height (0.8 m): hands on the top, a knee or a high foot onto it,
+    stand (docs/climb3d.md, "Rises of 0.45-0.8 m")."""
+    face_x, top = 2.0, 0.65
+    solids = [
+        box3d("ground", -1.0, 5.0, -0.2, 0.0, -2.0, 2.0),
+        box3d("block", face_x, face_x + 1.4, 0.0, top, -2.0, 2.0),
+    ]
+    return {
+        "dir": "rise3d", "mesh": "rise3d.obj", "space": "3d", "character": "humanoid",
+        "title": "rise3d: hands on a 0.65 m smooth block across the way, a knee or a foot up, stand",
+        "solids": solids, "grasps": "auto",
+        "start": {"root": [0.0, PELVIS_3D, 0.0], "mode": "walk"},
+        "goal": {"root": [face_x + 0.8, top + PELVIS_3D, 0.0], "tolerance": 0.3},
+        "voxel": 0.05,
+    }
+
+
 # --------------------------------------------------------------------------------------------
 
 def stepoff3d():
@@ -1492,7 +1512,7 @@ def main():
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
-                  barsboulder3d(), ledgecw3d()):
+                  barsboulder3d(), ledgecw3d(), rise3d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -44,7 +45,12 @@ const double kFaceClear = 0.15;  // and at least this far before the face (the t
 // The walk to the foot stops this far short of the standing start and steps up to it: a
 // walker's stride there has a foot ahead whose knee meets a bulging rock as it steps [m].
 const double kStepUp = 0.25;
-const double kTopLow = 0.8, kTopHigh = 1.7;  // a top at chest height: this far above the ground at the foot [m]
+const double kTopLow = 0.45, kTopHigh = 1.7;  // a top between a high step and a climb: this far above the ground at the foot [m]
+// A top lower than this above the ground at its foot is a rise below chest height (docs/climb3d.md,
+// "Rises of 0.45-0.8 m"): the hands go onto it just past its near rim, not as far as they reach
+// (bent over a low top, the far hand's forearm meets the top), and a foot comes up beside them [m].
+const double kChestHigh = 0.8;
+const double kLowHandsPastRim = 0.35;  // the hands on a low top at most this far past its rim [m]
 const double kTopSearch = 1.5;  // a route looks for the top this far beyond the face [m]
 const double kOnTop = 0.3;      // and for its next leg this far on from the top's rim [m]
 
@@ -81,8 +87,9 @@ class Scramble {
   // Candidate holds lie kSpacing apart along the way from `origin` (a place on it fixed by the
   // rock, so that the holds do not shift with where the walk started).
   Scramble(const Environment& env, const CharacterModel& character, const FoundScramble& found,
-           const glm::dvec3& origin, std::vector<GraspPoint>& grasps, Clock::time_point deadline)
-      : world_(*env.collision), character_(character), found_(found), grasps_(grasps),
+           const glm::dvec3& origin, std::vector<GraspPoint>& grasps, Clock::time_point deadline,
+           double handsUpTo = std::numeric_limits<double>::infinity())
+      : world_(*env.collision), character_(character), found_(found), grasps_(grasps), handsUpTo_(handsUpTo),
         deadline_(deadline), origin_(horizontal(origin)), right_(glm::cross(found.forward, kUp)),
         wall_{-found.forward, found.top}, pitch_(coordinateOf(character, "pitch")),
         lumbar_(coordinateOf(character, "lumbar_flexion")) {}
@@ -156,6 +163,10 @@ class Scramble {
     } else {
       for (double lift : {0.10, 0.16, 0.06}) vias.push_back(0.5 * (from + g.p) + normal * lift);
       vias.push_back(g.p + kUp * 0.12 - found_.forward * 0.12);  // just above and behind the new hold
+      // A foot from the ground onto a low top: the knee up before the face, the foot over the rim.
+      if (!isHand(e) && g.p.y > from.y + 0.3)
+        for (double back : {0.2, 0.3})
+          for (double up : {0.08, 0.16}) vias.push_back(g.p + kUp * up - found_.forward * back);
     }
     // A foot first straight off its hold along the hold's normal (its toe would catch a slope).
     ClimbKey start = key;
@@ -177,6 +188,21 @@ class Scramble {
     std::vector<std::pair<glm::dvec3, const Config*>> tries;  // (via, body)
     for (const Config* through : std::initializer_list<const Config*>{&middle, &to.q, &key.q})
       for (const glm::dvec3& via : vias) tries.push_back({via, through});
+    // A knee up onto a low top: an upright hip does not bend far enough, so the body leans over
+    // the hands, the pelvis a little lower and back, as a person's does for a high step.
+    std::vector<Config> stepping;
+    if (!isHand(e) && g.p.y > from.y + 0.3) {
+      const glm::dvec3 pelvis(key.q[0], key.q[1], key.q[2]);
+      for (double down : {0.05, 0.15})
+        for (double pitch : {0.35, 0.6}) {
+          Config q = body(pelvis - kUp * down - found_.forward * 0.05, pitch, 0.6);
+          for (int other = 0; other < kEffectorCount; ++other)
+            for (int j : character_.limbCoordinates(other)) q[j] = key.q[j];
+          stepping.push_back(q);
+        }
+    }
+    for (const Config& through : stepping)
+      for (const glm::dvec3& via : vias) tries.push_back({via, &through});
     for (const auto& [via, through] : tries) {
       if (Clock::now() > deadline_) return false;
       ClimbKey lifted = key;
@@ -427,6 +453,7 @@ class Scramble {
     const int held = key.hold[std::size_t(e)];
     const double at = held >= 0 ? along(grasps_[std::size_t(held)].p) : along(effectorAt(key.q, e));
     double limit = at + (held >= 0 ? kLimbMove : 2.0 * kLimbMove);  // a first grab reaches further
+    if (hand) limit = std::min(limit, handsUpTo_);
     if (!hand) {
       for (int h : {kLeftHand, kRightHand})
         if (key.hold[std::size_t(h)] >= 0) limit = std::min(limit, along(grasps_[std::size_t(key.hold[std::size_t(h)])].p) - kFeetBehindHands);
@@ -551,6 +578,7 @@ class Scramble {
   const CharacterModel& character_;
   const FoundScramble found_;
   std::vector<GraspPoint>& grasps_;
+  const double handsUpTo_;  // hands no further along than this (a low top's rim and a little) [m]
   const std::size_t firstOwn_ = grasps_.size();
   const Clock::time_point deadline_;
   const glm::dvec3 origin_, right_;
@@ -787,7 +815,11 @@ PlanResult planScrambleLeg(const Environment& env, const CharacterModel& charact
       failure = "no clear steps from the walk's end into the standing start at the rock's foot";
       continue;
     }
-    scramble.emplace(env, character, found, placeAt(places.front()), grasps, searchEnd);
+    double handsUpTo = std::numeric_limits<double>::infinity();
+    if (found.top - found.ground < kChestHigh)
+      if (const std::optional<double> rim = topRim(*env.collision, found.from, found))
+        handsUpTo = *rim - places.front() + kLowHandsPastRim;
+    scramble.emplace(env, character, found, placeAt(places.front()), grasps, searchEnd, handsUpTo);
     if (trace()) std::fprintf(stderr, "scramble: standing start %.2f m along (%zu frames of steps)\n", s, climbing.size());
     if (scramble->climb(key, climbing, stands)) {
       top = key;
