@@ -163,10 +163,6 @@ class Scramble {
     } else {
       for (double lift : {0.10, 0.16, 0.06}) vias.push_back(0.5 * (from + g.p) + normal * lift);
       vias.push_back(g.p + kUp * 0.12 - found_.forward * 0.12);  // just above and behind the new hold
-      // A foot from the ground onto a low top: the knee up before the face, the foot over the rim.
-      if (!isHand(e) && g.p.y > from.y + 0.3)
-        for (double back : {0.2, 0.3})
-          for (double up : {0.08, 0.16}) vias.push_back(g.p + kUp * up - found_.forward * back);
     }
     // A foot first straight off its hold along the hold's normal (its toe would catch a slope).
     ClimbKey start = key;
@@ -188,21 +184,6 @@ class Scramble {
     std::vector<std::pair<glm::dvec3, const Config*>> tries;  // (via, body)
     for (const Config* through : std::initializer_list<const Config*>{&middle, &to.q, &key.q})
       for (const glm::dvec3& via : vias) tries.push_back({via, through});
-    // A knee up onto a low top: an upright hip does not bend far enough, so the body leans over
-    // the hands, the pelvis a little lower and back, as a person's does for a high step.
-    std::vector<Config> stepping;
-    if (!isHand(e) && g.p.y > from.y + 0.3) {
-      const glm::dvec3 pelvis(key.q[0], key.q[1], key.q[2]);
-      for (double down : {0.05, 0.15})
-        for (double pitch : {0.35, 0.6}) {
-          Config q = body(pelvis - kUp * down - found_.forward * 0.05, pitch, 0.6);
-          for (int other = 0; other < kEffectorCount; ++other)
-            for (int j : character_.limbCoordinates(other)) q[j] = key.q[j];
-          stepping.push_back(q);
-        }
-    }
-    for (const Config& through : stepping)
-      for (const glm::dvec3& via : vias) tries.push_back({via, &through});
     for (const auto& [via, through] : tries) {
       if (Clock::now() > deadline_) return false;
       ClimbKey lifted = key;
