@@ -39,7 +39,7 @@ TEST(Scramble3d, FindsTheBoulderBetweenStartAndGoal) {
   EXPECT_LT(found->face, 2.05);
 }
 
-// A top lower than 0.8 m is stepped onto, one higher than 1.7 m is a wall: no scramble.
+// A top lower than 0.45 m is stepped onto, one higher than 1.7 m is a wall: no scramble.
 TEST(Scramble3d, NoScrambleWhereTheGoalIsOnTheGround) {
   Scene scene = loadScene(kBoulder);
   scene.goalRoot.y = 0.9;

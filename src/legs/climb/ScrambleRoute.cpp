@@ -41,16 +41,18 @@ const int kPressTries = 6;  // pressed postures tried before the gait gives up [
 // rim (standingPlaces; the rim less the reach, or the face less kFaceClear where that is
 // nearer): the first the gait goes up from is taken [m].
 const double kStandBack[] = {0.0, 0.05, 0.10, -0.05, 0.15, 0.20};
+const double kBodySide = 0.3;    // and the face looked for this far to either side of the way too [m]
 const double kFaceClear = 0.15;  // and at least this far before the face (the toes, the knees) [m]
 // The walk to the foot stops this far short of the standing start and steps up to it: a
 // walker's stride there has a foot ahead whose knee meets a bulging rock as it steps [m].
 const double kStepUp = 0.25;
 const double kTopLow = 0.45, kTopHigh = 1.7;  // a top between a high step and a climb: this far above the ground at the foot [m]
-// A top lower than this above the ground at its foot is a rise below chest height (docs/climb3d.md,
-// "Rises of 0.45-0.8 m"): the hands go onto it just past its near rim, not as far as they reach
-// (bent over a low top, the far hand's forearm meets the top), and a foot comes up beside them [m].
-const double kChestHigh = 0.8;
-const double kLowHandsPastRim = 0.35;  // the hands on a low top at most this far past its rim [m]
+// A top lower than this above the ground at its foot is a low top, about the standing hips'
+// height or less (docs/climb3d.md, "Rises of 0.45-1.0 m"): the hands go onto it just past its
+// near rim, not as far as they reach (bent over a low top, the far hand's forearm meets the top,
+// and the feet, kept behind the hands, find no hold) [m].
+const double kChestHigh = 1.0;
+const double kLowHandsPastRim = 0.45;  // the hands on a low top at most this far past its rim [m]
 const double kTopSearch = 1.5;  // a route looks for the top this far beyond the face [m]
 const double kOnTop = 0.3;      // and for its next leg this far on from the top's rim [m]
 
@@ -613,19 +615,31 @@ double reachAcross(const CharacterModel& character, double topAboveGround) {
 // across at the top's height (the hands' first grab then lands on the top), and a little
 // further back or nearer, never within kFaceClear of the face. Empty when the top has no rim
 // within 2 m of the face.
+std::optional<double> firstRise(const CollisionWorld& world, const glm::dvec3& from, const glm::dvec3& forward,
+                                double length, double ground, double probeTop, double depth);
+
 std::vector<double> standingPlaces(const CollisionWorld& world, const CharacterModel& character,
                                    const glm::dvec3& origin, const FoundScramble& found) {
   const std::optional<double> rim = topRim(world, origin, found);
   if (!rim) return {};
+  // The face nearest across the body's width: a rim slanting across the way (oa3d-ledge-0.8's,
+  // 30-45 degrees) comes nearer on one side than on the way itself, and the arm hanging on that
+  // side met it from every standing place measured on the way alone.
+  double face = found.face;
+  const glm::dvec3 right = glm::cross(found.forward, kUp);
+  for (double side : {-kBodySide, kBodySide})
+    if (const std::optional<double> there = firstRise(world, origin + right * side, found.forward, found.face + 0.3, found.ground,
+                                                      found.top + 1.0, found.top - found.ground + 1.5))
+      face = std::min(face, *there);
   // (A long flank puts the rim beyond a hand's reach from the foot: the hands take the
   // flank's holds first, and the body stands as near as the face allows.)
-  const double reach = std::min(*rim - reachAcross(character, found.top - found.ground), found.face - kFaceClear);
+  const double reach = std::min(*rim - reachAcross(character, found.top - found.ground), face - kFaceClear);
   if (trace())
     std::fprintf(stderr, "scramble: from (%.3f, %.3f) the face %.3f m along, the top's rim %.3f m, the standing start %.3f m\n",
                  origin.x, origin.z, found.face, *rim, reach);
   std::vector<double> places;
   for (double back : kStandBack)
-    if (reach - back <= found.face - kFaceClear) places.push_back(reach - back);
+    if (reach - back <= face - kFaceClear) places.push_back(reach - back);
   return places;
 }
 
@@ -703,6 +717,30 @@ std::optional<ScrambleAhead> findScrambleAhead(const Environment& env, const Cha
   }
   return std::nullopt;
 }
+
+namespace {
+
+// The standing start at the foot (DownClimb.h's standOnGround), else the same pose with its
+// pelvis 4 or 8 cm lower, the knees bent to the ground's holds: on an uneven floor before a
+// real rise (oa3d-rise-0.65) the standing pose's straight legs reach neither sole's ground.
+bool standAtFoot(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+                 const glm::dvec3& place, const glm::dvec3& facing, ClimbKey& key) {
+  if (standOnGround(grasps, character, world, place, facing, key)) return true;
+  const std::optional<double> ground = surfaceBelow(world, place, 1.0);
+  if (!ground) return false;
+  Pose pose;
+  const Landmarks& marks = character.landmarks();
+  character.forwardKinematics(character.standingPose(glm::dvec3(0.0), facing), pose);
+  const double height = -std::min(pose[marks.feet[0]].y, pose[marks.feet[1]].y);
+  for (double lower : {0.04, 0.08}) {
+    const std::size_t kept = grasps.size();
+    if (standingKey(grasps, character, world, glm::dvec3(place.x, *ground + height - lower, place.z), facing, key)) return true;
+    grasps.resize(kept);
+  }
+  return false;
+}
+
+}  // namespace
 
 PlanResult planScrambleRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                              const FoundScramble& found, unsigned long long seed, Clock::time_point searchEnd,
@@ -785,8 +823,11 @@ PlanResult planScrambleLeg(const Environment& env, const CharacterModel& charact
     if (Clock::now() > searchEnd) break;
     grasps = walkTo->motion.grasps;
     ClimbKey key;
-    if (!standOnGround(grasps, character, *env.collision, placeAt(s), found.forward, key)) {
-      if (trace()) std::fprintf(stderr, "scramble: no clear standing posture %.2f m along\n", s);
+    if (!standAtFoot(grasps, character, *env.collision, placeAt(s), found.forward, key)) {
+      if (trace()) {
+        std::fprintf(stderr, "scramble: no clear standing posture %.2f m along\n", s);
+        if (key.q.size > 0) traceNotClear(character, *env.collision, key);
+      }
       continue;
     }
     key.q[yaw] -= 2.0 * kPi * std::round((key.q[yaw] - facing) / (2.0 * kPi));

@@ -1,9 +1,9 @@
 #pragma once
 // Scrambling onto a rounded top in `clamber plan` (docs/climb3d.md, "3D scrambling onto a
 // boulder"): where walking has no route and no wall with hand holds or bars is found, an
-// obstacle whose top is 0.8-1.7 m above the ground at its foot — a boulder, a rock — is
-// scrambled up on its own surface. The parts, in order:
-// 1. The obstacle (findScramble): the ground under the goal 0.8-1.7 m above the ground under
+// obstacle whose top is 0.45-1.7 m above the ground at its foot — a boulder, a rock, a rise
+// too high for the walker's high step (0.42 m) — is scrambled up on its own surface. The parts:
+// 1. The obstacle (findScramble): the ground under the goal 0.45-1.7 m above the ground under
 //    the start, and the surface along the straight way rising from the one to the other.
 // 2. The walk to its foot (planAlongGuide) and steps (DownClimb.h's stepRound) into a standing
 //    start: the standing pose facing the way, its pelvis back from the top's near rim by a
@@ -15,7 +15,10 @@
 //    flank or the top, then a gait of one limb at a time (hands, then feet), each limb to the
 //    furthest point ahead it reaches with the body placed for its holds (upright over level
 //    feet, along the surface off it, pressed up over the hands, or near where it was), each
-//    move lifted off the surface; feet stay behind the hands. Where the feet find no hold in
+//    move lifted off the surface; feet stay behind the hands. On a top lower than 1.0 m the hands
+//    go at most 0.45 m past its near rim (docs/climb3d.md, "Rises of 0.45-1.0 m"); the
+//    standing start keeps clear of the face within 0.3 m to either side of the way, and bends
+//    its knees 4-8 cm where the straight legs miss the ground. Where the feet find no hold in
 //    reach from the ground, a press-up on the hands (the climbing top-out's): the feet let go
 //    and hang, the pelvis rises above the hands, then the feet go onto the flank's holds.
 //    It ends when both feet are within 25 degrees of level and 0.3 m of the top's height and
@@ -55,7 +58,7 @@ std::optional<FoundScramble> findScramble(const Environment& environment);
 
 // An obstacle a route from `from` towards `to` meets: the first place along the straight way
 // where the surface stands 0.3 m above the ground under `from` (the face), its top the
-// highest surface within 1.5 m beyond, 0.8-1.7 m above that ground; none when the first rise
+// highest surface within 1.5 m beyond, 0.45-1.7 m above that ground; none when the first rise
 // is lower or higher (a hill, a wall) or the top gives no standing place. `entry` is where
 // the route's walk to it ends (a step short of the scramble's standing start, `pelvisHeight`
 // above the ground), `exit` a place on the top 0.3 m on from where it first comes within
