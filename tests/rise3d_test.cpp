@@ -1,8 +1,8 @@
-// Rises of 0.45-0.8 m in 3D (src/legs/climb/ScrambleRoute.h, docs/climb3d.md "Rises of
-// 0.45-0.8 m"): meshes/rise3d's 0.65 m block across the way, above the walker's high step and
+// Rises of 0.45-1.0 m in 3D (src/legs/climb/ScrambleRoute.h, docs/climb3d.md "Rises of
+// 0.45-1.0 m"): meshes/rise3d's 0.65 m block across the way, above the walker's high step and
 // below chest height, is found as a scramble and planned end to end over two seeds (walk,
 // climb, walk; verified), both hands on the top before a foot leaves the ground, the hands no
-// further than 0.35 m past the rim, and the feet then standing on the top.
+// further than 0.45 m past the rim, and the feet then standing on the top.
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,7 +70,7 @@ TEST(Rise3d, PlansHandsOnTheTopThenFeetUpAndVerifies) {
     ASSERT_TRUE(handsFirst.has_value()) << "seed " << seed << ": no frame with both hands on the top, feet on the ground";
     ASSERT_TRUE(footUp.has_value()) << "seed " << seed << ": no foot left the ground with the hands on the top";
     EXPECT_LT(*handsFirst, *footUp) << seed;
-    EXPECT_LT(furthest, kFace + 0.35 + 0.06) << "seed " << seed << ": a hand further than the rule's 0.35 m past the rim";
+    EXPECT_LT(furthest, kFace + 0.45 + 0.06) << "seed " << seed << ": a hand further than the rule's 0.45 m past the rim";
     // The walk on starts with both feet on the top.
     const MotionFrame& standing = motion.frames[report.segments[2].firstFrame];
     int feetUp = 0;

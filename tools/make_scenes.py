@@ -1433,7 +1433,7 @@ def rise3d():
     """A 0.65 m rise across the way in 3D (session 11, task rise3d): a smooth block 1.4 m deep
     and as wide as the ground, its face x = 2, the goal on its top. Above the walker's high step
     (0.42 m) and below chest height (0.8 m): hands on the top, a knee or a high foot onto it,
-    stand (docs/climb3d.md, "Rises of 0.45-0.8 m")."""
+    stand (docs/climb3d.md, "Rises of 0.45-1.0 m")."""
     face_x, top = 2.0, 0.65
     solids = [
         box3d("ground", -1.0, 5.0, -0.2, 0.0, -2.0, 2.0),

@@ -40,8 +40,9 @@ const int kPressTries = 6;  // pressed postures tried before the gait gives up [
 // The standing start's pelvis this far nearer than the hands' reach across to the top's near
 // rim (standingPlaces; the rim less the reach, or the face less kFaceClear where that is
 // nearer): the first the gait goes up from is taken [m].
-const double kStandBack[] = {0.0, 0.05, 0.10, -0.05, 0.15, 0.20};
-const double kBodySide = 0.3;    // and the face looked for this far to either side of the way too [m]
+// The last three for a rim slanting across the way (oa3d-ledge-0.8's, 30-45 degrees): nearer
+// on one side than on the way, the arm hanging on that side meets it from the first six.
+const double kStandBack[] = {0.0, 0.05, 0.10, -0.05, 0.15, 0.20, 0.25, 0.30, 0.35};
 const double kFaceClear = 0.15;  // and at least this far before the face (the toes, the knees) [m]
 // The walk to the foot stops this far short of the standing start and steps up to it: a
 // walker's stride there has a foot ahead whose knee meets a bulging rock as it steps [m].
@@ -615,31 +616,19 @@ double reachAcross(const CharacterModel& character, double topAboveGround) {
 // across at the top's height (the hands' first grab then lands on the top), and a little
 // further back or nearer, never within kFaceClear of the face. Empty when the top has no rim
 // within 2 m of the face.
-std::optional<double> firstRise(const CollisionWorld& world, const glm::dvec3& from, const glm::dvec3& forward,
-                                double length, double ground, double probeTop, double depth);
-
 std::vector<double> standingPlaces(const CollisionWorld& world, const CharacterModel& character,
                                    const glm::dvec3& origin, const FoundScramble& found) {
   const std::optional<double> rim = topRim(world, origin, found);
   if (!rim) return {};
-  // The face nearest across the body's width: a rim slanting across the way (oa3d-ledge-0.8's,
-  // 30-45 degrees) comes nearer on one side than on the way itself, and the arm hanging on that
-  // side met it from every standing place measured on the way alone.
-  double face = found.face;
-  const glm::dvec3 right = glm::cross(found.forward, kUp);
-  for (double side : {-kBodySide, kBodySide})
-    if (const std::optional<double> there = firstRise(world, origin + right * side, found.forward, found.face + 0.3, found.ground,
-                                                      found.top + 1.0, found.top - found.ground + 1.5))
-      face = std::min(face, *there);
   // (A long flank puts the rim beyond a hand's reach from the foot: the hands take the
   // flank's holds first, and the body stands as near as the face allows.)
-  const double reach = std::min(*rim - reachAcross(character, found.top - found.ground), face - kFaceClear);
+  const double reach = std::min(*rim - reachAcross(character, found.top - found.ground), found.face - kFaceClear);
   if (trace())
     std::fprintf(stderr, "scramble: from (%.3f, %.3f) the face %.3f m along, the top's rim %.3f m, the standing start %.3f m\n",
                  origin.x, origin.z, found.face, *rim, reach);
   std::vector<double> places;
   for (double back : kStandBack)
-    if (reach - back <= face - kFaceClear) places.push_back(reach - back);
+    if (reach - back <= found.face - kFaceClear) places.push_back(reach - back);
   return places;
 }
 
