@@ -17,8 +17,8 @@
 //    feet, along the surface off it, pressed up over the hands, or near where it was), each
 //    move lifted off the surface; feet stay behind the hands. On a top lower than 1.0 m the hands
 //    go at most 0.45 m past its near rim (docs/climb3d.md, "Rises of 0.45-1.0 m"); the
-//    standing start keeps clear of the face within 0.3 m to either side of the way, and bends
-//    its knees 4-8 cm where the straight legs miss the ground. Where the feet find no hold in
+//    standing start is tried up to 0.35 m further back (a rim slanting across the way), and
+//    with its knees bent 4-8 cm where the straight legs miss the ground. Where the feet find no hold in
 //    reach from the ground, a press-up on the hands (the climbing top-out's): the feet let go
 //    and hang, the pelvis rises above the hands, then the feet go onto the flank's holds.
 //    It ends when both feet are within 25 degrees of level and 0.3 m of the top's height and
