@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -39,12 +40,20 @@ const int kPressTries = 6;  // pressed postures tried before the gait gives up [
 // The standing start's pelvis this far nearer than the hands' reach across to the top's near
 // rim (standingPlaces; the rim less the reach, or the face less kFaceClear where that is
 // nearer): the first the gait goes up from is taken [m].
-const double kStandBack[] = {0.0, 0.05, 0.10, -0.05, 0.15, 0.20};
+// The last three for a rim slanting across the way (oa3d-ledge-0.8's, 30-45 degrees): nearer
+// on one side than on the way, the arm hanging on that side meets it from the first six.
+const double kStandBack[] = {0.0, 0.05, 0.10, -0.05, 0.15, 0.20, 0.25, 0.30, 0.35};
 const double kFaceClear = 0.15;  // and at least this far before the face (the toes, the knees) [m]
 // The walk to the foot stops this far short of the standing start and steps up to it: a
 // walker's stride there has a foot ahead whose knee meets a bulging rock as it steps [m].
 const double kStepUp = 0.25;
-const double kTopLow = 0.8, kTopHigh = 1.7;  // a top at chest height: this far above the ground at the foot [m]
+const double kTopLow = 0.45, kTopHigh = 1.7;  // a top between a high step and a climb: this far above the ground at the foot [m]
+// A top lower than this above the ground at its foot is a low top, about the standing hips'
+// height or less (docs/climb3d.md, "Rises of 0.45-1.0 m"): the hands go onto it just past its
+// near rim, not as far as they reach (bent over a low top, the far hand's forearm meets the top,
+// and the feet, kept behind the hands, find no hold) [m].
+const double kChestHigh = 1.0;
+const double kLowHandsPastRim = 0.45;  // the hands on a low top at most this far past its rim [m]
 const double kTopSearch = 1.5;  // a route looks for the top this far beyond the face [m]
 const double kOnTop = 0.3;      // and for its next leg this far on from the top's rim [m]
 
@@ -81,8 +90,9 @@ class Scramble {
   // Candidate holds lie kSpacing apart along the way from `origin` (a place on it fixed by the
   // rock, so that the holds do not shift with where the walk started).
   Scramble(const Environment& env, const CharacterModel& character, const FoundScramble& found,
-           const glm::dvec3& origin, std::vector<GraspPoint>& grasps, Clock::time_point deadline)
-      : world_(*env.collision), character_(character), found_(found), grasps_(grasps),
+           const glm::dvec3& origin, std::vector<GraspPoint>& grasps, Clock::time_point deadline,
+           double handsUpTo = std::numeric_limits<double>::infinity())
+      : world_(*env.collision), character_(character), found_(found), grasps_(grasps), handsUpTo_(handsUpTo),
         deadline_(deadline), origin_(horizontal(origin)), right_(glm::cross(found.forward, kUp)),
         wall_{-found.forward, found.top}, pitch_(coordinateOf(character, "pitch")),
         lumbar_(coordinateOf(character, "lumbar_flexion")) {}
@@ -427,6 +437,7 @@ class Scramble {
     const int held = key.hold[std::size_t(e)];
     const double at = held >= 0 ? along(grasps_[std::size_t(held)].p) : along(effectorAt(key.q, e));
     double limit = at + (held >= 0 ? kLimbMove : 2.0 * kLimbMove);  // a first grab reaches further
+    if (hand) limit = std::min(limit, handsUpTo_);
     if (!hand) {
       for (int h : {kLeftHand, kRightHand})
         if (key.hold[std::size_t(h)] >= 0) limit = std::min(limit, along(grasps_[std::size_t(key.hold[std::size_t(h)])].p) - kFeetBehindHands);
@@ -551,6 +562,7 @@ class Scramble {
   const CharacterModel& character_;
   const FoundScramble found_;
   std::vector<GraspPoint>& grasps_;
+  const double handsUpTo_;  // hands no further along than this (a low top's rim and a little) [m]
   const std::size_t firstOwn_ = grasps_.size();
   const Clock::time_point deadline_;
   const glm::dvec3 origin_, right_;
@@ -695,6 +707,30 @@ std::optional<ScrambleAhead> findScrambleAhead(const Environment& env, const Cha
   return std::nullopt;
 }
 
+namespace {
+
+// The standing start at the foot (DownClimb.h's standOnGround), else the same pose with its
+// pelvis 4 or 8 cm lower, the knees bent to the ground's holds: on an uneven floor before a
+// real rise (oa3d-rise-0.65) the standing pose's straight legs reach neither sole's ground.
+bool standAtFoot(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
+                 const glm::dvec3& place, const glm::dvec3& facing, ClimbKey& key) {
+  if (standOnGround(grasps, character, world, place, facing, key)) return true;
+  const std::optional<double> ground = surfaceBelow(world, place, 1.0);
+  if (!ground) return false;
+  Pose pose;
+  const Landmarks& marks = character.landmarks();
+  character.forwardKinematics(character.standingPose(glm::dvec3(0.0), facing), pose);
+  const double height = -std::min(pose[marks.feet[0]].y, pose[marks.feet[1]].y);
+  for (double lower : {0.04, 0.08}) {
+    const std::size_t kept = grasps.size();
+    if (standingKey(grasps, character, world, glm::dvec3(place.x, *ground + height - lower, place.z), facing, key)) return true;
+    grasps.resize(kept);
+  }
+  return false;
+}
+
+}  // namespace
+
 PlanResult planScrambleRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,
                              const FoundScramble& found, unsigned long long seed, Clock::time_point searchEnd,
                              Clock::time_point finishEnd, const ProgressSink& progress, const std::string& why) {
@@ -776,8 +812,11 @@ PlanResult planScrambleLeg(const Environment& env, const CharacterModel& charact
     if (Clock::now() > searchEnd) break;
     grasps = walkTo->motion.grasps;
     ClimbKey key;
-    if (!standOnGround(grasps, character, *env.collision, placeAt(s), found.forward, key)) {
-      if (trace()) std::fprintf(stderr, "scramble: no clear standing posture %.2f m along\n", s);
+    if (!standAtFoot(grasps, character, *env.collision, placeAt(s), found.forward, key)) {
+      if (trace()) {
+        std::fprintf(stderr, "scramble: no clear standing posture %.2f m along\n", s);
+        if (key.q.size > 0) traceNotClear(character, *env.collision, key);
+      }
       continue;
     }
     key.q[yaw] -= 2.0 * kPi * std::round((key.q[yaw] - facing) / (2.0 * kPi));
@@ -787,7 +826,11 @@ PlanResult planScrambleLeg(const Environment& env, const CharacterModel& charact
       failure = "no clear steps from the walk's end into the standing start at the rock's foot";
       continue;
     }
-    scramble.emplace(env, character, found, placeAt(places.front()), grasps, searchEnd);
+    double handsUpTo = std::numeric_limits<double>::infinity();
+    if (found.top - found.ground < kChestHigh)
+      if (const std::optional<double> rim = topRim(*env.collision, found.from, found))
+        handsUpTo = *rim - places.front() + kLowHandsPastRim;
+    scramble.emplace(env, character, found, placeAt(places.front()), grasps, searchEnd, handsUpTo);
     if (trace()) std::fprintf(stderr, "scramble: standing start %.2f m along (%zu frames of steps)\n", s, climbing.size());
     if (scramble->climb(key, climbing, stands)) {
       top = key;
