@@ -21,6 +21,11 @@
 namespace clamber {
 namespace {
 
+// The hold searches stop at a wall-clock deadline; these tests check the sequence found, not
+// its speed, so the deadline is far beyond a quiet run (a few seconds, more under the
+// sanitizers): at 20 s two of them ran out on a loaded machine under ASan.
+const auto kSearchTime = std::chrono::seconds(90);
+
 constexpr double kFaceX = 1.0, kTop = 2.45, kJugDepth = 0.22;  // tools/make_scenes.py climbwall3d
 
 struct ClimbWallScene {
@@ -89,7 +94,7 @@ TEST(Climb3d, HoldSequenceUpClimbWallIsReachableByTheHumanoid) {
   ASSERT_GE(start.hold[kLeftFoot], 0);
   ASSERT_GE(start.hold[kRightFoot], 0);
   const ClimbParams params;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  const auto deadline = std::chrono::steady_clock::now() + kSearchTime;
   const std::vector<ClimbStance> stances =
       planHoldSequence(scene.grasps, *scene.humanoid, scene.wall, start, params, deadline);
   ASSERT_GE(stances.size(), 8u);
@@ -139,7 +144,7 @@ std::vector<ClimbStance> climbWallSequence(const ClimbWallScene& scene, const Co
   start.hold[kLeftFoot] = groundHold(scene.grasps, 0.5, -0.1);
   start.hold[kRightFoot] = groundHold(scene.grasps, 0.5, 0.1);
   return planHoldSequence(scene.grasps, *scene.humanoid, scene.wall, start, ClimbParams{},
-                          std::chrono::steady_clock::now() + std::chrono::seconds(20), world);
+                          std::chrono::steady_clock::now() + kSearchTime, world);
 }
 
 // Phase 2's postures, the whole way up: standing on the ground, the hands take their first
@@ -244,7 +249,7 @@ TEST(Climb3d, TraverseToJugsAsideIsClearAndPassesVerify) {
   const ClimbGoal goal{glm::dvec3(kFaceX - kJugDepth, 1.25, 1.1), 0.3, {}};
   const std::vector<ClimbStance> stances =
       planHoldSequenceTo(scene.grasps, *scene.humanoid, scene.wall, start, ClimbParams{},
-                         std::chrono::steady_clock::now() + std::chrono::seconds(20), environment->collision.get(), goal);
+                         std::chrono::steady_clock::now() + kSearchTime, environment->collision.get(), goal);
   ASSERT_GE(stances.size(), 3u);
   for (int e : {kLeftHand, kRightHand}) {
     const GraspPoint& g = scene.grasps[std::size_t(stances.back().hold[std::size_t(e)])];
