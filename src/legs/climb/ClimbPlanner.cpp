@@ -599,6 +599,22 @@ bool holdKey(const std::vector<GraspPoint>& grasps, const CharacterModel& charac
   return bodyClear(character, world, key.q, holdingOf(stance));
 }
 
+std::optional<std::vector<MotionFrame>> keyedChain(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                                   const CollisionWorld& world, const std::vector<ClimbKey>& keys,
+                                                   const std::vector<int>& straight, std::size_t* unreached) {
+  std::vector<MotionFrame> frames;
+  for (std::size_t k = 1; k < keys.size(); ++k) {
+    const std::vector<MotionFrame> part =
+        keyedFrames(grasps, character, world, keys[k - 1], keys[k], k < straight.size() ? straight[k] : -1);
+    if (part.empty()) {
+      if (unreached) *unreached = k;
+      return std::nullopt;
+    }
+    frames.insert(frames.end(), part.begin(), part.end());
+  }
+  return frames;
+}
+
 std::vector<MotionFrame> keyedFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                      const CollisionWorld& world, const ClimbKey& from, const ClimbKey& to,
                                      int straight) {

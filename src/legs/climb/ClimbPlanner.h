@@ -12,6 +12,7 @@
 
 #include <array>
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -203,5 +204,12 @@ bool settleKey(const std::vector<GraspPoint>& grasps, const CharacterModel& char
 std::vector<MotionFrame> keyedFrames(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
                                      const CollisionWorld& world, const ClimbKey& from, const ClimbKey& to,
                                      int straight = -1);
+
+// The frames through `keys` in order, each pair joined by keyedFrames (the first key's frame
+// not included; `straight[k]`, where given, the effector that goes straight into key k).
+// Nothing when a blend is not clear; then `*unreached`, if given, is the key it could not reach.
+std::optional<std::vector<MotionFrame>> keyedChain(const std::vector<GraspPoint>& grasps, const CharacterModel& character,
+                                                   const CollisionWorld& world, const std::vector<ClimbKey>& keys,
+                                                   const std::vector<int>& straight = {}, std::size_t* unreached = nullptr);
 
 }  // namespace clamber

@@ -172,13 +172,10 @@ class TopOut {
     const double turn = last.q[yaw_] - both.q[yaw_];
     last.q[yaw_] -= 2.0 * kPi * std::round(turn / (2.0 * kPi));
     keys.push_back(last), names.push_back("last");
-    std::vector<MotionFrame> out;
-    for (std::size_t k = 1; k < keys.size(); ++k) {
-      const int straight = k < straightMover.size() ? straightMover[k] : -1;
-      std::vector<MotionFrame> part = keyedFrames(grasps_, character_, world_, keys[k - 1], keys[k], straight);
-      if (part.empty()) return traceFailure(("blend to " + names[k] + " (key " + std::to_string(k) + " of " + std::to_string(keys.size()) + ")").c_str(), firstFoot, lean), Frames{};
-      out.insert(out.end(), part.begin(), part.end());
-    }
+    std::size_t k = 0;
+    std::optional<std::vector<MotionFrame>> chain = keyedChain(grasps_, character_, world_, keys, straightMover, &k);
+    if (!chain) return traceFailure(("blend to " + names[k] + " (key " + std::to_string(k) + " of " + std::to_string(keys.size()) + ")").c_str(), firstFoot, lean), Frames{};
+    std::vector<MotionFrame> out = std::move(*chain);
     // The walk starts from the stand's own yaw: the last frame is exactly its first.
     out.back() = climbFrame(character_, stand.q, stand.hold);
     return out;
@@ -466,16 +463,13 @@ std::vector<MotionFrame> leadInFrames(const std::vector<GraspPoint>& grasps, con
     leadKeys.push_back(down);
   }
   leadKeys.push_back(ClimbKey{firstPosture, first.hold});
-  std::vector<MotionFrame> leadIn;
-  for (std::size_t k = 1; k < leadKeys.size(); ++k) {
-    std::vector<MotionFrame> part = keyedFrames(grasps, character, world, leadKeys[k - 1], leadKeys[k]);
-    if (part.empty()) {
-      if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "lead-in: no blend into key %zu of %zu\n", k, leadKeys.size());
-      return failure = "no clear way from the start into the climb", std::vector<MotionFrame>{};
-    }
-    leadIn.insert(leadIn.end(), part.begin(), part.end());
+  std::size_t k = 0;
+  std::optional<std::vector<MotionFrame>> leadIn = keyedChain(grasps, character, world, leadKeys, {}, &k);
+  if (!leadIn) {
+    if (std::getenv("CLAMBER_TRACE")) std::fprintf(stderr, "lead-in: no blend into key %zu of %zu\n", k, leadKeys.size());
+    return failure = "no clear way from the start into the climb", std::vector<MotionFrame>{};
   }
-  return leadIn;
+  return std::move(*leadIn);
 }
 
 PlanResult planClimbRoute(const Environment& env, const CharacterModel& character, const PlannerParams& params,

@@ -74,13 +74,7 @@ std::vector<MotionFrame> stepsLeadingWith(std::vector<GraspPoint>& grasps, const
     at = set;
   }
   keys.push_back(to);
-  std::vector<MotionFrame> frames;
-  for (std::size_t k = 1; k < keys.size(); ++k) {
-    std::vector<MotionFrame> part = keyedFrames(grasps, character, world, keys[k - 1], keys[k]);
-    if (part.empty()) return {};
-    frames.insert(frames.end(), part.begin(), part.end());
-  }
-  return frames;
+  return keyedChain(grasps, character, world, keys).value_or(std::vector<MotionFrame>{});
 }
 
 }  // namespace
@@ -94,7 +88,7 @@ void absorbGrasps(std::vector<GraspPoint>& grasps, Motion& part, std::size_t sha
 }
 
 bool standOnGround(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
-                   const glm::dvec3& place, const glm::dvec3& facing, ClimbKey& key) {
+                   const glm::dvec3& place, const glm::dvec3& facing, ClimbKey& key, double lowerBy) {
   const std::optional<double> ground = surfaceBelow(world, place, 1.0);
   if (!ground) return false;
   // The pose's pelvis above its lower sole, from the pose itself.
@@ -103,7 +97,8 @@ bool standOnGround(std::vector<GraspPoint>& grasps, const CharacterModel& charac
   character.forwardKinematics(character.standingPose(glm::dvec3(0.0), facing), pose);
   const double height = -std::min(pose[marks.feet[0]].y, pose[marks.feet[1]].y);
   const std::size_t kept = grasps.size();
-  if (standingKey(grasps, character, world, glm::dvec3(place.x, *ground + height, place.z), facing, key)) return true;
+  if (standingKey(grasps, character, world, glm::dvec3(place.x, *ground + height - lowerBy, place.z), facing, key))
+    return true;
   grasps.resize(kept);
   return false;
 }

@@ -49,10 +49,10 @@ std::vector<MotionFrame> stepRound(std::vector<GraspPoint>& grasps, const Charac
 bool standingKey(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
                  const glm::dvec3& pelvis, const glm::dvec3& facing, ClimbKey& key);
 // standingKey over the ground below (place.x, place.z): the pelvis the pose's own height above
-// its soles. False (grasps as they were) where there is no ground within 1 m below `place` or
-// the posture is not clear.
+// its soles, less `lowerBy` [m] (the knees bent that much). False (grasps as they were) where
+// there is no ground within 1 m below `place` or the posture is not clear.
 bool standOnGround(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
-                   const glm::dvec3& place, const glm::dvec3& facing, ClimbKey& key);
+                   const glm::dvec3& place, const glm::dvec3& facing, ClimbKey& key, double lowerBy = 0.0);
 
 // Appends `part`'s own grasps (those after the environment's first `shared`: a walk's
 // footholds) to `grasps`, its frames' contacts renumbered to match.

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <memory>
 #include <functional>
+#include <initializer_list>
 #include <optional>
 
 #include <glm/geometric.hpp>
@@ -260,6 +261,23 @@ glm::dvec3 lowerOffLanding(const Environment& env, const FoundLowerOff& found, c
 
 namespace {
 
+// A lower-off's frames in order: the walk to the edge, the steps round at the top (they end in
+// the stand, the top-out's last frame), the top-out played backwards down to the hang (its
+// first frame, given as `hang`), the parts below the rim, then the walk on without its first
+// frame (the last part's).
+std::vector<MotionFrame> overTheRim(const Motion& walkTo, const std::vector<MotionFrame>& turnAtTop,
+                                    const std::vector<MotionFrame>& topOut, const MotionFrame& hang,
+                                    std::initializer_list<std::reference_wrapper<const std::vector<MotionFrame>>> below,
+                                    const Motion& walkOff) {
+  std::vector<MotionFrame> frames = walkTo.frames;
+  frames.insert(frames.end(), turnAtTop.begin(), turnAtTop.end());
+  for (std::size_t i = topOut.size() - 1; i-- > 0;) frames.push_back(topOut[i]);
+  frames.push_back(hang);
+  for (const std::vector<MotionFrame>& part : below) frames.insert(frames.end(), part.begin(), part.end());
+  frames.insert(frames.end(), walkOff.frames.begin() + 1, walkOff.frames.end());
+  return frames;
+}
+
 // A rim of 1.0-1.67 m (FoundLowerOff::lowersToStand): the top-out played backwards from a low
 // hang (the hands on the rim, the feet free just above the ground below), then the feet down
 // onto the ground under the hips, the hands off the rim and the arms down out to the sides, the
@@ -334,15 +352,14 @@ PlanResult lowerToStand(const Environment& env, const CharacterModel& character,
   }
   // (Down in front the hands would sweep the face: out to the sides, as the lower-off's arms.)
   const ClimbKey armsHigh = armsAside(character, below, true), armsOut = armsAside(character, below, false);
-  std::vector<MotionFrame> down;
-  const ClimbKey* const keys[] = {&low, &oneFoot, &belowHolding, &handsOff, &armsHigh, &armsOut, &below};
-  for (std::size_t k = 1; k < 7; ++k) {
-    const std::vector<MotionFrame> part = keyedFrames(grasps, character, world, *keys[k - 1], *keys[k]);
-    if (part.empty())
-      return fail(k <= 2 ? "no clear way from the low hang onto the feet"
-                  : k == 3 ? "the hands cannot leave the rim below it" : "the arms cannot come down after lowering");
-    down.insert(down.end(), part.begin(), part.end());
-  }
+  std::size_t unreached = 0;
+  const std::optional<std::vector<MotionFrame>> lowered =
+      keyedChain(grasps, character, world, {low, oneFoot, belowHolding, handsOff, armsHigh, armsOut, below}, {}, &unreached);
+  if (!lowered)
+    return fail(unreached <= 2   ? "no clear way from the low hang onto the feet"
+                : unreached == 3 ? "the hands cannot leave the rim below it"
+                                 : "the arms cannot come down after lowering");
+  const std::vector<MotionFrame>& down = *lowered;
   const std::vector<MotionFrame> turnBelow =
       stepRound(grasps, character, world, below, keyOfFrame(character, walkOff->motion.frames.front()));
   if (turnBelow.empty()) return fail("no clear steps round below the ledge, towards the goal");
@@ -351,13 +368,8 @@ PlanResult lowerToStand(const Environment& env, const CharacterModel& character,
   PlanResult result;
   result.motion = Motion{params.fps, character.skeleton(), std::move(grasps), {}};
   Motion& motion = result.motion;
-  motion.frames = walkTo.motion.frames;
-  motion.frames.insert(motion.frames.end(), turnAtTop.begin(), turnAtTop.end());
-  for (std::size_t i = topOut.size() - 1; i-- > 0;) motion.frames.push_back(topOut[i]);
-  motion.frames.push_back(climbFrame(character, low.q, low.hold));
-  for (const std::vector<MotionFrame>& part : {std::cref(down), std::cref(turnBelow)})
-    motion.frames.insert(motion.frames.end(), part.begin(), part.end());
-  motion.frames.insert(motion.frames.end(), walkOff->motion.frames.begin() + 1, walkOff->motion.frames.end());
+  motion.frames = overTheRim(walkTo.motion, turnAtTop, topOut, climbFrame(character, low.q, low.hold),
+                             {std::cref(down), std::cref(turnBelow)}, walkOff->motion);
   if (progress) {
     char line[160];
     std::snprintf(line, sizeof line, "lower to stand: a rim of %.2f m, %zu frames over it (the top-out reversed), %zu onto the feet",
@@ -455,13 +467,9 @@ PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& charact
   // Up from the landing's crouch, then the arms down out to the sides (in front they would
   // sweep the face), as a climb's lead-in raises them.
   const ClimbKey armsHigh = armsAside(character, touch, true), armsOut = armsAside(character, touch, false);
-  std::vector<MotionFrame> armsDown;
-  const ClimbKey* const downKeys[] = {&crouch, &touch, &armsHigh, &armsOut, &landing};
-  for (std::size_t k = 1; k < 5; ++k) {
-    const std::vector<MotionFrame> part = keyedFrames(grasps, character, world, *downKeys[k - 1], *downKeys[k]);
-    if (part.empty()) return fail("the arms cannot come down after the drop");
-    armsDown.insert(armsDown.end(), part.begin(), part.end());
-  }
+  const std::optional<std::vector<MotionFrame>> armsDown =
+      keyedChain(grasps, character, world, {crouch, touch, armsHigh, armsOut, landing});
+  if (!armsDown) return fail("the arms cannot come down after the drop");
   const std::vector<MotionFrame> turnBelow =
       stepRound(grasps, character, world, landing, keyOfFrame(character, walkOff->motion.frames.front()));
   if (turnBelow.empty()) return fail("no clear steps round below the ledge, towards the goal");
@@ -470,14 +478,9 @@ PlanResult planLowerOffLeg(const Environment& env, const CharacterModel& charact
   PlanResult result;
   result.motion = Motion{params.fps, character.skeleton(), std::move(grasps), {}};
   Motion& motion = result.motion;
-  motion.frames = walkTo.motion.frames;
-  motion.frames.insert(motion.frames.end(), turnAtTop.begin(), turnAtTop.end());
-  // (turnAtTop ends in the stand, the top-out's last frame; the top-out's first is the hang's.)
-  for (std::size_t i = topOut.size() - 1; i-- > 0;) motion.frames.push_back(topOut[i]);
-  motion.frames.push_back(climbFrame(character, topOutHang.q, topOutHang.hold));
-  for (const std::vector<MotionFrame>& part : {std::cref(lowering), std::cref(falling), std::cref(armsDown), std::cref(turnBelow)})
-    motion.frames.insert(motion.frames.end(), part.begin(), part.end());
-  motion.frames.insert(motion.frames.end(), walkOff->motion.frames.begin() + 1, walkOff->motion.frames.end());
+  motion.frames = overTheRim(walkTo.motion, turnAtTop, topOut, climbFrame(character, topOutHang.q, topOutHang.hold),
+                             {std::cref(lowering), std::cref(falling), std::cref(*armsDown), std::cref(turnBelow)},
+                             walkOff->motion);
   char line[160];
   std::snprintf(line, sizeof line, "lower off: %zu frames over the rim (the top-out reversed), %zu lowering, %zu falling %.2f m",
                 topOut.size(), lowering.size(), falling.size(), fullHang.q[1] - touch.q[1]);

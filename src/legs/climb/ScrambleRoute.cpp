@@ -364,13 +364,10 @@ class Scramble {
       keys.push_back(rise);
     }
     keys.push_back(press);
-    Frames frames;
-    for (std::size_t k = 1; k < keys.size(); ++k) {
-      Frames part = keyedFrames(grasps_, character_, world_, keys[k - 1], keys[k]);
-      if (part.empty()) return why("press-up: no blend into key " + std::to_string(k)), false;
-      frames.insert(frames.end(), part.begin(), part.end());
-    }
-    out.insert(out.end(), frames.begin(), frames.end());
+    std::size_t k = 0;
+    const std::optional<Frames> frames = keyedChain(grasps_, character_, world_, keys, {}, &k);
+    if (!frames) return why("press-up: no blend into key " + std::to_string(k)), false;
+    out.insert(out.end(), frames->begin(), frames->end());
     return true;
   }
 
@@ -714,18 +711,8 @@ namespace {
 // real rise (oa3d-rise-0.65) the standing pose's straight legs reach neither sole's ground.
 bool standAtFoot(std::vector<GraspPoint>& grasps, const CharacterModel& character, const CollisionWorld& world,
                  const glm::dvec3& place, const glm::dvec3& facing, ClimbKey& key) {
-  if (standOnGround(grasps, character, world, place, facing, key)) return true;
-  const std::optional<double> ground = surfaceBelow(world, place, 1.0);
-  if (!ground) return false;
-  Pose pose;
-  const Landmarks& marks = character.landmarks();
-  character.forwardKinematics(character.standingPose(glm::dvec3(0.0), facing), pose);
-  const double height = -std::min(pose[marks.feet[0]].y, pose[marks.feet[1]].y);
-  for (double lower : {0.04, 0.08}) {
-    const std::size_t kept = grasps.size();
-    if (standingKey(grasps, character, world, glm::dvec3(place.x, *ground + height - lower, place.z), facing, key)) return true;
-    grasps.resize(kept);
-  }
+  for (double lower : {0.0, 0.04, 0.08})
+    if (standOnGround(grasps, character, world, place, facing, key, lower)) return true;
   return false;
 }
 

@@ -239,14 +239,7 @@ PlanResult planTraverseLeg(const Environment& env, const CharacterModel& charact
     }
     if (keys.size() < 5) continue;
     keys.push_back(ClimbKey{feetOnlyPosture, feetOnly.hold});
-    for (std::size_t k = 1; k < keys.size(); ++k) {
-      std::vector<MotionFrame> part = keyedFrames(grasps, character, world, keys[k - 1], keys[k]);
-      if (part.empty()) {
-        letGo.clear();
-        break;
-      }
-      letGo.insert(letGo.end(), part.begin(), part.end());
-    }
+    letGo = keyedChain(grasps, character, world, keys).value_or(std::vector<MotionFrame>{});
   }
   if (letGo.empty()) return fail("no clear way to take the hands off the wall");
   const ClimbKey walkOnFirst = keyOfFrame(character, walkOn->motion.frames.front());

@@ -274,12 +274,10 @@ class OntoWall {
 
   // The frames through the keys (the first key's frame not included).
   bool blend(const Keys& keys, std::vector<MotionFrame>& out) const {
-    for (std::size_t k = 1; k < keys.keys.size(); ++k) {
-      const std::vector<MotionFrame> part =
-          keyedFrames(grasps_, character_, world_, keys.keys[k - 1], keys.keys[k], keys.straight[k]);
-      if (part.empty()) return trace("no clear blend into key " + std::to_string(k) + " of " + std::to_string(keys.keys.size())), false;
-      out.insert(out.end(), part.begin(), part.end());
-    }
+    std::size_t k = 0;
+    const std::optional<std::vector<MotionFrame>> frames = keyedChain(grasps_, character_, world_, keys.keys, keys.straight, &k);
+    if (!frames) return trace("no clear blend into key " + std::to_string(k) + " of " + std::to_string(keys.keys.size())), false;
+    out.insert(out.end(), frames->begin(), frames->end());
     return true;
   }
 
