@@ -1368,10 +1368,10 @@ bool segmentsCross(const glm::dvec2& p, const glm::dvec2& q, const Segment2& s) 
 
 class SectionExtractor {
  public:
-  SectionExtractor(const Section& section, const GraspParams& params)
+  SectionExtractor(const Section& section, const GraspParams& params, const std::vector<glm::dvec2>& freePoints)
       : section_(section), params_(params), cosSlope_(std::cos(params.slopeLimitDeg * kDegree)),
         cosFriction_(std::cos(params.frictionConeDeg * kDegree) - GraspParams::kConeCosineTolerance),
-        sides_(orientSectionByFreeSpace(section)) {
+        sides_(orientSectionByFreeSpace(section, freePoints)) {
     for (const Polyline2& line : section.polylines) {
       const std::size_t n = line.points.size();
       const std::size_t count = line.closed ? (n >= 3 ? n : 0) : (n >= 2 ? n - 1 : 0);
@@ -1759,9 +1759,12 @@ std::vector<GraspPoint> extractGrasps(const TriangleMesh& mesh, const GraspParam
   return extractor.run();
 }
 
-std::vector<GraspPoint> extractSectionGrasps(const Section& section, const GraspParams& params) {
+std::vector<GraspPoint> extractSectionGrasps(const Section& section, const GraspParams& params,
+                                             const std::vector<glm::dvec3>& freePoints) {
   checkParams(params);
-  SectionExtractor extractor(section, params);
+  std::vector<glm::dvec2> inPlane;
+  for (const glm::dvec3& p : freePoints) inPlane.push_back(section.plane.toPlane(p));
+  SectionExtractor extractor(section, params, inPlane);
   return extractor.run();
 }
 

@@ -110,7 +110,9 @@ std::vector<GraspPoint> extractGrasps(const TriangleMesh& mesh, const GraspParam
 // walkable length, pendent points at holdable convex corners (hybrid when the upper
 // adjacent segment is walkable for toeLength beside the corner) and at the lowest point of
 // thin closed polygons (bar cross-sections). `face` is -1; `polyline` names the polyline
-// the point lies on.
-std::vector<GraspPoint> extractSectionGrasps(const Section& section, const GraspParams& params = {});
+// the point lies on. `freePoints` (world points known to be in free space: a scene's start and
+// goal roots) orient open segments by the side they reach (geometry/Orientation.h).
+std::vector<GraspPoint> extractSectionGrasps(const Section& section, const GraspParams& params = {},
+                                             const std::vector<glm::dvec3>& freePoints = {});
 
 }  // namespace clamber

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <utility>
 #include <vector>
@@ -144,9 +145,117 @@ signed char wholePolylineSide(const Polyline2& line) {
   return line.points.front().x - line.points.back().x >= 0.0 ? 1 : -1;
 }
 
+constexpr double kReachCell = 0.05;     // m: the flood's grid (the planner's voxel)
+constexpr double kReachMargin = 1.0;    // m of path: a side this much nearer the free points is free
+constexpr double kReachProbe = 0.3;     // m: how far off a segment a side's free cell is looked for
+// A side counts as reached when its path is at most this times its grid (L1) distance from the
+// nearest free point plus kReachDetour: a way over steps and round a corner, not one out of the
+// level and back in through the void beyond its surfaces.
+constexpr double kReachStretch = 1.25;
+constexpr double kReachDetour = 2.0;  // m
+constexpr std::size_t kReachCells = 4'000'000;  // at most (a coarser grid for a larger section)
+
+// The section's free space as the points known free reach it: 4-connected cells of a grid that
+// no segment crosses, each with its path length (in cells) from the nearest free point.
+class Reach {
+ public:
+  Reach(const Section& section, const std::vector<glm::dvec2>& freePoints) {
+    lo_ = glm::dvec2(HUGE_VAL), hi_ = glm::dvec2(-HUGE_VAL);
+    for (const Polyline2& line : section.polylines)
+      for (const glm::dvec2& p : line.points) lo_ = glm::min(lo_, p), hi_ = glm::max(hi_, p);
+    for (const glm::dvec2& p : freePoints) lo_ = glm::min(lo_, p), hi_ = glm::max(hi_, p);
+    if (!(lo_.x <= hi_.x) || freePoints.empty()) return;
+    lo_ -= glm::dvec2(1.0), hi_ += glm::dvec2(1.0);  // room to flood around the section's ends
+    const glm::dvec2 size = hi_ - lo_;
+    cell_ = std::max(kReachCell, std::sqrt(size.x * size.y / double(kReachCells)));
+    nx_ = int(std::ceil(size.x / cell_)) + 1, ny_ = int(std::ceil(size.y / cell_)) + 1;
+    std::vector<char> blocked(std::size_t(nx_) * std::size_t(ny_), 0);
+    for (const Polyline2& line : section.polylines) {
+      const std::size_t n = line.points.size();
+      const std::size_t count = line.closed ? (n >= 3 ? n : 0) : (n >= 2 ? n - 1 : 0);
+      for (std::size_t i = 0; i < count; ++i) {
+        const glm::dvec2 a = line.points[i], b = line.points[(i + 1) % n];
+        const int steps = int(std::ceil(2.0 * glm::length(b - a) / cell_)) + 1;
+        for (int k = 0; k <= steps; ++k) blocked[index(a + (double(k) / steps) * (b - a))] = 1;
+      }
+    }
+    distance_.assign(blocked.size(), -1);
+    std::vector<std::size_t> queue;
+    for (const glm::dvec2& p : freePoints) {
+      const std::size_t c = index(p);
+      if (!blocked[c] && distance_[c] < 0) distance_[c] = 0, queue.push_back(c), sources_.push_back(c);
+    }
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const std::size_t c = queue[head];
+      const int x = int(c % std::size_t(nx_)), y = int(c / std::size_t(nx_));
+      const std::size_t next[4] = {c - 1, c + 1, c - std::size_t(nx_), c + std::size_t(nx_)};
+      const bool inside[4] = {x > 0, x + 1 < nx_, y > 0, y + 1 < ny_};
+      for (int k = 0; k < 4; ++k)
+        if (inside[k] && !blocked[next[k]] && distance_[next[k]] < 0) {
+          distance_[next[k]] = distance_[c] + 1;
+          queue.push_back(next[k]);
+        }
+    }
+    blocked_ = std::move(blocked);
+  }
+  bool empty() const { return distance_.empty(); }
+  // Path length (m) from the free points to the first open cell off `p` along `normal` (within
+  // kReachProbe); -1 when that cell is not reached or only the long way round (kReachStretch),
+  // -2 when every cell there is blocked.
+  double along(const glm::dvec2& p, const glm::dvec2& normal) const {
+    for (double off = 0.75 * cell_; off <= kReachProbe; off += 0.5 * cell_) {
+      const std::size_t c = index(p + off * normal);
+      if (blocked_[c]) continue;
+      if (distance_[c] < 0) return -1.0;
+      long l1 = -1;
+      for (std::size_t s : sources_) {
+        const long d = std::labs(long(c % std::size_t(nx_)) - long(s % std::size_t(nx_))) +
+                       std::labs(long(c / std::size_t(nx_)) - long(s / std::size_t(nx_)));
+        if (l1 < 0 || d < l1) l1 = d;
+      }
+      const double path = cell_ * distance_[c];
+      return path <= kReachStretch * cell_ * double(l1) + kReachDetour ? path : -1.0;
+    }
+    return -2.0;
+  }
+
+ private:
+  std::size_t index(const glm::dvec2& p) const {
+    const int x = std::clamp(int((p.x - lo_.x) / cell_), 0, nx_ - 1), y = std::clamp(int((p.y - lo_.y) / cell_), 0, ny_ - 1);
+    return std::size_t(y) * std::size_t(nx_) + std::size_t(x);
+  }
+  glm::dvec2 lo_{0.0}, hi_{0.0};
+  double cell_ = kReachCell;
+  int nx_ = 0, ny_ = 0;
+  std::vector<char> blocked_;
+  std::vector<int> distance_;
+  std::vector<std::size_t> sources_;  // the free points' cells
+};
+
+// +1: the right side (d.y, -d.x) of the segment a -> b is free by the reach, -1 the left,
+// 0 no verdict; a weighted sum over points every kVerdictSpacing along it.
+double reachVerdict(const Reach& reach, const glm::dvec2& a, const glm::dvec2& b) {
+  const double length = glm::length(b - a);
+  if (reach.empty() || !(length > 0.0)) return 0.0;
+  const glm::dvec2 right = glm::dvec2(b.y - a.y, a.x - b.x) / length;
+  const int samples = std::max(1, int(std::ceil(length / kVerdictSpacing)));
+  double sum = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    const glm::dvec2 m = a + ((k + 0.5) / samples) * (b - a);
+    const double r = reach.along(m, right), l = reach.along(m, -right);
+    int side = 0;
+    if (r >= 0.0 && l < 0.0) side = 1;
+    else if (l >= 0.0 && r < 0.0) side = -1;
+    else if (r >= 0.0 && l >= 0.0 && std::abs(r - l) >= kReachMargin) side = r < l ? 1 : -1;
+    sum += side * length / samples;
+  }
+  return sum;
+}
+
 }  // namespace
 
-SectionSides orientSectionByFreeSpace(const Section& section) {
+SectionSides orientSectionByFreeSpace(const Section& section, const std::vector<glm::dvec2>& freePoints) {
+  const Reach reach(section, freePoints);
   struct Open {
     glm::dvec2 a, b;
     std::size_t line;
@@ -186,7 +295,8 @@ SectionSides orientSectionByFreeSpace(const Section& section) {
 
   SectionSides result;
   std::size_t openIndex = 0;
-  for (const Polyline2& line : section.polylines) {
+  for (std::size_t l = 0; l < section.polylines.size(); ++l) {
+    const Polyline2& line = section.polylines[l];
     const std::size_t n = line.points.size();
     std::vector<signed char>& sides = result.side.emplace_back();
     if (line.closed) {
@@ -237,6 +347,13 @@ SectionSides orientSectionByFreeSpace(const Section& section) {
       const std::size_t hi = std::upper_bound(begin.begin(), begin.end(), end[i] + kSideWindow) - begin.begin();
       const double sum = prefix[hi] - prefix[lo];
       sides[i] = sum > 0.0 ? 1 : sum < 0.0 ? -1 : fallback;
+      const double reached = reachVerdict(reach, line.points[i], line.points[i + 1]);
+      if (reached != 0.0) {
+        const signed char side = reached > 0.0 ? 1 : -1;
+        if (side != sides[i]) ++result.reachOverruled;
+        sides[i] = side;
+        ++result.byReach;
+      }
       ++result.openSegments;
       if (sides[i] != wholePolylineSide(line)) ++result.reorientedSegments;
     }

@@ -60,7 +60,9 @@ struct SectionSides {
   // Open-polyline segments whose side differs from the whole-polyline rule's (for reports).
   std::size_t reorientedSegments = 0;
   std::size_t openSegments = 0;
+  std::size_t byReach = 0;         // open segments whose side the free points' reach gave
+  std::size_t reachOverruled = 0;  // of those, where the 2D rule alone gives the other side
 };
-SectionSides orientSectionByFreeSpace(const Section& section);
+SectionSides orientSectionByFreeSpace(const Section& section, const std::vector<glm::dvec2>& freePoints = {});
 
 }  // namespace clamber

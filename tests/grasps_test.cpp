@@ -697,6 +697,42 @@ TEST(SectionGrasps, OpenPolylinesOrientedPerSegmentByFreeSpace) {
   EXPECT_EQ(roomFloor, 18u);
 }
 
+// A slab whose top, side and underside are one open chain (OpenArena's fr-oa-ledge-0.8: a
+// 0.81 m block over a room), a floor of its own 10 m below: the 2D rule counts the underside
+// below the top and takes the top for a ceiling (and the underside for a floor). Points known
+// free (a start above the slab, a goal in the room below it) reach the top and the underside
+// the short way, the slab's inside only the long way round its open end, so each face takes
+// the side where the free space is. Known answer: top up, side -a, underside down, floor up.
+TEST(SectionGrasps, FreePointsReachOrientAFloorAboveItsOwnUnderside) {
+  Section section;
+  section.plane = PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1});
+  section.polylines.push_back({false, {{4, -0.8}, {0, -0.8}, {0, 0}, {4, 0}}});  // the slab
+  section.polylines.push_back({false, {{-3, -10}, {7, -10}}});                      // the floor
+  auto normal = [&](const SectionSides& sides, std::size_t line, std::size_t i) {
+    const glm::dvec2 d = section.polylines[line].points[i + 1] - section.polylines[line].points[i];
+    return double(sides.side[line][i]) * glm::dvec2(d.y, -d.x) / glm::length(d);
+  };
+  const SectionSides parity = orientSectionByFreeSpace(section);
+  EXPECT_NEAR(normal(parity, 0, 2).y, -1.0, 1e-9);  // the 2D rule alone: top down,
+  EXPECT_NEAR(normal(parity, 0, 0).y, 1.0, 1e-9);   // underside up
+  const SectionSides reached = orientSectionByFreeSpace(section, {{2.0, 0.9}, {2.0, -5.0}});
+  EXPECT_NEAR(normal(reached, 0, 2).y, 1.0, 1e-9);   // top
+  EXPECT_NEAR(normal(reached, 0, 1).x, -1.0, 1e-9);  // side
+  EXPECT_NEAR(normal(reached, 0, 0).y, -1.0, 1e-9);  // underside
+  EXPECT_NEAR(normal(reached, 1, 0).y, 1.0, 1e-9);   // the floor below
+  EXPECT_EQ(reached.byReach, 4u);
+  EXPECT_GE(reached.reachOverruled, 2u);
+  // So the top carries footholds once the free points are given (world points, plane z = 0).
+  auto onTop = [&](const std::vector<glm::dvec3>& freePoints) {
+    std::size_t count = 0;
+    for (const GraspPoint& g : extractSectionGrasps(section, {}, freePoints))
+      if (g.type == GraspType::Load && near(g.p.y, 0.0) && g.n.y > 0.9) ++count;
+    return count;
+  };
+  EXPECT_EQ(onTop({}), 0u);
+  EXPECT_GE(onTop({{2.0, 0.9, 0.0}, {2.0, -5.0, 0.0}}), 10u);
+}
+
 // The bundled course cut at z = 0 reproduces every hand-placed handhold of its scene.json,
 // type and normal: the jugs' outer top corners up the climbing wall (hybrid by the toe
 // rule), the wall's top corner, the bars and the landing's edge. So its scene-auto.json

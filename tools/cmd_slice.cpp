@@ -11,6 +11,8 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
@@ -30,6 +32,7 @@ struct SliceOptions {
   std::string meshPath;
   std::string originText, normalText;
   std::string outputPath, svgPath;
+  std::vector<std::string> freeTexts;  // --free: points known to be in free space
   double scale = 1.0;
   std::string up = "y";
 };
@@ -49,7 +52,10 @@ std::string vectorJson(const glm::dvec3& v) {
 
 // Laid out by hand, one polyline per line: nlohmann's pretty printer puts every
 // coordinate on its own line, which makes a section unreadable.
-std::string sliceJson(const Section& section, const WorldFrame& frame) {
+// `sides`/`sides2d`: each open polyline's outward side per segment (+1 right of its direction,
+// -1 left), with the reach of the --free points, and by the 2D rule alone.
+std::string sliceJson(const Section& section, const WorldFrame& frame, const SectionSides& sides,
+                      const SectionSides& sides2d) {
   const PlaneFrame& plane = section.plane;
   std::string out = "{\n \"format\": \"clamber.slice/1\",\n";
   // Metres along the file's axes: then origin + a*u + b*v holds for the points below.
@@ -65,7 +71,15 @@ std::string sliceJson(const Section& section, const WorldFrame& frame) {
     for (std::size_t k = 0; k < line.points.size(); ++k)
       out += (k == 0 ? "[" : ", [") + numberJson(line.points[k].x) + ", " +
              numberJson(line.points[k].y) + "]";
-    out += "]}";
+    out += "]";
+    if (!line.closed)
+      for (const auto& [name, table] : {std::pair{"sides", &sides}, std::pair{"sides_2d", &sides2d}}) {
+        out += std::string(", \"") + name + "\": [";
+        const std::vector<signed char>& side = table->side[i];
+        for (std::size_t k = 0; k < side.size(); ++k) out += (k == 0 ? "" : ", ") + std::to_string(int(side[k]));
+        out += "]";
+      }
+    out += "}";
   }
   out += section.polylines.empty() ? "]\n}\n" : "\n ]\n}\n";
   return out;
@@ -161,20 +175,27 @@ int runSlice(const SliceOptions& options) {
   if (section.polylines.empty())
     throw InputError(options.meshPath, "the plane (origin " + options.originText + ", normal " +
                                            options.normalText + ") misses the mesh: the section is empty");
+  // Open polylines carry no face normals: grasp extraction orients them segment by segment by
+  // where the free space is (geometry/Orientation.h): the side the --free points reach, else
+  // the 2D rule; say how far that departs from the polylines' overall direction and from the
+  // 2D rule alone.
+  std::vector<glm::dvec2> freePoints;
+  for (const std::string& text : options.freeTexts)
+    freePoints.push_back(plane.toPlane(frame.toInternal(parseVector3(text, "--free"))));
+  const SectionSides sides = orientSectionByFreeSpace(section, freePoints);
+  const SectionSides sides2d = orientSectionByFreeSpace(section);
   OutputSet outputs;  // the json and the svg together, or neither
-  outputs.addText(options.outputPath, sliceJson(section, frame));
+  outputs.addText(options.outputPath, sliceJson(section, frame, sides, sides2d));
   if (!options.svgPath.empty()) outputs.addText(options.svgPath, sliceSvg(section));
   outputs.commit();
-  // Open polylines carry no face normals: grasp extraction orients them segment by segment by
-  // where the free space is (geometry/Orientation.h); say how far that departs from the
-  // polylines' overall direction.
-  const SectionSides sides = orientSectionByFreeSpace(section);
   std::size_t open = 0;
   for (const Polyline2& line : section.polylines) open += line.closed ? 0 : 1;
   std::cout << "section: " << section.polylines.size() << " polylines (" << open << " open)";
   if (sides.openSegments > 0)
     std::cout << "; open segments oriented by free space: " << sides.reorientedSegments << " of "
-              << sides.openSegments << " face the other way from their polyline's overall up";
+              << sides.openSegments << " face the other way from their polyline's overall up; "
+              << sides.byReach << " take the side the free points reach (" << sides.reachOverruled
+              << " of them against the 2D rule alone)";
   std::cout << "\n";
   return 0;
 }
@@ -192,6 +213,7 @@ void addSliceCommand(CLI::App& app, Run& run) {
       ->required();
   sub->add_option("-o,--output", options->outputPath, "SLICE.json to write")->required();
   sub->add_option("--svg", options->svgPath, "also draw the section as SVG");
+  sub->add_option("--free", options->freeTexts, "X,Y,Z in file units known to be in free space (a scene's start, goal); repeatable: open segments take the side these reach (docs/grasps.md)");
   sub->add_option("--scale", options->scale, "file units -> metres (default 1)");
   sub->add_option("--up", options->up, "the file's up axis: y (default) or z");
   sub->callback([&run, options] { run = [options] { return runSlice(*options); }; });

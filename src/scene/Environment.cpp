@@ -110,7 +110,7 @@ std::unique_ptr<Environment> buildEnvironment(const Scene& scene, bool withField
   if (scene.autoGrasps) {
     // From the surface (geometry/Grasps.h): in 2D from the plane's section, so every point
     // lies on the 2D world the planner sees.
-    env->grasps = scene.plane ? extractSectionGrasps(*env->section, scene.graspParams)
+    env->grasps = scene.plane ? extractSectionGrasps(*env->section, scene.graspParams, {scene.startRoot, scene.goalRoot})
                                : extractGrasps(env->mesh, scene.graspParams);
     if (env->grasps.empty()) throw InputError(scene.path, "grasps: \"auto\" found no usable grasp surface on the mesh");
   }
