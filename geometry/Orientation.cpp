@@ -164,7 +164,8 @@ class Reach {
     for (const Polyline2& line : section.polylines)
       for (const glm::dvec2& p : line.points) lo_ = glm::min(lo_, p), hi_ = glm::max(hi_, p);
     for (const glm::dvec2& p : freePoints) lo_ = glm::min(lo_, p), hi_ = glm::max(hi_, p);
-    if (!(lo_.x <= hi_.x) || freePoints.empty()) return;
+    const bool anyOpen = std::any_of(section.polylines.begin(), section.polylines.end(), [](const Polyline2& line) { return !line.closed; });
+    if (!(lo_.x <= hi_.x) || freePoints.empty() || !anyOpen) return;  // closed polylines keep their winding
     lo_ -= glm::dvec2(1.0), hi_ += glm::dvec2(1.0);  // room to flood around the section's ends
     const glm::dvec2 size = hi_ - lo_;
     cell_ = std::max(kReachCell, std::sqrt(size.x * size.y / double(kReachCells)));

@@ -51,8 +51,20 @@ std::size_t orientByFreeSpace(TriangleMesh& mesh);
 //     follow the floor and ceiling they join, and a stray crossing does not flip one tread);
 //     with no verdict there, the polyline's majority; with none at all, the old rule (the
 //     side whose normals point up on the whole).
+//   - `freePoints` (plane points known free: a scene's start and goal roots) overrule that
+//     where they tell: the section is rasterised on a 0.05 m grid and flooded from them
+//     (4-connected, no segment crossed). At points 0.25 m apart along a segment, each side's
+//     first open cell within 0.3 m counts as reached when the flood got there the short way
+//     (a path at most 1.25 x its L1 distance from the nearest free point + 2 m: over steps and
+//     round a corner, not out of the level and back in through the void beyond its faces).
+//     The free side is the one reached when the other is not, or the one reached 1 m sooner;
+//     the segment takes the length-weighted majority. Parity fails where a chain's own
+//     surface below a floor is not solid underneath (a slab over a room, cut as one chain with
+//     its underside; an outdoor platform whose lower surface faces a void); the free points
+//     are right there by definition. Segments they do not tell keep the 2D rule.
 // Closed polylines keep their winding's outside (right of the direction when counter-clockwise)
-// and take no part in the parity. Deterministic; O(segments x verdict points) (sections are small).
+// and take no part in the parity (nor the flood, which is skipped when there is no open one).
+// Deterministic; O(segments x verdict points) plus the grid (at most 4e6 cells, coarser beyond).
 struct SectionSides {
   // side[polyline][segment]: +1 the outward normal is right of the direction (d.y, -d.x),
   // -1 left of it.
