@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
-"""Which open-section segments change side when the mesh's faces are read (geometry/Orientation.h).
+"""Which open-section segments change side when a scene's start and goal orient them.
 
 For every 2D scene given (default: the bundled meshes/*/scene*.json with "space": "2d" and
 every corpus scene in CACHE/scenes/, CACHE as in bench/corpus/make_corpus.py), cuts the
-scene's plane with `clamber slice` and compares each open segment's outward side with faces
-("sides") against the 2D rule alone ("sides_2d", main's rule before the faces were read).
-Prints per scene: open segments, segments that took their face's side, and those whose side
-changed, then each changed segment (polyline, index, its ends in plane coordinates, and the
-outward normal before -> after).
-    [CLAMBER=build/tools/clamber] bench/section_sides.py [SCENE.json ...]
+scene's plane with `clamber slice --free START --free GOAL` and compares each open segment's
+outward side ("sides": the free points' reach, else the parity rule) against the parity rule
+alone ("sides_2d", main's rule before; geometry/Orientation.h). Prints per scene: open
+segments, segments the reach gave a side, and those whose side changed, then each changed
+segment (polyline, index, its ends in plane coordinates, the outward normal before -> after).
+    [CLAMBER=build/tools/clamber] [CLAMBER_CORPUS_CACHE=...] bench/section_sides.py [SCENE.json ...]
 """
 import glob
 import json
