@@ -852,6 +852,16 @@ def scramble2d():
                       (0.3, 0.0), (7.5, 0.0))
 
 
+def slopedown2d():
+    """A 2.4 m bank of 42 deg from a plateau down to the ground, too steep to walk and too long
+    for one crab's search: scramble down it as a crab, a leg at a time."""
+    run = 2.4 / math.tan(math.radians(42.0))
+    return walk_scene("slopedown2d", "slopedown.obj", "slopedown2d: down a 2.4 m bank of 42 degrees",
+                      [box2d("ground", -1.0, 10.0, -0.5, 0.0),
+                       Prism("plateau", [(-1.0, 0.0), (2.0 + run, 0.0), (2.0, 2.4), (-1.0, 2.4)])],
+                      (0.3, 2.4), (8.0, 0.0))
+
+
 def ledgedown2d():
     """A 2.4 m ledge with a smooth face: hang from its edge, then drop to the ground below."""
     return walk_scene("ledgedown2d", "ledgedown.obj", "ledgedown2d: lower off a 2.4 m ledge",
@@ -1507,7 +1517,7 @@ def write_if_changed(path, text):
 def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
-                  crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(),
+                  crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(), slopedown2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),

@@ -412,6 +412,10 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     Move down = scrambleDownMove(contacts);
     if (!down.footholds.empty()) moves.push_back(down);
   }
+  if (mode == Mode::Crawl && contacts.footCount() == 2 && contacts.handCount() == 2) {
+    Move on = scrambleDownMove(contacts);
+    if (!on.footholds.empty()) moves.push_back(on);
+  }
   std::stable_sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) { return a.score > b.score; });
   return moves;
 }

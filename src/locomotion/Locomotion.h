@@ -124,6 +124,8 @@ class Locomotion {
   // A walker standing on both feet at the brink of a slope too steep to stand on (friction
   // holds below and ahead, no walking step on): the scramble-down move, or one with no
   // footholds when there is none (ScrambleDown.cpp).
+  // A crawler seated on such a slope as a crab (both hands behind and above both feet, a foot
+  // on a friction hold) gets the move too, to go on down it a leg at a time.
   Move scrambleDownMove(const Contacts& contacts) const;
 
   // Wavefront distance near grasp g, just off its surface: how far it is from the goal.
@@ -137,6 +139,7 @@ class Locomotion {
 
  private:
   bool hasHeadroom(const glm::dvec3& p) const;
+  Move crabOnMove(const Contacts& contacts, Move down) const;
   // A standable foothold with headroom above the feet (`feet`, a kerb's 5 cm at least) and no
   // higher than `highest`, within a walking stride of p horizontally: a low hold there is on
   // a rise to step onto (a rounded boulder's flank), not on a wall rising from the floor.

@@ -33,6 +33,7 @@ Move Locomotion::scrambleDownMove(const Contacts& contacts) const {
   down.scrambleDown = true;
   down.resultMode = Mode::Crawl;
   down.score = 10.0;
+  if (contacts.footCount() == 2 && contacts.handCount() == 2) return crabOnMove(contacts, down);
   if (contacts.footCount() != 2 || contacts.handCount() != 0) return down;
   const int left = contacts.grasp[kLeftFoot], right = contacts.grasp[kRightFoot];
   const int front = graspPotential_[std::size_t(right)] < graspPotential_[std::size_t(left)] ? right : left;
@@ -77,6 +78,25 @@ Move Locomotion::scrambleDownMove(const Contacts& contacts) const {
   std::sort(hands.begin(), hands.end());
   for (const auto& h : hands) down.handholds.push_back(h.second);
   for (const auto& s : slope) down.footholds.push_back(s.second);
+  return down;
+}
+
+// The crab seated on the slope (both hands held above both feet and no nearer the goal, a
+// foot still on a friction hold) goes on down it, a leg at a time (Planner.cpp: a leg is a
+// cycle of the gait): the feet's holds in `footholds`, the hands' in `handholds`.
+Move Locomotion::crabOnMove(const Contacts& contacts, Move down) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  const glm::dvec3 up = kinematics_.up();
+  auto hold = [&](int e) { return contacts.grasp[std::size_t(e)]; };
+  auto height = [&](int e) { return glm::dot(grasps[std::size_t(hold(e))].p, up); };
+  const double feetTop = std::max(height(kLeftFoot), height(kRightFoot));
+  const double feetNearest = std::min(graspPotential_[std::size_t(hold(kLeftFoot))], graspPotential_[std::size_t(hold(kRightFoot))]);
+  for (int h = kLeftHand; h <= kRightHand; ++h)
+    if (!(height(h) > feetTop + 0.1) || graspPotential_[std::size_t(hold(h))] < feetNearest) return down;
+  if (!frictionHold(grasps[std::size_t(hold(kLeftFoot))], params_) && !frictionHold(grasps[std::size_t(hold(kRightFoot))], params_))
+    return down;
+  for (int f = kLeftFoot; f <= kRightFoot; ++f) down.footholds.push_back(hold(f));
+  for (int h = kLeftHand; h <= kRightHand; ++h) down.handholds.push_back(hold(h));
   return down;
 }
 

@@ -34,6 +34,15 @@ constexpr double kRoom = 0.01;
 // The crab lying back: its pelvis this far above the mean of its feet on the slope [m]
 // (docs/locomotion.md, scrambling down: the grid of session 10).
 constexpr double kLyingBackPelvis = 0.4;
+// The crab goes down a slope in legs, one search move each (Move::scrambleDown): a leg ends at
+// the slope's foot or, seated, after this many moves of the gait (one of each limb), and the
+// next leg starts from there. One depth-first search to the foot of a 4 m slope (some 50 limb
+// moves) ran out of its posture shifts halfway down and threw the whole way away.
+constexpr int kCrabLegMoves = 4;
+// Posture shifts one leg may use, failed branches included, and as many again for the entry
+// into the crab (a leg's moves not seated): a failing entry gives the round back to the other
+// moves. The one search before spent up to 80 on its entry (fr-etr-39-down).
+constexpr int kCrabLegShifts = 40;
 
 // The search state and its three motion sources (paper 3.1).
 class Search {
@@ -129,13 +138,14 @@ class Search {
   struct ScrambleDownSearch {
     std::vector<int> slope, hands;  // the slope's holds for the feet; the brink's, then the slope's, for the hands
     std::vector<std::array<int, kEffectorCount>> tried;  // contact sets already reached or failed
-    int budget = 80;                // posture shifts left
+    int entryBudget = kCrabLegShifts, gaitBudget = kCrabLegShifts;  // posture shifts left, not seated and seated
   };
   // Scrambling down (Move::scrambleDown): from standing at the brink into a crab lying back on
   // the slope and down it to the ground at its foot, one limb at a time (a short depth-first
   // search, as the mantle's).
   bool scrambleDown(State& s, const Move& move);
-  bool scrambleDownStep(State& s, ScrambleDownSearch& d, int depth);
+  // `gait`: the crab's moves made so far on this branch of the search, seated.
+  bool scrambleDownStep(State& s, ScrambleDownSearch& d, int depth, int gait);
   // The free fall from the last of `nodes` (the `low` foot hanging above hold `landing`, the
   // `rear` foot on the rim, lifted over the points `overRim` in turn): appends a frame per
   // 1/fps until the low foot lands; false when a frame is invalid.
@@ -810,10 +820,10 @@ bool Search::scrambleDown(State& s, const Move& move) {
   d.slope = move.footholds;
   d.hands = move.handholds;
   d.hands.insert(d.hands.end(), move.footholds.begin(), move.footholds.end());
-  return scrambleDownStep(s, d, 0);
+  return scrambleDownStep(s, d, 0, 0);
 }
 
-bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth) {
+bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth, int gait) {
   static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
   const glm::dvec3 up = kin_.up();
   auto on = [&](const std::vector<int>& holds, int g) { return std::find(holds.begin(), holds.end(), g) != holds.end(); };
@@ -824,14 +834,16 @@ bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth) {
   if (s.contacts.handCount() == 2 && s.contacts.footCount() == 2 && standable(kin_.grasp(held(kLeftFoot)), lp) &&
       standable(kin_.grasp(held(kRightFoot)), lp) && !on(d.hands, held(kLeftFoot)) && !on(d.hands, held(kRightFoot)))
     return true;
-  if (depth >= 30 || d.budget <= 0 || outOfTime()) return false;
+  const bool seated = s.contacts.handCount() == 2 && s.contacts.footCount() == 2 &&
+                      std::min(height(held(kLeftHand)), height(held(kRightHand))) >
+                          std::max(height(held(kLeftFoot)), height(held(kRightFoot))) + 0.1;
+  // A leg's end: seated after a cycle of the gait (the crab shown able to go on from here).
+  if (seated && gait >= kCrabLegMoves) return true;
+  if (depth >= 30 || (seated ? d.gaitBudget : d.entryBudget) <= 0 || outOfTime()) return false;
   struct Step {
     int effector, target;
   };
   std::vector<Step> steps;
-  const bool seated = s.contacts.handCount() == 2 && s.contacts.footCount() == 2 &&
-                      std::min(height(held(kLeftHand)), height(held(kRightHand))) >
-                          std::max(height(held(kLeftFoot)), height(held(kRightFoot))) + 0.1;
   // Both feet on the slope's holds: the hands go behind, lying back (below).
   const bool feetDown = s.contacts.footCount() == 2 && on(d.slope, held(kLeftFoot)) && on(d.slope, held(kRightFoot));
   if (!seated) {
@@ -859,8 +871,10 @@ bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth) {
         onto(rear, below, 3);
       }
     } else {
+      // With both hands free only one goes first: a planar figure's arms are alike and in one
+      // plane, so the other's tries would be the same tries.
       for (int e = kLeftHand; e <= kRightHand; ++e)
-        if (!s.contacts.holds(e)) onto(e, d.hands, 3);
+        if (!s.contacts.holds(e) && (e == kLeftHand || s.contacts.holds(kLeftHand))) onto(e, d.hands, 3);
       if (s.contacts.handCount() == 0) {
         // Not yet far enough down to lie back: the higher foot on past the lower one.
         const int higher = height(held(kLeftFoot)) > height(held(kRightFoot)) ? kLeftFoot : kRightFoot;
@@ -911,7 +925,7 @@ bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth) {
     if (during.count() == 0) continue;  // never let go of the only hold
     if (std::find(d.tried.begin(), d.tried.end(), after.grasp) != d.tried.end()) continue;
     d.tried.push_back(after.grasp);
-    if (--d.budget < 0) return false;
+    if (--(seated ? d.gaitBudget : d.entryBudget) < 0) return false;
     // The body moves about half as far as the holds' mean, as the limb goes, and stays near:
     // the crab's postures lie in a narrow band over the slope.
     const glm::dvec3 hint = s.pose[0] + 0.5 * (kin_.meanHold(after) - kin_.meanHold(s.contacts));
@@ -920,8 +934,10 @@ bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth) {
     State t = s;
     const std::size_t mark = path_.size();
     // A crab's hand behind is often at full stretch: the body first moves towards it, every
-    // hold kept, until it can lift off (makeLiftRoom, as for a foot under a riser).
-    if (seated && isHand(step.effector)) {
+    // hold kept, until it can lift off (makeLiftRoom, as for a foot under a riser). So is a
+    // foot of the crouch at the brink, the knee folded to its limit (the descent lowers the
+    // pelvis towards the slope): the body rises over it first.
+    if ((seated && isHand(step.effector)) || (!seated && !isHand(step.effector))) {
       PathNode from{t.q, t.pose, t.contacts, t.mode, false}, lifted;
       std::vector<PathNode> room;
       if ((!liftOff(from, during, lifted) || !validLift(from, lifted)) && makeLiftRoom(from, during, room, lifted)) {
@@ -945,7 +961,7 @@ bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth) {
                    step.effector, step.target, shifted ? "ok" : "failed", s.contacts.grasp[0], s.contacts.grasp[1],
                    s.contacts.grasp[2], s.contacts.grasp[3], s.pose[0].x, s.pose[0].y);
     t.mode = to;
-    if (shifted && scrambleDownStep(t, d, depth + 1)) {
+    if (shifted && scrambleDownStep(t, d, depth + 1, seated ? gait + 1 : 0)) {
       s = t;
       return true;
     }
