@@ -324,6 +324,47 @@ TEST(Locomotion2d, ScramblesDownAFortyFiveDegreeFlankAsACrab) {
   });
 }
 
+// A plateau 2.4 m high whose 42-degree bank (x 2.0-4.67 m) runs down to the ground: too long
+// for one crab's search (the whole way in one depth-first search ran out of its posture shifts
+// halfway down a 4 m slope), so the crab goes down it a leg at a time. Every crawl frame with
+// both hands and both feet on the bank is feet first (both hands above both feet); a crab frame
+// has both feet on the bank's lower half (below 1.2 m) with both hands behind on the bank, and
+// the motion ends walking on the ground beyond it. The rules before found no path (seed 1, 60 s).
+TEST(Locomotion2d, ScramblesDownALongFortyTwoDegreeBankAsACrabInLegs) {
+  planEachSeed("slopedown2d", [](const json& motion, int seed) {
+    auto onBank = [](const json& p) {
+      const double x = p[0].get<double>(), y = p[1].get<double>();
+      return x > 2.0 && x < 4.67 && y > 0.05 && y < 2.35;
+    };
+    bool lowCrab = false;
+    for (const json& f : motion["frames"]) {
+      if (f["mode"] != "crawl") continue;
+      const double pelvisX = f["joints_world"][0][0].get<double>();
+      int hands = 0, handsBehind = 0, feet = 0;
+      double lowestHand = 1e9, highestFoot = -1e9;
+      for (const json& c : f["contacts"]) {
+        const json& p = motion["grasps"][c["grasp"].get<std::size_t>()]["p"];
+        if (!onBank(p)) continue;
+        if (c["effector"].get<std::string>().find("hand") != std::string::npos) {
+          ++hands;
+          handsBehind += p[0].get<double>() < pelvisX - 0.3;
+          lowestHand = std::min(lowestHand, p[1].get<double>());
+        } else {
+          ++feet;
+          highestFoot = std::max(highestFoot, p[1].get<double>());
+        }
+      }
+      if (hands == 2 && feet == 2) EXPECT_GT(lowestHand, highestFoot) << "seed " << seed << ": head first down the bank";
+      lowCrab |= handsBehind == 2 && feet == 2 && lowestHand > highestFoot && highestFoot < 1.2;
+    }
+    EXPECT_TRUE(lowCrab) << "seed " << seed << ": no crab frame on the bank's lower half, hands behind";
+    const json& last = motion["frames"].back();
+    EXPECT_EQ(last["mode"], "walk") << "seed " << seed;
+    EXPECT_TRUE(allAt(holdsOf(motion, last).feet, 0.0)) << "seed " << seed << ": not standing on the ground below";
+    EXPECT_GT(last["joints_world"][0][0].get<double>(), 4.67) << "seed " << seed;
+  });
+}
+
 // A rounded rock 1.45 m high (an ellipse, widest at 0.65 m, undercut below) to climb over:
 // no step onto it, no hand hold on its round rim, and no two holds level with the hands on its
 // flank. Up: both hands on the near flank (x < 4, above its widest point) with both feet on the
