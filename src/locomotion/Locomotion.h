@@ -139,6 +139,8 @@ class Locomotion {
 
  private:
   bool hasHeadroom(const glm::dvec3& p) const;
+  // scrambleDownMove for a crawler on two hands and two feet: `down` with the held holds when
+  // it sits as a crab on the slope, `down` unchanged (no footholds) otherwise.
   Move crabOnMove(const Contacts& contacts, Move down) const;
   // A standable foothold with headroom above the feet (`feet`, a kerb's 5 cm at least) and no
   // higher than `highest`, within a walking stride of p horizontally: a low hold there is on

@@ -41,7 +41,7 @@ constexpr double kLyingBackPelvis = 0.4;
 constexpr int kCrabLegMoves = 4;
 // Posture shifts one leg may use, failed branches included, and as many again for the entry
 // into the crab (a leg's moves not seated): a failing entry gives the round back to the other
-// moves. The one search before spent up to 80 on its entry (fr-etr-39-down).
+// moves. The one search before had 80 for both, and a failing entry could spend them all.
 constexpr int kCrabLegShifts = 40;
 
 // The search state and its three motion sources (paper 3.1).
