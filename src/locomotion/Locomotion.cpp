@@ -490,8 +490,11 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
   double feetPotential = std::numeric_limits<double>::infinity();
   for (int e = kLeftFoot; e <= kRightFoot; ++e)
     feetPotential = std::min(feetPotential, graspPotential_[std::size_t(contacts.grasp[std::size_t(e)])]);
-  // A walking step reaches down about a leg's length; deeper drops are stepped off.
+  // A walking step reaches down about a leg's length; deeper drops are stepped off. Past a
+  // lip that bulges out below the rim (an undercut boulder's far side) the swinging leg meets
+  // the bulge, so there drops deeper than a step up (stepRise) are stepped off too.
   const double shallowest = kinematics_.character().limbLength(kLeftFoot);
+  const double shallowestPastALip = params_.stepRise;
   // Per landing (a standable hold with headroom that deep below, nearer the goal): the rim is
   // the hold level with a foot farthest out towards it, within a stride of the front foot,
   // and nothing lies just beyond the rim down to the landing's level. Level with either foot:
@@ -504,7 +507,8 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
   std::vector<std::pair<double, int>> landings;
   for (std::size_t l = 0; l < grasps.size(); ++l) {
     const double drop = feet - glm::dot(grasps[l].p, up);
-    if (drop <= shallowest || drop > params_.lowerDepth || !standable(grasps[l], params_) || !headroom_[l]) continue;
+    if (drop <= shallowestPastALip || drop > params_.lowerDepth || !standable(grasps[l], params_) || !headroom_[l])
+      continue;
     if (!(graspPotential_[l] < feetPotential - params_.minProgress)) continue;
     const glm::dvec3 toLanding = horizontal(grasps[l].p - pose[0]);
     if (glm::length(toLanding) < 1e-6) continue;
@@ -522,7 +526,7 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
     }
     if (rim < 0 || !contacts.holdsGrasp(rim)) continue;  // the walker stands on the rim
     const double rimDrop = glm::dot(grasps[std::size_t(rim)].p - grasps[l].p, up);
-    if (rimDrop <= shallowest || rimDrop > params_.lowerDepth) continue;
+    if (rimDrop <= shallowestPastALip || rimDrop > params_.lowerDepth) continue;
     const double beyond = glm::dot(grasps[l].p - grasps[std::size_t(rim)].p, over);
     if (beyond < 0.1 || beyond > 1.2) continue;
     // A free fall line beyond the rim down to the landing's level: a drop, not a wall. Just
@@ -555,7 +559,7 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
       lipDepth = std::max(lipDepth, hit);
       lip.push_back({out, lipDepth});
     }
-    if (fall < 0) continue;
+    if (fall < 0 || (lip.empty() && (drop <= shallowest || rimDrop <= shallowest))) continue;
     if (lower.target >= 0 && lower.target != rim) continue;  // one rim per move
     lower.target = rim;
     if (fall > lower.fallLine) lower.fallLine = fall, lower.lip = lip;
