@@ -1405,6 +1405,20 @@ def roundrock2d():
     return walk_scene("roundrock2d", "roundrock.obj", "roundrock2d: climb over a rounded 1.45 m rock",
                       [box2d("ground", -1.0, 9.0, -0.5, 0.0), Prism("rock", outline)],
                       (0.3, 0.0), (7.8, 0.0))
+def undercut2d():
+    """A faceted boulder 0.85 m high whose far side is undercut (issue 9, the fresh set's blob):
+    a 30 deg ramp up its near side to a top that falls away at 13 and 33 deg to its far rim, then
+    a 72 deg face out to its widest point 0.4 m up, from which it curves back under to the ground
+    0.6 m in. The drop from the far rim (about 0.7 m) is less than a leg, but the bulge below it
+    is in the way of a walking step down and its faces are too steep for hands and feet (no
+    friction hold): the step-off past the lip is the only way down."""
+    far = [(3.0, -0.05), (3.45, 0.12), (3.62, 0.40), (3.55, 0.62), (3.30, 0.78), (3.0, 0.85), (2.8, 0.85)]
+    base = (2.8 - (0.85 + 0.02) / math.tan(math.radians(30)), -0.02)
+    return walk_scene("undercut2d", "undercut.obj", "undercut2d: over a boulder whose far side is undercut",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), Prism("boulder", far + [base])],
+                      (0.3, 0.0), (5.6, 0.0))
+
+
 def barsboulder3d():
     """A scramble as a later leg of a route (issue 11, item 3): bars3d's monkey bars over its
     pit onto the landing 0.4 m lower, a walk of about 2 m across it, then boulder3d's rock (its
@@ -1512,7 +1526,7 @@ def main():
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
-                  barsboulder3d(), ledgecw3d(), rise3d()):
+                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
