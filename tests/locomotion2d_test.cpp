@@ -370,4 +370,44 @@ TEST(Locomotion2d, ClimbsOverARoundedRockPressUpAndStepOffBeyondItsLip) {
   });
 }
 
+// A boulder whose far side is undercut (issue 9, the fresh set's blob): a 30 deg ramp up to a
+// top 0.85 m high, the far rim (x = 3.3, 0.78 m) above a 72 deg face that bulges out to x = 3.62
+// 0.4 m up and curves back under. The drop (0.78 m) is less than a leg, but the bulge stops a
+// walking step down: the step-off past the lip. Walk only, hands free; the last frame before the
+// fall stands on the rock's far side, every free frame is one frame of a free fall from rest, at
+// most 1 m, and the foot lands on the ground beyond the bulge; ends standing on the ground.
+// The branch's start found no path in 40 s (seed 1).
+TEST(Locomotion2d, StepsOffAnUndercutBoulderPastItsBulge) {
+  planEachSeed("undercut2d", [](const json& motion, int seed) {
+    const json& frames = motion["frames"];
+    const auto graspX = [&](const json& c) { return motion["grasps"][c["grasp"].get<std::size_t>()]["p"][0].get<double>(); };
+    bool onTheRock = false;
+    for (const json& f : frames) {
+      const Holds h = holdsOf(motion, f);
+      EXPECT_TRUE(h.hands.empty()) << "seed " << seed << ": a hand held";
+      EXPECT_TRUE(f["mode"] == "walk" || f["mode"] == "free") << "seed " << seed << ": mode " << f["mode"];
+      bool feetOnRock = h.feet.size() == 2;
+      for (double y : h.feet) feetOnRock &= y > 0.6;
+      onTheRock |= feetOnRock;
+    }
+    EXPECT_TRUE(onTheRock) << "seed " << seed << ": never stood on the rock";
+    const double fps = motion["fps"].get<double>();
+    const auto [first, last] = freeFrames(frames, seed);
+    ASSERT_GT(first, 1u) << "seed " << seed << ": no fall";
+    for (const json& c : frames[first - 1]["contacts"]) {
+      EXPECT_GT(graspX(c), 2.9) << "seed " << seed << ": the fall does not start on the far side";
+      EXPECT_GT(motion["grasps"][c["grasp"].get<std::size_t>()]["p"][1].get<double>(), 0.6) << "seed " << seed;
+    }
+    const json& landing = frames[last + 1];
+    EXPECT_TRUE(allAt(holdsOf(motion, landing).feet, 0.0)) << "seed " << seed << ": the fall does not land on the ground";
+    for (const json& c : landing["contacts"]) EXPECT_GT(graspX(c), 3.62) << "seed " << seed << ": not beyond the bulge";
+    const auto pelvisY = [&](std::size_t i) { return frames[i]["joints_world"][0][1].get<double>(); };
+    for (std::size_t i = first + 1; i <= last; ++i)
+      EXPECT_NEAR((pelvisY(i - 1) - pelvisY(i)) - (pelvisY(i - 2) - pelvisY(i - 1)), 9.81 / (fps * fps), 1e-3)
+          << "seed " << seed << " frame " << i;
+    EXPECT_LE(pelvisY(first - 1) - pelvisY(last + 1), 1.0) << "seed " << seed;
+    EXPECT_TRUE(allAt(holdsOf(motion, frames.back()).feet, 0.0)) << "seed " << seed << ": not standing on the ground";
+  });
+}
+
 }  // namespace

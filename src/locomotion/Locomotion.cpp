@@ -401,7 +401,7 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     Move mantle;
     mantle.mantle = true;
     mantle.resultMode = Mode::Walk;
-    mantle.footholds = topFootholds(pose, contacts);
+    mantle.footholds = topFootholds(pose, contacts, &mantle.crest);
     mantle.score = 10.0;
     if (mantle.footholds.size() >= 2) moves.push_back(mantle);
   }
@@ -427,7 +427,7 @@ int Locomotion::topEdge(const Contacts& contacts) const {
   return edge;
 }
 
-std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& contacts) const {
+std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& contacts, std::vector<int>* crest) const {
   const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
   const glm::dvec3 up = kinematics_.up();
   const int edge = topEdge(contacts);
@@ -474,20 +474,20 @@ std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& cont
     return holds;
   };
   if (found.size() < 2 && standable(grasps[std::size_t(edge)], params_)) {
-    found = row(1.6);
-  } else if (found.size() >= 2) {
-    // A top that rises to a crest between the edge and its far level holds (a peaked roof, a
-    // faceted boulder's ridge): the row of neighbours from the edge over the crest joins them,
-    // so the feet have holds to step on behind the hands as these go over the crest. Without
-    // them the level holds are the near rim and the far side only (fr-rock-ico-1.4: a foot on
-    // the near rim, the hands beyond the crest, the other foot with no hold behind the hands).
-    double farthest = 0.0;
-    for (const auto& f : found) farthest = std::max(farthest, f.first);
-    for (const auto& r : row(farthest))
-      if (std::find_if(found.begin(), found.end(), [&](const auto& f) { return f.second == r.second; }) == found.end())
-        found.push_back(r);
+    found = row(1.6);  // nearest the edge first, as `rising`
+  } else {
+    std::sort(found.begin(), found.end());
+    if (crest && found.size() >= 2) {
+      // A top that rises to a crest between the edge and its far level holds (a peaked roof, a
+      // faceted boulder's ridge): the row of neighbours from the edge over the crest, so the
+      // feet have holds to step on behind the hands once these are over the crest. Without them
+      // the level holds are the near rim and the far side only (fr-rock-ico-1.4: a foot on the
+      // near rim, the hands beyond the crest, the other foot with no hold behind the hands).
+      for (const auto& r : row(found.back().first))
+        if (std::find_if(found.begin(), found.end(), [&](const auto& f) { return f.second == r.second; }) == found.end())
+          crest->push_back(r.second);
+    }
   }
-  std::sort(found.begin(), found.end());
   std::vector<int> out;
   for (const auto& f : found) out.push_back(f.second);
   return out;
