@@ -401,7 +401,7 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     Move mantle;
     mantle.mantle = true;
     mantle.resultMode = Mode::Walk;
-    mantle.footholds = topFootholds(pose, contacts, &mantle.crest);
+    mantle.footholds = topFootholds(pose, contacts);
     mantle.score = 10.0;
     if (mantle.footholds.size() >= 2) moves.push_back(mantle);
   }
@@ -427,7 +427,7 @@ int Locomotion::topEdge(const Contacts& contacts) const {
   return edge;
 }
 
-std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& contacts, std::vector<int>* crest) const {
+std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& contacts) const {
   const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
   const glm::dvec3 up = kinematics_.up();
   const int edge = topEdge(contacts);
@@ -457,37 +457,21 @@ std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& cont
   // (a rounded rock's flank, the hands on it): the holds in a row from the edge, each at most
   // 0.3 m beyond the one before (the section's neighbours, not a hold on another block or a
   // wall's next jug straight above) and rising at most tan(35 deg) of that, plus 3 cm.
-  const double slope = std::sqrt(1.0 - params_.standCosine * params_.standCosine) / params_.standCosine;
-  std::sort(rising.begin(), rising.end());
-  auto row = [&](double farthest) {
-    std::vector<std::pair<double, int>> holds;
+  if (found.size() < 2 && standable(grasps[std::size_t(edge)], params_)) {
+    const double slope = std::sqrt(1.0 - params_.standCosine * params_.standCosine) / params_.standCosine;
+    std::sort(rising.begin(), rising.end());
+    found.clear();
     glm::dvec3 last = grip;
     for (const auto& r : rising) {
-      if (r.first > farthest + 1e-9) break;
       const glm::dvec3 d = grasps[std::size_t(r.second)].p - last;
       const double ahead = glm::dot(d, over), rise = glm::dot(d, up);
       if (ahead > 0.3) break;
       if (ahead < 0.05 || std::abs(rise) > slope * ahead + 0.03) continue;  // beside the last one, or not its neighbour
       last = grasps[std::size_t(r.second)].p;
-      if (!contacts.holdsGrasp(r.second)) holds.push_back(r);
-    }
-    return holds;
-  };
-  if (found.size() < 2 && standable(grasps[std::size_t(edge)], params_)) {
-    found = row(1.6);  // nearest the edge first, as `rising`
-  } else {
-    std::sort(found.begin(), found.end());
-    if (crest && found.size() >= 2) {
-      // A top that rises to a crest between the edge and its far level holds (a peaked roof, a
-      // faceted boulder's ridge): the row of neighbours from the edge over the crest, so the
-      // feet have holds to step on behind the hands once these are over the crest. Without them
-      // the level holds are the near rim and the far side only (fr-rock-ico-1.4: a foot on the
-      // near rim, the hands beyond the crest, the other foot with no hold behind the hands).
-      for (const auto& r : row(found.back().first))
-        if (std::find_if(found.begin(), found.end(), [&](const auto& f) { return f.second == r.second; }) == found.end())
-          crest->push_back(r.second);
+      if (!contacts.holdsGrasp(r.second)) found.push_back(r);
     }
   }
+  std::sort(found.begin(), found.end());
   std::vector<int> out;
   for (const auto& f : found) out.push_back(f.second);
   return out;

@@ -78,9 +78,6 @@ struct Move {
   // onto `footholds` (the top's holds, nearest the edge first), stand up.
   bool mantle = false;
   std::vector<int> footholds;
-  // A mantle onto a top that rises to a crest between the edge and its far footholds: the
-  // standable holds over the crest (topFootholds' `crest`), for the feet only.
-  std::vector<int> crest;
   // The walk -> walk action of stepping off a drop (docs/locomotion.md): crouch on the rim
   // `target` (held by one foot), the other foot down the face above one of `footholds` (the
   // ground below, nearest the face first), a short free fall onto it.
@@ -119,10 +116,8 @@ class Locomotion {
   int topEdge(const Contacts& contacts) const;
   // The top's footholds a climber with a hand on topEdge() can mantle onto: walkable, with
   // headroom, level with the edge, up to 1.6 m beyond it, nearest the edge first (empty
-  // when that hand is not at a top edge). With `crest`: when two or more holds are level with
-  // the edge, the standable holds in a row from the edge out to the farthest of them that are
-  // not level with it (over a crest between the edge and the top's far side), nearest first.
-  std::vector<int> topFootholds(const Pose& pose, const Contacts& contacts, std::vector<int>* crest = nullptr) const;
+  // when that hand is not at a top edge).
+  std::vector<int> topFootholds(const Pose& pose, const Contacts& contacts) const;
   // A walker standing on both feet, one on the rim of a drop: the step-off move (rim in
   // `target`, landing holds in `footholds`), or a move with no footholds when there is none.
   Move lowerOffMove(const Pose& pose, const Contacts& contacts) const;

@@ -110,7 +110,6 @@ class Search {
     int edge = -1;                 // the hold on the edge
     std::vector<int> top;          // the edge, then the top's holds nearest first
     std::vector<int> nearEdge;     // other holds within a hand's breadth of the edge
-    std::vector<int> crest;        // holds over a crest of the top, for the feet (after `top`)
     glm::dvec3 over{0.0};          // horizontal, from the wall over the top
     std::vector<std::array<int, kEffectorCount>> tried;  // contact sets already reached or failed
     int budget = 60;               // posture shifts left
@@ -589,7 +588,6 @@ bool Search::mantle(State& s, const Move& move) {
   if (m.edge < 0) return false;
   m.top = {m.edge};
   for (std::size_t i = 0; i < move.footholds.size() && i < 10; ++i) m.top.push_back(move.footholds[i]);
-  m.crest = move.crest;
   for (std::size_t g = 0; g < env_.grasps.size(); ++g)  // where a free hand hangs next to the edge
     if (int(g) != m.edge && glm::length(env_.grasps[g].p - kin_.grasp(m.edge).p) < 0.45 &&
         std::find(m.top.begin(), m.top.end(), int(g)) == m.top.end())
@@ -603,10 +601,7 @@ bool Search::mantle(State& s, const Move& move) {
 bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   static const bool trace = std::getenv("CLAMBER_TRACE") != nullptr;
   const glm::dvec3 up = kin_.up();
-  auto onTop = [&](int g) {
-    return g >= 0 && (std::find(m.top.begin() + 1, m.top.end(), g) != m.top.end() ||
-                      std::find(m.crest.begin(), m.crest.end(), g) != m.crest.end());
-  };
+  auto onTop = [&](int g) { return g >= 0 && std::find(m.top.begin() + 1, m.top.end(), g) != m.top.end(); };
   auto beyond = [&](int g) { return glm::dot(kin_.grasp(g).p - kin_.grasp(m.edge).p, m.over); };
   // Both feet on the top: stand up.
   if (onTop(s.contacts.grasp[kLeftFoot]) && onTop(s.contacts.grasp[kRightFoot])) {
@@ -646,11 +641,8 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
           if (!s.contacts.holdsGrasp(g)) steps.push_back({low, g});
     }
     // Hang, then reach over (from one hand on the edge for a moment when the other has
-    // nowhere to go: the feet took the holds beside the edge). Only then: with a hold for the
-    // other hand listed, the press-up waits for it (a rounded top's crest gives the hanging
-    // body holds to go on from, and it pressed up on one hand: rocktop2d).
-    if (s.contacts.handCount() == 2 ||
-        (steps.empty() && (s.contacts.grasp[kLeftHand] == m.edge || s.contacts.grasp[kRightHand] == m.edge)))
+    // nowhere to go: the feet took the holds beside the edge).
+    if (s.contacts.handCount() == 2 || s.contacts.grasp[kLeftHand] == m.edge || s.contacts.grasp[kRightHand] == m.edge)
       steps.push_back({-1, -1});
   } else {
     // A free foot onto the top behind the hands (nearest the edge first).
@@ -662,8 +654,6 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
       int placed = 0;
       for (std::size_t i = 1; i < m.top.size() && placed < 3; ++i)
         if (!s.contacts.holdsGrasp(m.top[i]) && beyond(m.top[i]) < handsFrom - 0.15) steps.push_back({e, m.top[i]}), ++placed;
-      for (std::size_t i = 0; i < m.crest.size() && placed < 3; ++i)  // over a crest, when the top's own ran out
-        if (!s.contacts.holdsGrasp(m.crest[i]) && beyond(m.crest[i]) < handsFrom - 0.15) steps.push_back({e, m.crest[i]}), ++placed;
     }
     for (int e = kLeftHand; e <= kRightHand; ++e) {
       const int held = s.contacts.grasp[std::size_t(e)];
@@ -679,15 +669,9 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
         continue;
       }
       if (beyond(held) > beyond(other)) continue;
-      // The top's holds and, over a crest, its holds, nearest the edge first.
-      std::vector<int> ahead(m.top.begin() + 1, m.top.end());
-      if (!m.crest.empty()) {
-        ahead.insert(ahead.end(), m.crest.begin(), m.crest.end());
-        std::stable_sort(ahead.begin(), ahead.end(), [&](int a, int b) { return beyond(a) < beyond(b); });
-      }
       int placed = 0;
-      for (std::size_t i = 0; i < ahead.size() && placed < 2; ++i)
-        if (!s.contacts.holdsGrasp(ahead[i]) && beyond(ahead[i]) > beyond(held) + 0.05) steps.push_back({e, ahead[i]}), ++placed;
+      for (std::size_t i = 1; i < m.top.size() && placed < 2; ++i)
+        if (!s.contacts.holdsGrasp(m.top[i]) && beyond(m.top[i]) > beyond(held) + 0.05) steps.push_back({e, m.top[i]}), ++placed;
     }
   }
   for (const Step& step : steps) {
