@@ -42,7 +42,8 @@ struct LocomotionParams {
   // candidates may lie beyond the leg's reach (the body crouches first) and, when its swing
   // arc fails, posture synthesis makes it. Lower steps (a kerb, a hill) keep the arc [m]
   double highStep = 0.3;
-  // A drop deeper than a leg's length (a walking step down) and at most this deep below the rim
+  // A drop deeper than a leg's length (a walking step down), or than stepRise where the rim has
+  // a lip below it (Move::lip: a bulge the leg would meet), and at most this deep below the rim
   // the walker stands on is offered as a step-off (a crouch on the rim, a short fall) [m]
   double lowerDepth = 2.2;
   // The free fall that ends a step-off is at most this long (issue 9: drop at most 1 m); one
