@@ -56,6 +56,31 @@ std::pair<std::size_t, std::size_t> freeFrames(const json& frames, int seed) {
   return {first, last};
 }
 
+// The step-off down a rock's far side: the last frame before the fall holds only grasps beyond
+// x = startX and higher than minHeight, the frame after it lands both feet on the ground beyond
+// x = landX (past the lip or bulge), every free frame is one frame of a free fall from rest, the
+// fall is at most 1 m, and the motion ends standing on the ground.
+void expectFallOffTheFarSide(const json& motion, int seed, double startX, double minHeight, double landX) {
+  const json& frames = motion["frames"];
+  const auto grasp = [&](const json& c) -> const json& { return motion["grasps"][c["grasp"].get<std::size_t>()]["p"]; };
+  const double fps = motion["fps"].get<double>();
+  const auto [first, last] = freeFrames(frames, seed);
+  ASSERT_GT(first, 1u) << "seed " << seed << ": no fall";
+  for (const json& c : frames[first - 1]["contacts"]) {
+    EXPECT_GT(grasp(c)[0].get<double>(), startX) << "seed " << seed << ": the fall does not start on the far side";
+    EXPECT_GT(grasp(c)[1].get<double>(), minHeight) << "seed " << seed;
+  }
+  const json& landing = frames[last + 1];
+  EXPECT_TRUE(allAt(holdsOf(motion, landing).feet, 0.0)) << "seed " << seed << ": the fall does not land on the ground";
+  for (const json& c : landing["contacts"]) EXPECT_GT(grasp(c)[0].get<double>(), landX) << "seed " << seed << ": not beyond the lip";
+  const auto pelvisY = [&](std::size_t i) { return frames[i]["joints_world"][0][1].get<double>(); };
+  for (std::size_t i = first + 1; i <= last; ++i)
+    EXPECT_NEAR((pelvisY(i - 1) - pelvisY(i)) - (pelvisY(i - 2) - pelvisY(i - 1)), 9.81 / (fps * fps), 1e-3)
+        << "seed " << seed << " frame " << i;
+  EXPECT_LE(pelvisY(first - 1) - pelvisY(last + 1), 1.0) << "seed " << seed;
+  EXPECT_TRUE(allAt(holdsOf(motion, frames.back()).feet, 0.0)) << "seed " << seed << ": not standing on the ground";
+}
+
 // Plans the bundled scene over two seeds with a 60 s limit, verifies each motion and hands it
 // to `check`.
 void planEachSeed(const std::string& name, const std::function<void(const json& motion, int seed)>& check,
@@ -354,7 +379,9 @@ TEST(Locomotion2d, ScramblesDownALongFortyTwoDegreeBankAsACrabInLegs) {
           highestFoot = std::max(highestFoot, p[1].get<double>());
         }
       }
-      if (hands == 2 && feet == 2) EXPECT_GT(lowestHand, highestFoot) << "seed " << seed << ": head first down the bank";
+      if (hands == 2 && feet == 2) {
+        EXPECT_GT(lowestHand, highestFoot) << "seed " << seed << ": head first down the bank";
+      }
       lowCrab |= handsBehind == 2 && feet == 2 && lowestHand > highestFoot && highestFoot < 1.2;
     }
     EXPECT_TRUE(lowCrab) << "seed " << seed << ": no crab frame on the bank's lower half, hands behind";
@@ -391,23 +418,7 @@ TEST(Locomotion2d, ClimbsOverARoundedRockPressUpAndStepOffBeyondItsLip) {
     }
     EXPECT_TRUE(pressUp) << "seed " << seed << ": no press-up with both hands on the near flank, feet on the ground";
     EXPECT_TRUE(onTheRock) << "seed " << seed << ": never stood on the rock";
-    const double fps = motion["fps"].get<double>();
-    const auto [first, last] = freeFrames(frames, seed);
-    ASSERT_GT(first, 1u) << "seed " << seed << ": no fall";
-    const json& before = frames[first - 1];
-    for (const json& c : before["contacts"]) {
-      EXPECT_GT(graspX(c), 4.0) << "seed " << seed << ": the fall does not start on the far side";
-      EXPECT_GT(motion["grasps"][c["grasp"].get<std::size_t>()]["p"][1].get<double>(), 0.65) << "seed " << seed;
-    }
-    const json& landing = frames[last + 1];
-    EXPECT_TRUE(allAt(holdsOf(motion, landing).feet, 0.0)) << "seed " << seed << ": the fall does not land on the ground";
-    for (const json& c : landing["contacts"]) EXPECT_GT(graspX(c), 5.3) << "seed " << seed << ": not beyond the lip";
-    const auto pelvisY = [&](std::size_t i) { return frames[i]["joints_world"][0][1].get<double>(); };
-    for (std::size_t i = first + 1; i <= last; ++i)
-      EXPECT_NEAR((pelvisY(i - 1) - pelvisY(i)) - (pelvisY(i - 2) - pelvisY(i - 1)), 9.81 / (fps * fps), 1e-3)
-          << "seed " << seed << " frame " << i;
-    EXPECT_LE(pelvisY(first - 1) - pelvisY(last + 1), 1.0) << "seed " << seed;
-    EXPECT_TRUE(allAt(holdsOf(motion, frames.back()).feet, 0.0)) << "seed " << seed << ": not standing on the ground";
+    expectFallOffTheFarSide(motion, seed, 4.0, 0.65, 5.3);
   });
 }
 
@@ -421,7 +432,6 @@ TEST(Locomotion2d, ClimbsOverARoundedRockPressUpAndStepOffBeyondItsLip) {
 TEST(Locomotion2d, StepsOffAnUndercutBoulderPastItsBulge) {
   planEachSeed("undercut2d", [](const json& motion, int seed) {
     const json& frames = motion["frames"];
-    const auto graspX = [&](const json& c) { return motion["grasps"][c["grasp"].get<std::size_t>()]["p"][0].get<double>(); };
     bool onTheRock = false;
     for (const json& f : frames) {
       const Holds h = holdsOf(motion, f);
@@ -432,22 +442,7 @@ TEST(Locomotion2d, StepsOffAnUndercutBoulderPastItsBulge) {
       onTheRock |= feetOnRock;
     }
     EXPECT_TRUE(onTheRock) << "seed " << seed << ": never stood on the rock";
-    const double fps = motion["fps"].get<double>();
-    const auto [first, last] = freeFrames(frames, seed);
-    ASSERT_GT(first, 1u) << "seed " << seed << ": no fall";
-    for (const json& c : frames[first - 1]["contacts"]) {
-      EXPECT_GT(graspX(c), 2.9) << "seed " << seed << ": the fall does not start on the far side";
-      EXPECT_GT(motion["grasps"][c["grasp"].get<std::size_t>()]["p"][1].get<double>(), 0.6) << "seed " << seed;
-    }
-    const json& landing = frames[last + 1];
-    EXPECT_TRUE(allAt(holdsOf(motion, landing).feet, 0.0)) << "seed " << seed << ": the fall does not land on the ground";
-    for (const json& c : landing["contacts"]) EXPECT_GT(graspX(c), 3.62) << "seed " << seed << ": not beyond the bulge";
-    const auto pelvisY = [&](std::size_t i) { return frames[i]["joints_world"][0][1].get<double>(); };
-    for (std::size_t i = first + 1; i <= last; ++i)
-      EXPECT_NEAR((pelvisY(i - 1) - pelvisY(i)) - (pelvisY(i - 2) - pelvisY(i - 1)), 9.81 / (fps * fps), 1e-3)
-          << "seed " << seed << " frame " << i;
-    EXPECT_LE(pelvisY(first - 1) - pelvisY(last + 1), 1.0) << "seed " << seed;
-    EXPECT_TRUE(allAt(holdsOf(motion, frames.back()).feet, 0.0)) << "seed " << seed << ": not standing on the ground";
+    expectFallOffTheFarSide(motion, seed, 2.9, 0.6, 3.62);
   });
 }
 
