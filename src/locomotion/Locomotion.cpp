@@ -563,7 +563,23 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
       lipDepth = std::max(lipDepth, hit);
       lip.push_back({out, lipDepth});
     }
-    if (fall < 0 || (lip.empty() && (drop <= shallowest || rimDrop <= shallowest))) continue;
+    const bool shallowerThanALeg = drop <= shallowest || rimDrop <= shallowest;
+    if (fall < 0 || (lip.empty() && shallowerThanALeg)) continue;
+    // Past a lip, a drop shallower than a leg is stepped off only where the lip's face gives no
+    // foothold or friction hold between the rim and the fall line: a face that does is a slope
+    // to walk or scramble down (without this, every point of a 35-60 degree slope is a rim with
+    // a lip, and the step-offs offered there, each failing, used the rounds of fr-etr-39-down).
+    auto faceHasAHold = [&] {
+      for (std::size_t g = 0; g < grasps.size(); ++g) {
+        const glm::dvec3 d = grasps[g].p - rimAt;
+        const double out = glm::dot(d, over), depth = -glm::dot(d, up);
+        if (int(g) != rim && out > 0.02 && out <= fall + 0.05 && depth > 0.05 && depth < rimDrop - 0.05 &&
+            (standable(grasps[g], params_) || frictionHold(grasps[g], params_)))
+          return true;
+      }
+      return false;
+    };
+    if (shallowerThanALeg && faceHasAHold()) continue;
     if (lower.target >= 0 && lower.target != rim) continue;  // one rim per move
     lower.target = rim;
     if (fall > lower.fallLine) lower.fallLine = fall, lower.lip = lip;
