@@ -296,8 +296,7 @@ SectionSides orientSectionByFreeSpace(const Section& section, const std::vector<
 
   SectionSides result;
   std::size_t openIndex = 0;
-  for (std::size_t l = 0; l < section.polylines.size(); ++l) {
-    const Polyline2& line = section.polylines[l];
+  for (const Polyline2& line : section.polylines) {
     const std::size_t n = line.points.size();
     std::vector<signed char>& sides = result.side.emplace_back();
     if (line.closed) {

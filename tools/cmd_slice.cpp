@@ -183,7 +183,7 @@ int runSlice(const SliceOptions& options) {
   for (const std::string& text : options.freeTexts)
     freePoints.push_back(plane.toPlane(frame.toInternal(parseVector3(text, "--free"))));
   const SectionSides sides = orientSectionByFreeSpace(section, freePoints);
-  const SectionSides sides2d = orientSectionByFreeSpace(section);
+  const SectionSides sides2d = freePoints.empty() ? sides : orientSectionByFreeSpace(section);  // the 2D rule alone
   OutputSet outputs;  // the json and the svg together, or neither
   outputs.addText(options.outputPath, sliceJson(section, frame, sides, sides2d));
   if (!options.svgPath.empty()) outputs.addText(options.svgPath, sliceSvg(section));

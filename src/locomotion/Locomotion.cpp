@@ -406,15 +406,15 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
     if (mantle.footholds.size() >= 2) moves.push_back(mantle);
   }
   // Stepping off a drop too deep to step down (walk -> walk through a short fall).
-  if (mode == Mode::Walk && contacts.footCount() == 2 && contacts.handCount() == 0) {
+  const bool standing = mode == Mode::Walk && contacts.footCount() == 2 && contacts.handCount() == 0;
+  if (standing) {
     Move lower = lowerOffMove(pose, contacts);
     if (!lower.footholds.empty()) moves.push_back(lower);
+  }
+  // Scrambling down a slope: from standing at its brink, or on down it from a seated crab.
+  if (standing || (mode == Mode::Crawl && contacts.footCount() == 2 && contacts.handCount() == 2)) {
     Move down = scrambleDownMove(contacts);
     if (!down.footholds.empty()) moves.push_back(down);
-  }
-  if (mode == Mode::Crawl && contacts.footCount() == 2 && contacts.handCount() == 2) {
-    Move on = scrambleDownMove(contacts);
-    if (!on.footholds.empty()) moves.push_back(on);
   }
   std::stable_sort(moves.begin(), moves.end(), [](const Move& a, const Move& b) { return a.score > b.score; });
   return moves;

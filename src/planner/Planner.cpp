@@ -937,7 +937,7 @@ bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth, int ga
     // hold kept, until it can lift off (makeLiftRoom, as for a foot under a riser). So is a
     // foot of the crouch at the brink, the knee folded to its limit (the descent lowers the
     // pelvis towards the slope): the body rises over it first.
-    if ((seated && isHand(step.effector)) || (!seated && !isHand(step.effector))) {
+    if (seated == isHand(step.effector)) {
       PathNode from{t.q, t.pose, t.contacts, t.mode, false}, lifted;
       std::vector<PathNode> room;
       if ((!liftOff(from, during, lifted) || !validLift(from, lifted)) && makeLiftRoom(from, during, room, lifted)) {
