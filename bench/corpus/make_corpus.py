@@ -145,21 +145,24 @@ def etr_elevation(cache, course, column_m, rows):
 
 
 def _read_off(text, name):
-    words = text.split("#")[0].split() if False else " ".join(l.split("#")[0] for l in text.splitlines()).split()
-    if not words or not words[0].endswith("OFF"):
+    """An OFF file's vertices and faces (fanned into triangles). Line by line: a vertex line
+    may carry a colour or a normal after its position (COFF, NOFF: dino.off has RGBA), a face
+    line a colour after its indices; only the first three numbers, and the first k + 1, count."""
+    lines = [l.split("#")[0].split() for l in text.splitlines()]
+    lines = [l for l in lines if l]
+    if not lines or not lines[0][0].endswith("OFF"):
         raise CorpusError("%s: not an OFF file" % name)
-    nv, nf = int(words[1]), int(words[2])
-    pos = 4
-    vertices = []
-    for _ in range(nv):
-        vertices.append(tuple(float(w) for w in words[pos:pos + 3]))
-        pos += 3
+    header = lines[0][1:] or lines[1]  # counts on the keyword's line or the next one
+    body = lines[1:] if lines[0][1:] else lines[2:]
+    nv, nf = int(header[0]), int(header[1])
+    vertices = [tuple(float(w) for w in line[:3]) for line in body[:nv]]
     triangles = []
-    for _ in range(nf):
-        k = int(words[pos])
-        face = [int(w) for w in words[pos + 1:pos + 1 + k]]
-        pos += 1 + k
+    for line in body[nv:nv + nf]:
+        k = int(line[0])
+        face = [int(w) for w in line[1:1 + k]]
         triangles += [(face[0], face[i], face[i + 1]) for i in range(1, k - 1)]
+    if len(vertices) != nv or len(triangles) == 0:
+        raise CorpusError("%s: truncated OFF file" % name)
     return vertices, triangles
 
 
