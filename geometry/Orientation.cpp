@@ -233,12 +233,19 @@ class Reach {
   std::vector<std::size_t> sources_;  // the free points' cells
 };
 
+// A segment with free space on both sides, each reached the short way and neither 1 m sooner,
+// is a slab seen edge on (a floating platform, a table top, a ledge whose front and underside
+// the cut missed): a person stands on it, so its top is the outward side, unless it is
+// steeper than this (normal.y at most 0.17, ~80 degrees: a thin wall, no top to stand on).
+constexpr double kSlabSlope = 0.17;
+
 // +1: the right side (d.y, -d.x) of the segment a -> b is free by the reach, -1 the left,
 // 0 no verdict; a weighted sum over points every kVerdictSpacing along it.
 double reachVerdict(const Reach& reach, const glm::dvec2& a, const glm::dvec2& b) {
   const double length = glm::length(b - a);
   if (reach.empty() || !(length > 0.0)) return 0.0;
   const glm::dvec2 right = glm::dvec2(b.y - a.y, a.x - b.x) / length;
+  const double rightUp = right.y;
   const int samples = std::max(1, int(std::ceil(length / kVerdictSpacing)));
   double sum = 0.0;
   for (int k = 0; k < samples; ++k) {
@@ -248,6 +255,7 @@ double reachVerdict(const Reach& reach, const glm::dvec2& a, const glm::dvec2& b
     if (r >= 0.0 && l < 0.0) side = 1;
     else if (l >= 0.0 && r < 0.0) side = -1;
     else if (r >= 0.0 && l >= 0.0 && std::abs(r - l) >= kReachMargin) side = r < l ? 1 : -1;
+    else if (r >= 0.0 && l >= 0.0 && std::abs(rightUp) > kSlabSlope) side = rightUp > 0.0 ? 1 : -1;
     sum += side * length / samples;
   }
   return sum;

@@ -733,6 +733,35 @@ TEST(SectionGrasps, FreePointsReachOrientAFloorAboveItsOwnUnderside) {
   EXPECT_GE(onTop({{2.0, 0.9, 0.0}, {2.0, -5.0, 0.0}}), 10u);
 }
 
+// A thin slab seen edge on: one open segment with free space on both sides (OpenArena's
+// h2-oa-ledge-0.8, a 0.81 m ledge whose front and underside the cut missed). The goal stands
+// on it near its left end, the start on the floor below; a tall wall rises from its top at
+// a = 4, so the slab's last half metre has the room right of the wall above it, reached
+// only the long way. Left of the wall both sides are reached the short way and neither 1 m
+// sooner (the goal is 0.3 m from the slab's end): no side by the reach there, and the two
+// points past the wall (bottom reached, top not) turned the whole segment face down. Known
+// answer: free space on both sides of a slab that is not steep makes its top the outward
+// side, so the segment faces up and its top carries footholds.
+TEST(SectionGrasps, AThinSlabWithFreeSpaceOnBothSidesFacesUp) {
+  Section section;
+  section.plane = PlaneFrame::fromPointNormal({0, 0, 0}, {0, 0, 1});
+  section.polylines.push_back({false, {{-6, 0}, {12, 0}}});            // the floor
+  section.polylines.push_back({false, {{2, 0.8}, {4.5, 0.8}, {6, 0.8}}});  // the slab
+  section.polylines.push_back({false, {{4, 0.8}, {4, 10}}});           // the wall on it
+  const std::vector<glm::dvec2> freePoints = {{-3.0, 0.9}, {2.3, 1.7}};
+  const SectionSides sides = orientSectionByFreeSpace(section, freePoints);
+  auto normalY = [&](std::size_t line, std::size_t i) {
+    const glm::dvec2 d = section.polylines[line].points[i + 1] - section.polylines[line].points[i];
+    return double(sides.side[line][i]) * -d.x / glm::length(d);
+  };
+  EXPECT_NEAR(normalY(1, 0), 1.0, 1e-9);   // the slab left of the wall (and 0.5 m past it): up
+  EXPECT_NEAR(normalY(0, 0), 1.0, 1e-9);   // the floor
+  std::size_t onTop = 0;
+  for (const GraspPoint& g : extractSectionGrasps(section, {}, {{-3.0, 0.9, 0.0}, {2.3, 1.7, 0.0}}))
+    if (g.type == GraspType::Load && near(g.p.y, 0.8) && g.n.y > 0.9 && g.p.x > 2.0 && g.p.x < 4.0) ++onTop;
+  EXPECT_GE(onTop, 8u);
+}
+
 // The bundled course cut at z = 0 reproduces every hand-placed handhold of its scene.json,
 // type and normal: the jugs' outer top corners up the climbing wall (hybrid by the toe
 // rule), the wall's top corner, the bars and the landing's edge. So its scene-auto.json
