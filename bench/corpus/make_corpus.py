@@ -195,7 +195,12 @@ SOURCES = {"openarena": openarena_level, "etr": etr_elevation, "cgal": cgal_rock
 # plane: the slice is x = offset ("x") or y = offset ("y") in the mesh's metres (+Z up); a is
 # then the remaining horizontal coordinate (y or x). start/goal: [a, highest floor height to
 # accept] (None: the highest floor there). Keep them 0.5 m or more from a wall: a start 0.09 m
-# from one has no foothold under it (a foot does not fit), a goal 0.09 m from one is refused.
+# from one has no foothold under it (a foot does not fit), a goal 0.09 m from one is refused,
+# and a start 0.007 m from a ledge's face has its footholds but no room to stand on them
+# (h2-oa-ledge-1.1 as first chosen at a = -5.29: planar10 stood at -5.6, 0.32 m from the face,
+# not at -5.45; moved to -5.79). Not checked here: a wall in a profile is any vertical piece,
+# and a check by distance alone refused oa-rise-0.65, oa-drop-1.6 and h2-oa-drop-1.8, which
+# stand (their nearby "walls" are behind the start, or a capital's 1 cm lip above the goal).
 SCENES = [
     # OpenArena levels (windows found by find_windows.py): stairs, rises, ledges, drops, low
     # ceilings, a gap; all inside buildings.
@@ -307,7 +312,7 @@ SCENES = [
     {"name": "h2-oa-drop-1.6", "covers": "drop 1.63 m",
      "source": ("openarena", "pul1duel-oa"), "plane": ("x", -18.5), "start": (-3.29, 10.6), "goal": (-9.29, 9.0)},
     {"name": "h2-oa-ledge-1.1", "covers": "ledge 1.14 m to climb onto",
-     "source": ("openarena", "pul1duel-oa"), "plane": ("x", -16.5), "start": (-5.29, 9.5), "goal": (0.71, 10.6)},
+     "source": ("openarena", "pul1duel-oa"), "plane": ("x", -16.5), "start": (-5.79, 9.5), "goal": (0.71, 10.6)},
     {"name": "h2-oa-ledge-0.8", "covers": "ledge 0.81 m to climb onto, under a roof",
      "source": ("openarena", "pul1duel-oa"), "plane": ("x", -16.5), "start": (-3.29, 6.55), "goal": (2.71, 7.4)},
     {"name": "h2-etr-18-down", "covers": "terrain slope 18 deg, down (frozen_river)",

@@ -45,10 +45,28 @@ std::optional<glm::dvec3> groundBelow(const Section& section, const glm::dvec3& 
   return section.plane.toWorld({p.x, *best});
 }
 
+glm::dvec3 nearestSectionPoint(const Section& section, const glm::dvec3& point) {
+  const glm::dvec2 p = section.plane.toPlane(point);
+  glm::dvec2 best = p;
+  double bestDistance = HUGE_VAL;
+  for (const Polyline2& line : section.polylines) {
+    const std::size_t n = line.points.size();
+    const std::size_t segments = line.closed ? n : (n > 0 ? n - 1 : 0);
+    for (std::size_t i = 0; i < segments; ++i) {
+      const glm::dvec2 a = line.points[i], b = line.points[(i + 1) % n], d = b - a;
+      const double length2 = glm::dot(d, d);
+      const double t = length2 > 0.0 ? std::clamp(glm::dot(p - a, d) / length2, 0.0, 1.0) : 0.0;
+      const glm::dvec2 q = a + t * d;
+      if (glm::length(q - p) < bestDistance) bestDistance = glm::length(q - p), best = q;
+    }
+  }
+  return section.plane.toWorld(best);
+}
+
 std::string describeUnstandableStart(const Section& section, const CharacterModel& character,
                                      const std::string& characterName, const glm::dvec3& root,
                                      const WorldFrame& sceneFrame, int graspsNear, int footholdsNear) {
-  char text[480];
+  char text[640];
   const std::optional<glm::dvec3> ground = groundBelow(section, root);
   const StandingRange range = standingPelvisRange(character, section.plane);
   char stands[160];
@@ -68,10 +86,22 @@ std::string describeUnstandableStart(const Section& section, const CharacterMode
   const glm::dvec3 at = sceneFrame.toFile(*ground);
   // Standing height within the range: then it is the footing, not the height, that fails
   // (a floor whose section gives no walkable load point: a surface taken to face down).
-  char footing[160] = "";
-  if (range.min <= range.max && height >= range.min && height <= range.max && graspsNear >= 0)
-    std::snprintf(footing, sizeof footing, "; but no foothold lies within 1 m of the ground there (%d grasp points, %d walkable)",
-                  graspsNear, footholdsNear);
+  // With walkable holds there, it is the room: no foot reaches one without the figure touching
+  // the section (a start a few millimetres from a ledge's face, h2-oa-ledge-1.1).
+  char footing[240] = "";
+  if (range.min <= range.max && height >= range.min && height <= range.max && graspsNear >= 0) {
+    if (footholdsNear == 0) {
+      std::snprintf(footing, sizeof footing, "; but no foothold lies within 1 m of the ground there (%d grasp points, %d walkable)",
+                    graspsNear, footholdsNear);
+    } else {
+      const glm::dvec3 nearest = sceneFrame.toFile(nearestSectionPoint(section, root));
+      std::snprintf(footing, sizeof footing,
+                    "; %d of the %d grasp points within 1 m of the ground there are footholds, but no foot takes one "
+                    "(out of reach or colliding): the section passes %.3f m from the pelvis, at (%.3g, %.3g, %.3g)",
+                    footholdsNear, graspsNear, glm::length(nearestSectionPoint(section, root) - root), nearest.x + 0.0,
+                    nearest.y + 0.0, nearest.z + 0.0);
+    }
+  }
   std::snprintf(text, sizeof text,
                 "start.root: unsupported: the pelvis is %.3f m above the ground at (%.3g, %.3g, %.3g); %s%s",
                 height, at.x + 0.0, at.y + 0.0, at.z + 0.0, stands, footing);
