@@ -58,7 +58,9 @@ std::size_t orientByFreeSpace(TriangleMesh& mesh);
 //     (a path at most 1.25 x its L1 distance from the nearest free point + 2 m: over steps and
 //     round a corner, not out of the level and back in through the void beyond its faces).
 //     The free side is the one reached when the other is not, or the one reached 1 m sooner;
-//     the segment takes the length-weighted majority. Parity fails where a chain's own
+//     where both are reached and neither 1 m sooner, the top (a slab seen edge on, free above
+//     and below, is stood on), unless the segment is steeper than ~80 degrees (normal.y at
+//     most 0.17: a thin wall, no verdict); the segment takes the length-weighted majority. Parity fails where a chain's own
 //     surface below a floor is not solid underneath (a slab over a room, cut as one chain with
 //     its underside; an outdoor platform whose lower surface faces a void); the free points
 //     are right there by definition. Segments they do not tell keep the 2D rule.
