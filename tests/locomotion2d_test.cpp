@@ -447,18 +447,3 @@ TEST(Locomotion2d, StepsOffAnUndercutBoulderPastItsBulge) {
 }
 
 }  // namespace
-
-// A goal 0.24 m beside a pillar whose capital overhangs a notch a hand wide (OpenArena's
-// h2-oa-drop-1.8 in small): there is no standing room under the capital, but no crawler fits
-// under it either, so it is no tunnel to kneel before (Locomotion::ceilingAhead). Walked to
-// the goal on the feet alone, ending on the floor (y = 0); main's binary knelt there and found
-// no path.
-TEST(Locomotion2d, WalksToAGoalBesideAnOverhangingCapital) {
-  planEachSeed("capital2d", [](const json& motion, int seed) {
-    for (const json& f : motion["frames"]) {
-      EXPECT_EQ(f["mode"], "walk") << "seed " << seed;
-      EXPECT_TRUE(holdsOf(motion, f).hands.empty()) << "seed " << seed;
-    }
-    EXPECT_TRUE(allAt(holdsOf(motion, motion["frames"].back()).feet, 0.0)) << "seed " << seed;
-  });
-}

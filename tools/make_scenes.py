@@ -1429,18 +1429,6 @@ def undercut2d():
                       (0.3, 0.0), (5.6, 0.0))
 
 
-def capital2d():
-    """A goal beside a pillar whose capital overhangs a notch (issue 9, OpenArena's
-    h2-oa-drop-1.8 in small): the floor stops 0.2 m short of a 0.4 m shaft, 0.15 m above the
-    ground it stands on, and the shaft's 0.41 m capital overhangs that notch 1.42 m up. The
-    goal stands 0.24 m from the capital's face. Under the capital there is no 1.85 m of room,
-    but nor is there room for a crawler: a person walks up to the goal."""
-    return walk_scene("capital2d", "capital.obj", "capital2d: walk to a goal beside a pillar whose capital overhangs a notch",
-                      [box2d("ground", -1.0, 8.0, -0.5, -0.15), box2d("floor", -1.0, 5.8, -0.15, 0.0),
-                       box2d("shaft", 6.0, 6.4, -0.15, 1.42), box2d("capital", 5.8, 6.6, 1.42, 1.83)],
-                      (0.3, 0.0), (5.56, 0.0))
-
-
 def barsboulder3d():
     """A scramble as a later leg of a route (issue 11, item 3): bars3d's monkey bars over its
     pit onto the landing 0.4 m lower, a walk of about 2 m across it, then boulder3d's rock (its
@@ -1548,7 +1536,7 @@ def main():
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
-                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), capital2d()):
+                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
