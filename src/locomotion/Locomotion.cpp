@@ -129,9 +129,6 @@ glm::dvec3 Locomotion::heading(const Contacts& from, const Contacts& to) const {
   return glm::length(d) > 1e-6 ? glm::normalize(d) : glm::dvec3(0.0);
 }
 
-// m of free run at crawling height a ceiling's room needs ahead of the point under it.
-constexpr double kCrawlRoom = 0.5;
-
 bool Locomotion::ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) const {
   // Tested from crawling height up, so rising ground ahead does not count as a ceiling.
   const glm::dvec3 up = kinematics_.up();
@@ -143,13 +140,9 @@ bool Locomotion::ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) cons
     // Scanned through free space at a crawler's mid height: a wall or a rise ahead ends the
     // scan (its top seen from inside it is no ceiling).
     if (d > 0.0 && world.segmentHits(glm::vec3(p + 0.3 * up), glm::vec3(base + 0.3 * up))) break;
-    // And the room under it must take a crawler's head and shoulders: free at crawling
-    // height for kCrawlRoom on (a capital over a notch a hand wide beside a pillar is no
-    // tunnel, h2-oa-drop-1.8).
     if (world.segmentHits(glm::vec3(base + 0.6 * up), glm::vec3(base + params_.headroom * up)) &&
         world.segmentHits(glm::vec3(base + 0.5 * up), glm::vec3(base - 0.3 * up)) &&
-        !world.segmentHits(glm::vec3(base + 0.05 * up), glm::vec3(base + 0.55 * up)) &&
-        !world.segmentHits(glm::vec3(base + 0.3 * up), glm::vec3(base + 0.3 * up + kCrawlRoom * ahead)))
+        !world.segmentHits(glm::vec3(base + 0.05 * up), glm::vec3(base + 0.55 * up)))
       return true;
   }
   return false;
