@@ -295,6 +295,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadScene{"unsupported_start", [](json& s) { s["start"]["root"] = {0.5, 1.8, 0.0}; }, 2,
                  "start.root: unsupported: the pelvis is 1.800 m above the ground at (0.5, 0, 0); planar10 stands "
                  "with its pelvis "},
+        // 0.01 m from the sealed box's side (x = 5, from 0.5 m up): footholds under it, but
+        // no foot takes one; the line says how near the section is (h2-oa-ledge-1.1).
+        BadScene{"start_against_a_wall", [](json& s) { s["start"]["root"] = {4.99, 0.9, 0.0}; }, 2,
+                 "are footholds, but no foot takes one (out of reach or colliding): the section passes 0.010 m "
+                 "from the pelvis, at (5, 0.9, 0)"},
         BadScene{"start_over_nothing", [](json& s) { s["start"]["root"] = {9.5, 0.9, 0.0}; }, 2,
                  "start.root: unsupported: no ground below (9.5, 0.9, 0)"},
         BadScene{"horizontal_plane", [](json& s) { s["plane"]["normal"] = {0, 1, 0}; }, 2,
