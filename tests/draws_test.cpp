@@ -1,5 +1,6 @@
-// The planner's random draws (src/planner/Draws.h) are the standard library's, bit for bit:
-// a seed must give the motion it gave before they replaced std::*_distribution.
+// The planner's random stream and draws (src/planner/Draws.h) are the standard library's, bit
+// for bit: a seed must give the motion it gave before they replaced std::mt19937_64 and
+// std::*_distribution.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -10,13 +11,36 @@
 namespace clamber {
 namespace {
 
+TEST(Draws, TheTwisterIsStdMt19937_64) {
+  // The standard's check ([rand.predef]): the 10000th word of a default-constructed engine.
+  MersenneTwister64 standard;
+  for (int i = 1; i < 10000; ++i) standard();
+  EXPECT_EQ(standard(), 9981545732273789042ULL);
+  // Seeds the planner uses (1-20, 0) and large ones; several refills each (312 words per one).
+  for (std::uint64_t seed : {0ULL, 1ULL, 2ULL, 7ULL, 20ULL, 5489ULL, 0xffffffffffffffffULL, 0x8000000000000001ULL}) {
+    MersenneTwister64 mine(seed);
+    std::mt19937_64 theirs(seed);
+    for (int i = 0; i < 5000; ++i) ASSERT_EQ(mine(), theirs()) << "seed " << seed << ", word " << i;
+  }
+  // As the bit generator of the std distributions the planner still uses.
+  MersenneTwister64 mine(3);
+  std::mt19937_64 theirs(3);
+  std::uniform_int_distribution<std::size_t> pick(0, 997);
+  std::uniform_real_distribution<double> magnitude(0.0, 1.0);
+  for (int i = 0; i < 20000; ++i) {
+    ASSERT_EQ(pick(mine), pick(theirs)) << "draw " << i;
+    ASSERT_EQ(magnitude(mine), magnitude(theirs)) << "draw " << i;
+  }
+}
+
 TEST(Draws, UniformAndBernoulliAreTheStandardLibrarysValues) {
-  std::mt19937_64 mine(5), theirs(5);
+  MersenneTwister64 mine(5);
+  std::mt19937_64 theirs(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0), wide(-1.0, 1.0);
   std::bernoulli_distribution coin(0.5);
   int topBitSet = 0;
   for (int i = 0; i < 200000; ++i) {
-    std::mt19937_64 peek = mine;
+    MersenneTwister64 peek = mine;
     topBitSet += (peek() >> 63) != 0;
     switch (i % 3) {
       case 0: ASSERT_EQ(unitDraw(mine), unit(theirs)) << "draw " << i; break;
@@ -29,7 +53,8 @@ TEST(Draws, UniformAndBernoulliAreTheStandardLibrarysValues) {
 }
 
 TEST(Draws, NormalIsTheStandardLibrarysValues) {
-  std::mt19937_64 mine(9), theirs(9);
+  MersenneTwister64 mine(9);
+  std::mt19937_64 theirs(9);
   for (double stddev : {0.3, 0.5, 1.0}) {
     NormalDraws noise(0.0, stddev);
     std::normal_distribution<double> normal(0.0, stddev);

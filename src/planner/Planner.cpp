@@ -61,7 +61,7 @@ class Search {
   // The motion's frame rate: the scene's, or a multiple of it once a fall needed it (lowerOff).
   double frameRate() const { return frameRate_; }
   const ContactKinematics& kinematics() const { return kin_; }
-  std::mt19937_64& random() { return random_; }
+  MersenneTwister64& random() { return random_; }
 
  private:
   struct State {
@@ -169,7 +169,7 @@ class Search {
   const PlannerParams& params_;
   ContactKinematics kin_;
   Locomotion fsm_;
-  std::mt19937_64 random_;
+  MersenneTwister64 random_;
   Clock::time_point end_;
   const ProgressSink& progress_;
   PostureMoves moves_;  // posture synthesis and connections (shares random_)

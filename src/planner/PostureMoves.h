@@ -11,9 +11,9 @@
 
 #include <chrono>
 #include <functional>
-#include <random>
 #include <vector>
 
+#include "src/planner/Draws.h"
 #include "src/planner/Path.h"
 
 namespace clamber {
@@ -31,7 +31,7 @@ class PostureMoves {
     long unplaced = 0, unreachable = 0, infeasible = 0, colliding = 0;
   };
 
-  PostureMoves(const ContactKinematics& kinematics, const Params& params, std::mt19937_64& random,
+  PostureMoves(const ContactKinematics& kinematics, const Params& params, MersenneTwister64& random,
                std::chrono::steady_clock::time_point end)
       : kin_(kinematics), character_(kinematics.character()), params_(params), random_(random), end_(end) {
     for (int j = 0; j < character_.dof(); ++j)
@@ -61,7 +61,7 @@ class PostureMoves {
   const ContactKinematics& kin_;
   const CharacterModel& character_;
   Params params_;
-  std::mt19937_64& random_;
+  MersenneTwister64& random_;
   std::chrono::steady_clock::time_point end_;
   std::vector<glm::dvec3> rootAxes_;  // per entry of rootCoordinates_: how it moves the body
   std::vector<int> rootCoordinates_;

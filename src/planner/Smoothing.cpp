@@ -67,7 +67,7 @@ std::vector<std::pair<std::size_t, std::size_t>> contactRuns(const Path& path) {
 
 // One shortcut attempt inside [first, last]: replace nodes between i and j.
 bool tryShortcut(Path& path, std::size_t first, std::size_t last, const std::vector<int>& which,
-                 const ContactKinematics& kin, const SmoothingParams& params, std::mt19937_64& random) {
+                 const ContactKinematics& kin, const SmoothingParams& params, MersenneTwister64& random) {
   if (last < first + 2) return false;
   std::uniform_int_distribution<std::size_t> pick(first, last);
   std::size_t i = pick(random), j = pick(random);
@@ -110,7 +110,7 @@ bool tryShortcut(Path& path, std::size_t first, std::size_t last, const std::vec
 // copy with attempts in proportion to its length, and the path is put back together once:
 // no per-attempt scan of the whole path, no per-attempt shift of everything after the run.
 void smoothRuns(Path& path, const std::vector<std::pair<std::size_t, std::size_t>>& runs, const std::vector<int>& which,
-                int attemptsPerNode, const ContactKinematics& kin, const SmoothingParams& params, std::mt19937_64& random,
+                int attemptsPerNode, const ContactKinematics& kin, const SmoothingParams& params, MersenneTwister64& random,
                 const std::function<bool()>& outOfTime) {
   if (runs.empty()) return;
   Path out;
@@ -132,7 +132,7 @@ void smoothRuns(Path& path, const std::vector<std::pair<std::size_t, std::size_t
 }  // namespace
 
 void smoothPath(Path& path, const ContactKinematics& kin, const SmoothingParams& params,
-                std::mt19937_64& random, const std::function<bool()>& outOfTime) {
+                MersenneTwister64& random, const std::function<bool()>& outOfTime) {
   // Pass 1: whole body, within runs of constant contacts.
   {
     std::vector<std::pair<std::size_t, std::size_t>> longRuns;

@@ -11,8 +11,8 @@
 // left as they are by both passes and by resampling.
 
 #include <functional>
-#include <random>
 
+#include "src/planner/Draws.h"
 #include "src/planner/Path.h"
 
 namespace clamber {
@@ -26,7 +26,7 @@ struct SmoothingParams {
 
 // Smooths `path` in place; stops early when `outOfTime()` turns true.
 void smoothPath(Path& path, const ContactKinematics& kinematics, const SmoothingParams& params,
-                std::mt19937_64& random, const std::function<bool()>& outOfTime);
+                MersenneTwister64& random, const std::function<bool()>& outOfTime);
 
 // Frames at `frameStep` metres of fastest-joint travel apart. Never interpolates across a
 // change of contacts (both postures are kept as consecutive frames); free nodes are frames
