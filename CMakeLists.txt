@@ -49,6 +49,12 @@ add_subdirectory(geometry)
 add_subdirectory(fields)
 add_subdirectory(src)
 add_subdirectory(tools)
+# The libraries are position-independent (see above), which by default lets every global
+# function be interposed at load time, so a call to one from its own file is never inlined
+# (Contacts::anchor in ContactKinematics::satisfy). Nothing interposes clamber's functions.
+foreach(library clamber_geometry clamber_fields clamber_core)
+  target_compile_options(${library} PRIVATE -fno-semantic-interposition)
+endforeach()
 if(CLAMBER_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

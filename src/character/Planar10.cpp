@@ -1,6 +1,7 @@
 #include "src/character/Planar10.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -52,6 +53,7 @@ class Planar10 final : public CharacterModel {
     forward_ = plane.u * (forwardSign >= 0 ? 1.0 : -1.0);
     normal_ = glm::cross(forward_, up_);  // counter-clockwise in (forward, up) is about normal_
     buildSkeleton();
+    for (int j = 0; j < kDof; ++j) stepBounds_[std::size_t(j)] = computeStepBound(j);
   }
 
   const Skeleton& skeleton() const override { return skeleton_; }
@@ -66,20 +68,8 @@ class Planar10 final : public CharacterModel {
   double upper(int j) const override { return kRanges[j].hi; }
   bool isRootTranslation(int j) const override { return j == kX || j == kY; }
 
-  double stepBound(int j) const override {
-    // The farthest any point moves when coordinate j changes by delta is delta times the
-    // lever arm below: bound delta so that no point moves more than stepLength.
-    const double arm = d_.upperArm + d_.forearm, leg = d_.thigh + d_.shin;
-    switch (j) {
-      case kX: case kY: return d_.stepLength;
-      case kLean: return d_.stepLength / (d_.torso + std::max(d_.head, arm));
-      case kNeck: return d_.stepLength / d_.head;
-      case kLShoulder: case kRShoulder: return d_.stepLength / arm;
-      case kLElbow: case kRElbow: return d_.stepLength / d_.forearm;
-      case kLHip: case kRHip: return d_.stepLength / leg;
-      default: return d_.stepLength / d_.shin;
-    }
-  }
+  // Read for every coordinate of every random-walk and descent step: a table made once.
+  double stepBound(int j) const override { return stepBounds_[std::size_t(j)]; }
 
   void forwardKinematics(const Config& q, Pose& pose) const override {
     pose.size = kJoints;
@@ -224,6 +214,20 @@ class Planar10 final : public CharacterModel {
   }
 
  private:
+  double computeStepBound(int j) const {
+    // The farthest any point moves when coordinate j changes by delta is delta times the
+    // lever arm below: bound delta so that no point moves more than stepLength.
+    const double arm = d_.upperArm + d_.forearm, leg = d_.thigh + d_.shin;
+    switch (j) {
+      case kX: case kY: return d_.stepLength;
+      case kLean: return d_.stepLength / (d_.torso + std::max(d_.head, arm));
+      case kNeck: return d_.stepLength / d_.head;
+      case kLShoulder: case kRShoulder: return d_.stepLength / arm;
+      case kLElbow: case kRElbow: return d_.stepLength / d_.forearm;
+      case kLHip: case kRHip: return d_.stepLength / leg;
+      default: return d_.stepLength / d_.shin;
+    }
+  }
   static glm::dvec2 dir(double angle) { return {std::cos(angle), std::sin(angle)}; }
   // A limb from its root (neck or pelvis, `down` the torso's direction towards the pelvis):
   // its end, and its middle joint (elbow or knee) in `middle`. Elbows bend one way, knees
@@ -292,6 +296,7 @@ class Planar10 final : public CharacterModel {
   }
 
   Planar10Dimensions d_;
+  std::array<double, kDof> stepBounds_{};
   glm::dvec3 origin_, up_, forward_, normal_;
   Skeleton skeleton_;
   Landmarks landmarks_;
