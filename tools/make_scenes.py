@@ -1429,6 +1429,16 @@ def undercut2d():
                       (0.3, 0.0), (5.6, 0.0))
 
 
+def vault2d():
+    """A thin wall 0.65 m high and 5 cm thick on flat ground (issue 9, the second fresh set's
+    machined joint): its top is too narrow to stand on (no foothold), too high to step over with
+    a foot on each side (a planar leg's knee folds one way only), and the ground goes on beyond
+    it: hands on the top and over it, feet never on it."""
+    return walk_scene("vault2d", "vault.obj", "vault2d: over a thin wall 0.65 m high",
+                      [box2d("ground", -1.0, 6.0, -0.5, 0.0), box2d("wall", 2.0, 2.05, -0.02, 0.65)],
+                      (0.3, 0.0), (4.0, 0.0))
+
+
 def barsboulder3d():
     """A scramble as a later leg of a route (issue 11, item 3): bars3d's monkey bars over its
     pit onto the landing 0.4 m lower, a walk of about 2 m across it, then boulder3d's rock (its
@@ -1536,7 +1546,7 @@ def main():
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
-                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d()):
+                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
