@@ -25,7 +25,11 @@ double upness(const GraspPoint& g) { return g.n.y; }  // internal frame: +Y up
 }  // namespace
 
 bool standable(const GraspPoint& g, const LocomotionParams& p) {
-  return g.type != GraspType::Pendent && upness(g) > p.walkableCosine && !frictionHold(g, p);
+  return (g.type != GraspType::Pendent || crest(g, p)) && upness(g) > p.walkableCosine && !frictionHold(g, p);
+}
+
+bool crest(const GraspPoint& g, const LocomotionParams& p) {
+  return g.type == GraspType::Pendent && upness(g) >= p.standCosine;
 }
 
 bool frictionHold(const GraspPoint& g, const LocomotionParams& p) {
@@ -41,7 +45,7 @@ bool canUse(Mode mode, int effector, const GraspPoint& g, const LocomotionParams
       return g.type != GraspType::Pendent &&
              (upness(g) > p.walkableCosine || (frictionHold(g, p) && upness(g) >= p.frictionCosine - GraspParams::kConeCosineTolerance));
     case Mode::Climb:  // hands on anything, feet on footholds and hybrid holds
-      return hand || g.type != GraspType::Pendent;
+      return hand || g.type != GraspType::Pendent || crest(g, p);
     case Mode::Swing:  // hands on handholds
       return hand && g.type != GraspType::Load;
     case Mode::Free: return false;
@@ -523,7 +527,7 @@ Move Locomotion::lowerOffMove(const Pose& pose, const Contacts& contacts) const 
     int rim = -1;
     double rimOut = -std::numeric_limits<double>::infinity();
     for (std::size_t g = 0; g < grasps.size(); ++g) {
-      if (grasps[g].type == GraspType::Pendent || !levelWithAFoot(grasps[g].p)) continue;
+      if ((grasps[g].type == GraspType::Pendent && !crest(grasps[g], params_)) || !levelWithAFoot(grasps[g].p)) continue;
       const double out = glm::dot(grasps[g].p - pose[0], over);
       if (out > rimOut && out < front + params_.stride[0] && glm::length(horizontal(grasps[g].p - pose[0])) < 1.2)
         rimOut = out, rim = int(g);

@@ -55,8 +55,12 @@ struct LocomotionParams {
 };
 
 // A foot alone may stand on g: a foothold or hybrid that faces up enough, and no friction
-// hold (a load point steeper than standCosine).
+// hold (a load point steeper than standCosine); or a crest.
 bool standable(const GraspPoint& g, const LocomotionParams& p);
+// g is the crest of a knob or an apex: a pendent rim whose normal lies within the slope limit
+// of up (n.up >= standCosine). Its run is too short for a foot's length on the lattice, but a
+// foot pressing down on it pushes inside the friction cone of both flanks, so it stands there.
+bool crest(const GraspPoint& g, const LocomotionParams& p);
 // g is a friction hold: a load point on a slope too steep to stand on (scrambling holds).
 bool frictionHold(const GraspPoint& g, const LocomotionParams& p);
 // Whether `effector` may hold grasp g in mode m.
