@@ -1429,6 +1429,21 @@ def undercut2d():
                       (0.3, 0.0), (5.6, 0.0))
 
 
+def knob2d():
+    """A rock 0.62 m high with no foothold on it but its crest (issue 9, the second fresh set's
+    bunny, elephant and star): flanks at 65-70 deg, steeper than the friction cone (no friction
+    hold), up to a top rounded over 7 cm each side, too short for a foot's length on the lattice
+    (no load point) and turning by 90 deg across a hand's width (a pendent rim facing straight
+    up: a crest). The holds on the ground either side are 1 m apart, more than a step. The
+    only way over: a foot on the crest (a high step), the other leg swung over to the ground
+    beyond, and down."""
+    right = [(0.0, 0.62), (0.035, 0.605), (0.07, 0.57), (0.14, 0.42), (0.22, 0.22), (0.28, 0.05), (0.30, -0.05)]
+    outline = [(2.6 + x, z) for x, z in reversed(right)] + [(2.6 - x, z) for x, z in right[1:]]  # counter-clockwise
+    return walk_scene("knob2d", "knob.obj", "knob2d: over a 0.62 m rock by its crest",
+                      [box2d("ground", -1.0, 6.0, -0.5, 0.0), Prism("knob", outline)],
+                      (0.3, 0.0), (5.0, 0.0))
+
+
 def barsboulder3d():
     """A scramble as a later leg of a route (issue 11, item 3): bars3d's monkey bars over its
     pit onto the landing 0.4 m lower, a walk of about 2 m across it, then boulder3d's rock (its
@@ -1536,7 +1551,7 @@ def main():
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
-                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d()):
+                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), knob2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
