@@ -351,6 +351,15 @@ std::vector<Move> Locomotion::candidates(const Pose& pose, const Contacts& conta
       const bool bigChange = move.resultMode != mode || mode == Mode::Swing || highStep;
       if (distance > reach + (bigChange ? params_.transitionReachSlack : params_.reachSlack)) continue;
       if (!canUse(move.resultMode, e, grasps[g], params_)) continue;
+      // A crest gives the foot no tread to push up from: a walker steps onto one at most
+      // crestRise above the other foot (a knee at hip height), no higher.
+      if (move.resultMode == Mode::Walk && !isHand(e) && crest(grasps[g], params_)) {
+        const int other = e == kLeftFoot ? kRightFoot : kLeftFoot;
+        if (contacts.holds(other) &&
+            glm::dot(grasps[g].p - grasps[std::size_t(contacts.grasp[std::size_t(other)])].p, kinematics_.up()) >
+                params_.crestRise * character.limbLength(e))
+          continue;
+      }
       if (move.resultMode == Mode::Walk && !headroom_[g]) continue;  // no walking where one cannot stand
       if (move.resultMode == Mode::Walk && !isHand(e) && !withinStepWidth(pose, contacts, e, grasps[g].p)) continue;
       if (!edgeExists(mode, move.resultMode) || !precondition(mode, contacts, after, move.resultMode)) continue;

@@ -52,6 +52,9 @@ struct LocomotionParams {
   // A stride over a gap (no floor between the feet) may be this much longer than stepLength,
   // and like a high step the body moves over the stance foot before the leg reaches [m]
   double gapStride = 0.1;
+  // A walking step onto a crest (no tread: crest()) rises at most this fraction of the leg's
+  // length above the other foot (0.7 m for planar10's 0.94 m leg) [1]
+  double crestRise = 0.75;
 };
 
 // A foot alone may stand on g: a foothold or hybrid that faces up enough, and no friction
