@@ -777,8 +777,11 @@ bool Search::lowerOff(State& s, const Move& move) {
         // Over a rounded lip (the fall line farther out) the foot goes straight over it: the lip
         // curves down away from the feet, and a crouch on its sloping rim cannot lift a foot
         // a hand's breadth straight up.
+        // A rear foot lower than the rim (behind a crest) still lifts straight up first: going
+        // straight for the lip, it would scrape up the slope between.
+        const bool rearBelow = glm::dot(rim - kin_.grasp(s.contacts.grasp[std::size_t(swing)]).p, up) > 0.05;
         if (!carryFeet(lifted, low.q, onRim, rim + (0.15 + (move.fallLine - 0.1)) * over + 0.1 * up, nodes,
-                       move.fallLine <= 0.1)) {
+                       move.fallLine <= 0.1 || rearBelow)) {
           ++failures[2];
           continue;
         }
