@@ -1437,6 +1437,19 @@ def vault2d():
     return walk_scene("vault2d", "vault.obj", "vault2d: over a thin wall 0.65 m high",
                       [box2d("ground", -1.0, 6.0, -0.5, 0.0), box2d("wall", 2.0, 2.05, -0.02, 0.65)],
                       (0.3, 0.0), (4.0, 0.0))
+def knob2d():
+    """A rock 0.62 m high with no foothold on it but its crest (issue 9, the second fresh set's
+    bunny, elephant and star): flanks at 65-70 deg, steeper than the friction cone (no friction
+    hold), up to a top rounded over 7 cm each side, too short for a foot's length on the lattice
+    (no load point) and turning by 90 deg across a hand's width (a pendent rim facing straight
+    up: a crest). The holds on the ground either side are 1 m apart, more than a step. The
+    only way over: a foot on the crest (a high step), the other leg swung over to the ground
+    beyond, and down."""
+    right = [(0.0, 0.62), (0.035, 0.605), (0.07, 0.57), (0.14, 0.42), (0.22, 0.22), (0.28, 0.05), (0.30, -0.05)]
+    outline = [(2.6 + x, z) for x, z in reversed(right)] + [(2.6 - x, z) for x, z in right[1:]]  # counter-clockwise
+    return walk_scene("knob2d", "knob.obj", "knob2d: over a 0.62 m rock by its crest",
+                      [box2d("ground", -1.0, 6.0, -0.5, 0.0), Prism("knob", outline)],
+                      (0.3, 0.0), (5.0, 0.0))
 
 
 def barsboulder3d():
@@ -1546,7 +1559,7 @@ def main():
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
-                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d()):
+                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d(), knob2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

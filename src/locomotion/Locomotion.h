@@ -52,11 +52,18 @@ struct LocomotionParams {
   // A stride over a gap (no floor between the feet) may be this much longer than stepLength,
   // and like a high step the body moves over the stance foot before the leg reaches [m]
   double gapStride = 0.1;
+  // A walking step onto a crest (no tread: crest()) rises at most this fraction of the leg's
+  // length above the other foot (0.7 m for planar10's 0.94 m leg) [1]
+  double crestRise = 0.75;
 };
 
 // A foot alone may stand on g: a foothold or hybrid that faces up enough, and no friction
-// hold (a load point steeper than standCosine).
+// hold (a load point steeper than standCosine); or a crest.
 bool standable(const GraspPoint& g, const LocomotionParams& p);
+// g is the crest of a knob or an apex: a pendent rim whose normal lies within the slope limit
+// of up (n.up >= standCosine). Its run is too short for a foot's length on the lattice, but a
+// foot pressing down on it pushes inside the friction cone of both flanks, so it stands there.
+bool crest(const GraspPoint& g, const LocomotionParams& p);
 // g is a friction hold: a load point on a slope too steep to stand on (scrambling holds).
 bool frictionHold(const GraspPoint& g, const LocomotionParams& p);
 // Whether `effector` may hold grasp g in mode m.
