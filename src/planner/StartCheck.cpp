@@ -57,7 +57,8 @@ glm::dvec3 nearestSectionPoint(const Section& section, const glm::dvec3& point) 
       const double length2 = glm::dot(d, d);
       const double t = length2 > 0.0 ? std::clamp(glm::dot(p - a, d) / length2, 0.0, 1.0) : 0.0;
       const glm::dvec2 q = a + t * d;
-      if (glm::length(q - p) < bestDistance) bestDistance = glm::length(q - p), best = q;
+      const double distance = glm::length(q - p);
+      if (distance < bestDistance) bestDistance = distance, best = q;
     }
   }
   return section.plane.toWorld(best);
@@ -94,12 +95,13 @@ std::string describeUnstandableStart(const Section& section, const CharacterMode
       std::snprintf(footing, sizeof footing, "; but no foothold lies within 1 m of the ground there (%d grasp points, %d walkable)",
                     graspsNear, footholdsNear);
     } else {
-      const glm::dvec3 nearest = sceneFrame.toFile(nearestSectionPoint(section, root));
+      const glm::dvec3 nearest = nearestSectionPoint(section, root);
+      const glm::dvec3 nearestInFile = sceneFrame.toFile(nearest);
       std::snprintf(footing, sizeof footing,
                     "; %d of the %d grasp points within 1 m of the ground there are footholds, but no foot takes one "
                     "(out of reach or colliding): the section passes %.3f m from the pelvis, at (%.3g, %.3g, %.3g)",
-                    footholdsNear, graspsNear, glm::length(nearestSectionPoint(section, root) - root), nearest.x + 0.0,
-                    nearest.y + 0.0, nearest.z + 0.0);
+                    footholdsNear, graspsNear, glm::length(nearest - root), nearestInFile.x + 0.0,
+                    nearestInFile.y + 0.0, nearestInFile.z + 0.0);
     }
   }
   std::snprintf(text, sizeof text,
