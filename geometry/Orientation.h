@@ -60,10 +60,10 @@ std::size_t orientByFreeSpace(TriangleMesh& mesh);
 //     The free side is the one reached when the other is not, or the one reached 1 m sooner;
 //     where both are reached and neither 1 m sooner, the top (a slab seen edge on, free above
 //     and below, is stood on), unless the segment is steeper than ~80 degrees (normal.y at
-//     most 0.17: a thin wall, no verdict); the segment takes the length-weighted majority. Parity fails where a chain's own
-//     surface below a floor is not solid underneath (a slab over a room, cut as one chain with
-//     its underside; an outdoor platform whose lower surface faces a void); the free points
-//     are right there by definition. Segments they do not tell keep the 2D rule.
+//     most 0.17: a thin wall, no verdict); the segment takes the length-weighted majority.
+//     Parity fails where a chain's own surface below a floor is not solid underneath (a slab
+//     over a room, cut as one chain with its underside; an outdoor platform whose lower surface
+//     faces a void); the free points are right there by definition. Segments they do not tell keep the 2D rule.
 // Closed polylines keep their winding's outside (right of the direction when counter-clockwise)
 // and take no part in the parity (nor the flood, which is skipped when there is no open one).
 // Deterministic; O(segments x verdict points) plus the grid (at most 4e6 cells, coarser beyond).
