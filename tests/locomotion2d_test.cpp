@@ -348,8 +348,9 @@ TEST(Locomotion2d, StridesOverAGapLongerThanAStep) {
 // A ridge 1.2 m high with 45-degree flanks (top 3.2-4.4 m, far flank down to the ground at
 // 5.6 m): down the far flank as a crab, seated feet first with the hands behind. A crawl frame
 // holds both hands on the far flank's holds (x in 4.4-5.6 m, below the top) at least 0.3 m
-// behind the pelvis and above both feet, which stand on the flank too; the motion ends walking
-// on the ground beyond the flank. Main's rules found no path (seeds 1 and 2, 60 s).
+// behind the pelvis and above both feet, which stand on the flank too or one of them on the
+// ground at its foot (x 5.6-6.0 m: the crab's last steps take the ground there); the motion
+// ends walking on the ground beyond the flank. Main's rules found no path (seeds 1 and 2, 60 s).
 TEST(Locomotion2d, ScramblesDownAFortyFiveDegreeFlankAsACrab) {
   planEachSeed("scramble2d", [](const json& motion, int seed) {
     auto onFarFlank = [](const json& p) {
@@ -364,8 +365,11 @@ TEST(Locomotion2d, ScramblesDownAFortyFiveDegreeFlankAsACrab) {
       double lowestHand = 1e9, highestFoot = -1e9;
       for (const json& c : f["contacts"]) {
         const json& p = motion["grasps"][c["grasp"].get<std::size_t>()]["p"];
-        if (!onFarFlank(p)) continue;
-        if (c["effector"].get<std::string>().find("hand") != std::string::npos) {
+        const bool hand = c["effector"].get<std::string>().find("hand") != std::string::npos;
+        const bool atFoot = !hand && std::abs(p[1].get<double>()) < 0.01 && p[0].get<double>() > 5.6 &&
+                            p[0].get<double>() < 6.0;
+        if (!onFarFlank(p) && !atFoot) continue;
+        if (hand) {
           handsBehind += p[0].get<double>() < pelvisX - 0.3;
           lowestHand = std::min(lowestHand, p[1].get<double>());
         } else {
@@ -425,6 +429,45 @@ TEST(Locomotion2d, ScramblesDownALongFortyTwoDegreeBankAsACrabInLegs) {
     EXPECT_TRUE(allAt(holdsOf(motion, last).feet, 0.0)) << "seed " << seed << ": not standing on the ground below";
     EXPECT_GT(last["joints_world"][0][0].get<double>(), 4.67) << "seed " << seed;
   });
+}
+
+// A plateau 3 m high whose 54-degree bank (x 2.0-4.18 m) runs down to the ground. Near the
+// bank's foot the holds' potentials rise (each is read off the body's field a little out from
+// the hold, and the field lifts where the slope meets the ground): the crab's gait took only
+// holds of lower potential for its feet and stopped a step short of the ground. Now a foot
+// goes on ahead the way the crab goes (hands to feet) too. A crawl frame has a foot on the
+// ground with both hands still on the bank (the last step off it), and the motion ends
+// walking on the ground beyond. The rules before: seeds 2-5 no path (30 s; 4.7-9.7 s of CPU),
+// seed 6 solved. Seed 1 is left out: the crab still gets stretched there, its feet two holds
+// ahead of its hands (docs/locomotion.md).
+TEST(Locomotion2d, CrabsOnDownToTheFootOfAFiftyFourDegreeBank) {
+  planEachSeed(
+      "steepdown2d",
+      [](const json& motion, int seed) {
+        auto onBank = [](const json& p) {
+          const double x = p[0].get<double>(), y = p[1].get<double>();
+          return x > 2.0 && x < 4.19 && y > 0.05 && y < 2.95;
+        };
+        bool offTheBank = false;
+        for (const json& f : motion["frames"]) {
+          if (f["mode"] != "crawl") continue;
+          int handsOnBank = 0, feetOnGround = 0;
+          for (const json& c : f["contacts"]) {
+            const json& p = motion["grasps"][c["grasp"].get<std::size_t>()]["p"];
+            if (c["effector"].get<std::string>().find("hand") != std::string::npos)
+              handsOnBank += onBank(p);
+            else
+              feetOnGround += std::abs(p[1].get<double>()) < 0.01 && p[0].get<double>() > 4.18;
+          }
+          offTheBank |= handsOnBank == 2 && feetOnGround >= 1;
+        }
+        EXPECT_TRUE(offTheBank) << "seed " << seed << ": no crawl frame stepping from the bank onto the ground";
+        const json& last = motion["frames"].back();
+        EXPECT_EQ(last["mode"], "walk") << "seed " << seed;
+        EXPECT_TRUE(allAt(holdsOf(motion, last).feet, 0.0)) << "seed " << seed << ": not standing on the ground below";
+        EXPECT_GT(last["joints_world"][0][0].get<double>(), 4.18) << "seed " << seed;
+      },
+      {2, 3});
 }
 
 // A rounded rock 1.45 m high (an ellipse, widest at 0.65 m, undercut below) to climb over:

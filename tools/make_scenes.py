@@ -862,6 +862,16 @@ def slopedown2d():
                       (0.3, 2.4), (8.0, 0.0))
 
 
+def steepdown2d():
+    """A 3 m bank of 54 deg from a plateau down to the ground: the crab goes on down to the
+    bank's foot, where the holds' potentials rise as the slope meets the ground."""
+    run = 3.0 / math.tan(math.radians(54.0))
+    return walk_scene("steepdown2d", "steepdown.obj", "steepdown2d: down a 3 m bank of 54 degrees",
+                      [box2d("ground", -1.0, 9.0, -0.5, 0.0),
+                       Prism("plateau", [(-1.0, 0.0), (2.0 + run, 0.0), (2.0, 3.0), (-1.0, 3.0)])],
+                      (0.3, 3.0), (6.5, 0.0))
+
+
 def ledgedown2d():
     """A 2.4 m ledge with a smooth face: hang from its edge, then drop to the ground below."""
     return walk_scene("ledgedown2d", "ledgedown.obj", "ledgedown2d: lower off a 2.4 m ledge",
@@ -1554,7 +1564,7 @@ def write_if_changed(path, text):
 def main():
     failed = False
     for scene in (course2d(), hill2d(), wall2d(), climbwall2d(), rooms3d(), stairs3d(),
-                  crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(), slopedown2d(),
+                  crawl3d(), steps2d(), stairs2d(), rise2d(), mantle2d(), scramble2d(), slopedown2d(), steepdown2d(),
                   ledgedown2d(), spiral3d(), risers3d(), scrambleup2d(), climbwall3d(), boulder2d(),
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),

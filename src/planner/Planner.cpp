@@ -897,17 +897,28 @@ bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth, int ga
     const int rearHand = height(held(kLeftHand)) > height(held(kRightHand)) ? kLeftHand : kRightHand;
     const int frontHand = rearHand == kLeftHand ? kRightHand : kLeftHand;
     const double feetTop = height(held(rearFoot));
+    // The way the crab goes: from its hands to its feet, horizontally.
+    glm::dvec3 heading = 0.5 * (kin_.grasp(held(kLeftFoot)).p + kin_.grasp(held(kRightFoot)).p) -
+                         0.5 * (kin_.grasp(held(kLeftHand)).p + kin_.grasp(held(kRightHand)).p);
+    heading -= glm::dot(heading, up) * up;
+    const double headingLength = glm::length(heading);
     std::vector<std::pair<double, int>> feet, hands;
     for (std::size_t g = 0; g < env_.grasps.size(); ++g) {
       const GraspPoint& hold = env_.grasps[g];
       if (s.contacts.holdsGrasp(int(g)) || !canUse(Mode::Crawl, kLeftFoot, hold, lp)) continue;
-      const double below = height(held(frontFoot)) - glm::dot(hold.p, up);
+      const glm::dvec3 fromFront = hold.p - kin_.grasp(held(frontFoot)).p;
+      const double below = -glm::dot(fromFront, up);
       const double potential = fsm_.graspPotential(int(g));
       // Down the slope, or at its foot onto the level ground beside the front foot (the
-      // last step off it); nearest the front foot first.
+      // last step off it); nearest the front foot first. On down means nearer the goal, or
+      // on ahead the way the crab goes: at a slope's foot the holds' potentials (read off the
+      // body's field a little out from each hold) can rise where the slope meets the ground,
+      // and the gait stopped a step short of it.
       const bool ground = standable(hold, lp) && below > -0.05;
-      if ((below > 0.05 || ground) && below < 0.8 && potential < fsm_.graspPotential(held(frontFoot)))
-        feet.push_back({glm::length(hold.p - kin_.grasp(held(frontFoot)).p), int(g)});
+      const bool onward = potential < fsm_.graspPotential(held(frontFoot)) ||
+                          (headingLength > 0.05 && glm::dot(fromFront, heading) > 0.0);
+      if ((below > 0.05 || ground) && below < 0.8 && onward)
+        feet.push_back({glm::length(fromFront), int(g)});
       const double handBelow = height(held(frontHand)) - glm::dot(hold.p, up);
       if (handBelow > 0.05 && glm::dot(hold.p, up) > feetTop + 0.1 && potential < fsm_.graspPotential(held(frontHand)))
         hands.push_back({handBelow, int(g)});
