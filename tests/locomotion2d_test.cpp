@@ -481,4 +481,32 @@ TEST(Locomotion2d, StepsOffAnUndercutBoulderPastItsBulge) {
   });
 }
 
+// A block 1.4 m wide whose vertical sides (1.1 m, undercut below 0.25 m) carry a peaked roof
+// rising at 21 deg to a ridge 0.27 m higher (issue 9, the fresh set's icosahedron): only the
+// roof's holds next to each eave lie level with the near eave, so the top-out needs the row
+// over the ridge as footholds. Up by a press-up: a frame with both hands on the roof and no
+// foot on the ground, then both feet on the roof (above 1.15 m) with the hands free in walk;
+// ends on the ground beyond the block. The branch's start found no path (seeds 1 and 2, 30 s).
+TEST(Locomotion2d, ClimbsOverAPeakedRoofByItsRidge) {
+  planEachSeed("roofrock2d", [](const json& motion, int seed) {
+    bool pressUp = false, standing = false;
+    for (const json& f : motion["frames"]) {
+      const Holds h = holdsOf(motion, f);
+      bool handsOnRoof = h.hands.size() == 2, feetOnRoof = h.feet.size() == 2;
+      for (double y : h.hands) handsOnRoof &= y > 1.05;
+      for (double y : h.feet) feetOnRoof &= y > 1.15;
+      bool footDown = false;
+      for (double y : h.feet) footDown |= y < 0.05;
+      pressUp |= handsOnRoof && !footDown;
+      standing |= feetOnRoof && h.hands.empty() && f["mode"] == "walk";
+    }
+    EXPECT_TRUE(pressUp) << "seed " << seed << ": no press-up with both hands on the roof";
+    EXPECT_TRUE(standing) << "seed " << seed << ": never stood on the roof";
+    const json& last = motion["frames"].back();
+    EXPECT_EQ(last["mode"], "walk") << "seed " << seed;
+    EXPECT_TRUE(allAt(holdsOf(motion, last).feet, 0.0)) << "seed " << seed << ": not on the ground";
+    EXPECT_GT(last["joints_world"][0][0].get<double>(), 3.4) << "seed " << seed << ": not beyond the block";
+  });
+}
+
 }  // namespace

@@ -1451,6 +1451,21 @@ def knob2d():
                       [box2d("ground", -1.0, 6.0, -0.5, 0.0), Prism("knob", outline)],
                       (0.3, 0.0), (5.0, 0.0))
 
+def roofrock2d():
+    """A block 1.4 m wide with a peaked roof to climb over (issue 9, the fresh set's
+    icosahedron): vertical sides 1.1 m high (no hold on them, too high to step up), a roof
+    rising at 21 deg from each eave to a ridge 0.27 m higher, the eaves too sharp for a foot
+    (hybrid rims: hand holds). Only the holds near each eave lie level with the near one, so
+    the feet need the roof's holds over the ridge to stand up behind the hands. Up: hands on
+    the roof, a press-up, the feet onto the roof; over the ridge; a step-off from the far eave."""
+    x0, x1, foot, eave, ridge = 2.0, 3.4, 0.25, 1.1, 1.1 + 0.7 * math.tan(math.radians(21))
+    middle = 0.5 * (x0 + x1)
+    outline = [(middle, -0.02), (x1, foot), (x1, eave), (middle, ridge), (x0, eave), (x0, foot)]  # counter-clockwise
+    return walk_scene("roofrock2d", "roofrock.obj", "roofrock2d: over a 1.1 m block with a peaked roof",
+                      [box2d("ground", -1.0, 7.0, -0.5, 0.0), Prism("roofrock", outline)],
+                      (0.3, 0.0), (5.6, 0.0))
+
+
 
 def barsboulder3d():
     """A scramble as a later leg of a route (issue 11, item 3): bars3d's monkey bars over its
@@ -1559,7 +1574,7 @@ def main():
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
-                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d(), knob2d()):
+                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d(), knob2d(), roofrock2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

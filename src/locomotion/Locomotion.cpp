@@ -474,23 +474,37 @@ std::vector<int> Locomotion::topFootholds(const Pose& pose, const Contacts& cont
   // (a rounded rock's flank, the hands on it): the holds in a row from the edge, each at most
   // 0.3 m beyond the one before (the section's neighbours, not a hold on another block or a
   // wall's next jug straight above) and rising at most tan(35 deg) of that, plus 3 cm.
-  if (found.size() < 2 && standable(grasps[std::size_t(edge)], params_)) {
-    const double slope = std::sqrt(1.0 - params_.standCosine * params_.standCosine) / params_.standCosine;
-    std::sort(rising.begin(), rising.end());
-    found.clear();
-    glm::dvec3 last = grip;
+  const double slope = std::sqrt(1.0 - params_.standCosine * params_.standCosine) / params_.standCosine;
+  std::sort(rising.begin(), rising.end());
+  auto row = [&](const glm::dvec3& from, double farthest) {
+    std::vector<std::pair<double, int>> holds;
+    glm::dvec3 last = from;
     for (const auto& r : rising) {
+      if (r.first > farthest + 1e-9) break;
       const glm::dvec3 d = grasps[std::size_t(r.second)].p - last;
       const double ahead = glm::dot(d, over), rise = glm::dot(d, up);
       if (ahead > 0.3) break;
       if (ahead < 0.05 || std::abs(rise) > slope * ahead + 0.03) continue;  // beside the last one, or not its neighbour
       last = grasps[std::size_t(r.second)].p;
-      if (!contacts.holdsGrasp(r.second)) found.push_back(r);
+      if (!contacts.holdsGrasp(r.second)) holds.push_back(r);
     }
-  }
+    return holds;
+  };
+  const bool levelTop = found.size() >= 2;
+  if (!levelTop && standable(grasps[std::size_t(edge)], params_)) found = row(grip, 1.6);
   std::sort(found.begin(), found.end());
   std::vector<int> out;
   for (const auto& f : found) out.push_back(f.second);
+  // A top that rises to a crest between its near and far level holds beyond a rim (a peaked
+  // roof from its eave): the row of neighbours from the nearest level hold over the crest
+  // comes after the level holds, so the second foot has a hold behind the hands once they are
+  // over the crest. Last, so the holds the hands take first and the feet try first are the
+  // level ones as before; and not from a load point (a rounded top's flank), where the extra
+  // tries let rocktop2d press up on one hand (docs/locomotion.md).
+  if (levelTop && grasps[std::size_t(edge)].type != GraspType::Load) {
+    for (const auto& r : row(grasps[std::size_t(found.front().second)].p, found.back().first))
+      if (std::find(out.begin(), out.end(), r.second) == out.end()) out.push_back(r.second);
+  }
   return out;
 }
 

@@ -683,6 +683,20 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
       for (std::size_t i = 1; i < m.top.size() && placed < 2; ++i)
         if (!s.contacts.holdsGrasp(m.top[i]) && beyond(m.top[i]) > beyond(held) + 0.05) steps.push_back({e, m.top[i]}), ++placed;
     }
+    // Last, over a sharp edge (a rim: a hybrid or pendent hold, not a load point), a foot on
+    // the top steps on towards the hands while the other is still off it: it frees its hold
+    // for the trailing foot, whose planar leg cannot reach past the leading one onto a top
+    // whose holds lie in a row (a peaked roof's first holds from the eave). Not from a rounded
+    // top's flank, where the extra tries let rocktop2d press up on one hand.
+    const bool sharpEdge = kin_.grasp(m.edge).type != GraspType::Load;
+    for (int e = kLeftFoot; e <= kRightFoot && sharpEdge; ++e) {
+      const int held = s.contacts.grasp[std::size_t(e)];
+      if (!onTop(held) || s.contacts.holds(e == kLeftFoot ? kRightFoot : kLeftFoot)) continue;
+      int placed = 0;
+      for (std::size_t i = 1; i < m.top.size() && placed < 2; ++i)
+        if (!s.contacts.holdsGrasp(m.top[i]) && beyond(m.top[i]) > beyond(held) + 0.05 && beyond(m.top[i]) < handsFrom - 0.15)
+          steps.push_back({e, m.top[i]}), ++placed;
+    }
   }
   for (const Step& step : steps) {
     Contacts after = s.contacts, during = s.contacts;
