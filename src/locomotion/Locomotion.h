@@ -124,7 +124,8 @@ class Locomotion {
   int topEdge(const Contacts& contacts) const;
   // The top's footholds a climber with a hand on topEdge() can mantle onto: walkable, with
   // headroom, level with the edge, up to 1.6 m beyond it, nearest the edge first (empty
-  // when that hand is not at a top edge).
+  // when that hand is not at a top edge); beyond a rim, then the row of holds between the
+  // nearest and farthest of them (over a ridge), in order.
   std::vector<int> topFootholds(const Pose& pose, const Contacts& contacts) const;
   // A walker standing on both feet, one on the rim of a drop: the step-off move (rim in
   // `target`, landing holds in `footholds`), or a move with no footholds when there is none.
