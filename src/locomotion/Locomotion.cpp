@@ -146,10 +146,44 @@ bool Locomotion::ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) cons
     if (d > 0.0 && world.segmentHits(glm::vec3(p + 0.3 * up), glm::vec3(base + 0.3 * up))) break;
     if (world.segmentHits(glm::vec3(base + 0.6 * up), glm::vec3(base + params_.headroom * up)) &&
         world.segmentHits(glm::vec3(base + 0.5 * up), glm::vec3(base - 0.3 * up)) &&
-        !world.segmentHits(glm::vec3(base + 0.05 * up), glm::vec3(base + 0.55 * up)))
+        !world.segmentHits(glm::vec3(base + 0.05 * up), glm::vec3(base + 0.55 * up)) && !topOver(base))
       return true;
   }
   return false;
+}
+
+bool Locomotion::topOver(const glm::dvec3& base) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  const glm::dvec3 up = kinematics_.up();
+  const double under = kinematics_.pointPotential(base + 0.3 * up);
+  for (std::size_t g = 0; g < grasps.size(); ++g) {
+    glm::dvec3 d = grasps[g].p - base;
+    const double rise = glm::dot(d, up);
+    if (rise <= 0.55 || rise > params_.handsOnTopRise || !standable(grasps[g], params_) || !headroom_[g]) continue;
+    d -= rise * up;
+    if (glm::length(d) < 0.3 && graspPotential_[g] < under) return true;
+  }
+  return false;
+}
+
+bool Locomotion::bareTopEdge(int g, double feet, const glm::dvec3& towards) const {
+  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
+  const GraspPoint& top = grasps[std::size_t(g)];
+  const glm::dvec3 up = kinematics_.up();
+  const double rise = glm::dot(top.p, up) - feet;
+  if (top.type != GraspType::Load || !standable(top, params_) || !headroom_[std::size_t(g)] ||
+      rise <= params_.stepRise + 0.02 || rise > params_.handsOnTopRise || glm::length(towards) < 0.5)
+    return false;
+  // The last hold of its top towards the body: nothing to grip nearer (a corner's hybrid rim
+  // lies within a few cm of the top's first load point; a slab seen edge on has none).
+  for (std::size_t o = 0; o < grasps.size(); ++o) {
+    if (int(o) == g) continue;
+    glm::dvec3 d = grasps[o].p - top.p;
+    const double level = glm::dot(d, up);
+    d -= level * up;
+    if (std::abs(level) < 0.15 && glm::length(d) < 0.3 && glm::dot(d, towards) > 0.02) return false;
+  }
+  return true;
 }
 
 Contacts Locomotion::apply(const Contacts& contacts, const Move& move, long order) const {
@@ -197,7 +231,10 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
       const GraspPoint& hand = held(after, e);
       const bool lowRise = glm::dot(hand.p, kinematics_.up()) - feet <= params_.stepRise + 0.02 &&
                            footholdNear(hand.p, feet, feet + params_.stepRise);
-      if ((frictionHold(hand, params_) && !lowRise) || ceilingAhead(hand.p, heading(before, after))) return true;
+      const glm::dvec3 ahead = heading(before, after);
+      if ((frictionHold(hand, params_) && !lowRise) || ceilingAhead(hand.p, ahead) ||
+          bareTopEdge(after.grasp[std::size_t(e)], feet, -ahead))
+        return true;
     }
     return false;
   }

@@ -1369,8 +1369,8 @@ void Search::startPosture() {
 void Search::initialise() {
   if (std::getenv("CLAMBER_TRACE_GRASPS"))
     for (std::size_t g = 0; g < env_.grasps.size(); ++g)
-      std::fprintf(stderr, "grasp g%zu %d (%.3f,%.3f) n (%.2f,%.2f)\n", g, int(env_.grasps[g].type), env_.grasps[g].p.x,
-                   env_.grasps[g].p.y, env_.grasps[g].n.x, env_.grasps[g].n.y);
+      std::fprintf(stderr, "grasp g%zu %d (%.3f,%.3f,%.3f) n (%.2f,%.2f,%.2f)\n", g, int(env_.grasps[g].type), env_.grasps[g].p.x,
+                   env_.grasps[g].p.y, env_.grasps[g].p.z, env_.grasps[g].n.x, env_.grasps[g].n.y, env_.grasps[g].n.z);
   startPosture();
   if (!std::isfinite(kin_.potential(state_.pose)))
     throw PlanningFailure("the goal cannot be reached from the start through free space (wavefront)");
