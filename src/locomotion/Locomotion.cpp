@@ -144,6 +144,10 @@ bool Locomotion::ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) cons
     // Scanned through free space at a crawler's mid height: a wall or a rise ahead ends the
     // scan (its top seen from inside it is no ceiling).
     if (d > 0.0 && world.segmentHits(glm::vec3(p + 0.3 * up), glm::vec3(base + 0.3 * up))) break;
+    // The way ends at the goal: a roof beyond it is no tunnel to kneel for (h2-oa-drop-1.8: a
+    // capital overhanging a notch just past the goal). The goal is reached over `base` when
+    // a standing pelvis there (0.9 m up) lies within 0.3 m of it along the wavefront.
+    if (kinematics_.pointPotential(base + 0.9 * up) < 0.3) break;
     if (world.segmentHits(glm::vec3(base + 0.6 * up), glm::vec3(base + params_.headroom * up)) &&
         world.segmentHits(glm::vec3(base + 0.5 * up), glm::vec3(base - 0.3 * up)) &&
         !world.segmentHits(glm::vec3(base + 0.05 * up), glm::vec3(base + 0.55 * up)) && !topOver(base))
