@@ -481,4 +481,44 @@ TEST(Locomotion2d, StepsOffAnUndercutBoulderPastItsBulge) {
   });
 }
 
+// A goal 0.24 m beside a pillar whose capital overhangs a notch a hand wide (OpenArena's
+// h2-oa-drop-1.8 in small): there is no standing room under the capital, but it lies past the
+// goal, so it is no tunnel to kneel before (Locomotion::ceilingAhead ends its scan at the
+// goal). Walked to the goal on the feet alone, ending on the floor (y = 0); main's binary
+// knelt there and found no path in 30 s.
+TEST(Locomotion2d, WalksToAGoalBesideAnOverhangingCapital) {
+  planEachSeed("capital2d", [](const json& motion, int seed) {
+    for (const json& f : motion["frames"]) {
+      EXPECT_EQ(f["mode"], "walk") << "seed " << seed;
+      EXPECT_TRUE(holdsOf(motion, f).hands.empty()) << "seed " << seed;
+    }
+    EXPECT_TRUE(allAt(holdsOf(motion, motion["frames"].back()).feet, 0.0)) << "seed " << seed;
+  });
+}
+
+// A thin slab 0.8 m up, 5 cm thick, the floor going on under it to a wall (OpenArena's
+// h2-oa-ledge-0.8 in small), the goal on its top: the walker does not kneel to crawl under
+// it (a top nearer the goal than the room beneath is no tunnel's roof) but puts both hands on
+// the top (y = 0.8: its rim or its load points) with both feet on the ground, and ends
+// standing on the top. No limb ever holds the floor under the slab (x > 3.0, y = 0).
+// main's binary crawled under it and found no path in 30 s.
+TEST(Locomotion2d, GetsOntoAThinSlabRatherThanCrawlingUnderIt) {
+  planEachSeed("slab2d", [](const json& motion, int seed) {
+    bool handsOnTop = false;
+    for (const json& f : motion["frames"]) {
+      const Holds h = holdsOf(motion, f);
+      handsOnTop |= h.hands.size() == 2 && allAt(h.hands, 0.8) && h.feet.size() == 2 && allAt(h.feet, 0.0);
+      for (const json& c : f["contacts"]) {
+        const json& p = motion["grasps"][c["grasp"].get<std::size_t>()]["p"];
+        EXPECT_FALSE(p[0].get<double>() > 3.0 && std::abs(p[1].get<double>()) < 0.02)
+            << "seed " << seed << ": a limb on the floor under the slab";
+      }
+    }
+    EXPECT_TRUE(handsOnTop) << "seed " << seed << ": no hands on the top with both feet on the ground";
+    const json& last = motion["frames"].back();
+    EXPECT_EQ(last["mode"], "walk") << "seed " << seed;
+    EXPECT_TRUE(allAt(holdsOf(motion, last).feet, 0.8)) << "seed " << seed << ": not standing on the top";
+  });
+}
+
 }  // namespace

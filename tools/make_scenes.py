@@ -1452,6 +1452,30 @@ def knob2d():
                       (0.3, 0.0), (5.0, 0.0))
 
 
+def capital2d():
+    """A goal beside a pillar whose capital overhangs a notch (issue 9, OpenArena's
+    h2-oa-drop-1.8 in small): the floor stops 0.2 m short of a 0.4 m shaft, 0.15 m above the
+    ground it stands on, and the shaft's 0.41 m capital overhangs that notch 1.42 m up. The
+    goal stands 0.24 m from the capital's face. Under the capital there is no 1.85 m of room,
+    but nor is there room for a crawler: a person walks up to the goal."""
+    return walk_scene("capital2d", "capital.obj", "capital2d: walk to a goal beside a pillar whose capital overhangs a notch",
+                      [box2d("ground", -1.0, 8.0, -0.5, -0.15), box2d("floor", -1.0, 5.8, -0.15, 0.0),
+                       box2d("shaft", 6.0, 6.4, -0.15, 1.42), box2d("capital", 5.8, 6.6, 1.42, 1.83)],
+                      (0.3, 0.0), (5.56, 0.0))
+
+
+def slab2d():
+    """A thin slab at knee-to-hip height to get onto (issue 9, OpenArena's h2-oa-ledge-0.8 in
+    small): 5 cm thick, its top 0.8 m up, running 4 m from a free end to a wall, the floor going
+    on under it (0.75 m of room: a crawler fits) and a roof 3.2 m up. The goal stands on the
+    slab's top 0.8 m from its free end. The slab's end is one edge on: no rim hold for the hands,
+    only load points on its top; crawling under it leads to the wall."""
+    return walk_scene("slab2d", "slab.obj", "slab2d: onto a thin slab 0.8 m up, the floor going on under it",
+                      [box2d("ground", -1.0, 7.3, -0.5, 0.0), box2d("slab", 3.0, 7.0, 0.75, 0.8),
+                       box2d("wall", 7.0, 7.3, 0.0, 3.2), box2d("roof", -1.0, 7.3, 3.2, 3.4)],
+                      (0.3, 0.0), (3.8, 0.8))
+
+
 def barsboulder3d():
     """A scramble as a later leg of a route (issue 11, item 3): bars3d's monkey bars over its
     pit onto the landing 0.4 m lower, a walk of about 2 m across it, then boulder3d's rock (its
@@ -1559,7 +1583,8 @@ def main():
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
-                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d(), knob2d()):
+                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d(), knob2d(),
+                  capital2d(), slab2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),

@@ -178,14 +178,16 @@ bool Locomotion::bareTopEdge(int g, double feet, const glm::dvec3& towards) cons
   if (top.type != GraspType::Load || !standable(top, params_) || !headroom_[std::size_t(g)] ||
       rise <= params_.stepRise + 0.02 || rise > params_.handsOnTopRise || glm::length(towards) < 0.5)
     return false;
-  // The last hold of its top towards the body: nothing to grip nearer (a corner's hybrid rim
-  // lies within a few cm of the top's first load point; a slab seen edge on has none).
+  // The last hold of its top towards the body: nothing to grip nearer. Automatic grasps put a
+  // top's first load point 0.3 m from its corner's hybrid rim (rise2d: 2.0 and 2.3 m), hence
+  // 0.4 m; a slab seen edge on has no rim at all (h2-oa-ledge-0.8: its last load point 0.13 m
+  // from the free end, nothing beyond).
   for (std::size_t o = 0; o < grasps.size(); ++o) {
     if (int(o) == g) continue;
     glm::dvec3 d = grasps[o].p - top.p;
     const double level = glm::dot(d, up);
     d -= level * up;
-    if (std::abs(level) < 0.15 && glm::length(d) < 0.3 && glm::dot(d, towards) > 0.02) return false;
+    if (std::abs(level) < 0.15 && glm::length(d) < 0.4 && glm::dot(d, towards) > 0.02) return false;
   }
   return true;
 }

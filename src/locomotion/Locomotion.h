@@ -163,7 +163,7 @@ class Locomotion {
   double outwardOf(const Pose& pose, int foot, const glm::dvec3& from, const glm::dvec3& p) const;
   // Grasp g is the edge of a top a walker puts its hands flat on (walk -> crawl, then the
   // crawler's top-out): a walkable load point with standing room, more than stepRise and at
-  // most handsOnTopRise above `feet`, with no hold within 0.3 m of it level with it on the
+  // most handsOnTopRise above `feet`, with no hold within 0.4 m of it level with it on the
   // side `towards` the body (the edge has no rim to grip: a slab's end, a table's).
   bool bareTopEdge(int g, double feet, const glm::dvec3& towards) const;
   // A ceiling lower than standing height above p or up to 1.2 m beyond it along `ahead`.
