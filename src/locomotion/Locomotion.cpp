@@ -163,33 +163,16 @@ bool Locomotion::topOver(const glm::dvec3& base) const {
   for (std::size_t g = 0; g < grasps.size(); ++g) {
     glm::dvec3 d = grasps[g].p - base;
     const double rise = glm::dot(d, up);
-    if (rise <= 0.55 || rise > params_.handsOnTopRise || !standable(grasps[g], params_) || !headroom_[g]) continue;
+    if (rise <= 0.55 || rise > params_.slabTopRise || !standable(grasps[g], params_) || !headroom_[g]) continue;
     d -= rise * up;
-    if (glm::length(d) < 0.3 && graspPotential_[g] < under) return true;
+    // A slab: its underside within 0.15 m of its top (a rock's undercut, solid from the
+    // overhang up to the flank, is a roof to kneel under: rock-1.5).
+    const glm::dvec3 below = base + (rise - 0.15) * up;
+    if (glm::length(d) < 0.3 && graspPotential_[g] < under &&
+        !kinematics_.environment().collision->segmentHits(glm::vec3(base + 0.55 * up), glm::vec3(below)))
+      return true;
   }
   return false;
-}
-
-bool Locomotion::bareTopEdge(int g, double feet, const glm::dvec3& towards) const {
-  const std::vector<GraspPoint>& grasps = kinematics_.environment().grasps;
-  const GraspPoint& top = grasps[std::size_t(g)];
-  const glm::dvec3 up = kinematics_.up();
-  const double rise = glm::dot(top.p, up) - feet;
-  if (top.type != GraspType::Load || !standable(top, params_) || !headroom_[std::size_t(g)] ||
-      rise <= params_.stepRise + 0.02 || rise > params_.handsOnTopRise || glm::length(towards) < 0.5)
-    return false;
-  // The last hold of its top towards the body: nothing to grip nearer. Automatic grasps put a
-  // top's first load point 0.3 m from its corner's hybrid rim (rise2d: 2.0 and 2.3 m), hence
-  // 0.4 m; a slab seen edge on has no rim at all (h2-oa-ledge-0.8: its last load point 0.13 m
-  // from the free end, nothing beyond).
-  for (std::size_t o = 0; o < grasps.size(); ++o) {
-    if (int(o) == g) continue;
-    glm::dvec3 d = grasps[o].p - top.p;
-    const double level = glm::dot(d, up);
-    d -= level * up;
-    if (std::abs(level) < 0.15 && glm::length(d) < 0.4 && glm::dot(d, towards) > 0.02) return false;
-  }
-  return true;
 }
 
 Contacts Locomotion::apply(const Contacts& contacts, const Move& move, long order) const {
@@ -237,10 +220,7 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
       const GraspPoint& hand = held(after, e);
       const bool lowRise = glm::dot(hand.p, kinematics_.up()) - feet <= params_.stepRise + 0.02 &&
                            footholdNear(hand.p, feet, feet + params_.stepRise);
-      const glm::dvec3 ahead = heading(before, after);
-      if ((frictionHold(hand, params_) && !lowRise) || ceilingAhead(hand.p, ahead) ||
-          bareTopEdge(after.grasp[std::size_t(e)], feet, -ahead))
-        return true;
+      if ((frictionHold(hand, params_) && !lowRise) || ceilingAhead(hand.p, heading(before, after))) return true;
     }
     return false;
   }

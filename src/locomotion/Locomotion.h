@@ -55,9 +55,9 @@ struct LocomotionParams {
   // A walking step onto a crest (no tread: crest()) rises at most this fraction of the leg's
   // length above the other foot (0.7 m for planar10's 0.94 m leg) [1]
   double crestRise = 0.75;
-  // A top whose edge has no rim to grip (a slab's end) takes the hands flat on it from standing
-  // when it rises more than stepRise and at most this above the feet (about chest height) [m]
-  double handsOnTopRise = 1.2;
+  // A ceiling whose standable top lies at most this above the floor under it (about chest
+  // height) is a slab to get onto, not a tunnel's roof, when the top is nearer the goal [m]
+  double slabTopRise = 1.2;
 };
 
 // A foot alone may stand on g: a foothold or hybrid that faces up enough, and no friction
@@ -161,15 +161,10 @@ class Locomotion {
   double higherFoot(const Contacts& contacts) const;
   bool withinStepWidth(const Pose& pose, const Contacts& contacts, int foot, const glm::dvec3& target) const;
   double outwardOf(const Pose& pose, int foot, const glm::dvec3& from, const glm::dvec3& p) const;
-  // Grasp g is the edge of a top a walker puts its hands flat on (walk -> crawl, then the
-  // crawler's top-out): a walkable load point with standing room, more than stepRise and at
-  // most handsOnTopRise above `feet`, with no hold within 0.4 m of it level with it on the
-  // side `towards` the body (the edge has no rim to grip: a slab's end, a table's).
-  bool bareTopEdge(int g, double feet, const glm::dvec3& towards) const;
   // A ceiling lower than standing height above p or up to 1.2 m beyond it along `ahead`.
   bool ceilingAhead(const glm::dvec3& p, const glm::dvec3& ahead) const;
   // Over the floor point `base`, under a ceiling: a top one can stand on (standable, with
-  // headroom) within 0.3 m, 0.55 m to handsOnTopRise up, nearer the goal (wavefront) than the
+  // headroom) within 0.3 m, 0.55 m to slabTopRise up, nearer the goal (wavefront) than the
   // room under it at crawling height: a slab to get onto, not a tunnel's roof.
   bool topOver(const glm::dvec3& base) const;
   glm::dvec3 heading(const Contacts& from, const Contacts& to) const;
