@@ -1461,6 +1461,7 @@ def knob2d():
                       [box2d("ground", -1.0, 6.0, -0.5, 0.0), Prism("knob", outline)],
                       (0.3, 0.0), (5.0, 0.0))
 
+
 def roofrock2d():
     """A block 1.4 m wide with a peaked roof to climb over (issue 9, the fresh set's
     icosahedron): vertical sides 1.1 m high (no hold on them, too high to step up), a roof
@@ -1474,7 +1475,6 @@ def roofrock2d():
     return walk_scene("roofrock2d", "roofrock.obj", "roofrock2d: over a 1.1 m block with a peaked roof",
                       [box2d("ground", -1.0, 7.0, -0.5, 0.0), Prism("roofrock", outline)],
                       (0.3, 0.0), (5.6, 0.0))
-
 
 
 def capital2d():
