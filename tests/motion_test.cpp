@@ -442,6 +442,7 @@ TEST(ReportJson, HasTheContractKeysInOrderAndAFailureReasonWhenUnsolved) {
   report.graspChanges = 120;
   report.backtracks = 3;
   report.randomWalks = 40;
+  report.restarts = 2;
   report.pathLengthMetres = 14.2;
   report.maxPenetrationMetres = 0.004;
   report.maxContactDriftMetres = 0.001;
@@ -451,11 +452,14 @@ TEST(ReportJson, HasTheContractKeysInOrderAndAFailureReasonWhenUnsolved) {
   std::vector<std::string> keys;
   for (auto it = solved.begin(); it != solved.end(); ++it) keys.push_back(it.key());
   const std::vector<std::string> expected = {"solved", "seed", "plan_seconds", "frames", "modes_used", "mode_changes",
-                                             "grasp_changes", "backtracks", "random_walks", "path_length_m",
+                                             "grasp_changes", "backtracks", "random_walks",
+                                             "restarts",  // ours, beside the search's other counts
+                                             "path_length_m",
                                              "max_penetration_m", "max_contact_drift_m", "field", "segments"};
   EXPECT_EQ(keys, expected);
   EXPECT_EQ(solved["seed"], 7);
   EXPECT_EQ(solved["frames"], 1400);
+  EXPECT_EQ(solved["restarts"], 2);
   EXPECT_EQ(solved["modes_used"], Json::parse("[\"walk\", \"crawl\"]"));
   EXPECT_EQ(solved["field"]["voxels"], 12345);
   EXPECT_DOUBLE_EQ(solved["field"]["build_seconds"].get<double>(), 0.25);

@@ -58,6 +58,7 @@ struct PlanReport {
   std::size_t frames = 0;
   std::vector<std::string> modesUsed;    // in order of first use
   std::size_t modeChanges = 0, graspChanges = 0, backtracks = 0, randomWalks = 0;
+  std::size_t restarts = 0;              // searches started afresh on a new random stream
   double pathLengthMetres = 0.0;         // root (pelvis) path length
   double maxPenetrationMetres = 0.0, maxContactDriftMetres = 0.0;
   std::size_t fieldVoxels = 0;

@@ -401,6 +401,7 @@ std::string reportToJson(const PlanReport& report, const WorldFrame& sceneFrame)
   root["grasp_changes"] = report.graspChanges;
   root["backtracks"] = report.backtracks;
   root["random_walks"] = report.randomWalks;
+  root["restarts"] = report.restarts;
   root["path_length_m"] = rounded(report.pathLengthMetres);
   root["max_penetration_m"] = rounded(report.maxPenetrationMetres);
   root["max_contact_drift_m"] = rounded(report.maxContactDriftMetres);

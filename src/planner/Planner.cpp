@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -53,8 +54,12 @@ class Search {
         fsm_(kin_, params.locomotion), random_(seed), end_(end), progress_(progress),
         moves_(kin_, {params.transferStep, params.connectViaSamples, params.connectTreeIterations, kRoom}, random_, end) {}
 
+  enum class Outcome { Solved, OutOfTime, BacktracksSpent };
   void initialise();
-  bool run();  // true when the goal was reached
+  // Searches until the goal is reached, the time is up, or a backtrack beyond `backtrackBudget`
+  // would be needed.
+  Outcome run(std::size_t backtrackBudget);
+  double bestPotential() const { return bestPotential_; }
 
   Path& path() { return path_; }
   PlanReport& report() { return report_; }
@@ -1403,7 +1408,7 @@ void Search::initialise() {
   bestPotential_ = kin_.potential(state_.pose);
 }
 
-bool Search::run() {
+Search::Outcome Search::run(std::size_t backtrackBudget) {
   int stalls = 0;
   double localBest = bestPotential_;
   auto lastReport = Clock::now();
@@ -1440,6 +1445,7 @@ bool Search::run() {
       localBest = p;
       stalls = 0;
     } else if (++stalls >= params_.stallRoundsBeforeBacktrack) {
+      if (report_.backtracks >= backtrackBudget) return Outcome::BacktracksSpent;
       // The window of backtracking widens while backtracks bring no new best.
       if (bestPotential_ < bestAtLastBacktrack_ - params_.progressEpsilon) {
         backtrackWindow_ = 1;
@@ -1468,11 +1474,21 @@ bool Search::run() {
       progress_(line.str());
     }
   }
-  if (!goalReached()) return false;
+  if (!goalReached()) return Outcome::OutOfTime;
   // Settle into a final posture of the arrival mode.
   correctPosture(state_, state_.mode, state_.contacts, params_.postureSteps, 1.05,
                  kin_.potential(state_.pose) + 0.05, -1, {}, true);
-  return true;
+  return Outcome::Solved;
+}
+
+// The random stream of attempt `attempt` (0: the user's seed itself, so a search that needs no
+// restart is the one it always was): SplitMix64's finaliser over the seed and the attempt.
+unsigned long long attemptSeed(unsigned long long seed, int attempt) {
+  if (attempt == 0) return seed;
+  unsigned long long z = seed + 0x9E3779B97F4A7C15ull * static_cast<unsigned long long>(attempt);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
 }
 
 void buildMotion(const Path& frames, const ContactKinematics& kin, double fps, Motion& motion) {
@@ -1494,24 +1510,52 @@ PlanResult planMotion(const Environment& environment, const CharacterModel& char
     return planRoute(environment, character, params, seed, searchEnd, finishEnd, progress);
   const auto started = Clock::now();
   PlanResult result;
-  Search search(environment, character, params, seed, searchEnd, progress);
-  search.initialise();
-  const bool solved = search.run();
-  PlanReport& report = search.report();
+  // Restarts. How long a randomized search takes has a heavy tail: on a scene where most seeds
+  // solve within a few backtracks, the odd seed wanders into a corner (a stance it cannot leave,
+  // a mode it should not have entered) and spends the whole limit backtracking there. An
+  // attempt that has used its backtracks starts afresh from the start posture on a new random
+  // stream, and each attempt gets twice the backtracks of the one before, so a scene that needs
+  // a long search still gets one (docs/planner.md).
+  std::unique_ptr<Search> search, bestFailed;
+  std::size_t backtracks = 0, randomWalks = 0, restarts = 0;
+  std::size_t budget = std::size_t(std::max(1, params.restartAfterBacktracks));
+  Search::Outcome outcome = Search::Outcome::OutOfTime;
+  for (int attempt = 0;; ++attempt) {
+    search = std::make_unique<Search>(environment, character, params, attemptSeed(seed, attempt), searchEnd, progress);
+    search->initialise();
+    outcome = search->run(budget);
+    backtracks += search->report().backtracks;
+    randomWalks += search->report().randomWalks;
+    if (outcome != Search::Outcome::BacktracksSpent) break;
+    if (!bestFailed || search->bestPotential() < bestFailed->bestPotential()) bestFailed = std::move(search);
+    if (Clock::now() >= searchEnd) break;
+    ++restarts;
+    if (progress)
+      progress("search: restart " + std::to_string(restarts) + " after " + std::to_string(budget) +
+               " backtracks without reaching the goal, on a new random stream");
+    budget = std::min<std::size_t>(budget * 2, std::size_t(1) << 40);
+  }
+  const bool solved = outcome == Search::Outcome::Solved;
+  if (!solved && bestFailed && (!search || bestFailed->bestPotential() <= search->bestPotential()))
+    search = std::move(bestFailed);  // --partial draws the attempt that came nearest
+  PlanReport& report = search->report();
   report.seed = seed;
   report.solved = solved;
+  report.backtracks = backtracks;
+  report.randomWalks = randomWalks;
+  report.restarts = restarts;
   if (!solved) {
     report.failureReason = "no path found within the time limit";
-    buildMotion(search.path(), search.kinematics(), search.frameRate(), result.motion);  // the last attempt, raw
+    buildMotion(search->path(), search->kinematics(), search->frameRate(), result.motion);  // the nearest attempt, raw
     report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
     result.report = report;
     return result;
   }
-  if (progress) progress("smoothing " + std::to_string(search.path().size()) + " postures");
-  smoothPath(search.path(), search.kinematics(), params.smoothing, search.random(),
+  if (progress) progress("smoothing " + std::to_string(search->path().size()) + " postures");
+  smoothPath(search->path(), search->kinematics(), params.smoothing, search->random(),
              [&] { return Clock::now() >= finishEnd; });
-  const Path frames = resampleEvenly(search.path(), search.kinematics(), params.playbackSpeed / search.frameRate());
-  buildMotion(frames, search.kinematics(), search.frameRate(), result.motion);
+  const Path frames = resampleEvenly(search->path(), search->kinematics(), params.playbackSpeed / search->frameRate());
+  buildMotion(frames, search->kinematics(), search->frameRate(), result.motion);
   summariseMotion(result.motion, report);  // backtracks and random walks stay the search's
   report.planSeconds = std::chrono::duration<double>(Clock::now() - started).count();
   result.report = report;

@@ -51,6 +51,8 @@ struct PlannerParams {
   int stallRoundsBeforeBacktrack = 30;// rounds without progress before backtracking [1, 1e4]
   double progressEpsilon = 0.03;      // a round must lower the best P by this [m, >= 0]
   int backtracksBeforeWidening = 4;   // fruitless backtracks before reaching one mode further back [1, 1e3]
+  int restartAfterBacktracks = 12;    // backtracks before the search starts afresh on a new random
+                                      // stream; each restart doubles it [1, 1e6]
   // Posture correction (3.4)
   int postureSamples = 12;            // delta-q tried per correction step [1, 1000]
   int postureSteps = 60;              // correction steps at most [0, 1e4]
