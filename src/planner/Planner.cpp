@@ -964,8 +964,10 @@ bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth, int ga
     // A crab's hand behind is often at full stretch: the body first moves towards it, every
     // hold kept, until it can lift off (makeLiftRoom, as for a foot under a riser). So is a
     // foot of the crouch at the brink, the knee folded to its limit (the descent lowers the
-    // pelvis towards the slope): the body rises over it first.
-    if (seated == isHand(step.effector)) {
+    // pelvis towards the slope): the body rises over it first. And so is the seated crab's
+    // rear foot when the body has come down over it after the hands (steepdown2d seed 1:
+    // "no lift-off" for every posture found, the crab stuck a few holds above the foot).
+    {
       PathNode from{t.q, t.pose, t.contacts, t.mode, false}, lifted;
       std::vector<PathNode> room;
       if ((!liftOff(from, during, lifted) || !validLift(from, lifted)) && makeLiftRoom(from, during, room, lifted)) {
