@@ -438,8 +438,8 @@ TEST(Locomotion2d, ScramblesDownALongFortyTwoDegreeBankAsACrabInLegs) {
 // goes on ahead the way the crab goes (hands to feet) too. A crawl frame has a foot on the
 // ground with both hands still on the bank (the last step off it), and the motion ends
 // walking on the ground beyond. The rules before: seeds 2-5 no path (30 s; 4.7-9.7 s of CPU),
-// seed 6 solved. Seed 1 is left out: the crab still gets stretched there, its feet two holds
-// ahead of its hands (docs/locomotion.md).
+// seed 6 solved. Seed 1 also needs the seated crab's rear foot to make lift room (the body
+// had come down over it after the hands; before, no path in 30 s, docs/locomotion.md).
 TEST(Locomotion2d, CrabsOnDownToTheFootOfAFiftyFourDegreeBank) {
   planEachSeed(
       "steepdown2d",
@@ -467,7 +467,7 @@ TEST(Locomotion2d, CrabsOnDownToTheFootOfAFiftyFourDegreeBank) {
         EXPECT_TRUE(allAt(holdsOf(motion, last).feet, 0.0)) << "seed " << seed << ": not standing on the ground below";
         EXPECT_GT(last["joints_world"][0][0].get<double>(), 4.18) << "seed " << seed;
       },
-      {2, 3});
+      {1, 2, 3});
 }
 
 // A rounded rock 1.45 m high (an ellipse, widest at 0.65 m, undercut below) to climb over:
