@@ -961,12 +961,12 @@ bool Search::scrambleDownStep(State& s, ScrambleDownSearch& d, int depth, int ga
     const Mode to = after.handCount() == 0 ? Mode::Crawl : classify(after, env_.grasps);
     State t = s;
     const std::size_t mark = path_.size();
-    // A crab's hand behind is often at full stretch: the body first moves towards it, every
-    // hold kept, until it can lift off (makeLiftRoom, as for a foot under a riser). So is a
-    // foot of the crouch at the brink, the knee folded to its limit (the descent lowers the
-    // pelvis towards the slope): the body rises over it first. And so is the seated crab's
-    // rear foot when the body has come down over it after the hands (steepdown2d seed 1:
-    // "no lift-off" for every posture found, the crab stuck a few holds above the foot).
+    // Any limb that cannot lift off first gets room: the body moves, every hold kept, until it
+    // can (makeLiftRoom, as for a foot under a riser). A crab's hand behind is often at full
+    // stretch; a foot of the crouch at the brink has the knee folded to its limit (the descent
+    // lowers the pelvis towards the slope); the seated crab's rear foot has the body come down
+    // over it after the hands (steepdown2d seed 1: "no lift-off" for every posture found). The
+    // entry's hands are free: nothing to lift.
     {
       PathNode from{t.q, t.pose, t.contacts, t.mode, false}, lifted;
       std::vector<PathNode> room;
