@@ -1589,6 +1589,18 @@ def lowerdown3d():
     }
 
 
+def shelf2d():
+    """A shelf 1.0 m up and 0.8 m deep before a wall 3.5 m high (issue 9, the third and fourth
+    fresh sets' OpenArena ledges): too high to step onto, too shallow for the top-out that rolls
+    the body over the hands (it needs about 1.5 m of top), the goal on the shelf. Built as a
+    block with the wall standing on its back part (a horizontal face between them, as
+    stairs2d's courses), so no horizontal ray crosses two coincident faces."""
+    return walk_scene("shelf2d", "shelf.obj", "shelf2d: onto a 1.0 m shelf 0.8 m deep before a wall",
+                      [box2d("ground", -1.0, 6.0, -0.5, 0.0), box2d("block", 2.0, 3.8, 0.0, 1.0),
+                       box2d("wall", 2.8, 3.8, 1.0, 3.5)],
+                      (0.3, 0.0), (2.3, 1.0))
+
+
 def write_if_changed(path, text):
     """Write only when the bytes differ, so regenerating leaves unchanged files untouched."""
     if os.path.exists(path):
@@ -1609,7 +1621,7 @@ def main():
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
                   barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d(), knob2d(), roofrock2d(),
-                  capital2d(), slab2d()):
+                  capital2d(), slab2d(), shelf2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)
         changed = write_if_changed(os.path.join(folder, scene["mesh"]),
