@@ -264,8 +264,15 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     for (int e = kLeftHand; e <= kRightHand; ++e) {
       if (!after.holds(e) || before.holds(e)) continue;
       const int g = after.grasp[std::size_t(e)];
-      if (glm::dot(grasps[std::size_t(g)].p, up) - feet <= params_.stepRise + 0.02 &&
+      const double rise = glm::dot(grasps[std::size_t(g)].p, up) - feet;
+      if (rise <= params_.stepRise + 0.02 &&
           (stepEdge_[std::size_t(g)] || footholdNear(grasps[std::size_t(g)].p, feet, feet + params_.stepRise)))
+        return false;
+      // Nor a hold on or beside a top a knee-up high at most (crestRise of a leg: a thin
+      // block's or a knob's top, the near face under it): the walker steps up onto that top,
+      // and a hand there would take the place of the foot or block the knee.
+      const double kneeUp = params_.crestRise * kinematics_.character().limbLength(kLeftFoot);
+      if (rise <= kneeUp + 0.02 && (stepEdge_[std::size_t(g)] || footholdNear(grasps[std::size_t(g)].p, feet, feet + kneeUp)))
         return false;
       return upness(held(after, e)) < params_.steepCosine;
     }

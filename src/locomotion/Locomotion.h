@@ -54,7 +54,7 @@ struct LocomotionParams {
   double gapStride = 0.1;
   // A walking step onto a crest (no tread: crest()) rises at most this fraction of the leg's
   // length above the other foot (0.7 m for planar10's 0.94 m leg) [1]
-  double crestRise = 0.75;
+  double crestRise = 0.85;
   // A ceiling whose standable top lies at most this above the floor under it (about chest
   // height) is a slab to get onto, not a tunnel's roof, when the top is nearer the goal [m]
   double slabTopRise = 1.2;
