@@ -264,15 +264,12 @@ bool Locomotion::precondition(Mode mode, const Contacts& before, const Contacts&
     for (int e = kLeftHand; e <= kRightHand; ++e) {
       if (!after.holds(e) || before.holds(e)) continue;
       const int g = after.grasp[std::size_t(e)];
-      const double rise = glm::dot(grasps[std::size_t(g)].p, up) - feet;
-      if (rise <= params_.stepRise + 0.02 &&
-          (stepEdge_[std::size_t(g)] || footholdNear(grasps[std::size_t(g)].p, feet, feet + params_.stepRise)))
-        return false;
-      // Nor a hold on or beside a top a knee-up high at most (crestRise of a leg: a thin
-      // block's or a knob's top, the near face under it): the walker steps up onto that top,
-      // and a hand there would take the place of the foot or block the knee.
+      // The foothold beside such a low hold may be a knee-up higher than a step (crestRise of
+      // a leg): on a narrow rock or block the low hold is on the face under a top one steps
+      // onto (h4-rock-homer-0.8), and a hand there bends the body over the knee going up.
       const double kneeUp = params_.crestRise * kinematics_.character().limbLength(kLeftFoot);
-      if (rise <= kneeUp + 0.02 && (stepEdge_[std::size_t(g)] || footholdNear(grasps[std::size_t(g)].p, feet, feet + kneeUp)))
+      if (glm::dot(grasps[std::size_t(g)].p, up) - feet <= params_.stepRise + 0.02 &&
+          (stepEdge_[std::size_t(g)] || footholdNear(grasps[std::size_t(g)].p, feet, feet + std::max(params_.stepRise, kneeUp))))
         return false;
       return upness(held(after, e)) < params_.steepCosine;
     }
