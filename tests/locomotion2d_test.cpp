@@ -249,6 +249,39 @@ TEST(Locomotion2d, StepsOverARockByItsCrest) {
   });
 }
 
+// A rock 0.46 m wide whose top, a crest, is 0.76 m up: a knee-up above stepRise, beyond main's
+// crestRise of 0.7 m (docs/locomotion.md "A thin rock a knee-up high"). Walked over, hands free:
+// a foot on the crest with the other on the ground before the rock, then with the other on the
+// ground beyond it, ending on the far side. Main's rules found no path in 30 s (seeds 1 and 2).
+TEST(Locomotion2d, StepsOverANarrowRockAKneeUpHigh) {
+  planEachSeed("thinrock2d", [](const json& motion, int seed) {
+    const json& grasps = motion["grasps"];
+    bool upOnIt = false, overIt = false, handUsed = false;
+    for (const json& f : motion["frames"]) {
+      EXPECT_EQ(f["mode"], "walk") << "seed " << seed;
+      handUsed |= !holdsOf(motion, f).hands.empty();
+      bool onCrest = false;
+      std::vector<double> groundX;
+      for (const json& c : f["contacts"]) {
+        const json& g = grasps[c["grasp"].get<std::size_t>()];
+        const double x = g["p"][0].get<double>(), y = g["p"][1].get<double>();
+        if (std::abs(y - 0.76) < 0.02 && std::abs(x - 2.6) < 0.02) onCrest = true;
+        if (std::abs(y) < 0.02) groundX.push_back(x);
+      }
+      for (double x : groundX) {
+        upOnIt |= onCrest && x < 2.37;
+        overIt |= onCrest && x > 2.83;
+      }
+    }
+    EXPECT_TRUE(upOnIt) << "seed " << seed << ": no foot on the crest with the other before the rock";
+    EXPECT_TRUE(overIt) << "seed " << seed << ": no foot on the crest with the other beyond the rock";
+    EXPECT_FALSE(handUsed) << "seed " << seed;
+    const json& last = motion["frames"].back();
+    for (const json& c : last["contacts"])
+      EXPECT_GT(grasps[c["grasp"].get<std::size_t>()]["p"][0].get<double>(), 2.83) << "seed " << seed << ": does not end beyond the rock";
+  });
+}
+
 // A 1.3 m ledge, deeper than a leg (a walking step reaches about 0.9 m down): stepped off
 // from the rim. The last frame on the top has one foot on the rim (y = 1.3), then frames of
 // mode free with no contact fall under gravity at the frame rate (each frame's drop grows by

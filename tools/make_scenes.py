@@ -1462,6 +1462,18 @@ def knob2d():
                       (0.3, 0.0), (5.0, 0.0))
 
 
+def thinrock2d():
+    """A narrow rock 0.76 m high and 0.46 m wide on flat ground (issue 9, the fourth fresh set's
+    homer and cactus): near-vertical sides up to a top rounded over 7 cm each side (a crest, no
+    load point) 0.76 m up: higher than a step, within what a leg reaches with the hip flexed.
+    The person's way: a foot up onto the crest, the other leg swung over to the ground beyond,
+    and down."""
+    right = [(0.0, 0.76), (0.035, 0.745), (0.07, 0.71), (0.17, 0.6), (0.21, 0.45), (0.23, -0.05)]
+    outline = [(2.6 + x, z) for x, z in reversed(right)] + [(2.6 - x, z) for x, z in right[1:]]  # counter-clockwise
+    return walk_scene("thinrock2d", "thinrock.obj", "thinrock2d: over a narrow 0.76 m rock by its crest",
+                      [box2d("ground", -1.0, 6.0, -0.5, 0.0), Prism("thinrock", outline)],
+                      (0.3, 0.0), (5.0, 0.0))
+
 def roofrock2d():
     """A block 1.4 m wide with a peaked roof to climb over (issue 9, the fresh set's
     icosahedron): vertical sides 1.1 m high (no hold on them, too high to step up), a roof
@@ -1608,7 +1620,7 @@ def main():
                   lowerdown2d(), rocktop2d(), gap2d(), bars3d(), course3d(), slope3d(),
                   ledgehang3d(), boulder3d(), downclimb3d(), traverse3d(), deepdrop2d(), ledgedown3d(),
                   barswall3d(), wallbars3d(), stepoff3d(), lowerdown3d(), roundrock2d(),
-                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d(), knob2d(), roofrock2d(),
+                  barsboulder3d(), ledgecw3d(), rise3d(), undercut2d(), vault2d(), knob2d(), thinrock2d(), roofrock2d(),
                   capital2d(), slab2d()):
         folder = os.path.join(MESH_DIR, scene["dir"])
         os.makedirs(folder, exist_ok=True)

@@ -53,7 +53,9 @@ struct LocomotionParams {
   // and like a high step the body moves over the stance foot before the leg reaches [m]
   double gapStride = 0.1;
   // A walking step onto a crest (no tread: crest()) rises at most this fraction of the leg's
-  // length above the other foot (0.7 m for planar10's 0.94 m leg) [1]
+  // length above the other foot (0.8 m for planar10's 0.94 m leg: about what a straight stance
+  // leg and the hip flexed to its limit reach, docs/locomotion.md). Also the knee-up: a walker
+  // takes no low hand hold beside a foothold up to this high (precondition) [1]
   double crestRise = 0.85;
   // A ceiling whose standable top lies at most this above the floor under it (about chest
   // height) is a slab to get onto, not a tunnel's roof, when the top is nearer the goal [m]
