@@ -613,8 +613,13 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   const glm::dvec3 up = kin_.up();
   auto onTop = [&](int g) { return g >= 0 && std::find(m.top.begin() + 1, m.top.end(), g) != m.top.end(); };
   auto beyond = [&](int g) { return glm::dot(kin_.grasp(g).p - kin_.grasp(m.edge).p, m.over); };
-  // Both feet on the top: stand up.
-  if (onTop(s.contacts.grasp[kLeftFoot]) && onTop(s.contacts.grasp[kRightFoot])) {
+  // The edge of a rounded top is a load point (its near shoulder): once the hand has left it, a
+  // foot may press there behind the hands, as a knee or a foot goes onto a rock's rim.
+  const bool roundEdge = kin_.grasp(m.edge).type == GraspType::Load;
+  auto onTopOrEdge = [&](int g) { return onTop(g) || (roundEdge && g == m.edge); };
+  // Both feet on the top (one of them may be on a rounded edge): stand up.
+  if (onTopOrEdge(s.contacts.grasp[kLeftFoot]) && onTopOrEdge(s.contacts.grasp[kRightFoot]) &&
+      (onTop(s.contacts.grasp[kLeftFoot]) || onTop(s.contacts.grasp[kRightFoot]))) {
     Contacts feet = s.contacts;
     feet.grasp[kLeftHand] = feet.grasp[kRightHand] = -1;
     const glm::dvec3 hint = kin_.meanHold(feet) + 0.9 * up;
@@ -632,8 +637,8 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
     int effector, target;  // target -1: the feet let go of the wall
   };
   std::vector<Step> steps;
-  const bool feetOnWall = (s.contacts.holds(kLeftFoot) && !onTop(s.contacts.grasp[kLeftFoot])) ||
-                          (s.contacts.holds(kRightFoot) && !onTop(s.contacts.grasp[kRightFoot]));
+  const bool feetOnWall = (s.contacts.holds(kLeftFoot) && !onTopOrEdge(s.contacts.grasp[kLeftFoot])) ||
+                          (s.contacts.holds(kRightFoot) && !onTopOrEdge(s.contacts.grasp[kRightFoot]));
   // A hand onto the top: the two holds nearest the edge that are free.
   auto ontoTop = [&](int e) {
     for (std::size_t i = 1; i < m.top.size() && i <= 2; ++i)
@@ -664,6 +669,7 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
       int placed = 0;
       for (std::size_t i = 1; i < m.top.size() && placed < 3; ++i)
         if (!s.contacts.holdsGrasp(m.top[i]) && beyond(m.top[i]) < handsFrom - 0.15) steps.push_back({e, m.top[i]}), ++placed;
+      if (roundEdge && !s.contacts.holdsGrasp(m.edge) && handsFrom > 0.15) steps.push_back({e, m.edge}), ++placed;
     }
     for (int e = kLeftHand; e <= kRightHand; ++e) {
       const int held = s.contacts.grasp[std::size_t(e)];
