@@ -613,9 +613,9 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   const glm::dvec3 up = kin_.up();
   auto onTop = [&](int g) { return g >= 0 && std::find(m.top.begin() + 1, m.top.end(), g) != m.top.end(); };
   auto beyond = [&](int g) { return glm::dot(kin_.grasp(g).p - kin_.grasp(m.edge).p, m.over); };
-  // The edge of a rounded top is a load point (its near shoulder): once the hand has left it, a
-  // foot may press there behind the hands, as a knee or a foot goes onto a rock's rim.
-  const bool roundEdge = kin_.grasp(m.edge).type == GraspType::Load;
+  // An edge that is a foothold of the top (a load point one stands on: a roof's first hold, a
+  // rock's shoulder), not a rim: once the hand has left it, a foot may go where it pressed.
+  const bool roundEdge = standable(kin_.grasp(m.edge), params_.locomotion);
   auto onTopOrEdge = [&](int g) { return onTop(g) || (roundEdge && g == m.edge); };
   // Both feet on the top (one of them may be on a rounded edge): stand up.
   if (onTopOrEdge(s.contacts.grasp[kLeftFoot]) && onTopOrEdge(s.contacts.grasp[kRightFoot]) &&
