@@ -615,7 +615,7 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   auto beyond = [&](int g) { return glm::dot(kin_.grasp(g).p - kin_.grasp(m.edge).p, m.over); };
   // An edge that is a foothold of the top (a load point one stands on: a roof's first hold, a
   // rock's shoulder), not a rim: once the hand has left it, a foot may go where it pressed.
-  const bool roundEdge = standable(kin_.grasp(m.edge), params_.locomotion);
+  const bool roundEdge = kin_.grasp(m.edge).type == GraspType::Load && standable(kin_.grasp(m.edge), params_.locomotion);
   auto onTopOrEdge = [&](int g) { return onTop(g) || (roundEdge && g == m.edge); };
   // Both feet on the top (one of them may be on a rounded edge): stand up.
   if (onTopOrEdge(s.contacts.grasp[kLeftFoot]) && onTopOrEdge(s.contacts.grasp[kRightFoot]) &&
