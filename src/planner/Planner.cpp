@@ -615,9 +615,9 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
   auto beyond = [&](int g) { return glm::dot(kin_.grasp(g).p - kin_.grasp(m.edge).p, m.over); };
   // An edge that is a foothold of the top (a load point one stands on: a roof's first hold, a
   // rock's shoulder), not a rim: once the hand has left it, a foot may go where it pressed.
-  const bool roundEdge = kin_.grasp(m.edge).type == GraspType::Load && standable(kin_.grasp(m.edge), params_.locomotion);
-  auto onTopOrEdge = [&](int g) { return onTop(g) || (roundEdge && g == m.edge); };
-  // Both feet on the top (one of them may be on a rounded edge): stand up.
+  const bool edgeFoothold = kin_.grasp(m.edge).type == GraspType::Load && standable(kin_.grasp(m.edge), params_.locomotion);
+  auto onTopOrEdge = [&](int g) { return onTop(g) || (edgeFoothold && g == m.edge); };
+  // Both feet on the top (one of them may be on such an edge): stand up.
   if (onTopOrEdge(s.contacts.grasp[kLeftFoot]) && onTopOrEdge(s.contacts.grasp[kRightFoot]) &&
       (onTop(s.contacts.grasp[kLeftFoot]) || onTop(s.contacts.grasp[kRightFoot]))) {
     Contacts feet = s.contacts;
@@ -669,7 +669,7 @@ bool Search::mantleStep(State& s, MantleSearch& m, int depth) {
       int placed = 0;
       for (std::size_t i = 1; i < m.top.size() && placed < 3; ++i)
         if (!s.contacts.holdsGrasp(m.top[i]) && beyond(m.top[i]) < handsFrom - 0.15) steps.push_back({e, m.top[i]}), ++placed;
-      if (roundEdge && !s.contacts.holdsGrasp(m.edge) && handsFrom > 0.15) steps.push_back({e, m.edge}), ++placed;
+      if (edgeFoothold && !s.contacts.holdsGrasp(m.edge) && handsFrom > 0.15) steps.push_back({e, m.edge}), ++placed;
     }
     for (int e = kLeftHand; e <= kRightHand; ++e) {
       const int held = s.contacts.grasp[std::size_t(e)];
